@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.22)
+project(domo VERSION 0.1.0
+  DESCRIPTION "Reference implementation of the software of Domo (Edsinger 2007)"
+  LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BUILD_SHARED_LIBS       "Build the layer libraries as shared objects" ON)
+option(DOMO_WERROR             "Treat compiler warnings as errors (on in CI)" OFF)
+option(DOMO_BUILD_TESTS        "Build the GoogleTest suites" ON)
+option(DOMO_BUILD_BENCHMARKS   "Build the Google Benchmark suites" ON)
+option(DOMO_BUILD_EXAMPLES     "Build the example programs" ON)
+option(DOMO_WITH_SIM           "Build domo::sim (MuJoCo)" ON)
+option(DOMO_WITH_SPEECH        "Build the speech layer (pocketsphinx, espeak-ng)" ON)
+option(DOMO_SANITIZE           "Build with AddressSanitizer and UBSan" OFF)
+
+find_program(DOMO_CCACHE ccache)
+if(DOMO_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${DOMO_CCACHE}")
+endif()
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(DomoWarnings)
+include(DomoDependencies)
+include(DomoHelpers)
+
+# Where programs look for data/ (URDF, scenes, learned models) when run from the build tree.
+set(DOMO_SOURCE_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
+set(DOMO_INSTALL_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/domo")
+
+# The layers, in dependency order (thesis §5.1, Fig. 5-1; docs/architecture.md).
+set(DOMO_LAYERS
+  core        # Eigen aliases, SE3, force-moment transform, histograms, clocks, random numbers
+  body        # RobotModel from data/domo.urdf with urdfdom; kinematics, gravity, FCL collision
+  actuation   # SEA model and joint control, Eq. 4.1-4.4
+  safety      # HIC analysis and the safety monitor, §4.6.1
+  slate       # the behavior architecture, §5.2
+  robot       # the pluggable robot interface
+  kinematics  # swivel IK, canonical postures, head and gaze control
+  vision      # camera model, motion model, InterestRegions, detectors
+  attention   # Sensory EgoSphere and spatial distributions
+  tip         # tip estimation, chapter 9
+  control     # virtual springs, TipPose, bimanual servo, compliant lowering
+  learning    # SVR regressions and contact histograms, chapter 7
+  speech      # VocalRequest recognition and speech output
+  skills      # the Appendix A modules and task skills
+  sim         # MuJoCo Domo, domo::sim
+)
+add_subdirectory(src)
+
+if(DOMO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DOMO_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+if(DOMO_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+include(DomoPackaging)

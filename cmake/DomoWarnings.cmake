@@ -1,0 +1,10 @@
+# Compiler warnings and sanitizers, applied to every libdomo target through domo_target_defaults().
+add_library(domo_warnings INTERFACE)
+target_compile_options(domo_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(DOMO_WERROR)
+  target_compile_options(domo_warnings INTERFACE -Werror)
+endif()
+if(DOMO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()

@@ -1,0 +1,15 @@
+# Each examples/<name>.cpp is a thin program domo_<name> (installed). examples/consumer/ is a
+# separate project that uses the installed package (built by tests/install).
+file(GLOB example_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+set(example_libs domo::domo)
+if(TARGET domo_sim)
+  list(APPEND example_libs domo::sim)
+endif()
+foreach(src IN LISTS example_sources)
+  get_filename_component(stem ${src} NAME_WE)
+  add_executable(domo_${stem} ${src})
+  target_link_libraries(domo_${stem} PRIVATE ${example_libs} ${OpenCV_LIBS})
+  domo_target_defaults(domo_${stem})
+  set_target_properties(domo_${stem} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/examples)
+  install(TARGETS domo_${stem} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endforeach()

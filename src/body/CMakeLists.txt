@@ -1,0 +1,2 @@
+domo_add_layer(body
+  DEPENDS domo::core)

@@ -1,2 +1,6 @@
+# domo::body — RobotModel from data/domo.urdf (urdfdom), kinematics, dynamics, FCL self-collision.
+# urdfdom and FCL stay private: no public header includes them.
 domo_add_layer(body
-  DEPENDS domo::core)
+  SOURCES robot_model.cpp kinematics.cpp arm_model.cpp self_collision.cpp
+  DEPENDS domo::core
+  PRIVATE_LIBS domo_ext_urdfdom fcl)

@@ -150,7 +150,7 @@
   <joint name="right_hand_frame" type="fixed">
     <parent link="right_palm"/>
     <child link="right_hand"/>
-    <origin xyz="0 0 0" rpy="3.141593 0 1.570796"/>
+    <origin xyz="0 0 0" rpy="3.1415926535897931 0 1.5707963267948966"/>
   </joint>
   <!-- hand frame {H} (thesis Fig. 4-1) -->
   <link name="right_hand">
@@ -201,12 +201,12 @@
       <inertia ixx="3.848e-06" ixy="0" ixz="0" iyy="1.215e-06" iyz="0" izz="3.848e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0.02 0" rpy="1.570796 0 0"/>
+      <origin xyz="0 0.02 0" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.009" length="0.036"/></geometry>
       <material name="domo_grey"/>
     </visual>
     <collision>
-      <origin xyz="0 0.02 0" rpy="1.570796 0 0"/>
+      <origin xyz="0 0.02 0" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.009" length="0.036"/></geometry>
     </collision>
   </link>
@@ -226,12 +226,12 @@
       <inertia ixx="1.532e-06" ixy="0" ixz="0" iyy="8.100e-07" iyz="0" izz="1.532e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0.015 0" rpy="1.570796 0 0"/>
+      <origin xyz="0 0.015 0" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.009" length="0.026"/></geometry>
       <material name="domo_grey"/>
     </visual>
     <collision>
-      <origin xyz="0 0.015 0" rpy="1.570796 0 0"/>
+      <origin xyz="0 0.015 0" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.009" length="0.026"/></geometry>
     </collision>
   </link>
@@ -251,12 +251,12 @@
       <inertia ixx="4.158e-07" ixy="0" ixz="0" iyy="4.050e-07" iyz="0" izz="4.158e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0 0.01 0" rpy="1.570796 0 0"/>
+      <origin xyz="0 0.01 0" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.009" length="0.016"/></geometry>
       <material name="domo_grey"/>
     </visual>
     <collision>
-      <origin xyz="0 0.01 0" rpy="1.570796 0 0"/>
+      <origin xyz="0 0.01 0" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.009" length="0.016"/></geometry>
     </collision>
   </link>
@@ -534,7 +534,7 @@
   <joint name="left_hand_frame" type="fixed">
     <parent link="left_palm"/>
     <child link="left_hand"/>
-    <origin xyz="0 0 0" rpy="3.141593 0 -1.570796"/>
+    <origin xyz="0 0 0" rpy="3.1415926535897931 0 -1.5707963267948966"/>
   </joint>
   <!-- hand frame {H} (thesis Fig. 4-1) -->
   <link name="left_hand">
@@ -585,12 +585,12 @@
       <inertia ixx="3.848e-06" ixy="0" ixz="0" iyy="1.215e-06" iyz="0" izz="3.848e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 -0.02 0" rpy="1.570796 0 0"/>
+      <origin xyz="0 -0.02 0" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.009" length="0.036"/></geometry>
       <material name="domo_grey"/>
     </visual>
     <collision>
-      <origin xyz="0 -0.02 0" rpy="1.570796 0 0"/>
+      <origin xyz="0 -0.02 0" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.009" length="0.036"/></geometry>
     </collision>
   </link>
@@ -610,12 +610,12 @@
       <inertia ixx="1.532e-06" ixy="0" ixz="0" iyy="8.100e-07" iyz="0" izz="1.532e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 -0.015 0" rpy="1.570796 0 0"/>
+      <origin xyz="0 -0.015 0" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.009" length="0.026"/></geometry>
       <material name="domo_grey"/>
     </visual>
     <collision>
-      <origin xyz="0 -0.015 0" rpy="1.570796 0 0"/>
+      <origin xyz="0 -0.015 0" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.009" length="0.026"/></geometry>
     </collision>
   </link>
@@ -635,12 +635,12 @@
       <inertia ixx="4.158e-07" ixy="0" ixz="0" iyy="4.050e-07" iyz="0" izz="4.158e-07"/>
     </inertial>
     <visual>
-      <origin xyz="0 -0.01 0" rpy="1.570796 0 0"/>
+      <origin xyz="0 -0.01 0" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.009" length="0.016"/></geometry>
       <material name="domo_grey"/>
     </visual>
     <collision>
-      <origin xyz="0 -0.01 0" rpy="1.570796 0 0"/>
+      <origin xyz="0 -0.01 0" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.009" length="0.016"/></geometry>
     </collision>
   </link>
@@ -924,7 +924,7 @@
   <joint name="right_camera_frame" type="fixed">
     <parent link="right_eye"/>
     <child link="right_camera"/>
-    <origin xyz="0.025 0 0" rpy="-1.570796 0 -1.570796"/>
+    <origin xyz="0.025 0 0" rpy="-1.5707963267948966 0 -1.5707963267948966"/>
   </joint>
   <link name="right_camera">
   </link>
@@ -952,7 +952,7 @@
   <joint name="left_camera_frame" type="fixed">
     <parent link="left_eye"/>
     <child link="left_camera"/>
-    <origin xyz="0.025 0 0" rpy="-1.570796 0 -1.570796"/>
+    <origin xyz="0.025 0 0" rpy="-1.5707963267948966 0 -1.5707963267948966"/>
   </joint>
   <link name="left_camera">
   </link>

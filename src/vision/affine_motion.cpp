@@ -1,0 +1,461 @@
+#include "domo/vision/affine_motion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+namespace domo::vision {
+
+void AffineMotionParams::validate() const {
+  auto bad = [](const std::string& what) { throw std::invalid_argument("AffineMotionParams: " + what); };
+  if (!(canny_low >= 0.0) || !(canny_high >= canny_low)) bad("need 0 <= canny_low <= canny_high");
+  if (block_size < 3 || block_size > 15 || block_size % 2 == 0) bad("block_size must be odd, 3 to 15");
+  if (search_window < 1 || search_window % 2 == 0 || search_window > 255) {
+    bad("search_window must be odd, 1 to 255");
+  }
+  if (prediction_tile < 4) bad("prediction_tile must be >= 4");
+  if (!(noise_floor > 0.0)) bad("noise_floor must be > 0");
+  if (!(max_match_rms > 0.0)) bad("max_match_rms must be > 0");
+  if (!(max_match_sigma > 0.0)) bad("max_match_sigma must be > 0");
+  if (!(max_anisotropy >= 1.0)) bad("max_anisotropy must be >= 1");
+  if (fit_iterations < 1) bad("fit_iterations must be >= 1");
+  if (!(outlier_final_px > 0.0) || !(outlier_start_px >= outlier_final_px)) {
+    bad("need 0 < outlier_final_px <= outlier_start_px");
+  }
+  if (min_inliers < 3) bad("min_inliers must be >= 3");
+  if (top_n < 0) bad("top_n must be >= 0");
+  if (!(salient_threshold >= 0.0)) bad("salient_threshold must be >= 0");
+  if (!(hand_k > 0.0)) bad("hand_k must be > 0");
+}
+
+AffineMotionModel::AffineMotionModel(const AffineMotionParams& params)
+    : params_(params), canny_(CannyParams{params.canny_low, params.canny_high}) {
+  params_.validate();
+  order_ = searchOrder(params_.search_window / 2);
+  result_.salient.reserve(static_cast<std::size_t>(params_.top_n));
+}
+
+const MotionEstimate& AffineMotionModel::fail(Status s, const char* why) {
+  result_.status = s;
+  result_.message = why;
+  result_.A = identityAffine();
+  result_.matched = result_.inliers = result_.iterations = 0;
+  result_.residual_px = 0.0;
+  for (WeightedEdge& e : result_.edges) e.weight = 0.0f;
+  for (EdgeMotion& m : result_.motion) m = EdgeMotion{};
+  result_.salient.clear();
+  if (!result_.weight_map.empty()) result_.weight_map.setTo(0.0f);
+  return result_;
+}
+
+void AffineMotionModel::prepare(int width, int height) {
+  width_ = width;
+  height_ = height;
+  const std::size_t n = static_cast<std::size_t>(width) * height;
+  best_sad_.create(height, width, CV_16UC1);
+  best_index_.create(height, width, CV_16UC1);
+  result_.weight_map.create(height, width, CV_32FC1);
+  result_.edges.reserve(n);
+  result_.motion.reserve(n);
+  rows_.reserve(n);
+  order_by_weight_.reserve(n);
+  const int T = params_.prediction_tile;
+  tiles_x_ = (width + T - 1) / T;
+  tiles_y_ = (height + T - 1) / T;
+  tile_offset_.assign(static_cast<std::size_t>(tiles_x_) * tiles_y_, cv::Point(0, 0));
+  tile_edges_.assign(tile_offset_.size(), 0);
+}
+
+const cv::Mat& AffineMotionModel::toGray(const cv::Mat& in, cv::Mat& buffer) {
+  if (in.type() == CV_8UC1) return in;
+  buffer.create(in.rows, in.cols, CV_8UC1);
+  for (int y = 0; y < in.rows; ++y) {
+    const std::uint8_t* p = in.ptr<std::uint8_t>(y);
+    std::uint8_t* q = buffer.ptr<std::uint8_t>(y);
+    for (int x = 0; x < in.cols; ++x, p += 3) {
+      // ITU-R BT.601 luma from BGR in 8-bit fixed point, as cv::COLOR_BGR2GRAY.
+      q[x] = static_cast<std::uint8_t>((29 * p[0] + 150 * p[1] + 77 * p[2] + 128) >> 8);
+    }
+  }
+  return buffer;
+}
+
+const MotionEstimate& AffineMotionModel::estimate(const cv::Mat& prev, const cv::Mat& next,
+                                                  const MotionPrediction& prediction) {
+  result_.prediction = prediction.kind;
+  if (prev.empty()) return fail(Status::invalid_input, "prev frame is empty");
+  if (next.empty()) return fail(Status::invalid_input, "next frame is empty");
+  if (prev.size() != next.size()) return fail(Status::invalid_input, "prev and next differ in size");
+  if (prev.type() != next.type()) return fail(Status::invalid_input, "prev and next differ in pixel type");
+  if (prev.type() != CV_8UC1 && prev.type() != CV_8UC3) {
+    return fail(Status::invalid_input, "frames must be CV_8UC1 (grey) or CV_8UC3 (BGR)");
+  }
+  if (prev.cols < 16 || prev.rows < 16) return fail(Status::invalid_input, "frames must be at least 16x16");
+  if (!prediction.A.allFinite()) return fail(Status::invalid_input, "prediction is not finite");
+
+  if (prev.cols != width_ || prev.rows != height_) prepare(prev.cols, prev.rows);
+  const cv::Mat& g1 = toGray(prev, gray_prev_);
+  const cv::Mat& g2 = toGray(next, gray_next_);
+
+  // Step 1 (§6.1.1): Canny edges of I1.
+  canny_.detect(g1);
+  result_.edge_map = canny_.edgeMap();
+  const std::vector<EdgePixel>& ep = canny_.edges();
+  result_.edges.resize(ep.size());
+  result_.motion.resize(ep.size());
+  for (std::size_t i = 0; i < ep.size(); ++i) {
+    result_.edges[i] = WeightedEdge{float(ep[i].u), float(ep[i].v), edgeOrientation(ep[i].gx, ep[i].gy), 0.0f};
+    result_.motion[i] = EdgeMotion{};
+  }
+  result_.weight_map.setTo(0.0f);
+  result_.salient.clear();
+  result_.status = Status::no_estimate;
+  result_.message = "";
+  result_.A = identityAffine();
+  result_.matched = result_.inliers = result_.iterations = 0;
+  result_.residual_px = 0.0;
+  if (ep.empty()) return fail(Status::no_estimate, "no edges in prev");
+
+  // Steps 2-3: block matching with the windows centred by the prediction (§6.1.2).
+  const Mat23 P = prediction.kind == MotionPrediction::Kind::none ? identityAffine() : prediction.A;
+  searchBlocks(g1, g2, P);
+  measureTranslations(g1, g2);
+  if (result_.matched < params_.min_inliers) return fail(Status::no_estimate, "too few matched edges");
+
+  // Steps 4-5: weighted least squares with iterated outlier removal.
+  const bool fitted = fitBackground();
+  if (!fitted && prediction.kind != MotionPrediction::Kind::hand) {
+    return fail(result_.status, result_.message);
+  }
+  if (!fitted) {
+    // With A_hand the windows follow the hand, so the background may legitimately be unmatched;
+    // the hand weights do not depend on the background fit.
+    result_.A = identityAffine();
+    result_.inliers = 0;
+    result_.message = "background not fitted; hand weights only";
+  }
+  // Step 6: Mahalanobis weights and the salient points.
+  weightEdges(prediction);
+  selectSalient();
+  result_.status = Status::ok;
+  return result_;
+}
+
+void AffineMotionModel::searchBlocks(const cv::Mat& prev, const cv::Mat& next, const Mat23& P) {
+  best_sad_.setTo(0xFFFF);
+  const int T = params_.prediction_tile;
+  const int b = params_.block_size / 2;
+  const int R = params_.search_window / 2;
+  const int mn = R + b + 2;  // next-image margin: window, block, re-centring and the 3×3 surface
+  const int w = width_, h = height_;
+  // Predicted window offset at each tile centre, and which tiles hold edges.
+  std::fill(tile_offset_.begin(), tile_offset_.end(), cv::Point(0, 0));
+  const bool translation_only = std::abs(P(0, 0) - 1.0) < 1e-12 && std::abs(P(1, 1) - 1.0) < 1e-12 &&
+                                std::abs(P(0, 1)) < 1e-12 && std::abs(P(1, 0)) < 1e-12;
+  for (int ty = 0; ty < tiles_y_; ++ty) {
+    for (int tx = 0; tx < tiles_x_; ++tx) {
+      const Vec2 c(std::min(tx * T + 0.5 * T, w - 1.0), std::min(ty * T + 0.5 * T, h - 1.0));
+      const Vec2 d = translation_only ? Vec2(P.col(2)) : Vec2(applyAffine(P, c) - c);
+      const double lim = 4.0 * (w + h);  // keeps absurd predictions from overflowing an int
+      tile_offset_[ty * tiles_x_ + tx] =
+          cv::Point(int(std::lround(std::clamp(d.x(), -lim, lim))), int(std::lround(std::clamp(d.y(), -lim, lim))));
+    }
+  }
+  // Tiles without edges are skipped.
+  std::vector<int>& count = tile_edges_;
+  std::fill(count.begin(), count.end(), 0);
+  for (const EdgePixel& e : canny_.edges()) ++count[(e.v / T) * tiles_x_ + e.u / T];
+
+  for (int ty = 0; ty < tiles_y_; ++ty) {
+    int tx = 0;
+    while (tx < tiles_x_) {
+      const int i0 = ty * tiles_x_ + tx;
+      if (count[i0] == 0) {
+        ++tx;
+        continue;
+      }
+      int tx1 = tx + 1;  // extend the run while the offset is the same and tiles hold edges
+      while (tx1 < tiles_x_ && count[ty * tiles_x_ + tx1] > 0 && tile_offset_[ty * tiles_x_ + tx1] == tile_offset_[i0]) {
+        ++tx1;
+      }
+      const cv::Point o = tile_offset_[i0];
+      BlockSearchRect r;
+      r.ox = o.x;
+      r.oy = o.y;
+      r.x0 = std::max({tx * T, b, mn - o.x});
+      r.x1 = std::min({tx1 * T, w - b, w - mn - o.x});
+      r.y0 = std::max({ty * T, b, mn - o.y});
+      r.y1 = std::min({(ty + 1) * T, h - b, h - mn - o.y});
+      if (r.x1 > r.x0 && r.y1 > r.y0) denseBlockSearch(prev, next, r, b, order_, best_sad_, best_index_, scratch_);
+      tx = tx1;
+    }
+  }
+}
+
+void AffineMotionModel::measureTranslations(const cv::Mat& prev, const cv::Mat& next) {
+  const int T = params_.prediction_tile;
+  const int b = params_.block_size / 2;
+  const int R = params_.search_window / 2;
+  const double npix = double(params_.block_size) * params_.block_size;
+  const double floor2 = params_.noise_floor * params_.noise_floor;
+  const double rms2 = params_.max_match_rms * params_.max_match_rms;
+  const double sig2 = params_.max_match_sigma * params_.max_match_sigma;
+  const double cx = 0.5 * (width_ - 1), cy = 0.5 * (height_ - 1);
+  const double s = 0.5 * std::max(width_, height_);
+  rows_.clear();
+  int matched = 0;
+  const std::vector<EdgePixel>& ep = canny_.edges();
+  for (std::size_t i = 0; i < ep.size(); ++i) {
+    const int u = ep[i].u, v = ep[i].v;
+    if (best_sad_.at<std::uint16_t>(v, u) == 0xFFFF) continue;  // window outside next
+    const cv::Point o = tile_offset_[(v / T) * tiles_x_ + u / T];
+    const cv::Point d = order_[best_index_.at<std::uint16_t>(v, u)];
+    int qu = u + o.x + d.x, qv = v + o.y + d.y;
+    std::int32_t e[9];
+    blockSsdSurface(prev, next, u, v, qu, qv, b, e);
+    const int arg = int(std::min_element(e, e + 9) - e);
+    if (arg != 4) {  // SAD and SSD minima differ: re-centre once, staying within one pixel of the window
+      const int mu = qu + arg % 3 - 1, mv = qv + arg / 3 - 1;
+      if (std::abs(mu - u - o.x) <= R + 1 && std::abs(mv - v - o.y) <= R + 1) {
+        qu = mu;
+        qv = mv;
+        blockSsdSurface(prev, next, u, v, qu, qv, b, e);
+      }
+    }
+    // Quadratic fit of the 3×3 SSD surface: gradient g and Hessian H (finite differences).
+    const double E0 = e[4];
+    const double gx = 0.5 * (e[5] - e[3]), gy = 0.5 * (e[7] - e[1]);
+    const double hxx = e[5] + e[3] - 2.0 * E0, hyy = e[7] + e[1] - 2.0 * E0;
+    const double hxy = 0.25 * (e[8] - e[6] - e[2] + e[0]);
+    const double m = 0.5 * (hxx + hyy);
+    const double q = std::sqrt(0.25 * (hxx - hyy) * (hxx - hyy) + hxy * hxy);
+    const double lmax = m + q;
+    if (!(lmax > 0.0)) continue;  // flat or a maximum: nothing to match
+    const double lmin = std::max(m - q, lmax / params_.max_anisotropy);
+    double ex, ey;  // unit eigenvector of λ_max
+    if (std::abs(hxy) > 1e-12 * lmax) {
+      ex = lmax - hyy;
+      ey = hxy;
+      const double nn = std::hypot(ex, ey);
+      ex /= nn;
+      ey /= nn;
+    } else if (hxx >= hyy) {
+      ex = 1.0, ey = 0.0;
+    } else {
+      ex = 0.0, ey = 1.0;
+    }
+    // H_c = λmax e eᵀ + λmin e⊥ e⊥ᵀ, and its inverse.
+    const double Huu = lmax * ex * ex + lmin * ey * ey, Hvv = lmax * ey * ey + lmin * ex * ex;
+    const double Huv = (lmax - lmin) * ex * ey;
+    const double iuu = ex * ex / lmax + ey * ey / lmin, ivv = ey * ey / lmax + ex * ex / lmin;
+    const double iuv = (1.0 / lmax - 1.0 / lmin) * ex * ey;
+    const double du = std::clamp(-(iuu * gx + iuv * gy), -1.0, 1.0);
+    const double dv = std::clamp(-(iuv * gx + ivv * gy), -1.0, 1.0);
+    const double Emin = std::max(0.0, E0 + 0.5 * (gx * du + gy * dv));
+    if (Emin / npix > rms2) continue;  // the block is not in the window (occluded, too fast)
+    const double sigma2 = std::max(Emin / npix, floor2);
+    if (2.0 * sigma2 / lmax > sig2) continue;  // too little texture to locate the block
+    EdgeMotion& em = result_.motion[i];
+    em.matched = true;
+    em.du = float(qu + du - u);
+    em.dv = float(qv + dv - v);
+    const double k = 2.0 * sigma2;  // Step 3: C_i = 2σ² H⁻¹
+    em.cov_uu = float(k * iuu);
+    em.cov_uv = float(k * iuv);
+    em.cov_vv = float(k * ivv);
+    FitRow row;
+    row.edge = int(i);
+    row.x = (u - cx) / s;
+    row.y = (v - cy) / s;
+    row.mu = qu + du;
+    row.mv = qv + dv;
+    row.w_uu = Huu / k;
+    row.w_uv = Huv / k;
+    row.w_vv = Hvv / k;
+    row.n_uu = Huu / lmax;
+    row.n_uv = Huv / lmax;
+    row.n_vv = Hvv / lmax;
+    rows_.push_back(row);
+    ++matched;
+  }
+  result_.matched = matched;
+}
+
+namespace {
+
+inline double mahalanobisPx(double ru, double rv, double nuu, double nuv, double nvv) {
+  return std::sqrt(std::max(0.0, nuu * ru * ru + 2.0 * nuv * ru * rv + nvv * rv * rv));
+}
+
+}  // namespace
+
+bool AffineMotionModel::fitBackground() {
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  using Vec6d = Eigen::Matrix<double, 6, 1>;
+  const double cx = 0.5 * (width_ - 1), cy = 0.5 * (height_ - 1);
+  const double s = 0.5 * std::max(width_, height_);
+  // rows_ holds the matched edges; the inlier flags live in their EdgeMotion.
+  const std::size_t n = rows_.size();
+  auto forMatched = [&](auto&& f) {
+    for (std::size_t r = 0; r < n; ++r) f(std::size_t(rows_[r].edge), r);
+  };
+  forMatched([&](std::size_t i, std::size_t) { result_.motion[i].inlier = true; });
+  double thr = params_.outlier_start_px;
+  Eigen::Matrix<double, 2, 3> Ahat = Eigen::Matrix<double, 2, 3>::Zero();
+  int inliers = int(n);
+  bool changed = true;
+  int fits = 0;
+  for (int it = 0; it <= params_.fit_iterations && changed; ++it) {
+    if (inliers < params_.min_inliers) {
+      result_.status = Status::no_estimate;
+      result_.message = "too few edges fit the background";
+      return false;
+    }
+    // Step 4 (§6.1.1): normal equations of Σ rᵢᵀ Cᵢ⁻¹ rᵢ, r = y − Â [x̂, ŷ, 1]ᵀ.
+    double Suu[6] = {0}, Suv[6] = {0}, Svv[6] = {0};  // Σ w · (p pᵀ) upper triangle, p = (x, y, 1)
+    double bu[3] = {0}, bv[3] = {0};
+    forMatched([&](std::size_t i, std::size_t r) {
+      if (!result_.motion[i].inlier) return;
+      const FitRow& f = rows_[r];
+      const double p[3] = {f.x, f.y, 1.0};
+      const double pp[6] = {f.x * f.x, f.x * f.y, f.x, f.y * f.y, f.y, 1.0};
+      for (int k = 0; k < 6; ++k) {
+        Suu[k] += f.w_uu * pp[k];
+        Suv[k] += f.w_uv * pp[k];
+        Svv[k] += f.w_vv * pp[k];
+      }
+      const double tu = f.w_uu * f.mu + f.w_uv * f.mv;
+      const double tv = f.w_uv * f.mu + f.w_vv * f.mv;
+      for (int k = 0; k < 3; ++k) {
+        bu[k] += tu * p[k];
+        bv[k] += tv * p[k];
+      }
+    });
+    auto sym = [](const double* S, int a, int b) {
+      static constexpr int idx[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+      return S[idx[a][b]];
+    };
+    Mat6 N;
+    Vec6d rhs;
+    for (int a = 0; a < 3; ++a) {
+      for (int c = 0; c < 3; ++c) {
+        N(a, c) = sym(Suu, a, c);
+        N(a, 3 + c) = sym(Suv, a, c);
+        N(3 + a, c) = sym(Suv, a, c);
+        N(3 + a, 3 + c) = sym(Svv, a, c);
+      }
+      rhs(a) = bu[a];
+      rhs(3 + a) = bv[a];
+    }
+    const Eigen::SelfAdjointEigenSolver<Mat6> eig(N, Eigen::EigenvaluesOnly);
+    const double emax = eig.eigenvalues()(5), emin = eig.eigenvalues()(0);
+    if (!(emax > 0.0) || !(emin > 1e-10 * emax)) {
+      result_.status = Status::indeterminate;
+      result_.message = "edges do not determine the affine motion (degenerate layout)";
+      return false;
+    }
+    const Vec6d a = N.ldlt().solve(rhs);
+    if (!a.allFinite()) {
+      result_.status = Status::indeterminate;
+      result_.message = "affine least squares did not converge";
+      return false;
+    }
+    Ahat << a(0), a(1), a(2), a(3), a(4), a(5);
+    ++fits;
+    if (it == params_.fit_iterations) break;  // the last fit is on the final inlier set
+    // Step 5: keep the edges within thr of the fit.
+    changed = false;
+    inliers = 0;
+    forMatched([&](std::size_t i, std::size_t r) {
+      const FitRow& f = rows_[r];
+      const double ru = f.mu - (Ahat(0, 0) * f.x + Ahat(0, 1) * f.y + Ahat(0, 2));
+      const double rv = f.mv - (Ahat(1, 0) * f.x + Ahat(1, 1) * f.y + Ahat(1, 2));
+      const bool in = mahalanobisPx(ru, rv, f.n_uu, f.n_uv, f.n_vv) <= thr;
+      if (in != result_.motion[i].inlier) changed = true;
+      result_.motion[i].inlier = in;
+      inliers += in;
+    });
+    if (thr > params_.outlier_final_px) {
+      changed = true;  // keep tightening
+      thr = std::max(params_.outlier_final_px, 0.5 * thr);
+    }
+  }
+  result_.iterations = fits;
+  // Back to pixel coordinates: y = Â_lin (x − c)/s + Â_t.
+  Mat23 A;
+  A.leftCols<2>() = Ahat.leftCols<2>() / s;
+  A.col(2) = Ahat.col(2) - A.leftCols<2>() * Vec2(cx, cy);
+  result_.A = A;
+  double ss = 0.0;
+  inliers = 0;
+  forMatched([&](std::size_t i, std::size_t r) {
+    if (!result_.motion[i].inlier) return;
+    const FitRow& f = rows_[r];
+    const double ru = f.mu - (Ahat(0, 0) * f.x + Ahat(0, 1) * f.y + Ahat(0, 2));
+    const double rv = f.mv - (Ahat(1, 0) * f.x + Ahat(1, 1) * f.y + Ahat(1, 2));
+    const double M = mahalanobisPx(ru, rv, f.n_uu, f.n_uv, f.n_vv);
+    ss += M * M;
+    ++inliers;
+  });
+  result_.inliers = inliers;
+  if (inliers < params_.min_inliers) {
+    result_.status = Status::no_estimate;
+    result_.message = "too few edges fit the background";
+    return false;
+  }
+  result_.residual_px = std::sqrt(ss / inliers);
+  return true;
+}
+
+void AffineMotionModel::weightEdges(const MotionPrediction& prediction) {
+  const bool hand = prediction.kind == MotionPrediction::Kind::hand;
+  const Mat23& A = hand ? prediction.A : result_.A;
+  std::size_t r = 0;
+  for (std::size_t i = 0; i < result_.motion.size(); ++i) {
+    EdgeMotion& em = result_.motion[i];
+    WeightedEdge& e = result_.edges[i];
+    if (!em.matched) {
+      e.weight = 0.0f;
+      continue;
+    }
+    const FitRow& f = rows_[r++];
+    const Vec2 pred = applyAffine(A, Vec2(e.u, e.v));
+    const double M = mahalanobisPx(f.mu - pred.x(), f.mv - pred.y(), f.n_uu, f.n_uv, f.n_vv);
+    em.mahalanobis = float(M);
+    // Step 6 (§6.1.1); with A_hand the weight is inverted, M_hand = max(0, k − M) (§6.1.2).
+    const double wgt = hand ? std::max(0.0, params_.hand_k - M) : M;
+    e.weight = float(wgt);
+    result_.weight_map.at<float>(int(e.v), int(e.u)) = e.weight;
+  }
+}
+
+void AffineMotionModel::selectSalient() {
+  std::vector<int>& idx = order_by_weight_;
+  idx.clear();
+  const float thr = float(params_.salient_threshold);
+  for (std::size_t i = 0; i < result_.edges.size(); ++i) {
+    if (result_.edges[i].weight > thr) idx.push_back(int(i));
+  }
+  const std::size_t n = std::min<std::size_t>(idx.size(), std::size_t(params_.top_n));
+  auto heavier = [&](int a, int b) {
+    const float wa = result_.edges[a].weight, wb = result_.edges[b].weight;
+    return wa > wb || (wa == wb && a < b);
+  };
+  std::partial_sort(idx.begin(), idx.begin() + std::ptrdiff_t(n), idx.end(), heavier);
+  result_.salient.clear();
+  for (std::size_t k = 0; k < n; ++k) {
+    const WeightedEdge& e = result_.edges[idx[k]];
+    const EdgeMotion& m = result_.motion[idx[k]];
+    SalientPoint p;
+    p.prev_pixel = Vec2(e.u, e.v);
+    p.pixel = Vec2(e.u + m.du, e.v + m.dv);
+    p.weight = e.weight;
+    result_.salient.push_back(p);
+  }
+}
+
+}  // namespace domo::vision

@@ -1,6 +1,7 @@
 // ArmModel construction from the whole-body RobotModel (thesis §4.3, Fig. 4-5, Fig. 4-12).
 #include "domo/body/arm_model.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -41,6 +42,15 @@ ArmModel::ArmModel(const RobotModel& model, Side side, const HandVec& hand_postu
     offset_p_[i] = off.translation();
     axis_[i] = j.axis;
     aat_[i] = j.axis * j.axis.transpose();
+    offset_identity_[i] = offset_R_[i] == Mat3::Identity();
+    coordinate_axis_[i] = -1;
+    coordinate_sign_[i] = 1.0;
+    for (int c = 0; c < 3; ++c) {
+      if (std::abs(j.axis[c]) == 1.0 && j.axis[(c + 1) % 3] == 0.0 && j.axis[(c + 2) % 3] == 0.0) {
+        coordinate_axis_[i] = c;
+        coordinate_sign_[i] = j.axis[c] > 0.0 ? 1.0 : -1.0;
+      }
+    }
     prev = Tc;
     const auto a = static_cast<Eigen::Index>(i);
     lower_[a] = j.limits.lower;

@@ -44,10 +44,9 @@ class ArmModel {
     Vec3 p = base_.translation();
     for (std::size_t i = 0; i < 6; ++i) {
       p += R * offset_p_[i];
-      R = R * offset_R_[i];
-      k.axes[i] = R * axis_[i];
+      if (!offset_identity_[i]) R = R * offset_R_[i];
       k.origins[i] = p;
-      R = R * axisRotation(i, q[static_cast<Eigen::Index>(i)]);
+      rotateAboutAxis(i, q[static_cast<Eigen::Index>(i)], R, k.axes[i]);
       k.rotations[i] = R;
     }
     k.T_W_H.linear() = R * tip_.linear();
@@ -158,19 +157,31 @@ class ArmModel {
   const Mat3& bodyInertia(std::size_t i) const noexcept { return inertia_[i]; }
 
  private:
-  Mat3 axisRotation(std::size_t i, double angle) const noexcept {
-    // Rodrigues: R = I + sin θ K + (1 − cos θ) K², K = [a]×
+  // R ← R · Rot(axis_i, angle); axis_W ← R axis_i. A coordinate axis (the usual case) turns two
+  // columns of R; any other axis uses Rodrigues' formula R·(cI + s[a]× + (1 − c)aaᵀ).
+  void rotateAboutAxis(std::size_t i, double angle, Mat3& R, Vec3& axis_W) const noexcept {
     const double s = std::sin(angle), c = std::cos(angle);
+    const int k = coordinate_axis_[i];
+    if (k >= 0) {
+      const double ss = coordinate_sign_[i] * s;
+      const int u = (k + 1) % 3, v = (k + 2) % 3;  // Rot_k(θ): col_u' = c col_u + s col_v, col_v' = −s col_u + c col_v
+      axis_W = coordinate_sign_[i] * R.col(k);
+      const Vec3 cu = R.col(u);
+      R.col(u) = c * cu + ss * R.col(v);
+      R.col(v) = c * R.col(v) - ss * cu;
+      return;
+    }
     const Vec3& a = axis_[i];
-    Mat3 R = (1.0 - c) * aat_[i];
-    R.diagonal().array() += c;
-    R(0, 1) -= s * a.z();
-    R(1, 0) += s * a.z();
-    R(0, 2) += s * a.y();
-    R(2, 0) -= s * a.y();
-    R(1, 2) -= s * a.x();
-    R(2, 1) += s * a.x();
-    return R;
+    axis_W = R * a;
+    Mat3 A = (1.0 - c) * aat_[i];
+    A.diagonal().array() += c;
+    A(0, 1) -= s * a.z();
+    A(1, 0) += s * a.z();
+    A(0, 2) += s * a.y();
+    A(2, 0) -= s * a.y();
+    A(1, 2) -= s * a.x();
+    A(2, 1) += s * a.x();
+    R = R * A;
   }
 
   Side side_;
@@ -179,6 +190,9 @@ class ArmModel {
   std::array<Vec3, 6> offset_p_{};
   std::array<Vec3, 6> axis_{};
   std::array<Mat3, 6> aat_{};
+  std::array<bool, 6> offset_identity_{};  // offset_R_[i] is exactly the identity
+  std::array<int, 6> coordinate_axis_{};   // 0, 1, 2 if axis_[i] is ±x, ±y, ±z; −1 otherwise
+  std::array<double, 6> coordinate_sign_{};
   Iso3 tip_ = Iso3::Identity();
   std::array<double, 6> mass_{};
   std::array<Vec3, 6> com_{};

@@ -1,8 +1,17 @@
-// Uses libdomo through find_package(domo): prints the force-moment transform of a wrench.
+// Uses libdomo through find_package(domo): prints the force-moment transform of a wrench, then
+// loads the installed data/domo.urdf and computes the right hand's pose and gravity torques.
+#include <cmath>
 #include <cstdio>
+#include <string>
 
+#include "domo/body/arm_model.hpp"
 #include "domo/body/joints.hpp"
+#include "domo/body/robot_model.hpp"
 #include "domo/core/se3.hpp"
+
+#ifndef DOMO_DATA_DIR
+#error "DOMO_DATA_DIR (domo_DATA_DIR from find_package(domo)) must be defined"
+#endif
 
 int main() {
   domo::Vec6 wrench;
@@ -11,5 +20,17 @@ int main() {
   std::printf("moment z = %.3f N m (expected -5)\n", about_origin[5]);
   std::printf("Domo has %zu joints; joint 3 is %s\n", domo::body::kJointCount,
               std::string(domo::body::kJointNames[3]).c_str());
-  return about_origin[5] == -5.0 ? 0 : 1;
+  if (about_origin[5] != -5.0) return 1;
+
+  const std::string urdf = std::string(DOMO_DATA_DIR) + "/domo.urdf";
+  const domo::body::RobotModel model = domo::body::RobotModel::fromFile(urdf);
+  const domo::body::ArmModel arm(model, domo::body::Side::right);
+  domo::body::ArmModel::ArmVec q = domo::body::ArmModel::ArmVec::Zero();
+  q[3] = M_PI / 2;  // elbow flexed: forearm forward
+  const domo::Iso3 T_W_H = arm.handPose(q);
+  const domo::body::ArmModel::ArmVec G = arm.gravityTorques(q);
+  std::printf("%s: %zu links; right hand at (%.3f, %.3f, %.3f) m, elbow gravity torque %.3f N m\n", urdf.c_str(),
+              model.links().size(), T_W_H.translation().x(), T_W_H.translation().y(), T_W_H.translation().z(), G[3]);
+  // the forearm points forward by l2 = arm.forearmLength() from the elbow
+  return std::abs(T_W_H.translation().x() - arm.forearmLength()) < 1e-9 && G[3] > 0.0 ? 0 : 1;
 }

@@ -272,7 +272,7 @@ JointOutput stepJoint(const JointParams& p, const JointCommand& cmd, const Joint
       target = std::clamp(target, p.min_angle, p.max_angle);
       bits |= JointStatus::angle_clamped;
     }
-    // Eq. 4.4, thesis §4.3.2 (with the gravity compensation τg_desired − G(Θ) of §4.3.2).
+    // Eq. 4.4, thesis §4.3.2 (with the gravity compensation of §4.3.2: + G(Θ), the holding torque).
     tau = angle.step(target, cmd.stiffness, cmd.bias_torque, state.angle, state.velocity, g);
     if (angle.speedLimited()) bits |= JointStatus::speed_limited;
   } else {

@@ -27,29 +27,31 @@ TEST(Bound, ClampsToPlusMinusK) {
   EXPECT_DOUBLE_EQ(bound(0.0, 1.0), 0.0);
 }
 
-TEST(GravityCompensation, CommandsMinusGravity) {
-  // §4.3.2: τ_desired = τg_desired − G(Θ). A 1 kg link at 0.2 m held horizontal: gravity exerts
-  // G = −1.962 N m, so the actuator must add +1.962 N m to the requested 0.5 N m.
-  EXPECT_NEAR(gravityCompensatedTorque(0.5, -1.962), 2.462, 1e-12);
-  // A model that gives the holding torque g = +1.962 N m converts to the same G.
-  EXPECT_NEAR(gravityFromHoldingTorque(1.962), -1.962, 1e-12);
+TEST(GravityCompensation, AddsTheHoldingTorque) {
+  // §4.3.2: a 1 kg link at 0.2 m held horizontal needs the holding torque G = 1 · 9.81 · 0.2 =
+  // 1.962 N m (the thesis's G, the torque gravity exerts, is −1.962 N m and is subtracted); the
+  // actuator adds it to the requested 0.5 N m.
+  EXPECT_NEAR(gravityCompensatedTorque(0.5, 1.962), 2.462, 1e-12);
+  // A model that gives the torque gravity exerts converts to the same holding torque.
+  EXPECT_NEAR(gravityFromExertedTorque(-1.962), 1.962, 1e-12);
+  EXPECT_NEAR(gravityCompensatedTorque(0.5, gravityFromExertedTorque(-1.962)), 2.462, 1e-12);
 }
 
 TEST(BoundedAngleTorque, Eq44HandComputed) {
   const AngleGains g = eq44Gains();
-  // Kps = 0.5, Ep = 0.1, ∫Ep = 0.05, G = −3, τ_bias = 0.4:
+  // Kps = 0.5, Ep = 0.1, ∫Ep = 0.05, holding torque G = 3 (thesis G = −3), τ_bias = 0.4:
   //   0.5 (20·0.1 + 10·0.05) + 3 + 0.4 = 1.25 + 3.4 = 4.65
-  EXPECT_NEAR(boundedAngleTorque(g, 0.5, 0.1, 0.05, 0.0, -3.0, 0.4), 4.65, 1e-12);
+  EXPECT_NEAR(boundedAngleTorque(g, 0.5, 0.1, 0.05, 0.0, 3.0, 0.4), 4.65, 1e-12);
   // Ep = 2 is bounded to Kbp = 0.5: 0.5 (10 + 0.5) + 3.4 = 8.65
-  EXPECT_NEAR(boundedAngleTorque(g, 0.5, 2.0, 0.05, 0.0, -3.0, 0.4), 8.65, 1e-12);
+  EXPECT_NEAR(boundedAngleTorque(g, 0.5, 2.0, 0.05, 0.0, 3.0, 0.4), 8.65, 1e-12);
   // ∫Ep = 1 is bounded to Kbi = 0.2: 0.5 (2 + 2) + 3.4 = 5.4
-  EXPECT_NEAR(boundedAngleTorque(g, 0.5, 0.1, 1.0, 0.0, -3.0, 0.4), 5.4, 1e-12);
-  // Kps = 0 (zero-gravity mode): only −G + τ_bias remains, whatever the error.
-  EXPECT_NEAR(boundedAngleTorque(g, 0.0, 0.3, 0.1, 2.0, -3.0, 0.4), 3.4, 1e-12);
+  EXPECT_NEAR(boundedAngleTorque(g, 0.5, 0.1, 1.0, 0.0, 3.0, 0.4), 5.4, 1e-12);
+  // Kps = 0 (zero-gravity mode): only G + τ_bias remains, whatever the error.
+  EXPECT_NEAR(boundedAngleTorque(g, 0.0, 0.3, 0.1, 2.0, 3.0, 0.4), 3.4, 1e-12);
   // The optional damping term: −Kps Kpd θ̇.
   AngleGains gd = g;
   gd.kpd = 1.5;
-  EXPECT_NEAR(boundedAngleTorque(gd, 0.5, 0.1, 0.05, 0.2, -3.0, 0.4), 4.65 - 0.5 * 1.5 * 0.2, 1e-12);
+  EXPECT_NEAR(boundedAngleTorque(gd, 0.5, 0.1, 0.05, 0.2, 3.0, 0.4), 4.65 - 0.5 * 1.5 * 0.2, 1e-12);
 }
 
 TEST(BoundedAngleTorque, MaximumTorqueIsBoundedByTheGains) {
@@ -67,15 +69,15 @@ TEST(JointAngleController, TicksHandComputed) {
   JointAngleController c(eq44Gains(), 1.0, 1e-3);
   // Tick 1: the reference starts at θ = 0.2 and moves 0.001 rad (1 rad/s · 1 ms) toward 0.5; while it
   // moves at the speed limit the integral is frozen: ref = 0.201, Ep = 0.001, ∫ = 0;
-  //   τ = 20·0.001 − (−1) = 1.02
-  EXPECT_NEAR(c.step(0.5, 1.0, 0.0, 0.2, 0.0, -1.0), 1.02, 1e-12);
+  //   τ = 20·0.001 + G = 1.02 with the holding torque G = 1
+  EXPECT_NEAR(c.step(0.5, 1.0, 0.0, 0.2, 0.0, 1.0), 1.02, 1e-12);
   EXPECT_NEAR(c.reference(), 0.201, 1e-12);
   EXPECT_TRUE(c.speedLimited());
   // Tick 2 with the joint still at 0.2: ref = 0.202, Ep = 0.002.
-  EXPECT_NEAR(c.step(0.5, 1.0, 0.0, 0.2, 0.0, -1.0), 20 * 0.002 + 1.0, 1e-12);
+  EXPECT_NEAR(c.step(0.5, 1.0, 0.0, 0.2, 0.0, 1.0), 20 * 0.002 + 1.0, 1e-12);
   // Tick 3: a target within one step (0.2025): ref = 0.2025, no longer limited, Ep = 0.0025,
   //   ∫ = 0.0025 · 0.001 = 2.5e-6; τ = 20·0.0025 + 10·2.5e-6 + 1 = 1.050025
-  EXPECT_NEAR(c.step(0.2025, 1.0, 0.0, 0.2, 0.0, -1.0), 1.050025, 1e-12);
+  EXPECT_NEAR(c.step(0.2025, 1.0, 0.0, 0.2, 0.0, 1.0), 1.050025, 1e-12);
   EXPECT_FALSE(c.speedLimited());
   EXPECT_NEAR(c.integral(), 2.5e-6, 1e-15);
 }
@@ -98,8 +100,8 @@ TEST(JointAngleController, TorqueIsProportionalToKps) {
   for (double kps : {1.0, 0.75, 0.5, 0.25, 0.1}) {
     JointAngleController c(eq44Gains(), 100.0, 1e-3);
     double tau = 0.0;
-    for (int i = 0; i < 300; ++i) tau = c.step(0.0, kps, 0.0, 0.15, 0.0, -2.0);
-    const double restoring = tau - 2.0;  // remove the gravity compensation −G = +2
+    for (int i = 0; i < 300; ++i) tau = c.step(0.0, kps, 0.0, 0.15, 0.0, 2.0);
+    const double restoring = tau - 2.0;  // remove the gravity compensation G = 2
     if (kps == 1.0) reference_torque = restoring;
     EXPECT_NEAR(restoring, kps * reference_torque, 1e-12) << kps;
   }
@@ -110,8 +112,8 @@ TEST(JointAngleController, ZeroStiffnessFollowsTheArm) {
   JointAngleController c(eq44Gains(), 100.0, 1e-3);
   for (int i = 0; i < 100; ++i) c.step(0.05, 1.0, 0.0, 0.0, 0.0, 0.0);
   EXPECT_GT(c.integral(), 0.0);
-  // Kps = 0: −G + τ_bias only; the reference follows the measured angle, the integral is cleared.
-  EXPECT_NEAR(c.step(1.0, 0.0, 0.3, 0.7, 0.5, -2.0), 2.3, 1e-12);
+  // Kps = 0: G + τ_bias only; the reference follows the measured angle, the integral is cleared.
+  EXPECT_NEAR(c.step(1.0, 0.0, 0.3, 0.7, 0.5, 2.0), 2.3, 1e-12);
   EXPECT_DOUBLE_EQ(c.reference(), 0.7);
   EXPECT_DOUBLE_EQ(c.integral(), 0.0);
   // Raising Kps resumes from where the arm is, toward the target at the speed limit (0.1 rad/tick).

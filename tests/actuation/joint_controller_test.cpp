@@ -87,10 +87,10 @@ TEST(JointController, StepIsNoexcept) {
 TEST(JointController, StartsInZeroForceModeWithGravityCompensation) {
   JointController c;
   Io io;  // default commands are zero_force
-  for (std::size_t i = 0; i < body::kJointCount; ++i) io.gravity[i] = -0.001 * static_cast<double>(i);
+  for (std::size_t i = 0; i < body::kJointCount; ++i) io.gravity[i] = 0.001 * static_cast<double>(i);
   c.step(io.cmd, io.state, io.gravity, io.out);
   for (std::size_t i = 0; i < body::kJointCount; ++i) {
-    EXPECT_NEAR(io.out[i].desired_torque, 0.001 * static_cast<double>(i), 1e-12) << i;  // −G
+    EXPECT_NEAR(io.out[i].desired_torque, 0.001 * static_cast<double>(i), 1e-12) << i;  // G
     EXPECT_FALSE(io.out[i].status.faulted()) << i;
   }
 }
@@ -103,9 +103,9 @@ TEST(JointController, SeaJointRunsEq44ThenEq42) {
   const JointParams& jp = p.joints[e];
   io.cmd[e] = angleCommand(0.3005, 0.5, 0.2);  // within one tick of the speed limit from 0.3
   io.state[e] = JointMeasurement{0.3, 0.1, 1.0};
-  io.gravity[e] = -2.0;
+  io.gravity[e] = 2.0;  // holding torque
   c.step(io.cmd, io.state, io.gravity, io.out);
-  // Eq. 4.4: Ep = 0.0005, ∫ = 5e-7; τ = 0.5 (Kpp Ep + Kpi ∫ − Kpd θ̇) + 2 + 0.2.
+  // Eq. 4.4: Ep = 0.0005, ∫ = 5e-7; τ = 0.5 (Kpp Ep + Kpi ∫ − Kpd θ̇) + G + τ_bias.
   const double tau = 0.5 * (jp.angle.kpp * 0.0005 + jp.angle.kpi * 5e-7 - jp.angle.kpd * 0.1) + 2.2;
   EXPECT_NEAR(io.out[e].desired_torque, tau, 1e-12);
   EXPECT_NEAR(io.out[e].reference, 0.3005, 1e-12);
@@ -124,7 +124,7 @@ TEST(JointController, StiffJointAppliesTheDesiredTorque) {
   const std::size_t n = index(Joint::neck_pan);
   io.cmd[n] = angleCommand(0.0, 1.0);
   io.state[n] = JointMeasurement{0.0, 0.0, kNaN};  // no spring sensor on a stiff joint: ignored
-  io.gravity[n] = 0.05;
+  io.gravity[n] = -0.05;
   c.step(io.cmd, io.state, io.gravity, io.out);
   EXPECT_NEAR(io.out[n].desired_torque, -0.05, 1e-12);
   EXPECT_NEAR(io.out[n].motor_command, -0.05, 1e-12);
@@ -150,7 +150,7 @@ TEST_P(BadInput, NeverBecomesAMotorCommand) {
   const std::size_t s = index(Joint::left_shoulder_pitch);
   for (std::size_t i = 0; i < body::kJointCount; ++i) {
     io.cmd[i] = angleCommand(0.1, 1.0);
-    io.gravity[i] = -1.0;
+    io.gravity[i] = 1.0;
   }
   // A few good ticks first (so "last good G" and the reference exist).
   for (int k = 0; k < 10; ++k) c.step(io.cmd, io.state, io.gravity, io.out);
@@ -166,14 +166,14 @@ TEST_P(BadInput, NeverBecomesAMotorCommand) {
       << bc.what;
   if (bc.expected_bit == JointStatus::invalid_command ||
       (bc.expected_bit == JointStatus::invalid_state && std::isnan(bc.state.angle))) {
-    // Safe state: zero force, i.e. gravity compensation only: τ = −G = +1.
+    // Safe state: zero force, i.e. gravity compensation only: τ = G = 1.
     EXPECT_NEAR(o.desired_torque, 1.0, 1e-12) << bc.what;
   }
   if (bc.expected_bit == JointStatus::invalid_state && std::isnan(bc.state.spring_torque)) {
     EXPECT_DOUBLE_EQ(o.motor_command, 0.0) << bc.what;  // motor off, the spring is passive
   }
   if (bc.expected_bit == JointStatus::invalid_gravity) {
-    // The last finite G (−1) is used: the same torque as the good joint next to it.
+    // The last finite G (1) is used: the same torque as the good joint next to it.
     EXPECT_NEAR(o.desired_torque, io.out[index(Joint::left_shoulder_roll)].desired_torque, 1e-12);
   }
   for (std::size_t i = 0; i < body::kJointCount; ++i) {
@@ -186,19 +186,19 @@ TEST_P(BadInput, NeverBecomesAMotorCommand) {
 INSTANTIATE_TEST_SUITE_P(
     JointController, BadInput,
     ::testing::Values(
-        BadInputCase{"NaN angle", {kNaN, 1.0, 0.0, JointMode::angle}, {}, -1.0, JointStatus::invalid_command},
-        BadInputCase{"Inf angle", {kInf, 1.0, 0.0, JointMode::angle}, {}, -1.0, JointStatus::invalid_command},
-        BadInputCase{"Kps 1.5", {0.1, 1.5, 0.0, JointMode::angle}, {}, -1.0, JointStatus::invalid_command},
-        BadInputCase{"Kps -0.1", {0.1, -0.1, 0.0, JointMode::angle}, {}, -1.0, JointStatus::invalid_command},
-        BadInputCase{"NaN Kps", {0.1, kNaN, 0.0, JointMode::angle}, {}, -1.0, JointStatus::invalid_command},
-        BadInputCase{"NaN bias", {0.1, 1.0, kNaN, JointMode::angle}, {}, -1.0, JointStatus::invalid_command},
-        BadInputCase{"unknown mode", {0.1, 1.0, 0.0, static_cast<JointMode>(7)}, {}, -1.0,
+        BadInputCase{"NaN angle", {kNaN, 1.0, 0.0, JointMode::angle}, {}, 1.0, JointStatus::invalid_command},
+        BadInputCase{"Inf angle", {kInf, 1.0, 0.0, JointMode::angle}, {}, 1.0, JointStatus::invalid_command},
+        BadInputCase{"Kps 1.5", {0.1, 1.5, 0.0, JointMode::angle}, {}, 1.0, JointStatus::invalid_command},
+        BadInputCase{"Kps -0.1", {0.1, -0.1, 0.0, JointMode::angle}, {}, 1.0, JointStatus::invalid_command},
+        BadInputCase{"NaN Kps", {0.1, kNaN, 0.0, JointMode::angle}, {}, 1.0, JointStatus::invalid_command},
+        BadInputCase{"NaN bias", {0.1, 1.0, kNaN, JointMode::angle}, {}, 1.0, JointStatus::invalid_command},
+        BadInputCase{"unknown mode", {0.1, 1.0, 0.0, static_cast<JointMode>(7)}, {}, 1.0,
                      JointStatus::invalid_command},
-        BadInputCase{"NaN measured angle", {0.1, 1.0, 0.0, JointMode::angle}, {kNaN, 0.0, 0.0}, -1.0,
+        BadInputCase{"NaN measured angle", {0.1, 1.0, 0.0, JointMode::angle}, {kNaN, 0.0, 0.0}, 1.0,
                      JointStatus::invalid_state},
-        BadInputCase{"Inf velocity", {0.1, 1.0, 0.0, JointMode::angle}, {0.0, -kInf, 0.0}, -1.0,
+        BadInputCase{"Inf velocity", {0.1, 1.0, 0.0, JointMode::angle}, {0.0, -kInf, 0.0}, 1.0,
                      JointStatus::invalid_state},
-        BadInputCase{"NaN spring torque", {0.1, 1.0, 0.0, JointMode::angle}, {0.0, 0.0, kNaN}, -1.0,
+        BadInputCase{"NaN spring torque", {0.1, 1.0, 0.0, JointMode::angle}, {0.0, 0.0, kNaN}, 1.0,
                      JointStatus::invalid_state},
         BadInputCase{"NaN gravity", {0.1, 1.0, 0.0, JointMode::angle}, {}, kNaN,
                      JointStatus::invalid_gravity}));
@@ -297,7 +297,7 @@ TEST(JointController, ZeroForceModeIgnoresBiasAndFollowsTheArm) {
   const std::size_t s = index(Joint::right_shoulder_yaw);
   io.cmd[s] = JointCommand{1.0, 1.0, 5.0, JointMode::zero_force};
   io.state[s] = JointMeasurement{0.4, 0.0, 0.0};
-  io.gravity[s] = -0.7;
+  io.gravity[s] = 0.7;
   c.step(io.cmd, io.state, io.gravity, io.out);
   EXPECT_NEAR(io.out[s].desired_torque, 0.7, 1e-12);
   EXPECT_NEAR(io.out[s].reference, 0.4, 1e-12);

@@ -45,9 +45,11 @@ class SeaRig {
   }
   void unlock() { locked_ = false; }
 
-  /// G(q): the torque gravity exerts on the link (the convention of gravity_compensation.hpp).
+  /// The torque gravity exerts on the link (−m g l_c sin q; the thesis's G).
   double gravity(double q) const { return -rig_.gravity_moment * std::sin(q); }
   double gravity() const { return gravity(q_); }
+  /// G(q) in libdomo's convention (gravity_compensation.hpp): the torque that holds the link.
+  double holdingTorque() const { return -gravity(q_); }
 
   JointMeasurement measure() const { return JointMeasurement{q_, qd_, springTorque()}; }
   double springTorque() const { return k_ * (qm_ - q_); }
@@ -96,7 +98,7 @@ class RigLoop {
 
   /// One 1 kHz tick: controller step on the current measurement, then the rig advances dt.
   JointOutput tick(const JointCommand& cmd, double external_torque = 0.0, bool compensate_gravity = true) {
-    const double g = compensate_gravity ? rig_.gravity() : 0.0;
+    const double g = compensate_gravity ? rig_.holdingTorque() : 0.0;
     const JointOutput out = stepJoint(params_, cmd, rig_.measure(), g, angle_, force_, last_gravity_);
     rig_.advance(out.motor_command, dt_, external_torque);
     return out;

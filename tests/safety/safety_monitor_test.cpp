@@ -105,7 +105,7 @@ TEST(SafetyMonitor, TimeoutMakesTheArmsLimpAndKeepsTheRest) {
 }
 
 TEST(SafetyMonitor, ZeroForceThroughTheControllerIsGravityCompensation) {
-  // Watchdog and controller together: after the timeout the arm joints command −G(Θ) only.
+  // Watchdog and controller together: after the timeout the arm joints command G(Θ) only.
   SafetyMonitor m;
   actuation::JointController c;
   const JointArray<JointCommand> in = stiffCommands();
@@ -113,11 +113,11 @@ TEST(SafetyMonitor, ZeroForceThroughTheControllerIsGravityCompensation) {
   JointArray<actuation::JointMeasurement> state{};
   JointArray<double> gravity{};
   JointArray<actuation::JointOutput> out{};
-  for (std::size_t i = 0; i < 12; ++i) gravity[i] = -0.5 - 0.1 * static_cast<double>(i);
+  for (std::size_t i = 0; i < 12; ++i) gravity[i] = 0.5 + 0.1 * static_cast<double>(i);
   m.commandReceived(0.0);
   m.filter(0.5, in, cmd);  // expired
   c.step(cmd, state, gravity, out);
-  for (std::size_t i = 0; i < 12; ++i) EXPECT_NEAR(out[i].desired_torque, -gravity[i], 1e-12) << i;
+  for (std::size_t i = 0; i < 12; ++i) EXPECT_NEAR(out[i].desired_torque, gravity[i], 1e-12) << i;
 }
 
 TEST(SafetyMonitor, ArmSpeedLimitsReachTheController) {

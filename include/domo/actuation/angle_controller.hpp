@@ -4,6 +4,9 @@
 //
 //   τ_desired = Kps (Kpp B(Kbp, Ep) + Kpi B(Kbi, ∫Ep dt)) − G(Θ) + τ_bias,   Ep = θ_desired − θ
 //
+// with the thesis's G (torque gravity exerts). libdomo's G(Θ) is the holding torque of
+// τ = M(Θ)Θ̈ + G(Θ) (gravity_compensation.hpp), so in code the gravity term is + G(Θ).
+//
 // B(K, E) clamps E to ±K, which bounds the commanded torque. Kps ∈ [0, 1] sets the joint stiffness;
 // Kps = 0 is the zero-gravity mode, where τ_bias can still be commanded. Ours, documented in
 // docs/actuation.md: the integrator state itself is clamped to ±Kbi (anti-windup, so B(Kbi, ∫Ep)
@@ -28,13 +31,14 @@ struct AngleGains {
   double kpd = 1.0;    // Kpd [N m s/rad] joint damping on −θ̇ at Kps = 1 (ours; 0 = Eq. 4.4 exactly)
 };
 
-/// Eq. 4.4 as a pure function of its terms (no state): the integral is passed in.
+/// Eq. 4.4 as a pure function of its terms (no state): the integral is passed in. gravity_torque
+/// is the holding torque G(Θ) (gravity_compensation.hpp).
 constexpr double boundedAngleTorque(const AngleGains& g, double kps, double angle_error,
                                     double error_integral, double velocity,
                                     double gravity_torque, double bias_torque) noexcept {
-  // Eq. 4.4, thesis §4.3.2 (plus the optional damping −Kps Kpd θ̇).
+  // Eq. 4.4, thesis §4.3.2 (plus the optional damping −Kps Kpd θ̇); + G is the thesis's − G_thesis.
   return kps * (g.kpp * bound(g.kbp, angle_error) + g.kpi * bound(g.kbi, error_integral) -
-                g.kpd * velocity) -
+                g.kpd * velocity) +
          gravity_torque + bias_torque;
 }
 
@@ -84,7 +88,8 @@ class JointAngleController {
     return boundedAngleTorque(g_, kps, e, integral_, velocity, gravity_torque, bias_torque);
   }
 
-  /// Zero-force tick: the reference follows the arm and the integral is cleared. Returns −G(Θ).
+  /// Zero-force tick: the reference follows the arm and the integral is cleared. Returns G(Θ), the
+  /// gravity compensation alone.
   double zeroForce(double angle, double gravity_torque, bool angle_valid) noexcept {
     if (angle_valid) {
       reference_ = angle;
@@ -94,7 +99,7 @@ class JointAngleController {
     }
     integral_ = 0.0;
     speed_limited_ = false;
-    return -gravity_torque;
+    return gravity_torque;
   }
 
   void reset() noexcept {

@@ -1,20 +1,24 @@
 #pragma once
 // Gravity-compensated joint torque (thesis §4.3.2, "2. Gravity compensated joint torque").
 //
-// Sign convention (used everywhere in domo::actuation): G(Θ) is the joint torque that gravity
-// exerts on the links at Θ — the generalised gravity force on the right-hand side of
-// M(Θ)Θ̈ = τ + G(Θ). An arm held out horizontally has G pulling it down. The controller commands
-// τ_desired = τg_desired − G(Θ), so the actuators supply −G(Θ) and the net joint torque is the
-// requested τg_desired. A model written as τ = M(Θ)Θ̈ + g(Θ) (g = the torque needed to hold the
-// arm) has G = −g: pass gravityFromHoldingTorque(g).
+// Sign convention (one G(Θ) across libdomo): G(Θ) = ∂U/∂Θ is the joint torque that HOLDS the arm
+// still against gravity — the G of τ = M(Θ)Θ̈ + G(Θ), as computed by the body layer
+// (body::computeGravityTorques, body::ArmModel::gravityTorques). An arm held out horizontally has
+// G > 0 about the axis that lifts it. The controller commands τ_desired = τg_desired + G(Θ), so the
+// actuators supply G and the net torque on the joint is the requested τg_desired.
+//
+// The thesis writes τ_desired = τg_desired − G(Θ) (§4.3.2, Eq. 4.3-4.4) with its G the torque
+// gravity exerts on the links, i.e. G_thesis = −G: the same physics, the opposite sign. A caller
+// whose model gives the torque gravity exerts converts with gravityFromExertedTorque().
 namespace domo::actuation {
 
-/// τ_desired = τg_desired − G(Θ) (§4.3.2), per joint; G is the torque gravity exerts.
+/// τ_desired = τg_desired + G(Θ) (§4.3.2; the thesis's τg_desired − G_thesis(Θ)), per joint.
 constexpr double gravityCompensatedTorque(double tau_g_desired, double gravity_torque) noexcept {
-  return tau_g_desired - gravity_torque;
+  return tau_g_desired + gravity_torque;
 }
 
-/// Converts a holding torque g(Θ) (τ = MΘ̈ + g convention) to the G(Θ) this layer takes.
-constexpr double gravityFromHoldingTorque(double holding_torque) noexcept { return -holding_torque; }
+/// Converts the torque gravity exerts on a joint (the thesis's G) to the holding torque G this
+/// layer takes.
+constexpr double gravityFromExertedTorque(double exerted_torque) noexcept { return -exerted_torque; }
 
 }  // namespace domo::actuation

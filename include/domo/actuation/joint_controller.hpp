@@ -8,8 +8,9 @@
 // Eq. 4.2. The simulated robot runs exactly this inside its 1 kHz physics loop; a hardware port
 // runs it on the DSPs. step() is noexcept and does not allocate.
 //
-// Sign convention of G(Θ): see gravity_compensation.hpp (the torque gravity exerts; the controller
-// commands −G). Units: SI, radians; joint torques in N m.
+// Sign convention of G(Θ): gravity_compensation.hpp — the holding torque of τ = M(Θ)Θ̈ + G(Θ), as
+// the body layer computes it; the controller adds it (the thesis's "− G" with the opposite sign
+// convention). Units: SI, radians; joint torques in N m.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -26,7 +27,7 @@ using JointArray = std::array<T, body::kJointCount>;
 
 enum class JointMode : std::uint8_t {
   angle = 0,       // Eq. 4.4 with the commanded Kps and τ_bias (Kps = 0: zero-gravity mode with bias)
-  zero_force = 1,  // gravity compensation only: τ = −G(Θ); τ_bias ignored, the arm is limp but does not fall
+  zero_force = 1,  // gravity compensation only: τ = G(Θ); τ_bias ignored, the arm is limp but does not fall
 };
 
 /// Per-joint command from the sensorimotor layer (the DSP interface of §5.1).
@@ -108,7 +109,7 @@ class JointController {
   /// reference; the first angle-mode tick starts the reference from the measured angle.
   explicit JointController(const JointControllerParams& params = domoJointControllerParams());
 
-  /// One 1 kHz tick for all joints. gravity_torque is G(Θ) (the torque gravity exerts). Never
+  /// One 1 kHz tick for all joints. gravity_torque is G(Θ), the holding torque (body layer). Never
   /// throws, never allocates; invalid inputs put the joint in a safe state and set its status.
   void step(const JointArray<JointCommand>& commands, const JointArray<JointMeasurement>& state,
             const JointArray<double>& gravity_torque, JointArray<JointOutput>& out) noexcept;

@@ -238,9 +238,26 @@ void validate(const JointControllerParams& params) {
     requireNonNegative(n, "angle.kpd", p.angle.kpd);
     requirePositive(n, "max_speed", p.max_speed);
     requirePositive(n, "max_torque", p.max_torque);
-    if (!std::isfinite(p.min_angle)) fail(n, "min_angle", "must be finite", p.min_angle);
-    if (!std::isfinite(p.max_angle)) fail(n, "max_angle", "must be finite", p.max_angle);
+    // Joint limits may be infinite (continuous joints) but not NaN or inverted.
+    if (std::isnan(p.min_angle) || (std::isinf(p.min_angle) && p.min_angle > 0.0)) {
+      fail(n, "min_angle", "must be a number below +inf", p.min_angle);
+    }
+    if (std::isnan(p.max_angle) || (std::isinf(p.max_angle) && p.max_angle < 0.0)) {
+      fail(n, "max_angle", "must be a number above -inf", p.max_angle);
+    }
     if (p.min_angle >= p.max_angle) fail(n, "min_angle", "must be < max_angle", p.min_angle);
+  }
+}
+
+void applyModelLimits(JointControllerParams& params, const JointArray<double>& lower,
+                      const JointArray<double>& upper, const JointArray<double>& velocity,
+                      const JointArray<double>& effort) {
+  for (std::size_t i = 0; i < body::kJointCount; ++i) {
+    JointParams& p = params.joints[i];
+    p.min_angle = lower[i];
+    p.max_angle = upper[i];
+    p.max_speed = velocity[i];
+    if (effort[i] < p.max_torque) p.max_torque = effort[i];
   }
 }
 

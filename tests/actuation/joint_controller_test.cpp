@@ -77,6 +77,42 @@ TEST(JointControllerParams, InvalidParamsNameTheJointAndField) {
   EXPECT_THROW(validate(p), std::invalid_argument);
 }
 
+TEST(JointControllerParams, ModelLimitsAreApplied) {
+  JointControllerParams p = domoJointControllerParams();
+  JointArray<double> lower{}, upper{}, velocity{}, effort{};
+  for (std::size_t i = 0; i < body::kJointCount; ++i) {
+    lower[i] = -0.5 - 0.01 * static_cast<double>(i);
+    upper[i] = 0.5 + 0.01 * static_cast<double>(i);
+    velocity[i] = 2.0;
+    effort[i] = 1000.0;  // larger than ours: ours stays
+  }
+  const std::size_t e = index(Joint::left_elbow_pitch);
+  effort[e] = 20.0;  // smaller than ours (24 N m): taken
+  const std::size_t pan = index(Joint::neck_pan);
+  lower[pan] = -kInf;  // a continuous joint
+  upper[pan] = kInf;
+  const double shoulder_torque = p.joints[0].max_torque;
+  applyModelLimits(p, lower, upper, velocity, effort);
+  EXPECT_NO_THROW(validate(p));
+  EXPECT_DOUBLE_EQ(p.joints[e].max_torque, 20.0);
+  EXPECT_DOUBLE_EQ(p.joints[0].max_torque, shoulder_torque);
+  EXPECT_DOUBLE_EQ(p.joints[e].min_angle, lower[e]);
+  EXPECT_DOUBLE_EQ(p.joints[e].max_speed, 2.0);
+  // A continuous joint is never clamped.
+  JointController c(p);
+  JointArray<JointCommand> cmd{};
+  JointArray<JointMeasurement> state{};
+  JointArray<double> g{};
+  JointArray<JointOutput> out{};
+  cmd[pan] = angleCommand(10.0, 1.0);
+  c.step(cmd, state, g, out);
+  EXPECT_FALSE(out[pan].status.has(JointStatus::angle_clamped));
+  // NaN limits are rejected.
+  lower[3] = kNaN;
+  applyModelLimits(p, lower, upper, velocity, effort);
+  EXPECT_THROW(validate(p), std::invalid_argument);
+}
+
 TEST(JointController, StepIsNoexcept) {
   JointController c;
   Io io;

@@ -86,8 +86,8 @@ struct JointParams {
   AngleGains angle{};            // Eq. 4.4 gains
   double max_speed = 1.0;        // [rad/s] joint speed limit applied to the reference (§4.6.1: limited on the DSP)
   double max_torque = 20.0;      // [N m] bound on τ_desired (for SEA joints at most r · max_force)
-  double min_angle = -M_PI;      // [rad] lower joint limit; θ_desired is clamped into [min, max]
-  double max_angle = M_PI;       // [rad] upper joint limit
+  double min_angle = -M_PI;      // [rad] lower joint limit; θ_desired is clamped into [min, max] (−inf: none)
+  double max_angle = M_PI;       // [rad] upper joint limit (+inf: none, e.g. a continuous joint)
 };
 
 struct JointControllerParams {
@@ -100,8 +100,15 @@ JointParams domoJointParams(body::Joint joint);
 /// All 29 joints of Domo at 1 kHz.
 JointControllerParams domoJointControllerParams();
 /// Throws std::invalid_argument naming the joint and the field when a parameter is invalid
-/// (non-finite, non-positive where a positive value is needed, Kps-independent limits inverted, ...).
+/// (non-finite, non-positive where a positive value is needed, joint limits NaN or inverted, ...).
 void validate(const JointControllerParams& params);
+
+/// Copies a robot model's joint limits (in body::Joint order, e.g. body::RobotModel's lower, upper,
+/// velocity and effort limits from data/domo.urdf) into params: min/max angle, max_speed, and
+/// max_torque = min(max_torque, effort). Call validate() (or construct a JointController) afterwards.
+void applyModelLimits(JointControllerParams& params, const JointArray<double>& lower,
+                      const JointArray<double>& upper, const JointArray<double>& velocity,
+                      const JointArray<double>& effort);
 
 class JointController {
  public:

@@ -1,0 +1,205 @@
+#pragma once
+// A synthetic head camera watching a hand on a 2-DOF wrist, with ground truth, for the experiments
+// of thesis §9.1.4 and §9.4.2, the tests and the benchmarks. Documented in docs/tip.md:
+//   - {C} the head camera (CameraIntrinsics defaults: 320×240, f = 277.1 px);
+//   - {W} the wrist base, fixed in {C} (the 11-DOF camera→wrist chain servoed to a fixed pose, §9.1.4):
+//     origin at the wrist centre ~0.5 m in front of the camera, x_W the forearm's distal direction;
+//   - {H} the hand, T_W_H = Rot_x(roll) · Rot_z(pitch): roll about the forearm, pitch across it;
+//     a grasped tool extends roughly along +y_H (out of the thumb side of a power grasp);
+//   - the wrist is ramped smoothly to random (roll, pitch) within ±60°, sampled at 30 Hz (§9.1.4);
+//   - detections: the true projection + 5 px Gaussian noise, or, with probability 0.5 (and always
+//     when the tip is out of view), a false detection uniform over the image;
+//   - the estimator is given the kinematic *model*: the camera pose perturbed by a rotation and a
+//     translation, and offsets on the two wrist joints (the deliberate calibration error).
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "domo/core/random.hpp"
+#include "domo/core/se3.hpp"
+#include "domo/core/types.hpp"
+#include "domo/tip/tip_likelihood.hpp"
+#include "domo/vision/pinhole_camera.hpp"
+
+namespace domo::tip::synthetic {
+
+constexpr double kDeg = M_PI / 180.0;
+
+struct WristRigParams {
+  vision::CameraIntrinsics camera;                 // the head camera
+  Vec3 wrist_in_camera = Vec3(0.06, 0.11, 0.52);   // m, origin of {W} (and {H}) in {C}
+  Vec3 forearm_axis = Vec3(-0.7, -0.1, 0.35);      // x_W in {C}: the forearm's distal direction (normalised)
+  Vec3 up_hint = Vec3(0.0, -1.0, -0.25);           // y_W in {C}, orthogonalised against x_W
+  double max_angle = 60.0 * kDeg;                  // rad, wrist roll and pitch range (±, §9.1.4)
+  double min_ramp = 0.3;                           // s, shortest ramp to a new random wrist target
+  double max_ramp = 0.9;                           // s, longest ramp
+  double sample_rate = 30.0;                       // Hz, joint angles and images (§9.1.4)
+};
+
+/// The difference between the kinematic model given to the estimator and the true chain.
+struct CalibrationError {
+  double camera_rotation = 3.0 * kDeg;              // rad, rotation of the modelled camera about camera_axis
+  Vec3 camera_axis = Vec3(0.6, -0.8, 0.0);          // rotation axis in {C} (normalised)
+  Vec3 camera_translation = Vec3(0.006, -0.004, 0.007);  // m, offset of the modelled camera, in {C}
+  double roll_offset = 1.5 * kDeg;                  // rad, error of the wrist roll encoder
+  double pitch_offset = -1.5 * kDeg;                // rad, error of the wrist pitch encoder
+
+  static CalibrationError none() {
+    CalibrationError e;
+    e.camera_rotation = 0.0;
+    e.camera_translation.setZero();
+    e.roll_offset = e.pitch_offset = 0.0;
+    return e;
+  }
+};
+
+struct WristSample {
+  double time = 0.0;                   // s
+  double roll = 0.0, pitch = 0.0;      // rad, true wrist angles
+  Iso3 T_C_H = Iso3::Identity();       // true pose of {H} in {C}
+  Iso3 T_C_H_model = Iso3::Identity(); // pose the kinematic model reports (with calibration error)
+};
+
+inline Iso3 wristToHand(double roll, double pitch) {
+  return makeTransform(rotX(roll) * rotZ(pitch), Vec3::Zero());
+}
+
+class WristRig {
+ public:
+  explicit WristRig(const WristRigParams& p = {}, const CalibrationError& e = {}) : p_(p), e_(e), camera_(p.camera) {
+    const Vec3 x = p.forearm_axis.normalized();
+    const Vec3 y = (p.up_hint - p.up_hint.dot(x) * x).normalized();
+    Mat3 R;
+    R.col(0) = x;
+    R.col(1) = y;
+    R.col(2) = x.cross(y);
+    T_C_W_ = makeTransform(R, p.wrist_in_camera);
+    const Iso3 delta = makeTransform(rotationAbout(e.camera_axis, e.camera_rotation), e.camera_translation);
+    T_C_W_model_ = delta * T_C_W_;
+  }
+
+  const WristRigParams& params() const noexcept { return p_; }
+  const CalibrationError& calibrationError() const noexcept { return e_; }
+  const vision::PinholeCamera& camera() const noexcept { return camera_; }
+  const Iso3& T_C_W() const noexcept { return T_C_W_; }
+  const Iso3& T_C_W_model() const noexcept { return T_C_W_model_; }
+
+  WristSample sample(double time, double roll, double pitch) const {
+    WristSample s;
+    s.time = time;
+    s.roll = roll;
+    s.pitch = pitch;
+    s.T_C_H = T_C_W_ * wristToHand(roll, pitch);
+    s.T_C_H_model = T_C_W_model_ * wristToHand(roll + e_.roll_offset, pitch + e_.pitch_offset);
+    return s;
+  }
+
+  /// §9.1.4: the wrist ramped smoothly (cosine profile) to random targets within ±max_angle,
+  /// sampled at sample_rate, starting from (0, 0).
+  std::vector<WristSample> ramp(int samples, Rng& rng) const {
+    std::vector<WristSample> out;
+    out.reserve(static_cast<std::size_t>(std::max(0, samples)));
+    double r0 = 0.0, p0 = 0.0, t0 = 0.0;
+    double r1 = rng.uniform(-p_.max_angle, p_.max_angle), p1 = rng.uniform(-p_.max_angle, p_.max_angle);
+    double dur = rng.uniform(p_.min_ramp, p_.max_ramp);
+    for (int k = 0; k < samples; ++k) {
+      const double t = k / p_.sample_rate;
+      while (t > t0 + dur) {
+        t0 += dur;
+        r0 = r1;
+        p0 = p1;
+        r1 = rng.uniform(-p_.max_angle, p_.max_angle);
+        p1 = rng.uniform(-p_.max_angle, p_.max_angle);
+        dur = rng.uniform(p_.min_ramp, p_.max_ramp);
+      }
+      const double s = 0.5 - 0.5 * std::cos(M_PI * (t - t0) / dur);
+      out.push_back(sample(t, r0 + s * (r1 - r0), p0 + s * (p1 - p0)));
+    }
+    return out;
+  }
+
+  /// The true pixel of a point of {H}, if it is in view.
+  std::optional<Vec2> trueProjection(const WristSample& s, const Vec3& x_H) const {
+    const auto k = camera_.project(s.T_C_H * x_H);
+    if (!k || !camera_.inImage(*k)) return std::nullopt;
+    return k;
+  }
+
+ private:
+  WristRigParams p_;
+  CalibrationError e_;
+  vision::PinholeCamera camera_;
+  Iso3 T_C_W_ = Iso3::Identity();
+  Iso3 T_C_W_model_ = Iso3::Identity();
+};
+
+struct DetectionNoise {
+  double sigma = 5.0;             // px, noise of a true detection
+  double outlier_fraction = 0.5;  // probability of a false detection, uniform over the image
+};
+
+/// A motion-style detection of x_H in sample s, paired with the *model* configuration.
+inline TipObservation detectTip(const WristRig& rig, const WristSample& s, const Vec3& x_H, const DetectionNoise& n,
+                                Rng& rng) {
+  const auto& k = rig.camera().intrinsics();
+  const auto seen = rig.trueProjection(s, x_H);
+  TipObservation o;
+  o.T_C_H = s.T_C_H_model;
+  if (!seen || rng.bernoulli(n.outlier_fraction)) {
+    o.pixel = Vec2(rng.uniform(-0.5, k.width - 0.5), rng.uniform(-0.5, k.height - 0.5));
+  } else {
+    o.pixel = *seen + Vec2(rng.normal(0.0, n.sigma), rng.normal(0.0, n.sigma));
+  }
+  return o;
+}
+
+/// A tool (or grasped object) and the position of its tip in {H}.
+struct Tool {
+  std::string name;
+  Vec3 tip;                 // m, in {H}
+  double tip_diameter;      // m, size of the (generalised) tip
+};
+
+/// The tools of the §9.1.4 experiment (Fig. 9-3), tip positions in {H} for a power grasp whose
+/// fist centre is ~9 cm distal of the wrist centre.
+inline std::vector<Tool> thesisTools() {
+  return {
+      {"pen", Vec3(0.090, 0.110, 0.005), 0.004},
+      {"finger", Vec3(0.165, 0.025, 0.030), 0.018},
+      {"pliers", Vec3(0.095, 0.160, 0.020), 0.010},
+      {"electrical plug", Vec3(0.120, 0.080, 0.030), 0.020},
+      {"scissors", Vec3(0.080, 0.150, -0.020), 0.006},
+      {"bottle", Vec3(0.090, 0.170, 0.000), 0.030},
+      {"hot-glue gun", Vec3(0.190, 0.070, 0.000), 0.008},
+      {"screwdriver", Vec3(0.100, 0.200, 0.000), 0.005},
+      {"hammer", Vec3(0.130, 0.270, 0.000), 0.030},
+      {"brush", Vec3(0.110, 0.230, 0.040), 0.040},
+  };
+}
+
+/// The four task categories of §9.4.2, three objects each.
+struct TaskCategory {
+  std::string name;
+  std::vector<Tool> objects;
+};
+
+inline std::vector<TaskCategory> thesisTaskCategories() {
+  return {
+      {"shelf_place", {{"mug", Vec3(0.085, 0.100, 0.010), 0.08},
+                       {"paper cup", Vec3(0.090, 0.110, 0.000), 0.07},
+                       {"water bottle", Vec3(0.090, 0.125, 0.005), 0.03}}},
+      {"surface_cover", {{"duster", Vec3(0.110, 0.300, 0.040), 0.08},
+                         {"large paint brush", Vec3(0.105, 0.270, 0.030), 0.06},
+                         {"hand broom", Vec3(0.120, 0.290, 0.050), 0.10}}},
+      {"point", {{"hot-glue gun", Vec3(0.200, 0.060, -0.010), 0.01},
+                 {"heat gun", Vec3(0.230, 0.070, 0.000), 0.03},
+                 {"toy gun", Vec3(0.210, 0.050, -0.020), 0.01}}},
+      {"insert", {{"large stirring spoon", Vec3(0.095, 0.240, -0.030), 0.04},
+                  {"small stirring spoon", Vec3(0.090, 0.200, -0.025), 0.03},
+                  {"condiment bottle", Vec3(0.095, 0.190, -0.035), 0.02}}},
+  };
+}
+
+}  // namespace domo::tip::synthetic

@@ -1,0 +1,172 @@
+#pragma once
+// Maximum-likelihood estimate of the tool tip in the hand frame, thesis §9.1.3, Eq. 9.2-9.5:
+//   x̂_t = argmax_x  log p(x) + Σ_i log p(d_i | x, c_i),
+// with p(d | x, c) the mixture of Eq. 9.1 (tip_likelihood.hpp) and p(x) the support prior of
+// Eq. 9.5 (position_prior.hpp).
+//
+// Both estimators share one protocol (docs/tip.md):
+//   1. reject non-finite input (invalid_input) and data with fewer than two distinct views — the
+//      camera focal point, seen from {H}, must move by at least min_baseline (indeterminate);
+//   2. start points: the task prior x_q when one is given (§9.5.2), plus candidates triangulated from
+//      sampled pairs of detection rays (§9.4.1) and ranked by Eq. 9.5 on a subset of the detections;
+//   3. refine x_q and the best `refinements` triangulated start points on all detections and keep
+//      the most probable;
+//   4. report indeterminate when the tip is not determined by the data (§9.1.4: e.g. rotations only
+//      in the image plane leave the depth free): the Cramér-Rao standard deviation of x̂_t along its
+//      worst direction, from the Fisher information of the probable detections, exceeds max_stddev.
+// TipEstimator refines with Ceres (ceres::TinySolver, Levenberg-Marquardt with analytic
+// derivatives, on an exact square-root form of the negative log-posterior);
+// NelderMeadTipEstimator refines with NLopt's LN_NELDERMEAD, the thesis's own method.
+// Neither header exposes Ceres or NLopt.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "domo/core/status.hpp"
+#include "domo/core/types.hpp"
+#include "domo/tip/position_prior.hpp"
+#include "domo/tip/tip_likelihood.hpp"
+#include "domo/vision/pinhole_camera.hpp"
+
+namespace domo::tip {
+
+struct TipEstimatorParams {
+  TipLikelihoodParams likelihood;   // Eq. 9.1 (σ_t = 5 px, σ_f = 150 px, m = 0.5)
+  PositionPriorParams prior;        // Eq. 9.5 prior p(x_t): ≤ 0.5 m from the hand, outside the body
+
+  // Start points (ours; documented in docs/tip.md).
+  int seed_pairs = 16;                    // candidate tips triangulated from pairs of detection rays
+  int seed_attempts = 256;                // pairs drawn at most to find seed_pairs valid candidates
+  double seed_min_rotation = 0.2618;      // rad, min hand rotation between the two views of a pair (15°, as §9.4.2)
+  double seed_max_ray_distance = 0.02;    // m, max distance between the two rays of a pair
+  int seed_score_detections = 32;         // detections (evenly spaced) used to rank the candidates
+  int refinements = 1;                    // best distinct triangulated candidates refined on all
+                                          // detections (x_q, when given, is refined in addition)
+  double refinement_separation = 0.01;    // m, candidates closer than this count as one
+  std::uint64_t seed = 0x7a11;            // seeds the pair sampling (same data → same estimate)
+
+  // Refinement.
+  int max_iterations = 100;               // Levenberg-Marquardt iterations per start
+  int max_evaluations = 2000;             // Nelder-Mead objective evaluations per start
+  double nelder_mead_step = 0.01;         // m, initial simplex size of Nelder-Mead
+  double nelder_mead_xtol = 1e-4;         // m, Nelder-Mead stops when a step moves x less than this (SciPy's xtol)
+  double nelder_mead_ftol = 1e-4;         // nats, ... or changes Eq. 9.5 by less than this (SciPy's ftol)
+
+  // Determinacy (§9.1.4).
+  double min_baseline = 0.01;             // m, the focal point in {H} must move at least this much
+  double max_stddev = 0.02;               // m, Cramér-Rao std dev of x̂_t along its worst direction
+  int min_inliers = 3;                    // detections more likely tip than false at x̂_t
+
+  /// Throws std::invalid_argument naming the bad field.
+  void validate() const;
+};
+
+/// The estimate x̂_t and what it rests on. Meaningful only when the Stamped status is ok; on
+/// indeterminate results the diagnostics (covariance, inliers) are still filled in.
+struct TipEstimate {
+  Vec3 x_H = Vec3::Zero();            // x̂_t: the tip in {H}, m
+  Mat3 covariance = Mat3::Zero();     // m², inverse Fisher information of the probable detections
+  double worst_stddev = 0.0;          // m, sqrt of the largest eigenvalue of covariance
+  double log_posterior = 0.0;         // Eq. 9.5 objective at x̂_t (nats, log px⁻² per detection)
+  int detections = 0;                 // detections used
+  int inliers = 0;                    // detections with tip probability > 0.5 at x̂_t
+  int starts = 0;                     // start points refined
+  int evaluations = 0;                // Eq. 9.5 evaluations on all detections (refinement)
+  int ranking_evaluations = 0;        // Eq. 9.5 evaluations on the ranking subset (start points)
+  int iterations = 0;                 // optimiser iterations summed over the starts
+  bool from_prior = false;            // the winning start was the task prior x_q
+};
+
+/// Fast evaluation of Eq. 9.5 over a fixed set of detections (the detections are copied once into
+/// a flat layout). Used by both estimators; exposed for tests and benchmarks.
+class TipObjective {
+ public:
+  TipObjective(const vision::CameraIntrinsics& camera, const TipLikelihoodParams& likelihood,
+               const PositionPriorParams& prior);
+  ~TipObjective();
+  TipObjective(TipObjective&&) noexcept;
+  TipObjective& operator=(TipObjective&&) noexcept;
+
+  /// Replaces the detections. Throws std::invalid_argument if one is not finite.
+  void setObservations(const std::vector<TipObservation>& observations);
+  int size() const noexcept;
+
+  /// log p(x) + Σ_i log p(d_i | x, c_i) (Eq. 9.5).
+  double logPosterior(const Vec3& x_H) const noexcept;
+  /// Eq. 9.5 over `count` evenly spaced detections only (a cheap score to rank start points).
+  double logPosteriorSample(const Vec3& x_H, int count) const noexcept;
+  /// Σ_i log max_d p(d | x, c_i): logPosterior(x) = this − cost(x).
+  double logLikelihoodBound() const noexcept;
+
+  /// The square-root form used by Levenberg-Marquardt: residuals r (2 per detection, then one per
+  /// prior constraint) with ½‖r‖² = −logPosterior(x) + Σ_i log max_d p(d | x, c_i), and optionally
+  /// their Jacobian dr/dx (column-major, residualCount() × 3). Not thread-safe (it caches the last
+  /// evaluation).
+  int residualCount() const noexcept;
+  void residuals(const Vec3& x_H, double* r, double* jacobian) const noexcept;
+
+  /// Cost c = −logPosterior(x) + Σ_i log max_d p(d | x, c_i) (≥ 0 up to the prior), its analytic
+  /// gradient and Hessian (the second derivatives of Eq. 9.1 through the pinhole projection; the
+  /// prior's Gauss-Newton term). The Hessian can be indefinite away from the optimum.
+  struct Derivatives {
+    double cost = 0.0;
+    Vec3 gradient = Vec3::Zero();
+    Mat3 hessian = Mat3::Zero();
+    Mat3 fisher = Mat3::Zero();   // Σ_i w_i E_iᵀE_i / σ_t² (see fisherInformation)
+    int inliers = 0;              // detections with tip probability w_i > 0.5
+  };
+  Derivatives derivatives(const Vec3& x_H) const noexcept;
+  /// The cost alone; a following derivatives() call at the same x reuses this evaluation.
+  double cost(const Vec3& x_H) const noexcept;
+
+  /// Fisher information Σ_i w_i E_iᵀE_i / σ_t² with w_i the tip probability of d_i and E_i = ∂T_c(x)/∂x.
+  Mat3 fisherInformation(const Vec3& x_H, int* inliers) const noexcept;
+
+ private:
+  struct Data;
+  std::unique_ptr<Data> d_;
+};
+
+class TipEstimator {
+ public:
+  explicit TipEstimator(const vision::CameraIntrinsics& camera = {}, const TipEstimatorParams& p = {});
+  ~TipEstimator();
+  TipEstimator(TipEstimator&&) noexcept;
+  TipEstimator& operator=(TipEstimator&&) noexcept;
+
+  const TipEstimatorParams& params() const noexcept;
+
+  /// x̂_t from detections d_i with configurations c_i (Eq. 9.5), started from the task prior x_q
+  /// when given (§9.5.2). Status: ok; no_estimate (fewer than two detections, no start point, too
+  /// few probable detections); indeterminate (fewer than two distinct views, or x̂_t not determined
+  /// by the data, §9.1.4); invalid_input (a non-finite detection, pose or x_q).
+  Stamped<TipEstimate> estimate(const std::vector<TipObservation>& observations,
+                                const std::optional<Vec3>& x_q = std::nullopt, double stamp = 0.0);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The same estimate refined with the Nelder-Mead simplex (NLopt LN_NELDERMEAD), as the thesis did
+/// with SciPy (§9.1.3).
+class NelderMeadTipEstimator {
+ public:
+  explicit NelderMeadTipEstimator(const vision::CameraIntrinsics& camera = {}, const TipEstimatorParams& p = {});
+  ~NelderMeadTipEstimator();
+  NelderMeadTipEstimator(NelderMeadTipEstimator&&) noexcept;
+  NelderMeadTipEstimator& operator=(NelderMeadTipEstimator&&) noexcept;
+
+  const TipEstimatorParams& params() const noexcept;
+
+  /// As TipEstimator::estimate.
+  Stamped<TipEstimate> estimate(const std::vector<TipObservation>& observations,
+                                const std::optional<Vec3>& x_q = std::nullopt, double stamp = 0.0);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace domo::tip

@@ -1,0 +1,712 @@
+// Eq. 9.1-9.5 (thesis §9.1.3): the tip objective, its square-root least-squares form, and the two
+// estimators (Ceres TinySolver Levenberg-Marquardt; NLopt Nelder-Mead). See docs/tip.md.
+#include "domo/tip/tip_estimator.hpp"
+
+#include <ceres/tiny_solver.h>
+#include <nlopt.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "domo/core/random.hpp"
+#include "domo/core/se3.hpp"
+#include "domo/tip/ray_geometry.hpp"
+
+namespace domo::tip {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kMinDepth = 1e-6;       // m, points nearer the focal plane project nowhere
+constexpr double kCapCost = 1e6;         // nats, cost of an impossible detection (m = 0, behind camera)
+constexpr double kSmallU = 1e-4;         // below this u the residual scale uses its Taylor series
+}  // namespace
+
+void TipEstimatorParams::validate() const {
+  likelihood.validate();
+  prior.validate();
+  auto fail = [](const std::string& what) { throw std::invalid_argument("TipEstimatorParams: " + what); };
+  if (seed_pairs < 0) fail("seed_pairs must be >= 0");
+  if (seed_attempts < 0) fail("seed_attempts must be >= 0");
+  if (!(seed_min_rotation >= 0.0)) fail("seed_min_rotation must be >= 0");
+  if (!(seed_max_ray_distance > 0.0)) fail("seed_max_ray_distance must be > 0");
+  if (seed_score_detections < 1) fail("seed_score_detections must be >= 1");
+  if (refinements < 1) fail("refinements must be >= 1");
+  if (!(refinement_separation >= 0.0)) fail("refinement_separation must be >= 0");
+  if (max_iterations < 1) fail("max_iterations must be >= 1");
+  if (max_evaluations < 1) fail("max_evaluations must be >= 1");
+  if (!(nelder_mead_step > 0.0)) fail("nelder_mead_step must be > 0");
+  if (!(nelder_mead_xtol > 0.0)) fail("nelder_mead_xtol must be > 0");
+  if (!(nelder_mead_ftol >= 0.0)) fail("nelder_mead_ftol must be >= 0");
+  if (!(min_baseline >= 0.0)) fail("min_baseline must be >= 0");
+  if (!(max_stddev > 0.0)) fail("max_stddev must be > 0");
+  if (min_inliers < 0) fail("min_inliers must be >= 0");
+}
+
+// ---------------------------------------------------------------------------------------------
+// TipObjective
+//
+// Per detection, with e = T_c(x) − d and u = ‖e‖² / (2σ_t²), Eq. 9.1 reads
+//   log p = log(a e^{−u} + b),  a = (1 − m)/(2πσ_t²),  b = m N(0, σ_f² I)(d),
+// and the cost h(u) = log(a + b) − log p ≥ 0 satisfies h(0) = 0, h'(u) = w(u), the posterior tip
+// probability. The residual r = φ(u) e with φ² = h / (u σ_t²) has ½‖r‖² = h exactly and is smooth
+// at e = 0 (φ → √w(0)/σ_t), so Levenberg-Marquardt minimises −(Eq. 9.5) itself.
+struct TipObjective::Data {
+  double f = 1.0, uc = 0.0, vc = 0.0;
+  double sigma2 = 25.0;       // σ_t²
+  double log_a = 0.0;         // log((1 − m) / (2πσ_t²))
+  TipLikelihoodParams lp;
+  PositionPriorParams prior;
+  int n = 0;
+  // Flat per-detection layout.
+  std::vector<double> R;        // 9n, row-major rotation of T_C_H
+  std::vector<double> t;        // 3n, translation of T_C_H
+  std::vector<double> d;        // 2n, detection relative to the principal point
+  std::vector<double> log_b;    // n, log(m N_f(d))
+  std::vector<double> w0;       // n, tip probability at u = 0
+  std::vector<double> omw0;     // n, 1 − w0, computed without cancellation
+  std::vector<double> log_max;  // n, log(a + b) = max over x of log p
+  std::vector<double> h_far;    // n, cost when the tip term vanishes (log(a + b) − log b)
+  std::vector<double> u_far;    // n, beyond this u the tip term is below double precision
+  double sum_log_max = 0.0;
+  // Cache of the last residual evaluation (the Jacobian call follows a residual call at the same x).
+  mutable Vec3 cache_x = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  mutable std::vector<double> cache;  // 8n: px, py, iz, ex, ey, h, w, flag
+
+  void project(int i, const Vec3& x, double& X, double& Y, double& Z) const noexcept {
+    const double* r = &R[9 * i];
+    X = r[0] * x[0] + r[1] * x[1] + r[2] * x[2] + t[3 * i];
+    Y = r[3] * x[0] + r[4] * x[1] + r[5] * x[2] + t[3 * i + 1];
+    Z = r[6] * x[0] + r[7] * x[1] + r[8] * x[2] + t[3 * i + 2];
+  }
+
+  // Cost h(u) and tip probability w(u) of detection i: with E = e^{−u} and t = (1 − w0) + w0 E,
+  // h = −log t and w = w0 E / t (one exp, one log). h is accurate to ~1e-16 absolute, which is what
+  // sums and the derivatives (which use w only) need.
+  void costAt(int i, double u, double& h, double& w) const noexcept {
+    if (u > u_far[i]) {
+      h = h_far[i];
+      w = 0.0;
+      return;
+    }
+    if (omw0[i] == 0.0) {  // m = 0: a pure Gaussian
+      h = u;
+      w = 1.0;
+      return;
+    }
+    const double E = w0[i] * std::exp(-u);
+    const double t = omw0[i] + E;
+    h = -std::log(t);
+    w = E / t;
+  }
+
+  double priorCost(const Vec3& x) const noexcept {
+    const double v = supportViolation(prior, x) / prior.softness;
+    return 0.5 * v * v;
+  }
+
+  double detectionCost(int i, const Vec3& x) const noexcept {
+    double X, Y, Z;
+    project(i, x, X, Y, Z);
+    if (!(Z > kMinDepth)) return h_far[i];
+    const double iz = f / Z;
+    const double ex = X * iz - d[2 * i], ey = Y * iz - d[2 * i + 1];
+    double h, w;
+    costAt(i, (ex * ex + ey * ey) / (2.0 * sigma2), h, w);
+    return h;
+  }
+
+  // Σ h_i + prior cost = −(Eq. 9.5) + sum_log_max.
+  double cost(const Vec3& x, int) const noexcept {
+    double c = 0.0;
+    for (int i = 0; i < n; ++i) c += detectionCost(i, x);
+    return c + priorCost(x);
+  }
+};
+
+TipObjective::TipObjective(const vision::CameraIntrinsics& camera, const TipLikelihoodParams& likelihood,
+                           const PositionPriorParams& prior)
+    : d_(std::make_unique<Data>()) {
+  camera.validate();
+  likelihood.validate();
+  prior.validate();
+  d_->f = camera.f;
+  d_->uc = camera.uc;
+  d_->vc = camera.vc;
+  d_->lp = likelihood;
+  d_->prior = prior;
+  d_->sigma2 = likelihood.sigma_t * likelihood.sigma_t;
+  d_->log_a = std::log1p(-likelihood.m) - std::log(2.0 * M_PI * d_->sigma2);
+}
+TipObjective::~TipObjective() = default;
+TipObjective::TipObjective(TipObjective&&) noexcept = default;
+TipObjective& TipObjective::operator=(TipObjective&&) noexcept = default;
+
+void TipObjective::setObservations(const std::vector<TipObservation>& obs) {
+  Data& D = *d_;
+  const int n = static_cast<int>(obs.size());
+  D.n = n;
+  D.R.resize(9 * n);
+  D.t.resize(3 * n);
+  D.d.resize(2 * n);
+  D.log_b.resize(n);
+  D.w0.resize(n);
+  D.omw0.resize(n);
+  D.log_max.resize(n);
+  D.h_far.resize(n);
+  D.u_far.resize(n);
+  D.cache.resize(8 * n);
+  D.cache_x.setConstant(std::numeric_limits<double>::quiet_NaN());
+  D.sum_log_max = 0.0;
+  const double log_m = D.lp.m > 0.0 ? std::log(D.lp.m) : -kInf;
+  const double log_norm_f = -std::log(2.0 * M_PI * D.lp.sigma_f * D.lp.sigma_f);
+  const double inv_2sf2 = 1.0 / (2.0 * D.lp.sigma_f * D.lp.sigma_f);
+  Eigen::ArrayXd lb(n);
+  for (int i = 0; i < n; ++i) {
+    const TipObservation& o = obs[i];
+    if (!o.finite()) {
+      throw std::invalid_argument("TipObjective: observation " + std::to_string(i) + " is not finite");
+    }
+    const Mat3& Rm = o.T_C_H.linear();
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) D.R[9 * i + 3 * r + c] = Rm(r, c);
+      D.t[3 * i + r] = o.T_C_H.translation()[r];
+    }
+    const double dx = o.pixel.x() - D.uc, dy = o.pixel.y() - D.vc;
+    D.d[2 * i] = dx;
+    D.d[2 * i + 1] = dy;
+    lb[i] = log_m + log_norm_f - (dx * dx + dy * dy) * inv_2sf2;  // log(m N(0, σ_f² I)(d))
+  }
+  if (D.lp.m > 0.0) {
+    // ρ = b/a: w0 = 1/(1 + ρ), 1 − w0 = ρ/(1 + ρ), log(a + b) = log a + log(1 + ρ) (vectorised).
+    const Eigen::ArrayXd rho = (lb - D.log_a).exp();
+    const Eigen::ArrayXd l1p = rho.log1p();
+    Eigen::Map<Eigen::ArrayXd>(D.log_b.data(), n) = lb;
+    Eigen::Map<Eigen::ArrayXd>(D.w0.data(), n) = (1.0 + rho).inverse();
+    Eigen::Map<Eigen::ArrayXd>(D.omw0.data(), n) = rho / (1.0 + rho);
+    Eigen::Map<Eigen::ArrayXd>(D.log_max.data(), n) = D.log_a + l1p;
+    Eigen::Map<Eigen::ArrayXd>(D.h_far.data(), n) = l1p - (lb - D.log_a);
+    // Beyond u_far, e^{log_a − u} < 1e-17 e^{log_b}: the tip term no longer changes log p.
+    Eigen::Map<Eigen::ArrayXd>(D.u_far.data(), n) = D.log_a - lb + 39.2;
+  } else {
+    std::fill(D.log_b.begin(), D.log_b.end(), -kInf);
+    std::fill(D.w0.begin(), D.w0.end(), 1.0);
+    std::fill(D.omw0.begin(), D.omw0.end(), 0.0);
+    std::fill(D.log_max.begin(), D.log_max.end(), D.log_a);
+    std::fill(D.h_far.begin(), D.h_far.end(), kCapCost);
+    std::fill(D.u_far.begin(), D.u_far.end(), kInf);
+  }
+  for (int i = 0; i < n; ++i) D.sum_log_max += D.log_max[i];
+}
+
+int TipObjective::size() const noexcept { return d_->n; }
+
+double TipObjective::logPosterior(const Vec3& x) const noexcept {
+  return d_->sum_log_max - d_->cost(x, 1);
+}
+
+double TipObjective::logPosteriorSample(const Vec3& x, int count) const noexcept {
+  const Data& D = *d_;
+  if (count >= D.n || count < 1) return logPosterior(x);
+  double bound = 0.0, c = 0.0;
+  for (int k = 0; k < count; ++k) {
+    const int i = static_cast<int>(static_cast<long>(k) * D.n / count);
+    bound += D.log_max[i];
+    c += D.detectionCost(i, x);
+  }
+  return bound - c - D.priorCost(x);
+}
+
+double TipObjective::logLikelihoodBound() const noexcept { return d_->sum_log_max; }
+
+int TipObjective::residualCount() const noexcept {
+  return 2 * d_->n + 1 + static_cast<int>(d_->prior.body.size());
+}
+
+void TipObjective::residuals(const Vec3& x, double* r, double* J) const noexcept {
+  const Data& D = *d_;
+  const int n = D.n;
+  const int nr = residualCount();
+  const bool cached = x == D.cache_x;
+  double* cache = D.cache.data();
+  for (int i = 0; i < n; ++i) {
+    double* c = cache + 8 * i;
+    if (!cached) {
+      double X, Y, Z;
+      D.project(i, x, X, Y, Z);
+      if (!(Z > kMinDepth)) {
+        c[7] = 0.0;
+        c[5] = D.h_far[i];
+        c[6] = 0.0;
+      } else {
+        const double iz = 1.0 / Z;
+        c[0] = X * iz;
+        c[1] = Y * iz;
+        c[2] = iz;
+        c[3] = D.f * c[0] - D.d[2 * i];
+        c[4] = D.f * c[1] - D.d[2 * i + 1];
+        double h, w;
+        D.costAt(i, (c[3] * c[3] + c[4] * c[4]) / (2.0 * D.sigma2), h, w);
+        c[5] = h;
+        c[6] = w;
+        c[7] = 1.0;
+      }
+    }
+    if (c[7] == 0.0) {  // behind the camera: a constant residual
+      r[2 * i] = std::sqrt(2.0 * c[5]);
+      r[2 * i + 1] = 0.0;
+      if (J) {
+        for (int k = 0; k < 3; ++k) J[2 * i + k * nr] = J[2 * i + 1 + k * nr] = 0.0;
+      }
+      continue;
+    }
+    const double ex = c[3], ey = c[4], h = c[5], w = c[6];
+    const double u = (ex * ex + ey * ey) / (2.0 * D.sigma2);
+    const double w0 = D.w0[i];
+    double h_over_u, k;  // h/u and (w u − h)/u²
+    if (u < kSmallU) {
+      const double v = w0 * (1.0 - w0);
+      h_over_u = w0 - 0.5 * v * u + v * (1.0 - 2.0 * w0) * u * u / 6.0;
+      k = -0.5 * v + v * (1.0 - 2.0 * w0) * u / 3.0;
+    } else {
+      h_over_u = h / u;
+      k = (w - h_over_u) / u;
+    }
+    const double phi = std::sqrt(h_over_u / D.sigma2);
+    r[2 * i] = phi * ex;
+    r[2 * i + 1] = phi * ey;
+    if (!J) continue;
+    // dr/de = φ I + k/(2φσ⁴) e eᵀ; de/dx = (f/Z) [1 0 −X/Z; 0 1 −Y/Z] R.
+    const double beta = phi > 1e-150 ? k / (2.0 * phi * D.sigma2 * D.sigma2) : 0.0;
+    const double m00 = phi + beta * ex * ex, m01 = beta * ex * ey, m11 = phi + beta * ey * ey;
+    const double fz = D.f * c[2], xn = c[0], yn = c[1];
+    const double* Rr = &D.R[9 * i];
+    for (int col = 0; col < 3; ++col) {
+      const double e0 = fz * (Rr[col] - xn * Rr[6 + col]);
+      const double e1 = fz * (Rr[3 + col] - yn * Rr[6 + col]);
+      J[2 * i + col * nr] = m00 * e0 + m01 * e1;
+      J[2 * i + 1 + col * nr] = m01 * e0 + m11 * e1;
+    }
+  }
+  D.cache_x = x;
+  // Prior residuals: one for the distance limit, one per body capsule.
+  const double s = D.prior.softness;
+  int row = 2 * n;
+  {
+    const double norm = x.norm();
+    const double far = norm - D.prior.max_distance;
+    r[row] = far > 0.0 ? far / s : 0.0;
+    if (J) {
+      for (int col = 0; col < 3; ++col) J[row + col * nr] = far > 0.0 ? x[col] / (norm * s) : 0.0;
+    }
+    ++row;
+  }
+  for (const BodyCapsule& cap : D.prior.body) {
+    const Vec3 ab = cap.b - cap.a;
+    const double len2 = ab.squaredNorm();
+    const double sp = len2 > 0.0 ? std::clamp((x - cap.a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    const Vec3 diff = x - (cap.a + sp * ab);
+    const double dist = diff.norm();
+    const double depth = cap.radius - dist;
+    r[row] = depth > 0.0 ? depth / s : 0.0;
+    if (J) {
+      for (int col = 0; col < 3; ++col) {
+        J[row + col * nr] = depth > 0.0 && dist > 0.0 ? -diff[col] / (dist * s) : 0.0;
+      }
+    }
+    ++row;
+  }
+}
+
+double TipObjective::cost(const Vec3& x) const noexcept {
+  const Data& D = *d_;
+  double* cache = D.cache.data();
+  double c = 0.0;
+  for (int i = 0; i < D.n; ++i) {
+    double* k = cache + 8 * i;
+    double X, Y, Z;
+    D.project(i, x, X, Y, Z);
+    if (!(Z > kMinDepth)) {
+      k[7] = 0.0;
+      k[5] = D.h_far[i];
+      k[6] = 0.0;
+    } else {
+      const double iz = 1.0 / Z;
+      k[0] = X * iz;
+      k[1] = Y * iz;
+      k[2] = iz;
+      k[3] = D.f * k[0] - D.d[2 * i];
+      k[4] = D.f * k[1] - D.d[2 * i + 1];
+      D.costAt(i, (k[3] * k[3] + k[4] * k[4]) / (2.0 * D.sigma2), k[5], k[6]);
+      k[7] = 1.0;
+    }
+    c += k[5];
+  }
+  D.cache_x = x;
+  return c + D.priorCost(x);
+}
+
+TipObjective::Derivatives TipObjective::derivatives(const Vec3& x) const noexcept {
+  const Data& D = *d_;
+  Derivatives out;
+  if (!(x == D.cache_x)) cost(x);
+  const double is2 = 1.0 / D.sigma2;
+  // Symmetric accumulators of the Hessian: xx, xy, xz, yy, yz, zz.
+  double H[6] = {0, 0, 0, 0, 0, 0};
+  double F[6] = {0, 0, 0, 0, 0, 0};
+  double g[3] = {0, 0, 0};
+  const double* cache = D.cache.data();
+  for (int i = 0; i < D.n; ++i) {
+    const double* k = cache + 8 * i;
+    out.cost += k[5];
+    const double w = k[6];
+    if (k[7] == 0.0 || w <= 0.0) continue;
+    if (w > 0.5) ++out.inliers;
+    // h(e) with ∂h/∂e = (w/σ²) e and ∂²h/∂e² = (w/σ²) I − (w(1 − w)/σ⁴) e eᵀ (h'' = −w(1 − w) in u).
+    const double xn = k[0], yn = k[1], fz = D.f * k[2], ex = k[3], ey = k[4];
+    const double* R = &D.R[9 * i];
+    // E = ∂T_c/∂x = (f/Z) [r0 − (X/Z) r2; r1 − (Y/Z) r2], r_k the rows of R.
+    double E0[3], E1[3], v[3], c[3];
+    for (int a = 0; a < 3; ++a) {
+      E0[a] = fz * (R[a] - xn * R[6 + a]);
+      E1[a] = fz * (R[3 + a] - yn * R[6 + a]);
+      v[a] = E0[a] * ex + E1[a] * ey;          // Eᵀe
+      c[a] = ex * R[a] + ey * R[3 + a];        // Rᵀ[ex, ey, 0]
+    }
+    const double gw = w * is2;
+    const double curv = -w * (1.0 - w) * is2 * is2;
+    // Second derivative of the projection, contracted with ∂h/∂e:
+    // (w/σ²)(f/Z)[ −(c r2ᵀ + r2 cᵀ) + 2 (ex X/Z + ey Y/Z) r2 r2ᵀ ] / Z, with f/Z folded into fz.
+    const double kp = gw * fz * k[2];
+    const double sp = 2.0 * (ex * xn + ey * yn);
+    const double* r2 = &R[6];
+    int idx = 0;
+    for (int a = 0; a < 3; ++a) {
+      g[a] += gw * v[a];
+      for (int b = a; b < 3; ++b) {
+        const double ee = gw * (E0[a] * E0[b] + E1[a] * E1[b]);
+        F[idx] += ee;
+        H[idx++] += ee + curv * v[a] * v[b] + kp * (-(c[a] * r2[b] + r2[a] * c[b]) + sp * r2[a] * r2[b]);
+      }
+    }
+  }
+  out.gradient = Vec3(g[0], g[1], g[2]);
+  out.hessian << H[0], H[1], H[2], H[1], H[3], H[4], H[2], H[4], H[5];
+  out.fisher << F[0], F[1], F[2], F[1], F[3], F[4], F[2], F[4], F[5];
+  // Prior: ½ Σ (depth/s)², with its Gauss-Newton Hessian.
+  const double s = D.prior.softness;
+  auto addPrior = [&](double depth, const Vec3& grad_depth) {
+    if (!(depth > 0.0)) return;
+    out.cost += 0.5 * (depth / s) * (depth / s);
+    out.gradient += (depth / (s * s)) * grad_depth;
+    out.hessian += (grad_depth * grad_depth.transpose()) / (s * s);
+  };
+  const double norm = x.norm();
+  if (norm > 0.0) addPrior(norm - D.prior.max_distance, x / norm);
+  for (const BodyCapsule& cap : D.prior.body) {
+    const Vec3 ab = cap.b - cap.a;
+    const double len2 = ab.squaredNorm();
+    const double sp = len2 > 0.0 ? std::clamp((x - cap.a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    const Vec3 diff = x - (cap.a + sp * ab);
+    const double dist = diff.norm();
+    if (dist > 0.0) addPrior(cap.radius - dist, -diff / dist);
+  }
+  return out;
+}
+
+Mat3 TipObjective::fisherInformation(const Vec3& x, int* inliers) const noexcept {
+  const Data& D = *d_;
+  Mat3 I = Mat3::Zero();
+  int count = 0;
+  for (int i = 0; i < D.n; ++i) {
+    double X, Y, Z;
+    D.project(i, x, X, Y, Z);
+    if (!(Z > kMinDepth)) continue;
+    const double iz = 1.0 / Z;
+    const double ex = D.f * X * iz - D.d[2 * i], ey = D.f * Y * iz - D.d[2 * i + 1];
+    double h, w;
+    D.costAt(i, (ex * ex + ey * ey) / (2.0 * D.sigma2), h, w);
+    if (w > 0.5) ++count;
+    if (w <= 0.0) continue;
+    Eigen::Matrix<double, 2, 3> P;
+    P << D.f * iz, 0.0, -D.f * X * iz * iz, 0.0, D.f * iz, -D.f * Y * iz * iz;
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(&D.R[9 * i]);
+    const Eigen::Matrix<double, 2, 3> E = P * R;
+    I.noalias() += (w / D.sigma2) * E.transpose() * E;
+  }
+  if (inliers) *inliers = count;
+  return I;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The shared estimation protocol; the local refinement is the only difference between the two.
+
+namespace {
+
+struct Candidate {
+  Vec3 x;
+  double score;   // Eq. 9.5 on the ranking subset
+  bool prior;
+};
+
+// ceres::TinySolver adaptor. TinySolver uses only ½‖r‖², Jᵀr and JᵀJ, so the functor hands it a
+// 4-row system with the same three quantities instead of the 2n rows of the square-root form:
+//   J = Λ^{1/2} Vᵀ (3 rows) and a zero row, r = [Λ^{−1/2} Vᵀ g; √(2c − ‖Λ^{−1/2} Vᵀ g‖²)],
+// with V Λ Vᵀ the analytic Hessian of the cost c (eigenvalues made positive), g its gradient. The
+// Levenberg-Marquardt steps are then damped Newton steps on the exact objective, and accepted or
+// rejected on its exact value.
+struct LmFunction {
+  using Scalar = double;
+  enum { NUM_RESIDUALS = 4, NUM_PARAMETERS = 3 };
+  const TipObjective* objective = nullptr;
+  int* evaluations = nullptr;
+  TipObjective::Derivatives* last = nullptr;  // derivatives of the latest Jacobian call
+  Vec3* last_x = nullptr;
+  bool operator()(const double* x, double* r, double* J) const {
+    const Vec3 v(x[0], x[1], x[2]);
+    if (!J) {
+      ++*evaluations;
+      r[0] = r[1] = r[2] = 0.0;
+      r[3] = std::sqrt(2.0 * std::max(0.0, objective->cost(v)));
+      return true;
+    }
+    if (!(v == *last_x)) ++*evaluations;  // counted unless it follows the cost() at this x
+    const TipObjective::Derivatives d = objective->derivatives(v);  // reuses a cost() at the same x
+    *last = d;
+    *last_x = v;
+    Eigen::SelfAdjointEigenSolver<Mat3> eig;
+    eig.computeDirect(d.hessian);
+    Vec3 lambda = eig.eigenvalues().cwiseAbs();
+    const double floor = 1e-4 * std::max(lambda.maxCoeff(), 1e-12);
+    lambda = lambda.cwiseMax(floor);
+    Vec3 rc = (eig.eigenvectors().transpose() * d.gradient).cwiseQuotient(lambda.cwiseSqrt());
+    const double two_c = 2.0 * std::max(0.0, d.cost);
+    double scale = 1.0;  // keeps the Newton model's decrease ½ gᵀH⁻¹g within the cost itself
+    if (rc.squaredNorm() > two_c && two_c > 0.0) scale = rc.squaredNorm() / two_c;
+    rc /= std::sqrt(scale);
+    const Mat3 Jc = (lambda * scale).cwiseSqrt().asDiagonal() * eig.eigenvectors().transpose();
+    for (int k = 0; k < 3; ++k) r[k] = rc[k];
+    r[3] = std::sqrt(std::max(0.0, two_c - rc.squaredNorm()));
+    for (int col = 0; col < 3; ++col) {
+      for (int row = 0; row < 3; ++row) J[row + 4 * col] = Jc(row, col);
+      J[3 + 4 * col] = 0.0;
+    }
+    return true;
+  }
+};
+
+struct NmContext {
+  const TipObjective* objective;
+  int evaluations;
+};
+
+double nmObjective(unsigned, const double* x, double*, void* data) {
+  auto* ctx = static_cast<NmContext*>(data);
+  ++ctx->evaluations;
+  return -ctx->objective->logPosterior(Vec3(x[0], x[1], x[2]));
+}
+
+class EstimatorCore {
+ public:
+  EstimatorCore(const vision::CameraIntrinsics& camera, const TipEstimatorParams& p)
+      : camera_(camera), p_((p.validate(), p)), full_(camera, p.likelihood, p.prior) {}
+  virtual ~EstimatorCore() = default;
+
+  const TipEstimatorParams& params() const noexcept { return p_; }
+
+  Stamped<TipEstimate> estimate(const std::vector<TipObservation>& obs, const std::optional<Vec3>& x_q,
+                                double stamp) {
+    TipEstimate est;
+    const int n = static_cast<int>(obs.size());
+    est.detections = n;
+    auto result = [&](Status s) { return Stamped<TipEstimate>{stamp, s, est}; };
+    for (const TipObservation& o : obs) {
+      if (!o.finite()) return result(Status::invalid_input);
+    }
+    if (x_q && !x_q->allFinite()) return result(Status::invalid_input);
+    if (n < 2) return result(Status::no_estimate);
+
+    // At least two distinct views: the focal point, seen from {H}, must move (§9.1.4).
+    origins_.resize(n);
+    double baseline = 0.0;
+    for (int i = 0; i < n; ++i) {
+      origins_[i] = -(obs[i].T_C_H.linear().transpose() * obs[i].T_C_H.translation());
+      baseline = std::max(baseline, (origins_[i] - origins_[0]).norm());
+    }
+    if (baseline < p_.min_baseline) return result(Status::indeterminate);
+
+    full_.setObservations(obs);
+    const int ns = p_.seed_score_detections;
+
+    // Start points: x_q (§9.5.2), then ray pairs (§9.4.1) ranked by Eq. 9.5 on a sample.
+    candidates_.clear();
+    if (x_q) candidates_.push_back({*x_q, full_.logPosteriorSample(*x_q, ns), true});
+    int ranking = x_q ? 1 : 0;
+    Rng rng(p_.seed);
+    const vision::PinholeCamera& cam = camera_;
+    for (int pass = 0; pass < 2 && ranking == (x_q ? 1 : 0); ++pass) {
+      // The second pass, only when the first found nothing, accepts any pair of distinct views.
+      const double cos_min = std::cos(pass == 0 ? p_.seed_min_rotation : 0.0);
+      const double max_dist = pass == 0 ? p_.seed_max_ray_distance : 5.0 * p_.seed_max_ray_distance;
+      int found = 0;
+      for (int a = 0; a < p_.seed_attempts && found < p_.seed_pairs; ++a) {
+        const int i = rng.uniformInt(0, n - 1);
+        const int j = rng.uniformInt(0, n - 1);
+        if (i == j) continue;
+        const Mat3& Ri = obs[i].T_C_H.linear();
+        const Mat3& Rj = obs[j].T_C_H.linear();
+        if (0.5 * ((Ri.transpose() * Rj).trace() - 1.0) > cos_min) continue;
+        const Ray ri{origins_[i], Ri.transpose() * cam.ray(obs[i].pixel)};
+        const Ray rj{origins_[j], Rj.transpose() * cam.ray(obs[j].pixel)};
+        const auto c = closestPointsBetweenRays(ri, rj);
+        if (!c || c->distance > max_dist || supportViolation(p_.prior, c->midpoint) > 0.0) continue;
+        candidates_.push_back({c->midpoint, full_.logPosteriorSample(c->midpoint, ns), false});
+        ++ranking;
+        ++found;
+      }
+    }
+    est.ranking_evaluations = ranking;
+    if (candidates_.empty()) return result(Status::no_estimate);
+    // The prior start is always refined; the rest by rank, skipping near-duplicates.
+    std::stable_sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) {
+      if (a.prior != b.prior) return a.prior;
+      return a.score > b.score;
+    });
+    starts_.clear();
+    for (const Candidate& c : candidates_) {
+      if (static_cast<int>(starts_.size()) >= p_.refinements + (x_q ? 1 : 0)) break;
+      bool distinct = true;
+      for (const Candidate& s : starts_) distinct = distinct && (s.x - c.x).norm() >= p_.refinement_separation;
+      if (distinct) starts_.push_back(c);
+    }
+
+    double best = -kInf;
+    TipObjective::Derivatives at_best;
+    for (const Candidate& s : starts_) {
+      Vec3 x = s.x;
+      int evals = 0, iters = 0;
+      TipObjective::Derivatives d;
+      if (!refine(x, evals, iters, d)) {
+        d = full_.derivatives(x);
+        ++evals;
+      }
+      est.evaluations += evals;
+      est.iterations += iters;
+      ++est.starts;
+      const double lp = full_.logLikelihoodBound() - d.cost;
+      if (lp > best) {
+        best = lp;
+        at_best = d;
+        est.x_H = x;
+        est.from_prior = s.prior;
+      }
+    }
+    est.log_posterior = best;
+
+    // Determinacy: the Cramér-Rao bound from the probable detections (§9.1.4).
+    est.inliers = at_best.inliers;
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(at_best.fisher);
+    const double lmin = eig.eigenvalues()[0];
+    est.worst_stddev = lmin > 0.0 ? 1.0 / std::sqrt(lmin) : kInf;
+    if (lmin > 0.0) {
+      est.covariance = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
+    }
+    if (est.inliers < std::max(2, p_.min_inliers)) return result(Status::no_estimate);
+    if (!(est.worst_stddev <= p_.max_stddev)) return result(Status::indeterminate);
+    return result(Status::ok);
+  }
+
+ protected:
+  /// Refines x in place; returns true if `at_x` then holds the derivatives at the refined x.
+  virtual bool refine(Vec3& x, int& evaluations, int& iterations, TipObjective::Derivatives& at_x) = 0;
+
+  vision::PinholeCamera camera_;
+  TipEstimatorParams p_;
+  TipObjective full_;
+
+ private:
+  std::vector<Vec3> origins_;
+  std::vector<Candidate> candidates_, starts_;
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+struct TipEstimator::Impl final : EstimatorCore {
+  using EstimatorCore::EstimatorCore;
+  ceres::TinySolver<LmFunction> solver;
+
+  bool refine(Vec3& x, int& evaluations, int& iterations, TipObjective::Derivatives& at_x) override {
+    Vec3 last_x = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+    LmFunction fn;
+    fn.objective = &full_;
+    fn.evaluations = &evaluations;
+    fn.last = &at_x;
+    fn.last_x = &last_x;
+    solver.options.max_num_iterations = p_.max_iterations;
+    solver.options.function_tolerance = 1e-6;     // nats
+    solver.options.parameter_tolerance = 1e-8;    // relative step (~2 nm at 0.2 m)
+    // Jacobi-scaled gradient g/(1 + √H_ii) ~ √(2 × remaining decrease in nats): 1e-3 is converged.
+    solver.options.gradient_tolerance = 1e-3;
+    Eigen::Vector3d v = x;
+    const auto& summary = solver.Solve(fn, &v);
+    iterations = summary.iterations;
+    x = v;
+    return x == last_x;
+  }
+};
+
+TipEstimator::TipEstimator(const vision::CameraIntrinsics& camera, const TipEstimatorParams& p)
+    : impl_(std::make_unique<Impl>(camera, p)) {}
+TipEstimator::~TipEstimator() = default;
+TipEstimator::TipEstimator(TipEstimator&&) noexcept = default;
+TipEstimator& TipEstimator::operator=(TipEstimator&&) noexcept = default;
+const TipEstimatorParams& TipEstimator::params() const noexcept { return impl_->params(); }
+Stamped<TipEstimate> TipEstimator::estimate(const std::vector<TipObservation>& obs, const std::optional<Vec3>& x_q,
+                                            double stamp) {
+  return impl_->estimate(obs, x_q, stamp);
+}
+
+struct NelderMeadTipEstimator::Impl final : EstimatorCore {
+  Impl(const vision::CameraIntrinsics& camera, const TipEstimatorParams& p)
+      : EstimatorCore(camera, p), opt(nlopt_create(NLOPT_LN_NELDERMEAD, 3)) {
+    if (!opt) throw std::runtime_error("NelderMeadTipEstimator: nlopt_create failed");
+  }
+  ~Impl() override { nlopt_destroy(opt); }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+  nlopt_opt opt;
+
+  bool refine(Vec3& x, int& evaluations, int& iterations, TipObjective::Derivatives&) override {
+    NmContext ctx{&full_, 0};
+    nlopt_set_min_objective(opt, &nmObjective, &ctx);
+    nlopt_set_xtol_abs1(opt, p_.nelder_mead_xtol);
+    nlopt_set_ftol_abs(opt, p_.nelder_mead_ftol);
+    nlopt_set_maxeval(opt, p_.max_evaluations);
+    nlopt_set_initial_step1(opt, p_.nelder_mead_step);
+    double v[3] = {x[0], x[1], x[2]};
+    double f = 0.0;
+    const nlopt_result res = nlopt_optimize(opt, v, &f);
+    if (res > 0 || res == NLOPT_ROUNDOFF_LIMITED) x = Vec3(v[0], v[1], v[2]);
+    evaluations = ctx.evaluations;
+    iterations = ctx.evaluations;
+    return false;
+  }
+};
+
+NelderMeadTipEstimator::NelderMeadTipEstimator(const vision::CameraIntrinsics& camera, const TipEstimatorParams& p)
+    : impl_(std::make_unique<Impl>(camera, p)) {}
+NelderMeadTipEstimator::~NelderMeadTipEstimator() = default;
+NelderMeadTipEstimator::NelderMeadTipEstimator(NelderMeadTipEstimator&&) noexcept = default;
+NelderMeadTipEstimator& NelderMeadTipEstimator::operator=(NelderMeadTipEstimator&&) noexcept = default;
+const TipEstimatorParams& NelderMeadTipEstimator::params() const noexcept { return impl_->params(); }
+Stamped<TipEstimate> NelderMeadTipEstimator::estimate(const std::vector<TipObservation>& obs,
+                                                      const std::optional<Vec3>& x_q, double stamp) {
+  return impl_->estimate(obs, x_q, stamp);
+}
+
+}  // namespace domo::tip

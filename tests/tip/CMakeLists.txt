@@ -1,0 +1,7 @@
+domo_add_test(NAME tip LABEL tip
+  SOURCES
+    tip_likelihood_test.cpp
+    ray_geometry_test.cpp
+    position_prior_test.cpp
+    tip_objective_test.cpp
+  LIBS domo::tip)

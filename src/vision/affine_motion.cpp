@@ -170,27 +170,48 @@ void AffineMotionModel::searchBlocks(const cv::Mat& prev, const cv::Mat& next, c
   std::fill(count.begin(), count.end(), 0);
   for (const EdgePixel& e : canny_.edges()) ++count[(e.v / T) * tiles_x_ + e.u / T];
 
+  auto search = [&](int x0, int x1, int y0, int y1, cv::Point o) {
+    BlockSearchRect r;
+    r.ox = o.x;
+    r.oy = o.y;
+    r.x0 = std::max({x0, b, mn - o.x});
+    r.x1 = std::min({x1, w - b, w - mn - o.x});
+    r.y0 = std::max({y0, b, mn - o.y});
+    r.y1 = std::min({y1, h - b, h - mn - o.y});
+    if (r.x1 > r.x0 && r.y1 > r.y0) denseBlockSearch(prev, next, r, b, order_, best_sad_, best_index_, scratch_);
+  };
+  const bool uniform = std::all_of(tile_offset_.begin(), tile_offset_.end(),
+                                   [&](const cv::Point& o) { return o == tile_offset_[0]; });
+  if (uniform) {
+    // One rectangle around the tiles with edges: the running sums restart only once.
+    int tx0 = tiles_x_, tx1 = -1, ty0 = tiles_y_, ty1 = -1;
+    for (int ty = 0; ty < tiles_y_; ++ty) {
+      for (int tx = 0; tx < tiles_x_; ++tx) {
+        if (count[std::size_t(ty * tiles_x_ + tx)] == 0) continue;
+        tx0 = std::min(tx0, tx);
+        tx1 = std::max(tx1, tx);
+        ty0 = std::min(ty0, ty);
+        ty1 = std::max(ty1, ty);
+      }
+    }
+    if (tx1 >= 0) search(tx0 * T, (tx1 + 1) * T, ty0 * T, (ty1 + 1) * T, tile_offset_[0]);
+    return;
+  }
+  // Otherwise runs of tiles with the same offset, band by band.
   for (int ty = 0; ty < tiles_y_; ++ty) {
     int tx = 0;
     while (tx < tiles_x_) {
       const int i0 = ty * tiles_x_ + tx;
-      if (count[i0] == 0) {
+      if (count[std::size_t(i0)] == 0) {
         ++tx;
         continue;
       }
       int tx1 = tx + 1;  // extend the run while the offset is the same and tiles hold edges
-      while (tx1 < tiles_x_ && count[ty * tiles_x_ + tx1] > 0 && tile_offset_[ty * tiles_x_ + tx1] == tile_offset_[i0]) {
+      while (tx1 < tiles_x_ && count[std::size_t(ty * tiles_x_ + tx1)] > 0 &&
+             tile_offset_[std::size_t(ty * tiles_x_ + tx1)] == tile_offset_[std::size_t(i0)]) {
         ++tx1;
       }
-      const cv::Point o = tile_offset_[i0];
-      BlockSearchRect r;
-      r.ox = o.x;
-      r.oy = o.y;
-      r.x0 = std::max({tx * T, b, mn - o.x});
-      r.x1 = std::min({tx1 * T, w - b, w - mn - o.x});
-      r.y0 = std::max({ty * T, b, mn - o.y});
-      r.y1 = std::min({(ty + 1) * T, h - b, h - mn - o.y});
-      if (r.x1 > r.x0 && r.y1 > r.y0) denseBlockSearch(prev, next, r, b, order_, best_sad_, best_index_, scratch_);
+      search(tx * T, tx1 * T, ty * T, (ty + 1) * T, tile_offset_[std::size_t(i0)]);
       tx = tx1;
     }
   }
@@ -240,7 +261,7 @@ void AffineMotionModel::measureTranslations(const cv::Mat& prev, const cv::Mat& 
     if (std::abs(hxy) > 1e-12 * lmax) {
       ex = lmax - hyy;
       ey = hxy;
-      const double nn = std::hypot(ex, ey);
+      const double nn = std::sqrt(ex * ex + ey * ey);
       ex /= nn;
       ey /= nn;
     } else if (hxx >= hyy) {

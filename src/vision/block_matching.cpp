@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace domo::vision {
 
@@ -18,79 +23,91 @@ std::vector<cv::Point> searchOrder(int radius) {
 
 namespace {
 
-// One row of horizontal block sums: h[j] = Σ_{t=0}^{2B} |a[j + t] − c[j + t]| for j in [0, cols).
-template <int B>
-inline void horizontalSad(const std::uint8_t* __restrict a, const std::uint8_t* __restrict c, int cols,
-                          std::uint16_t* __restrict d, std::uint16_t* __restrict h) {
-  const int n = cols + 2 * B;
+#if defined(__x86_64__) && defined(__GNUC__) && defined(__has_attribute)
+#if __has_attribute(target_clones)
+// The search kernel is compiled for AVX-512BW, AVX2 and baseline x86-64; the loader picks one.
+#define DOMO_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
+#endif
+#ifndef DOMO_SIMD_CLONES
+#define DOMO_SIMD_CLONES
+#endif
+#define DOMO_ALWAYS_INLINE inline __attribute__((always_inline))
+
+// |a[j] − c[j]| for j in [0, n).
+DOMO_ALWAYS_INLINE void absDiff(const std::uint8_t* __restrict a, const std::uint8_t* __restrict c, int n,
+                                std::uint16_t* __restrict d) {
   for (int j = 0; j < n; ++j) {
     const int x = a[j], y = c[j];
     d[j] = static_cast<std::uint16_t>(x > y ? x - y : y - x);
   }
-  for (int j = 0; j < cols; ++j) {
-    std::uint16_t s = d[j];
-    for (int t = 1; t <= 2 * B; ++t) s = static_cast<std::uint16_t>(s + d[j + t]);
-    h[j] = s;
-  }
 }
 
+// For each displacement: the absolute differences of a row, their horizontal block sums (h), and
+// running vertical sums of h over the block's rows (col) give the block SAD of a whole row of pixels;
+// one fused pass per row keeps the best SAD, replaces the oldest h row and slides col down.
 template <int B>
-void denseSearchImpl(const cv::Mat& prev, const cv::Mat& next, const BlockSearchRect& r,
-                     const std::vector<cv::Point>& order, cv::Mat& best_sad, cv::Mat& best_index,
-                     BlockSearchScratch& s) {
+DOMO_ALWAYS_INLINE void denseSearchImpl(const cv::Mat& prev, const cv::Mat& next, const BlockSearchRect& r,
+                                        const std::vector<cv::Point>& order, cv::Mat& best_sad,
+                                        cv::Mat& best_index, BlockSearchScratch& s) {
   constexpr int n = 2 * B + 1;
   const int cols = r.x1 - r.x0;
   const std::size_t cs = static_cast<std::size_t>(cols);
   if (s.diff.size() < cs + 2 * B) s.diff.resize(cs + 2 * B);
   if (s.rows.size() < cs * n) s.rows.resize(cs * n);
-  if (s.spare.size() < cs) s.spare.resize(cs);
   if (s.column_sum.size() < cs) s.column_sum.resize(cs);
   std::uint16_t* ring[n];
   for (int i = 0; i < n; ++i) ring[i] = s.rows.data() + cs * i;
-  std::uint16_t* spare = s.spare.data();
   std::uint16_t* __restrict col = s.column_sum.data();
-  std::uint16_t* diff = s.diff.data();
+  std::uint16_t* __restrict d = s.diff.data();
 
   for (std::size_t k = 0; k < order.size(); ++k) {
     const int dx = r.ox + order[k].x, dy = r.oy + order[k].y;
-    auto hrow = [&](int y, std::uint16_t* h) {
-      horizontalSad<B>(prev.ptr<std::uint8_t>(y) + r.x0 - B, next.ptr<std::uint8_t>(y + dy) + r.x0 - B + dx,
-                       cols, diff, h);
+    auto diffRow = [&](int y) {
+      absDiff(prev.ptr<std::uint8_t>(y) + r.x0 - B, next.ptr<std::uint8_t>(y + dy) + r.x0 - B + dx, cols + 2 * B, d);
     };
-    std::fill(col, col + cols, std::uint16_t{0});
     for (int i = 0; i < n; ++i) {
-      hrow(r.y0 - B + i, ring[i]);
-      const std::uint16_t* __restrict h = ring[i];
-      for (int j = 0; j < cols; ++j) col[j] = static_cast<std::uint16_t>(col[j] + h[j]);
+      diffRow(r.y0 - B + i);
+      std::uint16_t* __restrict h = ring[i];
+      for (int j = 0; j < cols; ++j) {
+        std::uint16_t v = d[j];
+        for (int t = 1; t < n; ++t) v = static_cast<std::uint16_t>(v + d[j + t]);
+        h[j] = v;
+        col[j] = static_cast<std::uint16_t>((i == 0 ? 0 : col[j]) + v);
+      }
     }
     const std::uint16_t kk = static_cast<std::uint16_t>(k);
     for (int y = r.y0; y < r.y1; ++y) {
       std::uint16_t* __restrict bs = best_sad.ptr<std::uint16_t>(y) + r.x0;
       std::uint16_t* __restrict bi = best_index.ptr<std::uint16_t>(y) + r.x0;
-      for (int j = 0; j < cols; ++j) {
-        const std::uint16_t v = col[j], b = bs[j];
-        const bool lt = v < b;
-        bs[j] = lt ? v : b;
-        bi[j] = lt ? kk : bi[j];
-      }
       if (y + 1 < r.y1) {
-        const int slot = (y - r.y0) % n;  // the row y − B leaves the block, y + B + 1 enters
-        hrow(y + B + 1, spare);
-        const std::uint16_t* __restrict hn = spare;
-        const std::uint16_t* __restrict ho = ring[slot];
-        for (int j = 0; j < cols; ++j) col[j] = static_cast<std::uint16_t>(col[j] + hn[j] - ho[j]);
-        std::swap(ring[slot], spare);
+        diffRow(y + B + 1);  // row y + B + 1 enters the block, row y − B leaves it
+        std::uint16_t* __restrict ho = ring[(y - r.y0) % n];
+        for (int j = 0; j < cols; ++j) {
+          const std::uint16_t v = col[j], b = bs[j];
+          const bool lt = v < b;
+          bs[j] = lt ? v : b;
+          bi[j] = lt ? kk : bi[j];
+          std::uint16_t hn = d[j];
+          for (int t = 1; t < n; ++t) hn = static_cast<std::uint16_t>(hn + d[j + t]);
+          col[j] = static_cast<std::uint16_t>(v + hn - ho[j]);
+          ho[j] = hn;
+        }
+      } else {
+        for (int j = 0; j < cols; ++j) {
+          const std::uint16_t v = col[j], b = bs[j];
+          const bool lt = v < b;
+          bs[j] = lt ? v : b;
+          bi[j] = lt ? kk : bi[j];
+        }
       }
     }
   }
 }
 
-}  // namespace
-
-void denseBlockSearch(const cv::Mat& prev, const cv::Mat& next, const BlockSearchRect& rect,
-                      int block_half, const std::vector<cv::Point>& order, cv::Mat& best_sad,
-                      cv::Mat& best_index, BlockSearchScratch& scratch) {
-  if (rect.x1 <= rect.x0 || rect.y1 <= rect.y0 || order.empty()) return;
+DOMO_SIMD_CLONES void denseSearchDispatch(const cv::Mat& prev, const cv::Mat& next, const BlockSearchRect& rect,
+                                          int block_half, const std::vector<cv::Point>& order, cv::Mat& best_sad,
+                                          cv::Mat& best_index, BlockSearchScratch& scratch) {
   switch (block_half) {
     case 1: denseSearchImpl<1>(prev, next, rect, order, best_sad, best_index, scratch); break;
     case 2: denseSearchImpl<2>(prev, next, rect, order, best_sad, best_index, scratch); break;
@@ -101,6 +118,15 @@ void denseBlockSearch(const cv::Mat& prev, const cv::Mat& next, const BlockSearc
     case 7: denseSearchImpl<7>(prev, next, rect, order, best_sad, best_index, scratch); break;
     default: break;
   }
+}
+
+}  // namespace
+
+void denseBlockSearch(const cv::Mat& prev, const cv::Mat& next, const BlockSearchRect& rect,
+                      int block_half, const std::vector<cv::Point>& order, cv::Mat& best_sad,
+                      cv::Mat& best_index, BlockSearchScratch& scratch) {
+  if (rect.x1 <= rect.x0 || rect.y1 <= rect.y0 || order.empty()) return;
+  denseSearchDispatch(prev, next, rect, block_half, order, best_sad, best_index, scratch);
 }
 
 int blockSad(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, int qv, int b) {
@@ -159,13 +185,53 @@ void ssdSurfaceImpl(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, in
   for (int i = 0; i < 9; ++i) out[i] = acc[i];
 }
 
+#if defined(__SSE2__)
+// The 5×5 case with 16-bit lanes: each row of the 7×7 patch of next is shifted by 0, 1, 2 lanes
+// against the block row of prev; squared differences are summed in pairs (pmaddwd).
+void ssdSurface5(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, int qv, std::int32_t out[9]) {
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i mask = _mm_setr_epi16(-1, -1, -1, -1, -1, 0, 0, 0);
+  __m128i a[5];
+  for (int j = 0; j < 5; ++j) {
+    std::uint8_t buf[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    std::memcpy(buf, prev.ptr<std::uint8_t>(pv - 2 + j) + pu - 2, 5);
+    a[j] = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(buf)), zero);
+  }
+  __m128i acc[9];
+  for (__m128i& v : acc) v = zero;
+  for (int j = 0; j < 7; ++j) {
+    std::uint8_t buf[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    std::memcpy(buf, next.ptr<std::uint8_t>(qv - 3 + j) + qu - 3, 7);
+    const __m128i c0 = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(buf)), zero);
+    const __m128i c[3] = {c0, _mm_srli_si128(c0, 2), _mm_srli_si128(c0, 4)};
+    for (int sj = 0; sj < 3; ++sj) {
+      const int aj = j - sj;
+      if (aj < 0 || aj >= 5) continue;
+      for (int si = 0; si < 3; ++si) {
+        const __m128i d = _mm_and_si128(_mm_sub_epi16(a[aj], c[si]), mask);
+        acc[sj * 3 + si] = _mm_add_epi32(acc[sj * 3 + si], _mm_madd_epi16(d, d));
+      }
+    }
+  }
+  for (int i = 0; i < 9; ++i) {
+    alignas(16) std::int32_t t[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(t), acc[i]);
+    out[i] = t[0] + t[1] + t[2] + t[3];
+  }
+}
+#endif
+
 }  // namespace
 
 void blockSsdSurface(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, int qv,
                      int block_half, std::int32_t out[9]) {
   switch (block_half) {
     case 1: ssdSurfaceImpl<1>(prev, next, pu, pv, qu, qv, out); return;
+#if defined(__SSE2__)
+    case 2: ssdSurface5(prev, next, pu, pv, qu, qv, out); return;
+#else
     case 2: ssdSurfaceImpl<2>(prev, next, pu, pv, qu, qv, out); return;
+#endif
     case 3: ssdSurfaceImpl<3>(prev, next, pu, pv, qu, qv, out); return;
     default:
       for (int j = -1; j <= 1; ++j) {

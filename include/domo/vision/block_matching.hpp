@@ -29,7 +29,7 @@ struct BlockSearchRect {
 
 /// Scratch rows for denseBlockSearch(); grows on demand, then is reused.
 struct BlockSearchScratch {
-  std::vector<std::uint16_t> diff, rows, spare, column_sum;
+  std::vector<std::uint16_t> diff, rows, column_sum;
 };
 
 /// Sum of absolute differences over the (2·block_half+1)² blocks of prev at every pixel p of rect

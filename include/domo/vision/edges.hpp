@@ -32,12 +32,23 @@ struct WeightedEdge {
   float weight = 1.0f;  // w_i: motion weight (Mahalanobis distance, px) or 1 on a single image
 };
 
+/// atan2(y, x) in (-π, π] to within 2e-5 rad (a minimax polynomial on [0, 1]); 0 for (0, 0).
+inline float fastAtan2(float y, float x) noexcept {
+  const float ax = std::fabs(x), ay = std::fabs(y);
+  const float mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
+  if (mx == 0.0f) return 0.0f;
+  const float z = mn / mx, z2 = z * z;
+  float a = z * (0.9998660f + z2 * (-0.3302995f + z2 * (0.1801410f + z2 * (-0.0851330f + z2 * 0.0208351f))));
+  if (ay > ax) a = static_cast<float>(M_PI / 2) - a;
+  if (x < 0.0f) a = static_cast<float>(M_PI) - a;
+  return y < 0.0f ? -a : a;
+}
+
 /// θ of §6.2 from a gradient: the edge runs perpendicular to (gx, gy); result in [-π/2, π/2).
 inline float edgeOrientation(float gx, float gy) noexcept {
-  float t = std::atan2(gy, gx) + static_cast<float>(M_PI / 2);  // gradient angle + 90°
-  if (t >= static_cast<float>(M_PI / 2)) t -= static_cast<float>(M_PI);
-  if (t >= static_cast<float>(M_PI / 2)) t -= static_cast<float>(M_PI);
-  if (t < -static_cast<float>(M_PI / 2)) t += static_cast<float>(M_PI);
+  float t = fastAtan2(gy, gx) + static_cast<float>(M_PI / 2);  // gradient angle + 90°
+  while (t >= static_cast<float>(M_PI / 2)) t -= static_cast<float>(M_PI);
+  while (t < -static_cast<float>(M_PI / 2)) t += static_cast<float>(M_PI);
   return t;
 }
 

@@ -73,13 +73,17 @@ class InterestRegions {
   int scaleCount() const noexcept { return params_.scales; }
   double radius(int s) const noexcept { return radius_[std::size_t(s)]; }
   int binLength(int s) const noexcept { return bin_length_[std::size_t(s)]; }
-  /// The smoothed, normalised map m_s of the last call (CV_32FC1, one element per bin).
-  const cv::Mat& map(int s) const noexcept { return smoothed_[std::size_t(s)]; }
+  /// The smoothed, normalised map m_s of the last call over the image's bins (a CV_32FC1 view;
+  /// bin (i, j) is centred at pixel (i, j) · l_s).
+  cv::Mat map(int s) const;
 
  private:
   void prepare(cv::Size size);
   void smooth(int s);
   double sampleMap(int s, double u, double v) const;
+  void collectPeaks(int s);
+  void pruneCandidates();
+  void select();
 
   struct Candidate {
     float response;
@@ -90,12 +94,18 @@ class InterestRegions {
   cv::Size size_{0, 0};
   std::vector<double> radius_;
   std::vector<int> bin_length_;
+  // Maps carry `pad_` bins on every side, so votes up to r_s outside the image and the smoothing
+  // taps need no bounds checks; peaks are taken over the image's bins only.
   std::vector<std::vector<int>> offset_u_, offset_v_;  // [s][o]: vote offsets r_s·n(θ_o), px
-  std::vector<std::vector<int>> bin_u_, bin_v_;        // [s][p]: round(p / l_s)
+  std::vector<std::vector<int>> bin_u_, bin_v_;        // [s][p + margin_]: round(p / l_s) + pad_[s]
+  std::vector<int> pad_, image_bins_u_, image_bins_v_;
+  int margin_ = 0;                                      // pixels outside the image the tables cover
   std::vector<cv::Mat> votes_, smoothed_;
-  cv::Mat tmp_;
+  cv::Mat tmp_, hmax_;
   std::vector<float> kernel_;
   std::vector<Candidate> candidates_;
+  std::size_t keep_ = 0;    // peaks kept while scanning (0: all)
+  float threshold_ = 0.0f;  // a peak must exceed this to be kept
   std::vector<InterestRegion> regions_;
   CannyEdgeDetector canny_;
   std::vector<WeightedEdge> unit_edges_;

@@ -1,6 +1,6 @@
 # The pluggable robot interface, its Slate bridge and the KinematicRobot test double
 # (docs/robot-interface.md). OpenCV is public: camera frames carry cv::Mat.
 domo_add_layer(robot
-  SOURCES robot.cpp kinematic_robot.cpp robot_bridge.cpp
+  SOURCES robot.cpp kinematic_robot.cpp robot_bridge.cpp person_touch_demo.cpp
   DEPENDS domo::slate domo::body domo::actuation
   PUBLIC_LIBS opencv_core)

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -23,6 +24,7 @@ struct Recording {
   std::vector<slate::ModuleId> arm;    // right arm owner after each cycle
   std::vector<slate::ModuleId> head;   // head owner after each cycle
   std::vector<double> pan;             // neck pan after each cycle
+  double max_arm_step = 0.0;           // largest change of a right-arm joint in one cycle, rad
   std::string trace;
 };
 
@@ -33,6 +35,7 @@ struct Demo {
   slate::Process p{clock, slateParams()};
   RobotBridge bridge{p, robot};
   PersonTouchDemo demo;
+  Eigen::Matrix<double, 6, 1> last_arm = Eigen::Matrix<double, 6, 1>::Zero();
 
   explicit Demo(const PersonScript& script = PersonScript{})
       : person(script), demo(PersonTouchDemo::declare(p, bridge, person)) {
@@ -53,6 +56,9 @@ struct Demo {
       r.arm.push_back(bridge.owner(Resource::right_arm));
       r.head.push_back(bridge.owner(Resource::head));
       r.pan.push_back(robot.trueState().angle[static_cast<Eigen::Index>(body::index(body::Joint::neck_pan))]);
+      const auto arm = robot.trueState().angle.segment<6>(static_cast<Eigen::Index>(body::armBegin(body::Side::right)));
+      if (k > 0) r.max_arm_step = std::max(r.max_arm_step, (arm - last_arm).cwiseAbs().maxCoeff());
+      last_arm = arm;
     }
     r.trace = p.drainTrace();
     return r;
@@ -113,6 +119,8 @@ TEST(PersonTouch, ReturnsToPersonSeekWhenThePersonDisappearsThenSucceeds) {
   const auto pitch = static_cast<Eigen::Index>(body::index(body::Joint::right_shoulder_pitch));
   EXPECT_NEAR(d.robot.trueState().angle[pitch], 0.0, 0.03);
   for (Resource res : kResources) EXPECT_EQ(d.bridge.rejected(res), 0u) << name(res);
+  // Handing the arm over never makes it jump: every owner moves it at the reach speed (1 rad/s).
+  EXPECT_LE(r.max_arm_step, 0.01 + 1e-9);
 }
 
 TEST(PersonTouch, WithoutATouchTheSkillFailsAndSearchesAgain) {

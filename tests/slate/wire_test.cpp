@@ -114,11 +114,45 @@ TEST(Wire, ArbitratedWirePublishesOnlyTheOwnersValue) {
   p.runCycles(3);
   EXPECT_EQ(w.value(), 20);
   EXPECT_EQ(w.writtenCycle(), 3);
-  // High releases: Low is granted the wire and its value is published in the same commit.
+  // High releases: Low is granted the wire and its value of this cycle is published in the same
+  // commit.
   hi.release(a);
   p.runCycles(1);
   EXPECT_EQ(a.owner(), lo.id());
   EXPECT_EQ(w.value(), 10);
+  EXPECT_EQ(w.publishedWriter(), lo.id());
+}
+
+TEST(Wire, ANewOwnersStaleValueIsNotPublished) {
+  // Low wrote 10 in cycle 0 (while High owned the wire) and then stopped writing. When High
+  // releases, Low is granted the wire, but its old value is not published: the wire keeps High's
+  // value until Low writes again (cycle 5: 11).
+  SteppedClock clock;
+  Process p(clock);
+  Arbitrator& a = p.arbitrator("Arb");
+  Wire<int>& w = p.wire<int>("x", a, 0);
+  auto& hi = p.add<Open>("High");
+  auto& lo = p.add<Open>("Low");
+  hi.competes(a, 2.0);
+  lo.competes(a, 1.0);
+  Writer<int> hw = hi.writes(w);
+  Writer<int> lw = lo.writes(w);
+  hi.addThread("t", 10, [&p, hw]() mutable {
+    if (p.cycle().index < 2) hw.write(20);
+  });
+  lo.addThread("t", 10, [&p, lw]() mutable {
+    if (p.cycle().index == 0) lw.write(10);
+    if (p.cycle().index == 5) lw.write(11);
+  });
+  p.runCycles(3);
+  EXPECT_EQ(w.value(), 20);
+  hi.release(a);
+  p.runCycles(1);  // cycle 3
+  EXPECT_EQ(a.owner(), lo.id());
+  EXPECT_EQ(w.value(), 20);
+  EXPECT_EQ(w.publishedWriter(), hi.id());
+  p.runCycles(2);  // cycles 4, 5
+  EXPECT_EQ(w.value(), 11);
   EXPECT_EQ(w.publishedWriter(), lo.id());
 }
 

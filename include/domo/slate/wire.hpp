@@ -155,19 +155,20 @@ class Wire final : public WireBase {
       }
       return;
     }
-    // The owner's latest value is published: when it wrote this cycle, or when it has just been
-    // granted the wire and wrote earlier. Until the owner writes, the wire keeps its last value.
+    // §5.2.1: "All data written to a wire by its controlling module will be available to a
+    // reading thread during the next scheduler cycle": the value the owner (as decided at the end of
+    // this cycle) wrote in this cycle is published. Values a module wrote while it was not in
+    // control are never published later (a newly granted arm must not receive a stale command);
+    // until the owner writes, the wire keeps its last value.
     const ModuleId owner = arbitrator_->owner();
     if (owner == kNoModule) return;
     const int slot = slotOf(owner);
     if (slot < 0) return;
     const Slot& s = slots_[static_cast<std::size_t>(slot)];
-    if (s.written_cycle < 0) return;
-    if (owner != published_writer_ || s.written_cycle != published_cycle_) {
-      value_ = s.value;
-      published_cycle_ = s.written_cycle;
-      published_writer_ = owner;
-    }
+    if (s.written_cycle != cycle.index) return;
+    value_ = s.value;
+    published_cycle_ = s.written_cycle;
+    published_writer_ = owner;
   }
 
   T value_;

@@ -10,6 +10,17 @@
 
 namespace domo::vision {
 
+namespace {
+// Fills a matrix row by row (cv::Mat::setTo allocates on every call).
+template <typename T>
+void fill(cv::Mat& m, T value) {
+  for (int y = 0; y < m.rows; ++y) {
+    T* p = m.ptr<T>(y);
+    std::fill(p, p + std::size_t(m.cols) * std::size_t(m.channels()), value);
+  }
+}
+}  // namespace
+
 void AffineMotionParams::validate() const {
   auto bad = [](const std::string& what) { throw std::invalid_argument("AffineMotionParams: " + what); };
   if (!(canny_low >= 0.0) || !(canny_high >= canny_low)) bad("need 0 <= canny_low <= canny_high");
@@ -30,6 +41,7 @@ void AffineMotionParams::validate() const {
   if (top_n < 0) bad("top_n must be >= 0");
   if (!(salient_threshold >= 0.0)) bad("salient_threshold must be >= 0");
   if (!(hand_k > 0.0)) bad("hand_k must be > 0");
+  if (!(lost_weight >= 0.0)) bad("lost_weight must be >= 0");
 }
 
 AffineMotionModel::AffineMotionModel(const AffineMotionParams& params)
@@ -43,12 +55,12 @@ const MotionEstimate& AffineMotionModel::fail(Status s, const char* why) {
   result_.status = s;
   result_.message = why;
   result_.A = identityAffine();
-  result_.matched = result_.inliers = result_.iterations = 0;
+  result_.matched = result_.lost = result_.inliers = result_.iterations = 0;
   result_.residual_px = 0.0;
   for (WeightedEdge& e : result_.edges) e.weight = 0.0f;
   for (EdgeMotion& m : result_.motion) m = EdgeMotion{};
   result_.salient.clear();
-  if (!result_.weight_map.empty()) result_.weight_map.setTo(0.0f);
+  if (!result_.weight_map.empty()) fill(result_.weight_map, 0.0f);
   return result_;
 }
 
@@ -111,12 +123,12 @@ const MotionEstimate& AffineMotionModel::estimate(const cv::Mat& prev, const cv:
     result_.edges[i] = WeightedEdge{float(ep[i].u), float(ep[i].v), edgeOrientation(ep[i].gx, ep[i].gy), 0.0f};
     result_.motion[i] = EdgeMotion{};
   }
-  result_.weight_map.setTo(0.0f);
+  fill(result_.weight_map, 0.0f);
   result_.salient.clear();
   result_.status = Status::no_estimate;
   result_.message = "";
   result_.A = identityAffine();
-  result_.matched = result_.inliers = result_.iterations = 0;
+  result_.matched = result_.lost = result_.inliers = result_.iterations = 0;
   result_.residual_px = 0.0;
   if (ep.empty()) return fail(Status::no_estimate, "no edges in prev");
 
@@ -146,7 +158,7 @@ const MotionEstimate& AffineMotionModel::estimate(const cv::Mat& prev, const cv:
 }
 
 void AffineMotionModel::searchBlocks(const cv::Mat& prev, const cv::Mat& next, const Mat23& P) {
-  best_sad_.setTo(0xFFFF);
+  fill(best_sad_, std::uint16_t{0xFFFF});
   const int T = params_.prediction_tile;
   const int b = params_.block_size / 2;
   const int R = params_.search_window / 2;
@@ -228,7 +240,7 @@ void AffineMotionModel::measureTranslations(const cv::Mat& prev, const cv::Mat& 
   const double cx = 0.5 * (width_ - 1), cy = 0.5 * (height_ - 1);
   const double s = 0.5 * std::max(width_, height_);
   rows_.clear();
-  int matched = 0;
+  int matched = 0, lost = 0;
   const std::vector<EdgePixel>& ep = canny_.edges();
   for (std::size_t i = 0; i < ep.size(); ++i) {
     const int u = ep[i].u, v = ep[i].v;
@@ -277,7 +289,11 @@ void AffineMotionModel::measureTranslations(const cv::Mat& prev, const cv::Mat& 
     const double du = std::clamp(-(iuu * gx + iuv * gy), -1.0, 1.0);
     const double dv = std::clamp(-(iuv * gx + ivv * gy), -1.0, 1.0);
     const double Emin = std::max(0.0, E0 + 0.5 * (gx * du + gy * dv));
-    if (Emin / npix > rms2) continue;  // the block is not in the window (occluded, too fast)
+    if (Emin / npix > rms2) {  // the block is not in the window (occluded, too fast)
+      result_.motion[i].lost = true;
+      ++lost;
+      continue;
+    }
     const double sigma2 = std::max(Emin / npix, floor2);
     if (2.0 * sigma2 / lmax > sig2) continue;  // too little texture to locate the block
     EdgeMotion& em = result_.motion[i];
@@ -304,6 +320,7 @@ void AffineMotionModel::measureTranslations(const cv::Mat& prev, const cv::Mat& 
     ++matched;
   }
   result_.matched = matched;
+  result_.lost = lost;
 }
 
 namespace {
@@ -440,7 +457,9 @@ void AffineMotionModel::weightEdges(const MotionPrediction& prediction) {
     EdgeMotion& em = result_.motion[i];
     WeightedEdge& e = result_.edges[i];
     if (!em.matched) {
-      e.weight = 0.0f;
+      // A lost edge is farther from any prediction than the window can measure.
+      e.weight = em.lost && !hand ? float(params_.lost_weight) : 0.0f;
+      if (e.weight > 0.0f) result_.weight_map.at<float>(int(e.v), int(e.u)) = e.weight;
       continue;
     }
     const FitRow& f = rows_[r++];

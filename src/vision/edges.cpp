@@ -30,10 +30,10 @@ Status CannyEdgeDetector::detect(const cv::Mat& gray) {
   const int w = width_, h = height_;
 
   // 3×3 Sobel on the interior; the border keeps a zero gradient.
-  gx_.row(0).setTo(0);
-  gx_.row(h - 1).setTo(0);
-  gy_.row(0).setTo(0);
-  gy_.row(h - 1).setTo(0);
+  std::fill(gx_.ptr<std::int16_t>(0), gx_.ptr<std::int16_t>(0) + w, std::int16_t{0});
+  std::fill(gx_.ptr<std::int16_t>(h - 1), gx_.ptr<std::int16_t>(h - 1) + w, std::int16_t{0});
+  std::fill(gy_.ptr<std::int16_t>(0), gy_.ptr<std::int16_t>(0) + w, std::int16_t{0});
+  std::fill(gy_.ptr<std::int16_t>(h - 1), gy_.ptr<std::int16_t>(h - 1) + w, std::int16_t{0});
   for (int y = 1; y < h - 1; ++y) {
     const std::uint8_t* __restrict p0 = gray.ptr<std::uint8_t>(y - 1);
     const std::uint8_t* __restrict p1 = gray.ptr<std::uint8_t>(y);

@@ -7,6 +7,17 @@
 
 namespace domo::vision {
 
+namespace {
+// Fills a matrix row by row (cv::Mat::setTo allocates on every call).
+template <typename T>
+void fill(cv::Mat& m, T value) {
+  for (int y = 0; y < m.rows; ++y) {
+    T* p = m.ptr<T>(y);
+    std::fill(p, p + std::size_t(m.cols) * std::size_t(m.channels()), value);
+  }
+}
+}  // namespace
+
 void InterestRegionParams::validate() const {
   auto bad = [](const std::string& what) { throw std::invalid_argument("InterestRegionParams: " + what); };
   if (scales < 1 || scales > 32) bad("scales must be 1 to 32");
@@ -196,7 +207,7 @@ const std::vector<InterestRegion>& InterestRegions::detect(const std::vector<Wei
   if (size != size_) prepare(size);
   const int S = params_.scales, O = params_.orientation_bins;
   const int W = size.width, H = size.height;
-  for (cv::Mat& m : votes_) m.setTo(0.0f);
+  for (cv::Mat& m : votes_) fill(m, 0.0f);
 
   // Voting (Eq. 6.4): two votes per edge and scale, at ±r_s along the normal.
   const float obin = float(O / M_PI);

@@ -1,3 +1,3 @@
 domo_add_test(NAME vision LABEL vision
-  SOURCES affine_motion_test.cpp
+  SOURCES edges_test.cpp block_matching_test.cpp motion_prediction_test.cpp affine_motion_test.cpp
   LIBS domo::vision)

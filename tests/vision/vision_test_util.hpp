@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "domo/vision/affine_motion.hpp"
+#include "domo/vision/synthetic_scene.hpp"
 
 namespace domo::vision::test {
 
@@ -11,6 +12,32 @@ inline cv::Mat dilate(const cv::Mat& mask, int px) {
   cv::Mat out;
   cv::dilate(mask, out, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * px + 1, 2 * px + 1)));
   return out;
+}
+
+/// The prev pixels an object occupies in prev, or will cover in next (the background there is about
+/// to be occluded): mask_prev ∪ mask_next ∘ H, with H the background motion prev → next.
+inline cv::Mat objectRegionInPrev(const cv::Mat& mask_prev, const cv::Mat& mask_next, const Mat3& H, int grow = 2) {
+  cv::Mat Hcv(3, 3, CV_64F), covered;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) Hcv.at<double>(r, c) = H(r, c);
+  }
+  cv::warpPerspective(mask_next, covered, Hcv, mask_prev.size(), cv::INTER_NEAREST | cv::WARP_INVERSE_MAP);
+  return dilate(mask_prev | covered, grow);
+}
+
+/// Mean endpoint distance between an affine map and a homography over the image (grid every 4 px),
+/// optionally only over the central region [w/4, 3w/4) × [h/4, 3h/4).
+inline double endpointErrorToHomography(const Mat23& A, const Mat3& H, int width, int height, bool central = false) {
+  double sum = 0.0;
+  int n = 0;
+  for (int v = central ? height / 4 : 0; v < (central ? 3 * height / 4 : height); v += 4) {
+    for (int u = central ? width / 4 : 0; u < (central ? 3 * width / 4 : width); u += 4) {
+      const Vec3 p = H * Vec3(u, v, 1.0);
+      sum += (applyAffine(A, Vec2(u, v)) - p.head<2>() / p.z()).norm();
+      ++n;
+    }
+  }
+  return sum / n;
 }
 
 struct SaliencyScore {

@@ -16,6 +16,12 @@
 // C_i = 2σ² H⁻¹: the covariance of the least-squares block match. Along an edge H is nearly
 // singular (the aperture problem), so C_i is long along the edge and short across it.
 //
+// Lost edges. An edge whose block is not in its window (matching error above max_match_rms) moved
+// by more than the window allows, or was occluded: it is not used in the fit, and it is given the
+// weight lost_weight (a distance beyond what the window can measure) rather than the distance of a
+// meaningless match. This is what lets the tracked person of Fig. 6-2 stand out when the windows
+// follow the predicted ego-motion. Edges too untextured to locate are not weighted at all.
+//
 // Mahalanobis distance in pixels (step 6). The thesis notes the distance is "in units of image
 // pixels". We scale C_i so that its smallest eigenvalue is 1 px²: M_i = sqrt(rᵀ (C_i / λ_min)⁻¹ r).
 // Across the edge (the direction the match determines) M_i is the pixel distance of the measured
@@ -47,8 +53,9 @@ struct AffineMotionParams {
                                     // constant (pixels); the exact prediction is rounded per tile
   // Step 3: matching-error covariance.
   double noise_floor = 2.0;         // smallest per-pixel matching noise σ, grey levels
-  double max_match_rms = 24.0;      // an edge whose best block differs by more than this RMS
-                                    // (grey levels per pixel) is unmatched (occluded, out of window)
+  double max_match_rms = 20.0;      // an edge whose best block differs by more than this RMS
+                                    // (grey levels per pixel) is lost: it moved out of the window
+                                    // or was occluded
   double max_match_sigma = 1.0;     // an edge whose translation is uncertain by more than this
                                     // across the edge (px, 1σ) is unmatched (no texture)
   double max_anisotropy = 100.0;    // largest ratio of C_i's eigenvalues (along/across the edge)
@@ -61,6 +68,9 @@ struct AffineMotionParams {
   int top_n = 10;                   // the n most salient edges reported (§6.1.1)
   double salient_threshold = 1.5;   // weights at or below this are ignored (px; M_hand units too)
   double hand_k = 3.0;              // k of M_hand = max(0, k − M) (§6.1.2), px
+  double lost_weight = 6.0;         // weight of a lost edge, px: it moves by more than the window
+                                    // allows relative to the prediction, so it is at least this far
+                                    // from A (0 ignores lost edges; with A_hand they get 0)
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -72,13 +82,14 @@ struct EdgeMotion {
   float cov_uu = 0.0f, cov_uv = 0.0f, cov_vv = 0.0f;  // C_i, px²
   float mahalanobis = 0.0f;                  // M_i from A (from A_hand with a hand prediction), px
   bool matched = false;                      // a translation was measured
+  bool lost = false;                         // searched, but the block is not in the window
   bool inlier = false;                       // kept in the final background fit
 };
 
 /// One of the top-n salient edges (§6.1.1).
 struct SalientPoint {
   Vec2 prev_pixel = Vec2::Zero();  // the edge pixel in prev
-  Vec2 pixel = Vec2::Zero();       // where it moved to in next (prev_pixel + t_i)
+  Vec2 pixel = Vec2::Zero();       // where it moved to in next (prev_pixel + t_i; prev_pixel if lost)
   double weight = 0.0;             // its weight (M_i or M_hand), px
 };
 
@@ -88,6 +99,7 @@ struct MotionEstimate {
   Mat23 A = identityAffine();           // background motion prev → next (Eq. 6.1), pixels
   MotionPrediction::Kind prediction = MotionPrediction::Kind::none;
   int matched = 0;                      // edges with a measured translation
+  int lost = 0;                         // edges searched but not found in their window
   int inliers = 0;                      // edges in the final background fit
   int iterations = 0;                   // least-squares fits made
   double residual_px = 0.0;             // RMS Mahalanobis distance (px) of the inliers from A

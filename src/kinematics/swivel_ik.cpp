@@ -120,6 +120,8 @@ SwivelIK::SwivelIK(const body::ArmModel& arm, const SwivelIkParams& params) : ar
   const double hi4 = std::isfinite(upper_[3]) ? upper_[3] : M_PI;
   const double R = std::hypot(ea_, eb_);
   const double psi = std::atan2(eb_, ea_);
+  elbow_amplitude_ = R;
+  elbow_phase_ = psi;
   auto f = [&](double q) { return ea_ * std::cos(q) + eb_ * std::sin(q); };
   double fmax = std::max(f(lo4), f(hi4));
   double fmin = std::min(f(lo4), f(hi4));
@@ -133,7 +135,7 @@ SwivelIK::SwivelIK(const body::ArmModel& arm, const SwivelIkParams& params) : ar
 
   // sign of the zero-posture triangle's normal along the elbow axis, inside the elbow's range
   const double qm = 0.5 * (lo4 + hi4);
-  const double t = a_.cross(axisAngle(w_[3], qm) * b_).dot(w_[3]);
+  const double t = a_.cross(rotateAbout(w_[3], qm, b_)).dot(w_[3]);
   normal_sign_ = t >= 0.0 ? 1.0 : -1.0;
 
   yaw_ref_ = w_[2].unitOrthogonal();
@@ -202,8 +204,8 @@ IkSolution SwivelIK::solveImpl(const Vec3& x, double phi, const Vec2& wrist, con
 
   // 1. Elbow: ‖a + Rot(w4, q4) b‖ = Dr  ⇔  ea cos q4 + eb sin q4 = K.
   const double K = 0.5 * (Dr * Dr - l1_ * l1_ - l2_ * l2_) - ec_;
-  const double R = std::hypot(ea_, eb_);
-  const double psi = std::atan2(eb_, ea_);
+  const double R = elbow_amplitude_;
+  const double psi = elbow_phase_;
   const double half = std::acos(std::clamp(K / R, -1.0, 1.0));
   const double lo4 = lower_[3], hi4 = upper_[3];
   double q4 = 0.0;
@@ -225,7 +227,7 @@ IkSolution SwivelIK::solveImpl(const Vec3& x, double phi, const Vec2& wrist, con
 
   // 2. The elbow on the swivel circle, e(φ) = c + r(cos φ u + sin φ v) (Fig. 4-7). c and r come
   //    from the triangle of the elbow angle actually used, so that e and q4 agree to rounding.
-  const Vec3 w0 = a_ + axisAngle(w_[3], q4) * b_;
+  const Vec3 w0 = a_ + rotateAbout(w_[3], q4, b_);
   SwivelCircle k = swivelCircle(s_, l1_, l2_, out.reached, singular_, down_, side_);
   {
     const double d0 = w0.norm();
@@ -260,10 +262,11 @@ IkSolution SwivelIK::solveImpl(const Vec3& x, double phi, const Vec2& wrist, con
     q[1] = sp.theta2[br];
     if (gimbal) {
       q[0] = reference ? (*reference)[0] : middle_[0];
-      q[1] = rotationAngleAbout(w_[1], w_[2], axisAngle(w_[0], -q[0]) * target_yaw);
+      q[1] = rotationAngleAbout(w_[1], w_[2], rotateAbout(w_[0], -q[0], target_yaw));
     }
-    const Mat3 R3 = axisAngle(w_[1], -q[1]) * axisAngle(w_[0], -q[0]) * Rsh;
-    q[2] = rotationAngleAbout(w_[2], yaw_ref_, R3 * yaw_ref_);
+    // q3 from Rot(w2, −q2) Rot(w1, −q1) Rsh applied to a vector ⊥ the yaw axis
+    const Vec3 r3 = rotateAbout(w_[1], -q[1], rotateAbout(w_[0], -q[0], Rsh * yaw_ref_));
+    q[2] = rotationAngleAbout(w_[2], yaw_ref_, r3);
     q[3] = q4;
     q[4] = wrist[0];
     q[5] = wrist[1];

@@ -17,6 +17,14 @@ inline Mat3 axisAngle(const Vec3& w, double angle) noexcept {
   return Eigen::AngleAxisd(angle, w).toRotationMatrix();
 }
 
+/// Rot(w, θ) v for a unit axis w, from cos θ and sin θ (Rodrigues on a vector).
+inline Vec3 rotateAbout(const Vec3& w, double c, double s, const Vec3& v) noexcept {
+  return c * v + s * w.cross(v) + (1.0 - c) * w.dot(v) * w;
+}
+inline Vec3 rotateAbout(const Vec3& w, double angle, const Vec3& v) noexcept {
+  return rotateAbout(w, std::cos(angle), std::sin(angle), v);
+}
+
 /// Subproblem 1: the angle θ with Rot(w, θ) p = q, for the components of p and q perpendicular to
 /// w. Returns 0 when either component vanishes (θ is then undetermined).
 inline double rotationAngleAbout(const Vec3& w, const Vec3& p, const Vec3& q) noexcept {

@@ -122,6 +122,7 @@ class SwivelIK {
   Vec3 a_hat_ = Vec3::UnitZ();
   double l1_ = 0.0, l2_ = 0.0;
   double ea_ = 0.0, eb_ = 0.0, ec_ = 0.0;  // a·Rot(q)b = ea cos q + eb sin q + ec
+  double elbow_amplitude_ = 0.0, elbow_phase_ = 0.0;  // ea cos q + eb sin q = amplitude cos(q − phase)
   double d_min_ = 0.0, d_max_ = 0.0;
   double normal_sign_ = 1.0;              // sign of (a × w0)·ω_elbow inside the elbow's range
   Vec3 singular_ = Vec3::UnitY();

@@ -9,7 +9,8 @@ set(DOMO_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/domo)
 install(EXPORT domoTargets NAMESPACE domo:: DESTINATION ${DOMO_CMAKE_DIR})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/domoConfig.cmake.in
   ${PROJECT_BINARY_DIR}/domoConfig.cmake
-  INSTALL_DESTINATION ${DOMO_CMAKE_DIR})
+  INSTALL_DESTINATION ${DOMO_CMAKE_DIR}
+  PATH_VARS CMAKE_INSTALL_DATADIR)  # gives domo_DATA_DIR in domoConfig.cmake
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/domoConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/domoConfig.cmake ${PROJECT_BINARY_DIR}/domoConfigVersion.cmake

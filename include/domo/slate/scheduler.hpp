@@ -111,12 +111,12 @@ class Scheduler {
 
 template <typename OnFault>
 void Scheduler::runDue(const CycleInfo& cycle, const Clock& clock, bool profile, OnFault&& on_fault) noexcept {
-  std::int64_t t = cycle.started_ns;
+  // With profiling, one clock read per object: the end of one update is the start of the next.
+  std::int64_t t = profile ? clock.nowNs() : cycle.started_ns;
   for (std::size_t i = 0; i < entries_.size(); ++i) {
     Entry& e = entries_[i];
     e.ran_this_cycle = false;
     if (e.due > cycle.index) continue;
-    if (profile) t = clock.nowNs();
     recordStart(e, cycle, t);
     try {
       e.object->update(cycle);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
@@ -268,6 +269,10 @@ CircleScene makeCircleScene(cv::Size size, const std::vector<double>& radii, int
   }
   CircleScene scene;
   for (double r : radii) {
+    if (!(r > 0.0) || 2 * (r + 3) >= size.width || 2 * (r + 3) >= size.height) {
+      throw std::invalid_argument("makeCircleScene: a circle of radius " + std::to_string(r) + " px does not fit in " +
+                                  std::to_string(size.width) + "x" + std::to_string(size.height));
+    }
     Circle c;
     c.radius = r;
     bool placed = false;

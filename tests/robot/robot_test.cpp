@@ -228,6 +228,44 @@ TEST(RobotBridge, OnlyTheOwnerCommandsAnArm) {
   EXPECT_EQ(robot.commandCounts()[body::index(Joint::right_shoulder_pitch)], 0u);
 }
 
+// A parameterised module instantiated once per arm (thesis §5.2.1: "multiple module instances
+// acting on different robot limbs").
+class RetractArm : public slate::Module {
+ public:
+  RetractArm(slate::Process& p, RobotBridge& bridge, Side side)
+      : Module(p, "RetractArm." + std::string(body::sideName(side))), out_(bridge.claimArm(*this, side, 1.0)) {
+    const double angle = side == Side::right ? -0.3 : 0.3;
+    addThread("hold", 20, [this, angle] {
+      ArmCommand a;
+      for (auto& j : a.joints) j = angleCmd(angle);
+      out_.write(a);
+    });
+  }
+
+ private:
+  slate::Writer<ArmCommand> out_;
+};
+
+TEST(RobotBridge, OneModuleClassPerLimb) {
+  SteppedClock clock;
+  KinematicRobot robot;
+  clock.attach(robot);
+  slate::Process p(clock);
+  RobotBridge bridge(p, robot);
+  auto& right = p.add<RetractArm>(bridge, Side::right);
+  auto& left = p.add<RetractArm>(bridge, Side::left);
+  p.runCycles(4);
+  EXPECT_EQ(bridge.owner(Resource::right_arm), right.id());
+  EXPECT_EQ(bridge.owner(Resource::left_arm), left.id());
+  for (std::size_t k = 0; k < body::kArmDof; ++k) {
+    EXPECT_EQ(robot.trueState().angle[static_cast<Eigen::Index>(body::armBegin(Side::right) + k)], -0.3);
+    EXPECT_EQ(robot.trueState().angle[static_cast<Eigen::Index>(body::armBegin(Side::left) + k)], 0.3);
+  }
+  EXPECT_NE(p.wiring().find("module RetractArm.left\n  thread hold every 20 ms\n  writes LeftArmCommand"),
+            std::string::npos)
+      << p.wiring();
+}
+
 class Speaker : public slate::Module {
  public:
   Speaker(slate::Process& p, RobotBridge& bridge) : Module(p, "Speaker"), out_(bridge.claimVoice(*this, 1.0)) {

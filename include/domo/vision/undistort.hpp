@@ -25,8 +25,8 @@ Vec2 undistortPixel(const Vec2& raw_pixel, const CameraIntrinsics& cam);
 Vec2 distortPixel(const Vec2& ideal_pixel, const CameraIntrinsics& cam);
 
 /// Undistortion for a stream of frames: the remapping tables are computed once at construction
-/// (cv::initUndistortRectifyMap), so apply() costs one cv::remap and, with dst already of the right
-/// size and type, allocates nothing.
+/// (cv::initUndistortRectifyMap), so apply() costs one cv::remap into dst (reused when it already
+/// has the right size and type; cv::remap itself makes a couple of small allocations per call).
 class Undistorter {
  public:
   explicit Undistorter(const CameraIntrinsics& cam);

@@ -37,6 +37,7 @@ void TipEstimatorParams::validate() const {
   if (refinements < 1) fail("refinements must be >= 1");
   if (!(refinement_separation >= 0.0)) fail("refinement_separation must be >= 0");
   if (max_iterations < 1) fail("max_iterations must be >= 1");
+  if (!(max_step > 0.0)) fail("max_step must be > 0");
   if (max_evaluations < 1) fail("max_evaluations must be >= 1");
   if (!(nelder_mead_step > 0.0)) fail("nelder_mead_step must be > 0");
   if (!(nelder_mead_xtol > 0.0)) fail("nelder_mead_xtol must be > 0");
@@ -220,6 +221,26 @@ double TipObjective::logPosteriorSample(const Vec3& x, int count) const noexcept
   return bound - c - D.priorCost(x);
 }
 
+double TipObjective::rankingCost(const Vec3& x, int count) const noexcept {
+  const Data& D = *d_;
+  const int m = count >= D.n || count < 1 ? D.n : count;
+  const double inv = 1.0 / (2.0 * D.sigma2);
+  double c = 0.0;
+  for (int k = 0; k < m; ++k) {
+    const int i = static_cast<int>(static_cast<long>(k) * D.n / m);
+    double X, Y, Z;
+    D.project(i, x, X, Y, Z);
+    if (!(Z > kMinDepth)) {
+      c += D.h_far[i];
+      continue;
+    }
+    const double iz = D.f / Z;
+    const double ex = X * iz - D.d[2 * i], ey = Y * iz - D.d[2 * i + 1];
+    c += std::min((ex * ex + ey * ey) * inv, D.h_far[i]);
+  }
+  return c;
+}
+
 double TipObjective::logLikelihoodBound() const noexcept { return d_->sum_log_max; }
 
 int TipObjective::residualCount() const noexcept {
@@ -363,7 +384,7 @@ TipObjective::Derivatives TipObjective::derivatives(const Vec3& x) const noexcep
     const double* k = cache + 8 * i;
     out.cost += k[5];
     const double w = k[6];
-    if (k[7] == 0.0 || w <= 0.0) continue;
+    if (k[7] == 0.0 || w < 1e-12) continue;  // detections this improbable add nothing measurable
     if (w > 0.5) ++out.inliers;
     // h(e) with ∂h/∂e = (w/σ²) e and ∂²h/∂e² = (w/σ²) I − (w(1 − w)/σ⁴) e eᵀ (h'' = −w(1 − w) in u).
     const double xn = k[0], yn = k[1], fz = D.f * k[2], ex = k[3], ey = k[4];
@@ -398,11 +419,14 @@ TipObjective::Derivatives TipObjective::derivatives(const Vec3& x) const noexcep
   out.fisher << F[0], F[1], F[2], F[1], F[3], F[4], F[2], F[4], F[5];
   // Prior: ½ Σ (depth/s)², with its Gauss-Newton Hessian.
   const double s = D.prior.softness;
+  out.scoring = out.fisher;
   auto addPrior = [&](double depth, const Vec3& grad_depth) {
     if (!(depth > 0.0)) return;
     out.cost += 0.5 * (depth / s) * (depth / s);
     out.gradient += (depth / (s * s)) * grad_depth;
-    out.hessian += (grad_depth * grad_depth.transpose()) / (s * s);
+    const Mat3 gn = (grad_depth * grad_depth.transpose()) / (s * s);
+    out.hessian += gn;
+    out.scoring += gn;
   };
   const double norm = x.norm();
   if (norm > 0.0) addPrior(norm - D.prior.max_distance, x / norm);
@@ -448,44 +472,54 @@ namespace {
 
 struct Candidate {
   Vec3 x;
-  double score;   // Eq. 9.5 on the ranking subset
+  double score;   // −rankingCost on the sample (higher is better)
   bool prior;
 };
 
 // ceres::TinySolver adaptor. TinySolver uses only ½‖r‖², Jᵀr and JᵀJ, so the functor hands it a
 // 4-row system with the same three quantities instead of the 2n rows of the square-root form:
 //   J = Λ^{1/2} Vᵀ (3 rows) and a zero row, r = [Λ^{−1/2} Vᵀ g; √(2c − ‖Λ^{−1/2} Vᵀ g‖²)],
-// with V Λ Vᵀ the analytic Hessian of the cost c (eigenvalues made positive), g its gradient. The
-// Levenberg-Marquardt steps are then damped Newton steps on the exact objective, and accepted or
-// rejected on its exact value.
+// with V Λ Vᵀ the analytic Hessian of the cost c (or, where that is not positive definite, the
+// Fisher-scoring matrix), g its gradient. The Levenberg-Marquardt steps are then damped Newton
+// steps on the exact objective, accepted or rejected on its exact value.
 struct LmFunction {
   using Scalar = double;
   enum { NUM_RESIDUALS = 4, NUM_PARAMETERS = 3 };
   const TipObjective* objective = nullptr;
-  int* evaluations = nullptr;
-  TipObjective::Derivatives* last = nullptr;  // derivatives of the latest Jacobian call
-  Vec3* last_x = nullptr;
+  int* evaluations = nullptr;                 // evaluations of Eq. 9.5 over all detections
+  TipObjective::Derivatives* last = nullptr;  // derivatives of the latest Jacobian call ...
+  Vec3* last_derivatives_x = nullptr;         // ... and where they were taken
+  Vec3* last_x = nullptr;                     // the latest x evaluated (residuals or Jacobian)
+  double max_step = 0.02;                     // m, longest undamped step
   bool operator()(const double* x, double* r, double* J) const {
     const Vec3 v(x[0], x[1], x[2]);
+    if (!(v == *last_x)) ++*evaluations;  // a Jacobian call right after cost() at x reuses it
+    *last_x = v;
     if (!J) {
-      ++*evaluations;
       r[0] = r[1] = r[2] = 0.0;
       r[3] = std::sqrt(2.0 * std::max(0.0, objective->cost(v)));
       return true;
     }
-    if (!(v == *last_x)) ++*evaluations;  // counted unless it follows the cost() at this x
-    const TipObjective::Derivatives d = objective->derivatives(v);  // reuses a cost() at the same x
+    const TipObjective::Derivatives d = objective->derivatives(v);
     *last = d;
-    *last_x = v;
+    *last_derivatives_x = v;
+    // Newton where the objective is convex; Fisher scoring (always positive semi-definite) where
+    // it is not, e.g. from a start point among the concave tails of the mixture.
     Eigen::SelfAdjointEigenSolver<Mat3> eig;
     eig.computeDirect(d.hessian);
+    if (!(eig.eigenvalues()[0] > 0.0)) eig.computeDirect(d.scoring);
     Vec3 lambda = eig.eigenvalues().cwiseAbs();
     const double floor = 1e-4 * std::max(lambda.maxCoeff(), 1e-12);
     lambda = lambda.cwiseMax(floor);
-    Vec3 rc = (eig.eigenvectors().transpose() * d.gradient).cwiseQuotient(lambda.cwiseSqrt());
+    const Vec3 gv = eig.eigenvectors().transpose() * d.gradient;
+    Vec3 rc = gv.cwiseQuotient(lambda.cwiseSqrt());
     const double two_c = 2.0 * std::max(0.0, d.cost);
-    double scale = 1.0;  // keeps the Newton model's decrease ½ gᵀH⁻¹g within the cost itself
-    if (rc.squaredNorm() > two_c && two_c > 0.0) scale = rc.squaredNorm() / two_c;
+    // Scaling the model up shortens the undamped step: to at most max_step (a trust region in
+    // metres: the mixture is far from quadratic beyond a few σ_t), and so that the model's decrease
+    // ½ gᵀH⁻¹g stays within the cost itself (the fourth residual must be real).
+    const double step = gv.cwiseQuotient(lambda).norm();
+    double scale = std::max(1.0, step / max_step);
+    if (rc.squaredNorm() > scale * two_c && two_c > 0.0) scale = rc.squaredNorm() / two_c;
     rc /= std::sqrt(scale);
     const Mat3 Jc = (lambda * scale).cwiseSqrt().asDiagonal() * eig.eigenvectors().transpose();
     for (int k = 0; k < 3; ++k) r[k] = rc[k];
@@ -520,30 +554,15 @@ class EstimatorCore {
   Stamped<TipEstimate> estimate(const std::vector<TipObservation>& obs, const std::optional<Vec3>& x_q,
                                 double stamp) {
     TipEstimate est;
-    const int n = static_cast<int>(obs.size());
-    est.detections = n;
-    auto result = [&](Status s) { return Stamped<TipEstimate>{stamp, s, est}; };
-    for (const TipObservation& o : obs) {
-      if (!o.finite()) return result(Status::invalid_input);
-    }
-    if (x_q && !x_q->allFinite()) return result(Status::invalid_input);
-    if (n < 2) return result(Status::no_estimate);
-
-    // At least two distinct views: the focal point, seen from {H}, must move (§9.1.4).
-    origins_.resize(n);
-    double baseline = 0.0;
-    for (int i = 0; i < n; ++i) {
-      origins_[i] = -(obs[i].T_C_H.linear().transpose() * obs[i].T_C_H.translation());
-      baseline = std::max(baseline, (origins_[i] - origins_[0]).norm());
-    }
-    if (baseline < p_.min_baseline) return result(Status::indeterminate);
-
-    full_.setObservations(obs);
+    if (x_q && !x_q->allFinite()) return {stamp, Status::invalid_input, est};
+    const Status prepared = prepare(obs, est);
+    if (prepared != Status::ok) return {stamp, prepared, est};
+    const int n = est.detections;
     const int ns = p_.seed_score_detections;
 
-    // Start points: x_q (§9.5.2), then ray pairs (§9.4.1) ranked by Eq. 9.5 on a sample.
+    // Start points: x_q (§9.5.2), then ray pairs (§9.4.1) ranked by the MSAC score on a sample.
     candidates_.clear();
-    if (x_q) candidates_.push_back({*x_q, full_.logPosteriorSample(*x_q, ns), true});
+    if (x_q) candidates_.push_back({*x_q, -full_.rankingCost(*x_q, ns), true});
     int ranking = x_q ? 1 : 0;
     Rng rng(p_.seed);
     const vision::PinholeCamera& cam = camera_;
@@ -558,18 +577,18 @@ class EstimatorCore {
         if (i == j) continue;
         const Mat3& Ri = obs[i].T_C_H.linear();
         const Mat3& Rj = obs[j].T_C_H.linear();
-        if (0.5 * ((Ri.transpose() * Rj).trace() - 1.0) > cos_min) continue;
+        if (0.5 * (Ri.cwiseProduct(Rj).sum() - 1.0) > cos_min) continue;  // cos of the relative rotation
         const Ray ri{origins_[i], Ri.transpose() * cam.ray(obs[i].pixel)};
         const Ray rj{origins_[j], Rj.transpose() * cam.ray(obs[j].pixel)};
         const auto c = closestPointsBetweenRays(ri, rj);
         if (!c || c->distance > max_dist || supportViolation(p_.prior, c->midpoint) > 0.0) continue;
-        candidates_.push_back({c->midpoint, full_.logPosteriorSample(c->midpoint, ns), false});
+        candidates_.push_back({c->midpoint, -full_.rankingCost(c->midpoint, ns), false});
         ++ranking;
         ++found;
       }
     }
     est.ranking_evaluations = ranking;
-    if (candidates_.empty()) return result(Status::no_estimate);
+    if (candidates_.empty()) return {stamp, Status::no_estimate, est};
     // The prior start is always refined; the rest by rank, skipping near-duplicates.
     std::stable_sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) {
       if (a.prior != b.prior) return a.prior;
@@ -582,41 +601,29 @@ class EstimatorCore {
       for (const Candidate& s : starts_) distinct = distinct && (s.x - c.x).norm() >= p_.refinement_separation;
       if (distinct) starts_.push_back(c);
     }
-
     double best = -kInf;
     TipObjective::Derivatives at_best;
     for (const Candidate& s : starts_) {
-      Vec3 x = s.x;
-      int evals = 0, iters = 0;
-      TipObjective::Derivatives d;
-      if (!refine(x, evals, iters, d)) {
-        d = full_.derivatives(x);
-        ++evals;
-      }
-      est.evaluations += evals;
-      est.iterations += iters;
-      ++est.starts;
+      const TipObjective::Derivatives d = refineAndMeasure(s.x, est);
       const double lp = full_.logLikelihoodBound() - d.cost;
       if (lp > best) {
         best = lp;
         at_best = d;
-        est.x_H = x;
+        est.x_H = refined_;
         est.from_prior = s.prior;
       }
     }
-    est.log_posterior = best;
+    return {stamp, finish(est, best, at_best), est};
+  }
 
-    // Determinacy: the Cramér-Rao bound from the probable detections (§9.1.4).
-    est.inliers = at_best.inliers;
-    const Eigen::SelfAdjointEigenSolver<Mat3> eig(at_best.fisher);
-    const double lmin = eig.eigenvalues()[0];
-    est.worst_stddev = lmin > 0.0 ? 1.0 / std::sqrt(lmin) : kInf;
-    if (lmin > 0.0) {
-      est.covariance = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
-    }
-    if (est.inliers < std::max(2, p_.min_inliers)) return result(Status::no_estimate);
-    if (!(est.worst_stddev <= p_.max_stddev)) return result(Status::indeterminate);
-    return result(Status::ok);
+  Stamped<TipEstimate> refineFrom(const std::vector<TipObservation>& obs, const Vec3& x0, double stamp) {
+    TipEstimate est;
+    if (!x0.allFinite()) return {stamp, Status::invalid_input, est};
+    const Status prepared = prepare(obs, est);
+    if (prepared != Status::ok) return {stamp, prepared, est};
+    const TipObjective::Derivatives d = refineAndMeasure(x0, est);
+    est.x_H = refined_;
+    return {stamp, finish(est, full_.logLikelihoodBound() - d.cost, d), est};
   }
 
  protected:
@@ -628,6 +635,57 @@ class EstimatorCore {
   TipObjective full_;
 
  private:
+  // Validates the input, loads the objective and checks for two distinct views (§9.1.4).
+  Status prepare(const std::vector<TipObservation>& obs, TipEstimate& est) {
+    const int n = static_cast<int>(obs.size());
+    est.detections = n;
+    try {
+      full_.setObservations(obs);  // validates every detection and pose
+    } catch (const std::invalid_argument&) {
+      return Status::invalid_input;
+    }
+    if (n < 2) return Status::no_estimate;
+    // The focal point, seen from {H}, must move between views.
+    origins_.resize(n);
+    double baseline = 0.0;
+    for (int i = 0; i < n; ++i) {
+      origins_[i] = -(obs[i].T_C_H.linear().transpose() * obs[i].T_C_H.translation());
+      baseline = std::max(baseline, (origins_[i] - origins_[0]).norm());
+    }
+    return baseline < p_.min_baseline ? Status::indeterminate : Status::ok;
+  }
+
+  // Refines from x0 into refined_ and returns the derivatives there.
+  TipObjective::Derivatives refineAndMeasure(const Vec3& x0, TipEstimate& est) {
+    refined_ = x0;
+    int evals = 0, iters = 0;
+    TipObjective::Derivatives d;
+    if (!refine(refined_, evals, iters, d)) {
+      d = full_.derivatives(refined_);
+      ++evals;
+    }
+    est.evaluations += evals;
+    est.iterations += iters;
+    ++est.starts;
+    return d;
+  }
+
+  // Determinacy from the Cramér-Rao bound of the probable detections (§9.1.4).
+  Status finish(TipEstimate& est, double log_posterior, const TipObjective::Derivatives& d) const {
+    est.log_posterior = log_posterior;
+    est.inliers = d.inliers;
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(d.fisher);
+    const double lmin = eig.eigenvalues()[0];
+    est.worst_stddev = lmin > 0.0 ? 1.0 / std::sqrt(lmin) : kInf;
+    if (lmin > 0.0) {
+      est.covariance = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
+    }
+    if (est.inliers < std::max(2, p_.min_inliers)) return Status::no_estimate;
+    if (!(est.worst_stddev <= p_.max_stddev)) return Status::indeterminate;
+    return Status::ok;
+  }
+
+  Vec3 refined_ = Vec3::Zero();
   std::vector<Vec3> origins_;
   std::vector<Candidate> candidates_, starts_;
 };
@@ -641,12 +699,15 @@ struct TipEstimator::Impl final : EstimatorCore {
   ceres::TinySolver<LmFunction> solver;
 
   bool refine(Vec3& x, int& evaluations, int& iterations, TipObjective::Derivatives& at_x) override {
-    Vec3 last_x = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+    const Vec3 nan = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+    Vec3 last_x = nan, derivatives_x = nan;
     LmFunction fn;
     fn.objective = &full_;
     fn.evaluations = &evaluations;
     fn.last = &at_x;
+    fn.last_derivatives_x = &derivatives_x;
     fn.last_x = &last_x;
+    fn.max_step = p_.max_step;
     solver.options.max_num_iterations = p_.max_iterations;
     solver.options.function_tolerance = 1e-6;     // nats
     solver.options.parameter_tolerance = 1e-8;    // relative step (~2 nm at 0.2 m)
@@ -656,7 +717,7 @@ struct TipEstimator::Impl final : EstimatorCore {
     const auto& summary = solver.Solve(fn, &v);
     iterations = summary.iterations;
     x = v;
-    return x == last_x;
+    return x == derivatives_x;
   }
 };
 
@@ -669,6 +730,9 @@ const TipEstimatorParams& TipEstimator::params() const noexcept { return impl_->
 Stamped<TipEstimate> TipEstimator::estimate(const std::vector<TipObservation>& obs, const std::optional<Vec3>& x_q,
                                             double stamp) {
   return impl_->estimate(obs, x_q, stamp);
+}
+Stamped<TipEstimate> TipEstimator::refineFrom(const std::vector<TipObservation>& obs, const Vec3& x0, double stamp) {
+  return impl_->refineFrom(obs, x0, stamp);
 }
 
 struct NelderMeadTipEstimator::Impl final : EstimatorCore {
@@ -707,6 +771,10 @@ const TipEstimatorParams& NelderMeadTipEstimator::params() const noexcept { retu
 Stamped<TipEstimate> NelderMeadTipEstimator::estimate(const std::vector<TipObservation>& obs,
                                                       const std::optional<Vec3>& x_q, double stamp) {
   return impl_->estimate(obs, x_q, stamp);
+}
+Stamped<TipEstimate> NelderMeadTipEstimator::refineFrom(const std::vector<TipObservation>& obs, const Vec3& x0,
+                                                        double stamp) {
+  return impl_->refineFrom(obs, x0, stamp);
 }
 
 }  // namespace domo::tip

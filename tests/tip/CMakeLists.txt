@@ -4,4 +4,5 @@ domo_add_test(NAME tip LABEL tip
     ray_geometry_test.cpp
     position_prior_test.cpp
     tip_objective_test.cpp
+    tip_estimator_test.cpp
   LIBS domo::tip)

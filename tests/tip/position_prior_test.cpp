@@ -7,7 +7,8 @@ namespace domo::tip {
 namespace {
 
 TEST(PositionPrior, UniformWithinHalfAMetreOfTheHand) {
-  const PositionPriorParams p;  // 0.5 m, softness 1 mm
+  PositionPriorParams p;  // 0.5 m
+  p.softness = 1e-3;
   EXPECT_EQ(logPositionPrior(p, Vec3(0.1, 0.2, 0.3)), 0.0);
   EXPECT_EQ(logPositionPrior(p, Vec3(0.0, 0.4999, 0.0)), 0.0);
   // 2 mm beyond: −½ (2/1)² = −2; 1 cm beyond: −50.
@@ -17,6 +18,7 @@ TEST(PositionPrior, UniformWithinHalfAMetreOfTheHand) {
 
 TEST(PositionPrior, ApproximatelyZeroInsideTheBody) {
   PositionPriorParams p;
+  p.softness = 1e-3;
   p.body.push_back({Vec3(0, 0, 0), Vec3(0.1, 0, 0), 0.04});  // a palm capsule along x
   EXPECT_EQ(logPositionPrior(p, Vec3(0.05, 0.05, 0.0)), 0.0);         // 1 cm outside
   EXPECT_NEAR(supportViolation(p, Vec3(0.05, 0.03, 0.0)), 0.01, 1e-12);  // 1 cm deep

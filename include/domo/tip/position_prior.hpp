@@ -23,7 +23,7 @@ struct BodyCapsule {
 
 struct PositionPriorParams {
   double max_distance = 0.5;      // m, p(x_t) ≈ 0 farther than this from the hand's centre (§9.1.3)
-  double softness = 1e-3;         // m, width of the fall-off: log p = −½ (depth / softness)² outside
+  double softness = 1e-4;         // m, width of the fall-off: log p = −½ (depth / softness)² outside
   std::vector<BodyCapsule> body;  // the robot's body in {H}; empty by default — the caller adds the
                                   // hand's own volume from its body model
 

@@ -8,7 +8,8 @@
 //   1. reject non-finite input (invalid_input) and data with fewer than two distinct views — the
 //      camera focal point, seen from {H}, must move by at least min_baseline (indeterminate);
 //   2. start points: the task prior x_q when one is given (§9.5.2), plus candidates triangulated from
-//      sampled pairs of detection rays (§9.4.1) and ranked by Eq. 9.5 on a subset of the detections;
+//      sampled pairs of detection rays (§9.4.1), ranked on a sample of the detections by a
+//      truncated-quadratic (MSAC) approximation of Eq. 9.5;
 //   3. refine x_q and the best `refinements` triangulated start points on all detections and keep
 //      the most probable;
 //   4. report indeterminate when the tip is not determined by the data (§9.1.4: e.g. rotations only
@@ -36,11 +37,11 @@ struct TipEstimatorParams {
   PositionPriorParams prior;        // Eq. 9.5 prior p(x_t): ≤ 0.5 m from the hand, outside the body
 
   // Start points (ours; documented in docs/tip.md).
-  int seed_pairs = 16;                    // candidate tips triangulated from pairs of detection rays
+  int seed_pairs = 24;                    // candidate tips triangulated from pairs of detection rays
   int seed_attempts = 256;                // pairs drawn at most to find seed_pairs valid candidates
   double seed_min_rotation = 0.2618;      // rad, min hand rotation between the two views of a pair (15°, as §9.4.2)
   double seed_max_ray_distance = 0.02;    // m, max distance between the two rays of a pair
-  int seed_score_detections = 32;         // detections (evenly spaced) used to rank the candidates
+  int seed_score_detections = 60;         // detections (evenly spaced) used to rank the candidates
   int refinements = 1;                    // best distinct triangulated candidates refined on all
                                           // detections (x_q, when given, is refined in addition)
   double refinement_separation = 0.01;    // m, candidates closer than this count as one
@@ -48,6 +49,7 @@ struct TipEstimatorParams {
 
   // Refinement.
   int max_iterations = 100;               // Levenberg-Marquardt iterations per start
+  double max_step = 0.02;                 // m, longest Newton step Levenberg-Marquardt tries
   int max_evaluations = 2000;             // Nelder-Mead objective evaluations per start
   double nelder_mead_step = 0.01;         // m, initial simplex size of Nelder-Mead
   double nelder_mead_xtol = 1e-4;         // m, Nelder-Mead stops when a step moves x less than this (SciPy's xtol)
@@ -73,7 +75,7 @@ struct TipEstimate {
   int inliers = 0;                    // detections with tip probability > 0.5 at x̂_t
   int starts = 0;                     // start points refined
   int evaluations = 0;                // Eq. 9.5 evaluations on all detections (refinement)
-  int ranking_evaluations = 0;        // Eq. 9.5 evaluations on the ranking subset (start points)
+  int ranking_evaluations = 0;        // start points scored (rankingCost on the sample)
   int iterations = 0;                 // optimiser iterations summed over the starts
   bool from_prior = false;            // the winning start was the task prior x_q
 };
@@ -94,8 +96,12 @@ class TipObjective {
 
   /// log p(x) + Σ_i log p(d_i | x, c_i) (Eq. 9.5).
   double logPosterior(const Vec3& x_H) const noexcept;
-  /// Eq. 9.5 over `count` evenly spaced detections only (a cheap score to rank start points).
+  /// Eq. 9.5 over `count` evenly spaced detections only.
   double logPosteriorSample(const Vec3& x_H, int count) const noexcept;
+  /// The score that ranks start points: over `count` evenly spaced detections, the sum of the
+  /// truncated quadratic min(u_i, h_far,i) (u_i = ‖T_c(x) − d_i‖²/2σ_t², h_far,i the cost of a
+  /// false detection) — the MSAC approximation of −Eq. 9.5 without its exp and log. Lower is better.
+  double rankingCost(const Vec3& x_H, int count) const noexcept;
   /// Σ_i log max_d p(d | x, c_i): logPosterior(x) = this − cost(x).
   double logLikelihoodBound() const noexcept;
 
@@ -114,6 +120,8 @@ class TipObjective {
     Vec3 gradient = Vec3::Zero();
     Mat3 hessian = Mat3::Zero();
     Mat3 fisher = Mat3::Zero();   // Σ_i w_i E_iᵀE_i / σ_t² (see fisherInformation)
+    Mat3 scoring = Mat3::Zero();  // fisher + the prior's Gauss-Newton term: a positive
+                                  // semi-definite model of the Hessian (Fisher scoring)
     int inliers = 0;              // detections with tip probability w_i > 0.5
   };
   Derivatives derivatives(const Vec3& x_H) const noexcept;
@@ -144,6 +152,11 @@ class TipEstimator {
   Stamped<TipEstimate> estimate(const std::vector<TipObservation>& observations,
                                 const std::optional<Vec3>& x_q = std::nullopt, double stamp = 0.0);
 
+  /// Only the local refinement of Eq. 9.5 from x0 (no start-point search), with the same checks and
+  /// status as estimate(): for a warm start, e.g. the previous x̂_t after a few new detections.
+  Stamped<TipEstimate> refineFrom(const std::vector<TipObservation>& observations, const Vec3& x0,
+                                  double stamp = 0.0);
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
@@ -163,6 +176,9 @@ class NelderMeadTipEstimator {
   /// As TipEstimator::estimate.
   Stamped<TipEstimate> estimate(const std::vector<TipObservation>& observations,
                                 const std::optional<Vec3>& x_q = std::nullopt, double stamp = 0.0);
+  /// As TipEstimator::refineFrom.
+  Stamped<TipEstimate> refineFrom(const std::vector<TipObservation>& observations, const Vec3& x0,
+                                  double stamp = 0.0);
 
  private:
   struct Impl;

@@ -1,0 +1,24 @@
+# domo::sim — the simulated Domo (MuJoCo physics with SEAs, OSMesa cameras, the world and a
+# scripted person). Not part of the domo::domo umbrella: link domo::sim explicitly.
+if(DOMO_WITH_SIM)
+  domo_add_layer(sim
+    SOURCES
+      face_drawing.cpp
+      object_geometry.cpp
+      person_model.cpp
+      renderer.cpp
+      robot_script.cpp
+      scenario.cpp
+      scene_builder.cpp
+      sim_robot.cpp
+      speech_synth.cpp
+      world.cpp
+    NO_UMBRELLA
+    DEPENDS domo::body domo::actuation domo::safety
+    PUBLIC_LIBS ${OpenCV_LIBS}
+    PRIVATE_LIBS mujoco::mujoco PkgConfig::OSMESA nlohmann_json::nlohmann_json)
+  if(DOMO_WITH_SPEECH AND TARGET PkgConfig::ESPEAKNG)
+    target_link_libraries(domo_sim PRIVATE PkgConfig::ESPEAKNG)
+    target_compile_definitions(domo_sim PRIVATE DOMO_SIM_HAVE_ESPEAK=1)
+  endif()
+endif()

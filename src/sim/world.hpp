@@ -1,0 +1,98 @@
+#pragma once
+// The compiled MuJoCo world (internal to domo::sim): model and data, the ids of everything the
+// simulation addresses by name, and small helpers over mjModel/mjData. MuJoCo headers stay here
+// and in the .cpp files of src/sim/.
+#include <array>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+#include "domo/body/joints.hpp"
+#include "domo/body/robot_model.hpp"
+#include "domo/core/types.hpp"
+#include "domo/sim/scenario.hpp"
+#include "domo/sim/sim_params.hpp"
+#include "scene_builder.hpp"
+
+namespace domo::sim::detail {
+
+/// Installs mju_user_warning / mju_user_error handlers once per process: warnings are counted and
+/// the last one kept (no MUJOCO_LOG.TXT), errors throw std::runtime_error.
+void installMujocoHandlers();
+/// Number of MuJoCo warnings seen so far in this process, and the last message.
+std::size_t mujocoWarningCount() noexcept;
+std::string lastMujocoWarning();
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const noexcept { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const noexcept { mj_deleteData(d); }
+};
+
+struct ObjectIds {
+  std::string name;
+  int body = -1;
+  int qpos = -1;   // freejoint qpos address (7: position, quaternion w x y z)
+  int dof = -1;    // freejoint dof address (6)
+  std::array<int, 2> person_grip{{-1, -1}};  // weld ids (person right, left hand)
+  std::array<int, 2> palm_fix{{-1, -1}};     // weld ids (robot right, left palm)
+  int first_geom = -1, geom_count = 0;
+  ObjectSpec spec;
+};
+
+class World {
+ public:
+  World(const body::RobotModel& robot, const Scenario& scenario, const SimParams& params);
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  mjModel* m() const noexcept { return model_.get(); }
+  mjData* d() const noexcept { return data_.get(); }
+  const std::string& xml() const noexcept { return xml_; }
+
+  int body(const std::string& name) const;    // throws std::out_of_range naming it
+  int geom(const std::string& name) const;
+  int camera(const std::string& name) const;
+  int bodyOrMinus1(const std::string& name) const noexcept;
+
+  // The 29 actuated joints (joints.hpp order) and every URDF movable joint.
+  const std::array<int, body::kJointCount>& jointQpos() const noexcept { return joint_qpos_; }
+  const std::array<int, body::kJointCount>& jointDof() const noexcept { return joint_dof_; }
+
+  const std::vector<ObjectIds>& objects() const noexcept { return objects_; }
+  const ObjectIds* object(const std::string& name) const noexcept;
+  int personBody(const std::string& name) const noexcept { return bodyOrMinus1(name); }
+  int mocapOf(int body) const noexcept { return body >= 0 ? m()->body_mocapid[body] : -1; }
+  int palmBody(int side) const noexcept { return palm_body_[static_cast<std::size_t>(side)]; }
+  int forearmBody(int side) const noexcept { return forearm_body_[static_cast<std::size_t>(side)]; }
+  int handFrameBody(int side) const noexcept { return hand_body_[static_cast<std::size_t>(side)]; }
+  /// Is geom g part of the robot's hand `side` (palm or finger)?
+  bool isHandGeom(int side, int g) const noexcept;
+
+  /// Pose of a body in {W} (the MuJoCo world frame is {W}).
+  Iso3 bodyPose(int body) const noexcept;
+  /// Writes the current relative pose body1→body2 into a weld and activates it (no snap, notes §2).
+  void activateWeld(int eq) noexcept;
+  void deactivateWeld(int eq) noexcept;
+  bool weldActive(int eq) const noexcept { return eq >= 0 && m()->eq_active[eq] != 0; }
+  /// Resets every weld to inactive (eq_active lives in mjModel in 2.2.2 and survives mj_resetData).
+  void resetWelds() noexcept;
+
+ private:
+  std::string xml_;
+  std::unique_ptr<mjModel, ModelDeleter> model_;
+  std::unique_ptr<mjData, DataDeleter> data_;
+  std::array<int, body::kJointCount> joint_qpos_{};
+  std::array<int, body::kJointCount> joint_dof_{};
+  std::vector<ObjectIds> objects_;
+  std::array<int, 2> palm_body_{{-1, -1}};
+  std::array<int, 2> forearm_body_{{-1, -1}};
+  std::array<int, 2> hand_body_{{-1, -1}};
+  std::vector<std::array<bool, 2>> hand_geom_;  // per geom: belongs to right / left hand
+};
+
+}  // namespace domo::sim::detail

@@ -1,0 +1,12 @@
+# domo::sim tests. Each test builds its own small world and simulates seconds, not minutes;
+# images are rendered at 160x120 where the resolution does not matter.
+if(TARGET domo_sim)
+  domo_add_test(NAME sim LABEL sim
+    SOURCES
+      scenario_test.cpp
+    LIBS domo::sim ${OpenCV_LIBS}
+    TIMEOUT 300)
+  if(DOMO_SIM_SCRATCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scratch_test.cpp)
+    domo_add_test(NAME sim_scratch LABEL sim_scratch SOURCES scratch_test.cpp LIBS domo::sim ${OpenCV_LIBS})
+  endif()
+endif()

@@ -137,10 +137,14 @@ struct DiscSprite {
   cv::Mat texture, alpha;
   double radius;
   static constexpr int kScale = 4;
-  DiscSprite(double r, Rng& rng) : radius(r) {
+  DiscSprite(double r, Rng& rng, double grey = -1.0) : radius(r) {
     const int side = int(std::ceil(2 * r + 8));
-    cv::Mat lo = randomTexture(cv::Size(side, side), rng, std::max(20, int(r * r / 3)), 1.0);
-    cv::resize(lo, texture, cv::Size(side * kScale, side * kScale), 0, 0, cv::INTER_CUBIC);
+    if (grey >= 0.0) {
+      texture = cv::Mat(side * kScale, side * kScale, CV_8UC1, cv::Scalar(std::min(grey, 255.0)));
+    } else {
+      cv::Mat lo = randomTexture(cv::Size(side, side), rng, std::max(20, int(r * r / 3)), 1.0);
+      cv::resize(lo, texture, cv::Size(side * kScale, side * kScale), 0, 0, cv::INTER_CUBIC);
+    }
     alpha = cv::Mat(texture.size(), CV_8UC1, cv::Scalar(0));
     const double c = 0.5 * (side * kScale) - 0.5;
     cv::circle(alpha, cv::Point(int(std::lround(c * 16)), int(std::lround(c * 16))), int(std::lround(r * kScale * 16)),
@@ -170,7 +174,7 @@ AffinePair makeAffinePair(cv::Size size, const Mat23& background, const std::vec
   const Mat3 Ainv = homography(background).inverse();
   std::vector<Layer> prev_layers{Layer{tex, cv::Mat(), T}}, next_layers{Layer{tex, cv::Mat(), T * Ainv}};
   std::vector<DiscSprite> sprites;
-  for (const MovingDisc& d : discs) sprites.emplace_back(d.radius, rng);
+  for (const MovingDisc& d : discs) sprites.emplace_back(d.radius, rng, d.grey);
   for (std::size_t i = 0; i < discs.size(); ++i) {
     const Mat3 G = sprites[i].map(discs[i].centre);
     prev_layers.push_back(Layer{sprites[i].texture, sprites[i].alpha, G});
@@ -202,7 +206,7 @@ cv::Mat PanoramaCamera::view(const Mat3& R_C0_C, const std::vector<MovingDisc>& 
   std::vector<Layer> layers{Layer{panorama_, cv::Mat(), K_pan_ * R_C0_C * K_.inverse()}};
   std::vector<DiscSprite> sprites;
   Rng sprite_rng(rng_.seed() + 17);  // the same disc texture in every view
-  for (const MovingDisc& d : discs) sprites.emplace_back(d.radius, sprite_rng);
+  for (const MovingDisc& d : discs) sprites.emplace_back(d.radius, sprite_rng, d.grey);
   for (std::size_t i = 0; i < discs.size(); ++i) {
     layers.push_back(Layer{sprites[i].texture, sprites[i].alpha, sprites[i].map(discs[i].centre)});
   }

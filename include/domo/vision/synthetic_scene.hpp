@@ -41,11 +41,13 @@ void addNoise(cv::Mat& image, double sigma, Rng& rng);
 /// The 3×3 homography of a 2×3 affine map.
 Mat3 homography(const Mat23& A);
 
-/// A textured disc moving with its own affine motion (prev → next, image pixels).
+/// A disc moving with its own affine motion (prev → next, image pixels): textured, or of a uniform
+/// grey (a head, a ball).
 struct MovingDisc {
   Vec2 centre = Vec2::Zero();  // centre in prev, pixels
   double radius = 10.0;        // pixels
   Mat23 motion = Mat23::Zero();  // prev → next; set with identityAffine() + a translation
+  double grey = -1.0;          // ≥ 0: a uniform disc of this grey level; < 0: a random texture
 };
 
 /// Two frames of a textured background moving by `background` (prev → next) with discs of another

@@ -125,6 +125,8 @@ void Fsa::update(const CycleInfo& cycle) {
   if (next != kStay && next != current_) {
     if (next < states_.size()) {
       enter(next, pending_reason_, cycle);
+    } else {
+      ++bad_transitions_;  // a state returned an id that does not exist: stay, and count it
     }
   }
   pending_reason_ = TransitionReason::returned;

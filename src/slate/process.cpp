@@ -150,6 +150,9 @@ void Process::start() {
   for (auto& a : arbitrators_) a->finalize(modules_.size());
   trace_.reserve(params_.trace_capacity);
   scheduler_.start(clock_);
+  cycle_.index = -1;
+  cycle_.time_ns = scheduler_.epochNs();  // now() is 0 until the first cycle
+  cycle_.started_ns = scheduler_.epochNs();
   started_ = true;
 }
 

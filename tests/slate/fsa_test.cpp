@@ -165,6 +165,18 @@ TEST(Fsa, VoluntaryReleaseDoesNotReset) {
   EXPECT_EQ(arm.owner(), kNoModule);
 }
 
+TEST(Fsa, AnUnknownNextStateIsCountedAndIgnored) {
+  SteppedClock clock;
+  Process p(clock);
+  auto& m = p.add<Open>("M");
+  Fsa& f = m.addFsa("f", 10);
+  const auto a = f.addState("A", [] { return Fsa::StateId{42}; });
+  p.runCycles(3);
+  EXPECT_EQ(f.current(), a);
+  EXPECT_EQ(f.badTransitions(), 3u);
+  EXPECT_EQ(f.transitions(), 0u);
+}
+
 TEST(Fsa, ExplicitResetAndCustomIdle) {
   SteppedClock clock;
   Process p(clock);

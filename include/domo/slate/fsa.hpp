@@ -54,6 +54,8 @@ class Fsa final : public Schedulable {
   /// True during the first call of a state after entering it.
   bool justEntered() const noexcept { return just_entered_; }
   std::uint64_t transitions() const noexcept { return transitions_; }
+  /// Times a state returned an id that is not a state of this FSA (the FSA stayed where it was).
+  std::uint64_t badTransitions() const noexcept { return bad_transitions_; }
   /// Annotate the transition the running state is about to return (default: returned).
   void setReason(TransitionReason r) noexcept { pending_reason_ = r; }
   /// Go to the idle state at the next update (reason reset).
@@ -109,6 +111,7 @@ class Fsa final : public Schedulable {
   bool reset_requested_ = false;
   TransitionReason pending_reason_ = TransitionReason::returned;
   std::uint64_t transitions_ = 0;
+  std::uint64_t bad_transitions_ = 0;
 };
 
 }  // namespace domo::slate

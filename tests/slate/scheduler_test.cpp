@@ -128,6 +128,19 @@ TEST(Scheduler, AThrowingObjectIsCountedAsAFaultAndTheOthersStillRun) {
   EXPECT_NE(p.drainTrace().find("\"event\":\"fault\",\"object\":\"M.bad\""), std::string::npos);
 }
 
+TEST(Scheduler, RunUntilStopsWhenThePredicateHolds) {
+  SteppedClock clock;
+  Process p(clock);
+  auto& m = p.add<Open>("M");
+  int n = 0;
+  m.addThread("t", 30, [&] { ++n; });
+  EXPECT_TRUE(p.runUntil([&] { return n == 4; }, 1000));
+  EXPECT_EQ(p.cycle().index, 9);           // runs at cycles 0, 3, 6, 9
+  EXPECT_EQ(clock.nowNs(), msToNs(100));   // and time was stepped to the next quantum
+  EXPECT_FALSE(p.runUntil([] { return false; }, 5));
+  EXPECT_EQ(p.cycle().index, 14);
+}
+
 TEST(Scheduler, WallClockSleepsToKeepThePeriod) {
   WallClock clock;
   Process p(clock);

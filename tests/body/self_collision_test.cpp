@@ -72,6 +72,19 @@ TEST(SelfCollision, ArmsCrossedIntoEachOtherCollide) {
   EXPECT_FALSE(anyPairWith(r, "torso", "left_"));
 }
 
+TEST(SelfCollision, AHandBroughtToTheHeadCollidesWithIt) {
+  SelfCollision sc(domo());
+  VecX q = VecX::Zero(29);
+  q[index(Joint::right_shoulder_pitch)] = 2.0;  // arm raised forward above the shoulder
+  q[index(Joint::right_shoulder_yaw)] = 0.8;    // turned inward
+  q[index(Joint::right_elbow_pitch)] = 2.0;     // forearm folded back toward the face
+  const SelfCollisionResult r = sc.check(q);
+  EXPECT_TRUE(hasPair(r, "head_link", "right_palm"));
+  EXPECT_FALSE(anyPairWith(r, "torso", "right_"));
+  q[index(Joint::right_elbow_pitch)] = 0.0;  // the same arm reaching straight out clears the head
+  EXPECT_FALSE(sc.check(q).inCollision());
+}
+
 TEST(SelfCollision, PairSelectionFollowsTheParams) {
   SelfCollisionParams p;
   p.arm_vs_arm = false;

@@ -30,7 +30,7 @@ struct LinkPair {
 
 struct SelfCollisionResult {
   std::vector<LinkPair> colliding;   // pairs in contact (or closer than contact_margin)
-  double min_distance = 0.0;         // m over all checked pairs; ≤ 0 when colliding (if computed)
+  double min_distance = 0.0;         // m over all checked pairs; ≤ 0 when colliding; +inf if distances are off and nothing touches
   LinkPair closest;                  // the pair at min_distance
   bool inCollision() const noexcept { return !colliding.empty(); }
 };

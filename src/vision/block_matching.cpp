@@ -23,7 +23,7 @@ std::vector<cv::Point> searchOrder(int radius) {
 
 namespace {
 
-#if defined(__x86_64__) && defined(__GNUC__) && defined(__has_attribute)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__has_attribute)
 #if __has_attribute(target_clones)
 // The search kernel is compiled for AVX-512BW, AVX2 and baseline x86-64; the loader picks one.
 #define DOMO_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
@@ -46,30 +46,73 @@ DOMO_ALWAYS_INLINE void absDiff(const std::uint8_t* __restrict a, const std::uin
 // For each displacement: the absolute differences of a row, their horizontal block sums (h), and
 // running vertical sums of h over the block's rows (col) give the block SAD of a whole row of pixels;
 // one fused pass per row keeps the best SAD, replaces the oldest h row and slides col down.
+// The kernel runs on zero-padded copies of the rectangle whose rows are a whole number of vectors
+// long, so no row ends in a scalar remainder loop; the padding's results are discarded.
 template <int B>
 DOMO_ALWAYS_INLINE void denseSearchImpl(const cv::Mat& prev, const cv::Mat& next, const BlockSearchRect& r,
                                         const std::vector<cv::Point>& order, cv::Mat& best_sad,
                                         cv::Mat& best_index, BlockSearchScratch& s) {
   constexpr int n = 2 * B + 1;
-  const int cols = r.x1 - r.x0;
-  const std::size_t cs = static_cast<std::size_t>(cols);
-  if (s.diff.size() < cs + 2 * B) s.diff.resize(cs + 2 * B);
-  if (s.rows.size() < cs * n) s.rows.resize(cs * n);
-  if (s.column_sum.size() < cs) s.column_sum.resize(cs);
+  constexpr int kLanes = 64;
+  const int cols = r.x1 - r.x0, rows = r.y1 - r.y0;
+  const int cp = (cols + kLanes - 1) / kLanes * kLanes;
+  int rx = 0, ry = 0;
+  for (const cv::Point& d : order) {
+    rx = std::max(rx, std::abs(d.x));
+    ry = std::max(ry, std::abs(d.y));
+  }
+  const int wp = cp + 2 * B, hp = rows + 2 * B;            // prev patch
+  const int wn = cp + 2 * B + 2 * rx, hn = hp + 2 * ry;    // next patch
+  const std::size_t cs = static_cast<std::size_t>(cp);
+  auto grow = [](auto& v, std::size_t size) {
+    if (v.size() < size) v.resize(size);
+  };
+  grow(s.prev_patch, std::size_t(wp) * hp);
+  grow(s.next_patch, std::size_t(wn) * hn);
+  grow(s.best, cs * rows);
+  grow(s.index, cs * rows);
+  grow(s.diff, cs + 2 * B);
+  grow(s.rows, cs * n);
+  grow(s.column_sum, cs);
+  // Copies of the pixels the search reads, zero beyond the rectangle's reach.
+  for (int i = 0; i < hp; ++i) {
+    std::uint8_t* dst = s.prev_patch.data() + std::size_t(i) * wp;
+    const std::uint8_t* src = prev.ptr<std::uint8_t>(r.y0 - B + i) + r.x0 - B;
+    std::copy(src, src + cols + 2 * B, dst);
+    std::fill(dst + cols + 2 * B, dst + wp, std::uint8_t{0});
+  }
+  for (int i = 0; i < hn; ++i) {
+    std::uint8_t* dst = s.next_patch.data() + std::size_t(i) * wn;
+    const std::uint8_t* src = next.ptr<std::uint8_t>(r.y0 - B + r.oy - ry + i) + r.x0 - B + r.ox - rx;
+    std::copy(src, src + cols + 2 * B + 2 * rx, dst);
+    std::fill(dst + cols + 2 * B + 2 * rx, dst + wn, std::uint8_t{0});
+  }
+  for (int y = 0; y < rows; ++y) {
+    const std::uint16_t* bs = best_sad.ptr<std::uint16_t>(r.y0 + y) + r.x0;
+    const std::uint16_t* bi = best_index.ptr<std::uint16_t>(r.y0 + y) + r.x0;
+    std::uint16_t* ts = s.best.data() + std::size_t(y) * cs;
+    std::uint16_t* ti = s.index.data() + std::size_t(y) * cs;
+    std::copy(bs, bs + cols, ts);
+    std::copy(bi, bi + cols, ti);
+    std::fill(ts + cols, ts + cp, std::uint16_t{0xFFFF});
+    std::fill(ti + cols, ti + cp, std::uint16_t{0});
+  }
   std::uint16_t* ring[n];
   for (int i = 0; i < n; ++i) ring[i] = s.rows.data() + cs * i;
   std::uint16_t* __restrict col = s.column_sum.data();
   std::uint16_t* __restrict d = s.diff.data();
+  const std::uint8_t* P = s.prev_patch.data();
+  const std::uint8_t* N = s.next_patch.data();
 
   for (std::size_t k = 0; k < order.size(); ++k) {
-    const int dx = r.ox + order[k].x, dy = r.oy + order[k].y;
-    auto diffRow = [&](int y) {
-      absDiff(prev.ptr<std::uint8_t>(y) + r.x0 - B, next.ptr<std::uint8_t>(y + dy) + r.x0 - B + dx, cols + 2 * B, d);
+    const int dx = rx + order[k].x, dy = ry + order[k].y;  // displacement within the next patch
+    auto diffRow = [&](int i) {  // row i of the prev patch against its displaced row of next
+      absDiff(P + std::size_t(i) * wp, N + std::size_t(i + dy) * wn + dx, cp + 2 * B, d);
     };
     for (int i = 0; i < n; ++i) {
-      diffRow(r.y0 - B + i);
+      diffRow(i);
       std::uint16_t* __restrict h = ring[i];
-      for (int j = 0; j < cols; ++j) {
+      for (int j = 0; j < cp; ++j) {
         std::uint16_t v = d[j];
         for (int t = 1; t < n; ++t) v = static_cast<std::uint16_t>(v + d[j + t]);
         h[j] = v;
@@ -77,24 +120,24 @@ DOMO_ALWAYS_INLINE void denseSearchImpl(const cv::Mat& prev, const cv::Mat& next
       }
     }
     const std::uint16_t kk = static_cast<std::uint16_t>(k);
-    for (int y = r.y0; y < r.y1; ++y) {
-      std::uint16_t* __restrict bs = best_sad.ptr<std::uint16_t>(y) + r.x0;
-      std::uint16_t* __restrict bi = best_index.ptr<std::uint16_t>(y) + r.x0;
-      if (y + 1 < r.y1) {
-        diffRow(y + B + 1);  // row y + B + 1 enters the block, row y − B leaves it
-        std::uint16_t* __restrict ho = ring[(y - r.y0) % n];
-        for (int j = 0; j < cols; ++j) {
+    for (int y = 0; y < rows; ++y) {
+      std::uint16_t* __restrict bs = s.best.data() + std::size_t(y) * cs;
+      std::uint16_t* __restrict bi = s.index.data() + std::size_t(y) * cs;
+      if (y + 1 < rows) {
+        diffRow(y + n);  // the row y + 2B + 1 of the patch enters the block, row y leaves it
+        std::uint16_t* __restrict ho = ring[y % n];
+        for (int j = 0; j < cp; ++j) {
           const std::uint16_t v = col[j], b = bs[j];
           const bool lt = v < b;
           bs[j] = lt ? v : b;
           bi[j] = lt ? kk : bi[j];
-          std::uint16_t hn = d[j];
-          for (int t = 1; t < n; ++t) hn = static_cast<std::uint16_t>(hn + d[j + t]);
-          col[j] = static_cast<std::uint16_t>(v + hn - ho[j]);
-          ho[j] = hn;
+          std::uint16_t hnew = d[j];
+          for (int t = 1; t < n; ++t) hnew = static_cast<std::uint16_t>(hnew + d[j + t]);
+          col[j] = static_cast<std::uint16_t>(v + hnew - ho[j]);
+          ho[j] = hnew;
         }
       } else {
-        for (int j = 0; j < cols; ++j) {
+        for (int j = 0; j < cp; ++j) {
           const std::uint16_t v = col[j], b = bs[j];
           const bool lt = v < b;
           bs[j] = lt ? v : b;
@@ -102,6 +145,12 @@ DOMO_ALWAYS_INLINE void denseSearchImpl(const cv::Mat& prev, const cv::Mat& next
         }
       }
     }
+  }
+  for (int y = 0; y < rows; ++y) {
+    const std::uint16_t* ts = s.best.data() + std::size_t(y) * cs;
+    const std::uint16_t* ti = s.index.data() + std::size_t(y) * cs;
+    std::copy(ts, ts + cols, best_sad.ptr<std::uint16_t>(r.y0 + y) + r.x0);
+    std::copy(ti, ti + cols, best_index.ptr<std::uint16_t>(r.y0 + y) + r.x0);
   }
 }
 

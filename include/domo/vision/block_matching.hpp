@@ -27,9 +27,11 @@ struct BlockSearchRect {
   int ox = 0, oy = 0;                  // window centre offset into next, pixels
 };
 
-/// Scratch rows for denseBlockSearch(); grows on demand, then is reused.
+/// Scratch buffers for denseBlockSearch(); they grow on demand, then are reused.
 struct BlockSearchScratch {
-  std::vector<std::uint16_t> diff, rows, column_sum;
+  std::vector<std::uint8_t> prev_patch, next_patch;  // padded copies of the pixels searched
+  std::vector<std::uint16_t> best, index;            // padded best SAD and its index
+  std::vector<std::uint16_t> diff, rows, column_sum;  // per-row sums
 };
 
 /// Sum of absolute differences over the (2·block_half+1)² blocks of prev at every pixel p of rect

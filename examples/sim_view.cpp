@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
   const int steps_per_quantum = static_cast<int>(std::lround(0.01 / robot.dt()));
   std::vector<std::int16_t> mic(16000);
   std::size_t mic_samples = 0;
-  std::vector<sim::Utterance> heard;
+  std::vector<sim::HeardSpeech> heard;
   while (robot.time() < duration - 1e-9) {
     script.update(robot);  // the 100 Hz layer
     for (int i = 0; i < steps_per_quantum; ++i) robot.step();
@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
       ++log_lines;
       next_log += params.log_period;
     }
-    for (const sim::Utterance& u : robot.takeUtterances()) heard.push_back(u);
+    for (const sim::HeardSpeech& u : robot.takeUtterances()) heard.push_back(u);
     mic_samples += robot.readMicrophone(mic.data(), mic.size());
     const std::int64_t frame = robot.latestFrameIndex(sim::Eye::right);
     if (frame != last_frame && frame >= 0) {
@@ -157,8 +157,8 @@ int main(int argc, char** argv) {
       const bool want_png = opt.png && frame % opt.png_every == 0;
       const bool want_video = opt.video && video.isOpened() && t + 1e-9 >= next_video;
       if (want_png || want_video) {
-        const sim::SimFrame right = robot.latestFrame(sim::Eye::right);
-        const sim::SimFrame left = robot.latestFrame(sim::Eye::left);
+        const sim::CameraFrame right = robot.latestFrame(sim::Eye::right);
+        const sim::CameraFrame left = robot.latestFrame(sim::Eye::left);
         const cv::Mat external = robot.renderExternal();
         if (want_png) {
           char name[32];

@@ -61,6 +61,12 @@ Quat slerp(const Quat& a, const Quat& b, double s) { return a.slerp(s, b); }
 
 PersonModel::PersonModel(World& world, const Scenario& scenario, std::uint64_t seed)
     : world_(world), spec_(scenario.person), rng_(seed), floor_z_(-scenario.robot.base_height) {
+  root_body_ = world_.bodyOrMinus1(kPersonRoot);
+  for (int h = 0; h < 2; ++h) {
+    hand_body_[static_cast<std::size_t>(h)] = world_.bodyOrMinus1(kPersonHand[h]);
+    upper_body_[static_cast<std::size_t>(h)] = world_.bodyOrMinus1(kPersonUpperArm[h]);
+    fore_body_[static_cast<std::size_t>(h)] = world_.bodyOrMinus1(kPersonForearm[h]);
+  }
   feet_ = Vec3(spec_.position.x(), spec_.position.y(), floor_z_);
   heading_offset_ = spec_.yaw;
   actions_.reserve(spec_.script.size() + 16);
@@ -75,7 +81,7 @@ PersonModel::PersonModel(World& world, const Scenario& scenario, std::uint64_t s
     const ObjectIds& o = world_.objects()[i];
     const int h = o.spec.held_by == "person_right" ? 0 : o.spec.held_by == "person_left" ? 1 : -1;
     if (h < 0) continue;
-    const Iso3 T_W_P = world_.bodyPose(world_.body(kPersonHand[h]));
+    const Iso3 T_W_P = world_.bodyPose(hand_body_[static_cast<std::size_t>(h)]);
     // The object lies across the palm, 4 cm in front of it (local x), axis along the palm's y.
     Iso3 T_P_O = Iso3::Identity();
     T_P_O.translation() = Vec3(0.02 + 0.5 * o.spec.diameter, 0.0, 0.0);
@@ -148,14 +154,13 @@ void PersonModel::placeBody(double) noexcept {
   const double base = std::atan2(-feet_.y(), -feet_.x());  // facing the robot's torso
   const double h = base + heading_offset_;
   forward_ = Vec3(std::cos(h), std::sin(h), 0.0);
-  const int root = world_.personBody(kPersonRoot);
-  setMocap(world_, root, feet_, headingQuat(h));
+  setMocap(world_, root_body_, feet_, headingQuat(h));
 }
 
 void PersonModel::setHandTarget(int h, const Vec3& p, const Quat& q) noexcept {
   hand_pos_[static_cast<std::size_t>(h)] = p;
   hand_quat_[static_cast<std::size_t>(h)] = q;
-  setMocap(world_, world_.personBody(kPersonHand[h]), p, q);
+  setMocap(world_, hand_body_[static_cast<std::size_t>(h)], p, q);
 }
 
 void PersonModel::updateArms() noexcept {
@@ -184,9 +189,9 @@ void PersonModel::updateArms() noexcept {
     pole.normalize();
     const Vec3 elbow = sh + a * u + hh * pole;
     const Vec3 w = sh + d * u;  // the reachable wrist
-    setMocap(world_, world_.personBody(kPersonUpperArm[h]), 0.5 * (sh + elbow),
+    setMocap(world_, upper_body_[static_cast<std::size_t>(h)], 0.5 * (sh + elbow),
              Quat::FromTwoVectors(Vec3::UnitZ(), elbow - sh));
-    setMocap(world_, world_.personBody(kPersonForearm[h]), 0.5 * (elbow + w),
+    setMocap(world_, fore_body_[static_cast<std::size_t>(h)], 0.5 * (elbow + w),
              Quat::FromTwoVectors(Vec3::UnitZ(), w - elbow));
   }
 }

@@ -92,6 +92,9 @@ class PersonModel {
   void handForObjectPose(int h, const Iso3& T_W_O, Vec3& p, Quat& q) const noexcept;
 
   World& world_;
+  // Mocap bodies, looked up once (no string construction in update()).
+  int root_body_ = -1;
+  std::array<int, 2> hand_body_{{-1, -1}}, upper_body_{{-1, -1}}, fore_body_{{-1, -1}};
   PersonSpec spec_;
   Rng rng_;
   double floor_z_ = 0.0;

@@ -390,7 +390,7 @@ SceneDescription buildScene(const body::RobotModel& robot, const Scenario& s, co
   const int offw = std::max({p.external_width, p.image_width, 64});
   const int offh = std::max({p.external_height, p.image_height, 64});
   os << "<mujoco model=\"domo_sim\">\n";
-  os << "  <compiler angle=\"radian\" autolimits=\"true\" boundmass=\"1e-6\" boundinertia=\"1e-10\"/>\n";
+  os << "  <compiler angle=\"radian\" autolimits=\"true\"/>\n";
   os << "  <option timestep=\"" << num(1.0 / p.physics_rate_hz) << "\" integrator=\"Euler\" cone=\""
      << (p.contact.elliptic_cone ? "elliptic" : "pyramidal") << "\" impratio=\"" << num(p.contact.impratio)
      << "\" noslip_iterations=\"" << p.contact.noslip_iterations << "\" gravity=\"" << vec(robot.gravity()) << "\">\n";

@@ -128,7 +128,18 @@ struct SimRobot::Impl {
   std::size_t audio_read = 0;      // next spoken event to play
   std::size_t utterance_read = 0;  // next spoken event to report
   bool speech_audio = false;
-  std::vector<Utterance> pending_utterances;
+  // Robot speech output (robot::Robot::say): a ring of fixed-size records, no allocation.
+  struct SpeechRecord {
+    double time = 0.0;
+    std::array<char, 128> text{};
+  };
+  std::array<SpeechRecord, 32> said{};
+  std::size_t said_total = 0;
+  double speaking_until = 0.0;
+  std::uint64_t state_sequence = 0;
+  std::int64_t last_state_step = -1;
+  std::size_t audio_chunk_read = 0;  // microphone read position of the robot interface
+  std::vector<HeardSpeech> pending_utterances;
 
   Impl(const body::RobotModel& m, const Scenario& s, const SimParams& p)
       : scenario(s),
@@ -297,6 +308,7 @@ struct SimRobot::Impl {
       controller.reset();
     }
     ++steps;
+    measure();  // what the DSPs will sample at the next tick (and what jointState() reports)
     if (speech_audio) recordMicrophone(t);
     if (params.render_eyes) {
       const double frame_time = static_cast<double>(next_frame) / params.camera_rate_hz;
@@ -359,15 +371,20 @@ struct SimRobot::Impl {
     (void)e;
   }
 
-  SimFrame frameFrom(const EyeBuffer& b, int e) const {
-    SimFrame f;
+  /// Fills a frame from an eye buffer; reuses f.image when it has the right size and type.
+  void frameInto(const EyeBuffer& b, int e, CameraFrame& f) const {
     f.stamp = b.stamp;
     f.index = b.index;
     f.eye = static_cast<Eye>(e);
     f.T_W_C = b.T_W_C;
-    f.intrinsics = intrinsics;
-    cv::Mat rgb(params.image_height, params.image_width, CV_8UC3, const_cast<std::uint8_t*>(b.rgb.data()));
+    f.intrinsics = robot::fromIntrinsics(intrinsics);
+    const cv::Mat rgb(params.image_height, params.image_width, CV_8UC3, const_cast<std::uint8_t*>(b.rgb.data()));
+    f.image.create(params.image_height, params.image_width, CV_8UC3);
     cv::cvtColor(rgb, f.image, cv::COLOR_RGB2BGR);
+  }
+  CameraFrame frameFrom(const EyeBuffer& b, int e) const {
+    CameraFrame f;
+    frameInto(b, e, f);
     return f;
   }
 
@@ -410,7 +427,7 @@ struct SimRobot::Impl {
     if (total > utterance_read + 64) utterance_read = total - 64;
     for (; utterance_read < total; ++utterance_read) {
       const detail::SpokenEvent& ev = person->spoken(utterance_read);
-      pending_utterances.push_back(Utterance{ev.time, person->text(ev.text_index)});
+      pending_utterances.push_back(HeardSpeech{ev.time, person->text(ev.text_index)});
     }
   }
 };
@@ -421,19 +438,107 @@ SimRobot::SimRobot(const Scenario& scenario, const SimParams& params)
     : SimRobot(body::RobotModel::loadDefault(), scenario, params) {}
 
 SimRobot::SimRobot(const body::RobotModel& model, const Scenario& scenario, const SimParams& params)
-    : impl_(std::make_unique<Impl>(model, scenario, params)), person_(impl_->person.get()) {
+    : robot::Robot(robot::CommandLimits::fromModel(model)),
+      impl_(std::make_unique<Impl>(model, scenario, params)),
+      person_(impl_->person.get()) {
   if (params.render_eyes) impl_->ensureRenderer();
 }
 
 SimRobot::~SimRobot() = default;
 
-void SimRobot::setCommands(const JointArray<JointCommand>& c) noexcept {
-  impl_->commands = c;
-  impl_->safety.commandReceived(impl_->time());
+robot::CommandCheck SimRobot::setCommands(const JointArray<JointCommand>& c) noexcept {
+  robot::RobotCommand cmd;
+  cmd.joints = c;
+  cmd.mask = (1u << body::kJointCount) - 1u;
+  return command(cmd);
 }
-void SimRobot::setCommand(body::Joint j, const JointCommand& c) noexcept {
-  impl_->commands[body::index(j)] = c;
+robot::CommandCheck SimRobot::setCommand(body::Joint j, const JointCommand& c) noexcept {
+  robot::RobotCommand cmd;
+  cmd.set(j, c);
+  return command(cmd);
+}
+
+Status SimRobot::doCommand(const robot::RobotCommand& cmd) noexcept {
+  for (std::size_t j = 0; j < body::kJointCount; ++j) {
+    if ((cmd.mask >> j) & 1u) impl_->commands[j] = cmd.joints[j];
+  }
   impl_->safety.commandReceived(impl_->time());
+  return Status::ok;
+}
+
+Status SimRobot::doReadState(robot::RobotState& out) noexcept {
+  Impl& I = *impl_;
+  const bool fresh = I.steps != I.last_state_step;
+  if (fresh) {
+    I.last_state_step = I.steps;
+    ++I.state_sequence;
+  }
+  out.stamp = I.time();
+  out.sequence = I.state_sequence;
+  for (std::size_t j = 0; j < body::kJointCount; ++j) {
+    const auto k = static_cast<Eigen::Index>(j);
+    out.angle[k] = I.meas[j].angle;
+    out.velocity[k] = I.meas[j].velocity;
+    out.torque[k] = I.meas[j].spring_torque;
+  }
+  out.head_gyro = headGyro();
+  out.zero_force_watchdog = I.watchdog_expired;
+  return fresh ? Status::ok : Status::stale;
+}
+
+Status SimRobot::doGrabFrame(Eye eye, CameraFrame& out) {
+  const int e = static_cast<int>(eye);
+  if (impl_->eyes[e].index < 0) return Status::no_estimate;
+  impl_->frameInto(impl_->eyes[e], e, out);
+  return Status::ok;
+}
+
+Status SimRobot::doGrabStereo(robot::StereoFrame& out) {
+  // Both eyes are rendered from the same physics state, so the latest pair is synchronised.
+  if (impl_->eyes[0].index < 0 || impl_->eyes[1].index < 0) return Status::no_estimate;
+  impl_->frameInto(impl_->eyes[0], 0, out.right);
+  impl_->frameInto(impl_->eyes[1], 1, out.left);
+  return Status::ok;
+}
+
+Status SimRobot::doReadAudio(robot::AudioChunk& out) noexcept {
+  Impl& I = *impl_;
+  out.sample_rate = static_cast<int>(I.params.microphone_rate_hz);
+  out.count = 0;
+  if (!I.speech_audio) return Status::no_estimate;
+  if (I.mic_write - I.audio_chunk_read > I.mic.size()) I.audio_chunk_read = I.mic_write - I.mic.size();
+  out.stamp = I.time() - static_cast<double>(I.mic_write - I.audio_chunk_read) / I.params.microphone_rate_hz;
+  while (out.count < robot::AudioChunk::kCapacity && I.audio_chunk_read < I.mic_write) {
+    out.samples[out.count++] = I.mic[I.audio_chunk_read++ % I.mic.size()];
+  }
+  return Status::ok;
+}
+
+Status SimRobot::doSay(std::string_view utterance) noexcept {
+  Impl& I = *impl_;
+  Impl::SpeechRecord& r = I.said[I.said_total % I.said.size()];
+  r.time = I.time();
+  const std::size_t n = std::min(utterance.size(), r.text.size() - 1);
+  for (std::size_t i = 0; i < n; ++i) r.text[i] = utterance[i];
+  r.text[n] = '\0';
+  ++I.said_total;
+  int words = 1;
+  for (char c : utterance) words += c == ' ';
+  I.speaking_until = I.time() + 0.35 * words;  // about 0.35 s per word
+  return Status::ok;
+}
+
+bool SimRobot::doSpeaking() const noexcept { return impl_->time() < impl_->speaking_until; }
+
+std::vector<RobotSpeech> SimRobot::robotSpeech() const {
+  std::vector<RobotSpeech> out;
+  const Impl& I = *impl_;
+  const std::size_t first = I.said_total > I.said.size() ? I.said_total - I.said.size() : 0;
+  for (std::size_t i = first; i < I.said_total; ++i) {
+    const Impl::SpeechRecord& r = I.said[i % I.said.size()];
+    out.push_back(RobotSpeech{r.time, std::string(r.text.data())});
+  }
+  return out;
 }
 const JointArray<JointCommand>& SimRobot::commands() const noexcept { return impl_->commands; }
 
@@ -485,14 +590,14 @@ double SimRobot::dt() const noexcept { return impl_->dt; }
 
 vision::CameraIntrinsics SimRobot::eyeIntrinsics() const { return impl_->intrinsics; }
 
-SimFrame SimRobot::latestFrame(Eye eye) const {
+CameraFrame SimRobot::latestFrame(Eye eye) const {
   const int e = static_cast<int>(eye);
   return impl_->frameFrom(impl_->eyes[e], e);
 }
 
 std::int64_t SimRobot::latestFrameIndex(Eye eye) const noexcept { return impl_->eyes[static_cast<int>(eye)].index; }
 
-SimFrame SimRobot::renderEye(Eye eye) {
+CameraFrame SimRobot::renderEye(Eye eye) {
   impl_->ensureRenderer();
   const int e = static_cast<int>(eye);
   EyeBuffer b;
@@ -622,9 +727,9 @@ void SimRobot::setPosture(const JointArray<double>& angles) { impl_->setPosture(
 
 SimPerson& SimRobot::person() noexcept { return person_; }
 
-std::vector<Utterance> SimRobot::takeUtterances() {
+std::vector<HeardSpeech> SimRobot::takeUtterances() {
   impl_->collectUtterances();
-  std::vector<Utterance> out;
+  std::vector<HeardSpeech> out;
   out.swap(impl_->pending_utterances);
   impl_->pending_utterances.reserve(64);
   return out;
@@ -672,6 +777,27 @@ std::string SimRobot::stateJson() const {
 }
 
 const std::string& SimRobot::mjcf() const noexcept { return impl_->world.xml(); }
+
+SimRobot::ModelJoint SimRobot::modelJoint(const std::string& joint) const {
+  const mjModel* m = impl_->world.m();
+  const mjData* d = impl_->world.d();
+  const int j = mj_name2id(m, mjOBJ_JOINT, joint.c_str());
+  if (j < 0) throw std::out_of_range("domo::sim: no joint named '" + joint + "'");
+  ModelJoint out;
+  out.axis_W = Vec3(d->xaxis[3 * j], d->xaxis[3 * j + 1], d->xaxis[3 * j + 2]);
+  out.anchor_W = Vec3(d->xanchor[3 * j], d->xanchor[3 * j + 1], d->xanchor[3 * j + 2]);
+  out.limited = m->jnt_limited[j] != 0;
+  out.lower = m->jnt_range[2 * j];
+  out.upper = m->jnt_range[2 * j + 1];
+  out.armature = m->dof_armature[m->jnt_dofadr[j]];
+  return out;
+}
+
+double SimRobot::modelBodyMass(const std::string& body) const {
+  return impl_->world.m()->body_mass[impl_->world.body(body)];
+}
+
+std::size_t SimRobot::mujocoWarnings() noexcept { return detail::mujocoWarningCount(); }
 
 // ---- SimPerson facade ----
 

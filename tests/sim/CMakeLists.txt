@@ -4,6 +4,7 @@ if(TARGET domo_sim)
   domo_add_test(NAME sim LABEL sim
     SOURCES
       scenario_test.cpp
+      sim_robot_test.cpp
     LIBS domo::sim ${OpenCV_LIBS}
     TIMEOUT 300)
   if(DOMO_SIM_SCRATCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scratch_test.cpp)

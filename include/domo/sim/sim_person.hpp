@@ -23,7 +23,7 @@ class PersonModel;
 }
 
 /// Something the person said (the text channel, always available).
-struct Utterance {
+struct HeardSpeech {
   double time = 0.0;  // [s] simulated time at which the person started speaking
   std::string text;
 };

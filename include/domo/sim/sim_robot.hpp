@@ -28,6 +28,8 @@
 #include "domo/body/robot_model.hpp"
 #include "domo/core/clock.hpp"
 #include "domo/core/types.hpp"
+#include "domo/robot/camera_frame.hpp"
+#include "domo/robot/robot.hpp"
 #include "domo/sim/scenario.hpp"
 #include "domo/sim/sim_params.hpp"
 #include "domo/sim/sim_person.hpp"
@@ -35,16 +37,13 @@
 
 namespace domo::sim {
 
-enum class Eye { right = 0, left = 1 };
+using robot::Eye;
+using robot::CameraFrame;
 
-/// One rendered eye image.
-struct SimFrame {
-  double stamp = 0.0;                 // [s] simulated capture time
-  std::int64_t index = -1;            // frame number (−1: none yet)
-  Eye eye = Eye::right;
-  cv::Mat image;                      // BGR, CV_8UC3, width×height of SimParams
-  Iso3 T_W_C = Iso3::Identity();      // camera pose {C} in {W} at capture
-  vision::CameraIntrinsics intrinsics;
+/// Something the robot said through its speaker (robot::Robot::say).
+struct RobotSpeech {
+  double time = 0.0;  // [s]
+  std::string text;
 };
 
 /// Full per-joint state of the simulation (physical layer and DSP outputs).
@@ -59,7 +58,7 @@ struct SimJointState {
   std::uint16_t status = 0;    // actuation::JointStatus bits of the last tick
 };
 
-class SimRobot final : public Steppable {
+class SimRobot final : public robot::Robot, public Steppable {
  public:
   /// Builds the world of `scenario` around the robot of data/domo.urdf.
   explicit SimRobot(const Scenario& scenario = emptyScenario(), const SimParams& params = SimParams{});
@@ -69,11 +68,13 @@ class SimRobot final : public Steppable {
   SimRobot(const SimRobot&) = delete;
   SimRobot& operator=(const SimRobot&) = delete;
 
-  // ---- DSP seam: commands in ----
-  /// The command for every joint, held until the next call; also feeds the command watchdog.
-  void setCommands(const actuation::JointArray<actuation::JointCommand>& commands) noexcept;
-  /// Changes one joint's command (feeds the watchdog too).
-  void setCommand(body::Joint joint, const actuation::JointCommand& command) noexcept;
+  // ---- DSP seam: commands in (through robot::Robot::command, which validates them) ----
+  /// Commands every joint (a robot::RobotCommand with all 29 bits set); the check says which joint
+  /// was rejected, in which case nothing changes. Accepted commands feed the command watchdog.
+  robot::CommandCheck setCommands(const actuation::JointArray<actuation::JointCommand>& commands) noexcept;
+  /// Commands one joint.
+  robot::CommandCheck setCommand(body::Joint joint, const actuation::JointCommand& command) noexcept;
+  /// The commands the DSPs hold (the last accepted command of every joint).
   const actuation::JointArray<actuation::JointCommand>& commands() const noexcept;
 
   // ---- state out ----
@@ -104,12 +105,13 @@ class SimRobot final : public Steppable {
 
   // ---- cameras ----
   vision::CameraIntrinsics eyeIntrinsics() const;
-  /// The latest frame of an eye (index −1 before the first one). Copies the image.
-  SimFrame latestFrame(Eye eye) const;
+  /// The latest frame of an eye (index −1 before the first one). Copies the image; the
+  /// robot::Robot interface's grabFrame() reuses the caller's buffer instead.
+  CameraFrame latestFrame(Eye eye) const;
   /// Index of the latest frame of an eye (−1 before the first).
   std::int64_t latestFrameIndex(Eye eye) const noexcept;
   /// Renders an eye now (outside the 30 Hz schedule).
-  SimFrame renderEye(Eye eye);
+  CameraFrame renderEye(Eye eye);
   /// Renders the external viewpoint camera (BGR, external_width × external_height).
   cv::Mat renderExternal();
   /// The eye camera pose {C} in {W} now.
@@ -150,8 +152,10 @@ class SimRobot final : public Steppable {
 
   // ---- the person and speech ----
   SimPerson& person() noexcept;
-  /// The utterances spoken since the last call (the text channel of a speech recogniser).
-  std::vector<Utterance> takeUtterances();
+  /// What the person said since the last call (the text channel of a speech recogniser).
+  std::vector<HeardSpeech> takeUtterances();
+  /// What the robot said through robot::Robot::say, oldest first (allocates).
+  std::vector<RobotSpeech> robotSpeech() const;
   /// Reads up to max_samples microphone samples (16 kHz, 16 bit) recorded since the last call;
   /// returns the number read. Empty unless params.speech_audio is on (and espeak-ng is built in).
   std::size_t readMicrophone(std::int16_t* out, std::size_t max_samples);
@@ -165,7 +169,32 @@ class SimRobot final : public Steppable {
   /// The generated MuJoCo model (MJCF), for inspection.
   const std::string& mjcf() const noexcept;
 
+  /// A joint of the compiled MuJoCo model at the current state (tests compare it with the URDF).
+  struct ModelJoint {
+    Vec3 axis_W = Vec3::Zero();    // joint axis in {W}
+    Vec3 anchor_W = Vec3::Zero();  // a point on the axis in {W}
+    bool limited = false;
+    double lower = 0.0, upper = 0.0;  // [rad]
+    double armature = 0.0;            // [kg m²]
+  };
+  /// Throws std::out_of_range for an unknown joint name (URDF names).
+  ModelJoint modelJoint(const std::string& joint) const;
+  /// Mass [kg] of a body of the compiled model (URDF link names); throws std::out_of_range.
+  double modelBodyMass(const std::string& body) const;
+  /// Number of MuJoCo warnings issued in this process so far (0 in a healthy run).
+  static std::size_t mujocoWarnings() noexcept;
+
   struct Impl;
+
+ protected:
+  // robot::Robot
+  Status doReadState(robot::RobotState& out) noexcept override;
+  Status doCommand(const robot::RobotCommand& cmd) noexcept override;
+  Status doGrabFrame(Eye eye, CameraFrame& out) override;
+  Status doGrabStereo(robot::StereoFrame& out) override;
+  Status doReadAudio(robot::AudioChunk& out) noexcept override;
+  Status doSay(std::string_view utterance) noexcept override;
+  bool doSpeaking() const noexcept override;
 
  private:
   std::unique_ptr<Impl> impl_;

@@ -2,7 +2,8 @@
 # are listed in tools/install-deps.sh (the only list of packages).
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs objdetect videoio ml calib3d)
+# video: the Lucas-Kanade and Farneback peers of benchmarks/vision_bench.cpp
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs objdetect videoio ml calib3d video)
 find_package(Ceres 2 REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(urdfdom REQUIRED)

@@ -103,7 +103,7 @@ struct Arms {
 
 ArmVec commanded(const ArmCommand& c) {
   ArmVec q;
-  for (std::size_t i = 0; i < 6; ++i) q[static_cast<Eigen::Index>(i)] = c[i].angle;
+  for (std::size_t i = 0; i < 6; ++i) q[static_cast<Eigen::Index>(i)] = c.joints[i].angle;
   return q;
 }
 
@@ -177,7 +177,7 @@ TEST(BimanualServo, SqueezeEntersAsAJointBiasThatPushesThePalmsTogether) {
     ik_plus[i] = std::clamp(ik_plus[i], a.right.lowerLimits()[i], a.right.upperLimits()[i]);
   }
   EXPECT_LT((commanded(r.right.command) - ik_plus).norm(), 1e-15);
-  for (const auto& c : r.right.command) EXPECT_EQ(c.stiffness, p.stiffness);
+  for (const auto& c : r.right.command.joints) EXPECT_EQ(c.stiffness, p.stiffness);
 }
 
 TEST(BimanualServo, RejectsBadInputAndMixedUpArmsAndDoesNotAllocate) {

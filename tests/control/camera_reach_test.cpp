@@ -58,8 +58,8 @@ TEST(CameraReach, ExtendsTheHandAlongTheOpticalAxis) {
     last = r.depth;
     ArmVec q;
     for (std::size_t i = 0; i < 6; ++i) {
-      q[static_cast<Eigen::Index>(i)] = r.command[i].angle;
-      EXPECT_EQ(r.command[i].stiffness, p.stiffness);
+      q[static_cast<Eigen::Index>(i)] = r.command.joints[i].angle;
+      EXPECT_EQ(r.command.joints[i].stiffness, p.stiffness);
     }
     EXPECT_EQ(q.tail<2>(), q0.tail<2>());  // the wrist is kept
     const Vec3 hand = rig.arm.handPose(q).translation();

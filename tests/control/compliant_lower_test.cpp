@@ -37,18 +37,18 @@ TEST(CompliantLower, BiasTorqueIsJTransposeOfADownwardForceAndStiffnessIsZero) {
     const Vec3 hand = body::linkPose(data, domo().armChain(side).tip_link).translation();
     for (std::size_t i = 0; i < 6; ++i) {
       const auto k = static_cast<Eigen::Index>(i);
-      EXPECT_NEAR(r.command[i].bias_torque, J.col(k).head<3>().dot(F), 1e-12);
+      EXPECT_NEAR(r.command.joints[i].bias_torque, J.col(k).head<3>().dot(F), 1e-12);
       const int mj = domo().chain(side == body::Side::right ? body::kRightArmChain : body::kLeftArmChain).model_joints[i];
       const Vec3 a = data.joint_axes[static_cast<std::size_t>(mj)];
       const Vec3 o = data.link_poses[static_cast<std::size_t>(domo().joint(mj).child_link)].translation();
-      EXPECT_NEAR(r.command[i].bias_torque, a.cross(hand - o).dot(F), 1e-12);
-      EXPECT_EQ(r.command[i].stiffness, 0.0);  // Kps = 0: zero-gravity mode
-      EXPECT_EQ(r.command[i].angle, q[k]);
-      EXPECT_EQ(r.command[i].mode, actuation::JointMode::angle);
+      EXPECT_NEAR(r.command.joints[i].bias_torque, a.cross(hand - o).dot(F), 1e-12);
+      EXPECT_EQ(r.command.joints[i].stiffness, 0.0);  // Kps = 0: zero-gravity mode
+      EXPECT_EQ(r.command.joints[i].angle, q[k]);
+      EXPECT_EQ(r.command.joints[i].mode, actuation::JointMode::angle);
     }
     // the shoulder pitch works against lifting: a downward push with the arm forward needs a torque
     // that lowers the arm, i.e. opposite in sign to raising it (+pitch raises the arm forward)
-    EXPECT_LT(r.command[0].bias_torque, 0.0);
+    EXPECT_LT(r.command.joints[0].bias_torque, 0.0);
   }
 }
 
@@ -84,7 +84,7 @@ TEST(CompliantLower, StepDoesNotAllocate) {
   static_assert(noexcept(lower.step(q)));
   test::AllocationCounter count;
   double sink = 0.0;
-  for (int k = 0; k < 100; ++k) sink += lower.step(q).command[0].bias_torque;
+  for (int k = 0; k < 100; ++k) sink += lower.step(q).command.joints[0].bias_torque;
   EXPECT_EQ(count.allocations(), 0u);
   EXPECT_TRUE(std::isfinite(sink));
 }

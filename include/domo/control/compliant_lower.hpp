@@ -58,7 +58,7 @@ class CompliantLower {
   /// One step at the measured posture q.
   Result step(const ArmVec& q) noexcept {
     Result r;
-    for (auto& j : r.command) j.mode = actuation::JointMode::zero_force;
+    for (auto& j : r.command.joints) j.mode = actuation::JointMode::zero_force;
     if (!q.allFinite() || phase_ == Phase::idle) return r;
     Iso3 T_W_H;
     Mat6 J;

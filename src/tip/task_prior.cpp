@@ -23,6 +23,7 @@ void TaskPriorParams::validate() const {
     fail("need 0 <= min_radius < max_radius");
   }
   if (kmeans_iterations < 1) fail("kmeans_iterations must be >= 1");
+  if (!(kmeans_separation >= 0.0) || !std::isfinite(kmeans_separation)) fail("kmeans_separation must be >= 0");
 }
 
 std::vector<Vec3> collectRayPairCandidates(const vision::CameraIntrinsics& camera,
@@ -77,37 +78,27 @@ bool validCategory(const std::string& c) {
   });
 }
 
-// Lloyd's 2-means with a deterministic start: the point nearest the hand and the point farthest
-// from it. Returns the label of every point.
-std::vector<int> twoMeans(const std::vector<Vec3>& X, int iterations, Vec3 centre[2]) {
-  std::vector<int> label(X.size(), 0);
-  std::size_t near = 0;
-  for (std::size_t i = 1; i < X.size(); ++i) {
-    if (X[i].norm() < X[near].norm()) near = i;
-  }
-  std::size_t far = near;
-  for (std::size_t i = 0; i < X.size(); ++i) {
-    if ((X[i] - X[near]).norm() > (X[far] - X[near]).norm()) far = i;
-  }
-  centre[0] = X[near];
-  centre[1] = X[far];
+// Lloyd's 2-means from the given centres, each point weighted. Returns the label of every point.
+std::vector<int> twoMeans(const std::vector<Vec3>& X, const std::vector<double>& weight, int iterations,
+                          Vec3 centre[2]) {
+  std::vector<int> label(X.size(), -1);
   for (int it = 0; it < iterations; ++it) {
-    bool changed = it == 0;
+    bool changed = false;
     for (std::size_t i = 0; i < X.size(); ++i) {
       const int l = (X[i] - centre[0]).squaredNorm() <= (X[i] - centre[1]).squaredNorm() ? 0 : 1;
       changed = changed || l != label[i];
       label[i] = l;
     }
+    if (!changed) break;
     Vec3 sum[2] = {Vec3::Zero(), Vec3::Zero()};
-    int count[2] = {0, 0};
+    double mass[2] = {0.0, 0.0};
     for (std::size_t i = 0; i < X.size(); ++i) {
-      sum[label[i]] += X[i];
-      ++count[label[i]];
+      sum[label[i]] += weight[i] * X[i];
+      mass[label[i]] += weight[i];
     }
     for (int k = 0; k < 2; ++k) {
-      if (count[k] > 0) centre[k] = sum[k] / count[k];
+      if (mass[k] > 0.0) centre[k] = sum[k] / mass[k];
     }
-    if (!changed) break;
   }
   return label;
 }
@@ -192,6 +183,33 @@ double TaskPrior::probability(const Vec3& x) const noexcept {
   return it != bins_.end() && it->first == key ? it->second / total_ : 0.0;
 }
 
+void TaskPrior::accumulate(const std::vector<Vec3>& points) {
+  // Sorted bin keys, merged into the occupied bins: O(n log n).
+  std::vector<std::uint32_t> keys;
+  keys.reserve(points.size());
+  for (const Vec3& x : points) {
+    const auto b = binOf(x);
+    if (b && weight(x) > 0.0) keys.push_back(linear(*b));
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<std::pair<std::uint32_t, double>> merged;
+  merged.reserve(bins_.size() + keys.size());
+  std::size_t a = 0;
+  for (std::size_t i = 0; i < keys.size();) {
+    std::size_t j = i;
+    while (j < keys.size() && keys[j] == keys[i]) ++j;
+    while (a < bins_.size() && bins_[a].first < keys[i]) merged.push_back(bins_[a++]);
+    double w = static_cast<double>(j - i);
+    if (a < bins_.size() && bins_[a].first == keys[i]) w += bins_[a++].second;
+    merged.push_back({keys[i], w});
+    total_ += static_cast<double>(j - i);
+    i = j;
+  }
+  while (a < bins_.size()) merged.push_back(bins_[a++]);
+  bins_ = std::move(merged);
+  updateArgmax();
+}
+
 TaskPrior TaskPrior::fromCandidates(std::string category, const std::vector<Vec3>& X_q, const TaskPriorParams& p,
                                     TaskPriorClusters* clusters) {
   TaskPrior prior(std::move(category), p);
@@ -206,26 +224,44 @@ TaskPrior TaskPrior::fromCandidates(std::string category, const std::vector<Vec3
     }
   }
   if (p.drop_hand_cluster && valid.size() >= 2) {
+    // The 2-means starts from the two strongest histogram modes at least kmeans_separation apart
+    // (ours: a deterministic start on the tip and the hand clusters, not on scattered false
+    // intersections).
+    TaskPrior all(prior.category_, p);
+    all.accumulate(valid);
+    std::vector<std::pair<double, std::uint32_t>> modes;
+    for (const auto& [key, w] : all.bins_) modes.push_back({w, key});
+    std::stable_sort(modes.begin(), modes.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
     Vec3 centre[2];
-    const std::vector<int> label = twoMeans(valid, p.kmeans_iterations, centre);
-    const int hand = centre[0].norm() <= centre[1].norm() ? 0 : 1;  // §9.4.2: the cluster nearest the hand
-    for (std::size_t i = 0; i < valid.size(); ++i) (label[i] == hand ? cl.dropped : cl.kept).push_back(valid[i]);
+    centre[0] = all.binCentre(all.unlinear(modes.front().second));
+    centre[1] = centre[0];
+    bool second = false;
+    for (const auto& [w, key] : modes) {
+      const Vec3 c = all.binCentre(all.unlinear(key));
+      if ((c - centre[0]).norm() >= p.kmeans_separation) {
+        centre[1] = c;
+        second = true;
+        break;
+      }
+    }
+    if (second) {
+      // Each candidate weighs as much as its bin (ours): scattered false intersections, alone in
+      // their bins, then barely move the means off the modes.
+      std::vector<double> density(valid.size());
+      for (std::size_t i = 0; i < valid.size(); ++i) density[i] = all.probability(valid[i]) * all.totalWeight();
+      const std::vector<int> label = twoMeans(valid, density, p.kmeans_iterations, centre);
+      const int hand = centre[0].norm() <= centre[1].norm() ? 0 : 1;  // §9.4.2: the cluster nearest the hand
+      cl.centres[0] = centre[1 - hand];
+      cl.centres[1] = centre[hand];
+      for (std::size_t i = 0; i < valid.size(); ++i) (label[i] == hand ? cl.dropped : cl.kept).push_back(valid[i]);
+    } else {
+      cl.kept = valid;  // a single mode: nothing to drop
+      cl.centres[0] = centre[0];
+    }
   } else {
     cl.kept = valid;
   }
-  // Eq. 9.12 with w(x) = 1 on every kept candidate: accumulate sorted bin keys.
-  std::vector<std::uint32_t> keys;
-  keys.reserve(cl.kept.size());
-  for (const Vec3& x : cl.kept) keys.push_back(prior.linear(*prior.binOf(x)));
-  std::sort(keys.begin(), keys.end());
-  for (std::size_t i = 0; i < keys.size();) {
-    std::size_t j = i;
-    while (j < keys.size() && keys[j] == keys[i]) ++j;
-    prior.bins_.push_back({keys[i], static_cast<double>(j - i)});
-    prior.total_ += static_cast<double>(j - i);
-    i = j;
-  }
-  prior.updateArgmax();
+  prior.accumulate(cl.kept);  // Eq. 9.12 with w(x) = 1 on every kept candidate
   if (clusters) *clusters = std::move(cl);
   return prior;
 }
@@ -263,6 +299,7 @@ void TaskPrior::save(const std::string& path) const {
   out << "max_radius " << p_.max_radius << "\n";
   out << "drop_hand_cluster " << (p_.drop_hand_cluster ? 1 : 0) << "\n";
   out << "kmeans_iterations " << p_.kmeans_iterations << "\n";
+  out << "kmeans_separation " << p_.kmeans_separation << "\n";
   if (x_q_) {
     out << "x_q " << x_q_->x() << ' ' << x_q_->y() << ' ' << x_q_->z() << "\n";
   } else {
@@ -324,6 +361,7 @@ TaskPrior TaskPrior::load(const std::string& path) {
     p.drop_hand_cluster = v == 1;
   }
   { auto ss = next("kmeans_iterations"); ss >> p.kmeans_iterations; expectEnd(ss, "kmeans_iterations"); }
+  { auto ss = next("kmeans_separation"); ss >> p.kmeans_separation; expectEnd(ss, "kmeans_separation"); }
   std::optional<TaskPrior> prior;
   try {
     prior.emplace(category, p);

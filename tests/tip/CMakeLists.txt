@@ -5,4 +5,5 @@ domo_add_test(NAME tip LABEL tip
     position_prior_test.cpp
     tip_objective_test.cpp
     tip_estimator_test.cpp
+    task_prior_test.cpp
   LIBS domo::tip)

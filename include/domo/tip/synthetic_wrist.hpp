@@ -4,8 +4,10 @@
 //   - {C} the head camera (CameraIntrinsics defaults: 320×240, f = 277.1 px);
 //   - {W} the wrist base, fixed in {C} (the 11-DOF camera→wrist chain servoed to a fixed pose, §9.1.4):
 //     origin at the wrist centre ~0.5 m in front of the camera, x_W the forearm's distal direction;
-//   - {H} the hand, T_W_H = Rot_x(roll) · Rot_z(pitch): roll about the forearm, pitch across it;
-//     a grasped tool extends roughly along +y_H (out of the thumb side of a power grasp);
+//   - {H} the hand, origin at the centre of the palm, T_W_H = Rot_x(roll) · Rot_z(pitch) · Trans(palm):
+//     roll about the forearm, pitch across it, the palm 9 cm distal of the wrist centre; x_H points
+//     along the fingers, a grasped tool extends roughly along +y_H (out of the thumb side of a power
+//     grasp);
 //   - the wrist is ramped smoothly to random (roll, pitch) within ±60°, sampled at 30 Hz (§9.1.4);
 //   - detections: the true projection + 5 px Gaussian noise, or, with probability 0.5 (and always
 //     when the tip is out of view), a false detection uniform over the image;
@@ -29,9 +31,10 @@ constexpr double kDeg = M_PI / 180.0;
 
 struct WristRigParams {
   vision::CameraIntrinsics camera;                 // the head camera
-  Vec3 wrist_in_camera = Vec3(0.06, 0.11, 0.52);   // m, origin of {W} (and {H}) in {C}
+  Vec3 wrist_in_camera = Vec3(0.06, 0.11, 0.52);   // m, origin of {W} (the wrist centre) in {C}
   Vec3 forearm_axis = Vec3(-0.7, -0.1, 0.35);      // x_W in {C}: the forearm's distal direction (normalised)
   Vec3 up_hint = Vec3(0.0, -1.0, -0.25);           // y_W in {C}, orthogonalised against x_W
+  Vec3 palm = Vec3(0.09, 0.0, 0.0);                // m, centre of the palm (origin of {H}) in {W}
   double max_angle = 60.0 * kDeg;                  // rad, wrist roll and pitch range (±, §9.1.4)
   double min_ramp = 0.3;                           // s, shortest ramp to a new random wrist target
   double max_ramp = 0.9;                           // s, longest ramp
@@ -62,8 +65,10 @@ struct WristSample {
   Iso3 T_C_H_model = Iso3::Identity(); // pose the kinematic model reports (with calibration error)
 };
 
-inline Iso3 wristToHand(double roll, double pitch) {
-  return makeTransform(rotX(roll) * rotZ(pitch), Vec3::Zero());
+/// T_W_H: the wrist's roll about x_W, then its pitch about z, then the palm offset.
+inline Iso3 wristToHand(double roll, double pitch, const Vec3& palm) {
+  const Mat3 R = rotX(roll) * rotZ(pitch);
+  return makeTransform(R, R * palm);
 }
 
 class WristRig {
@@ -91,8 +96,8 @@ class WristRig {
     s.time = time;
     s.roll = roll;
     s.pitch = pitch;
-    s.T_C_H = T_C_W_ * wristToHand(roll, pitch);
-    s.T_C_H_model = T_C_W_model_ * wristToHand(roll + e_.roll_offset, pitch + e_.pitch_offset);
+    s.T_C_H = T_C_W_ * wristToHand(roll, pitch, p_.palm);
+    s.T_C_H_model = T_C_W_model_ * wristToHand(roll + e_.roll_offset, pitch + e_.pitch_offset, p_.palm);
     return s;
   }
 
@@ -155,6 +160,14 @@ inline TipObservation detectTip(const WristRig& rig, const WristSample& s, const
   return o;
 }
 
+/// The detections of the §9.4.2 prior experiments: the object's tip, or — when the hand hides it —
+/// a fingertip of the robot's own hand (handFeatures()[1]), or a false detection anywhere.
+struct PriorDetectionMix {
+  double hand = 0.5;             // probability that the detector fires on the hand (the hand hides the tip)
+  double false_detection = 0.1;  // probability of a false detection, uniform over the image
+  double sigma = 5.0;            // px, noise of the tip and hand detections
+};
+
 /// A tool (or grasped object) and the position of its tip in {H}.
 struct Tool {
   std::string name;
@@ -162,24 +175,25 @@ struct Tool {
   double tip_diameter;      // m, size of the (generalised) tip
 };
 
-/// The tools of the §9.1.4 experiment (Fig. 9-3), tip positions in {H} for a power grasp whose
-/// fist centre is ~9 cm distal of the wrist centre.
+/// The tools of the §9.1.4 experiment (Fig. 9-3), tip positions in {H} (palm centre) for a power
+/// grasp.
 inline std::vector<Tool> thesisTools() {
   return {
-      {"pen", Vec3(0.090, 0.110, 0.005), 0.004},
-      {"finger", Vec3(0.165, 0.025, 0.030), 0.018},
-      {"pliers", Vec3(0.095, 0.160, 0.020), 0.010},
-      {"electrical plug", Vec3(0.120, 0.080, 0.030), 0.020},
-      {"scissors", Vec3(0.080, 0.150, -0.020), 0.006},
-      {"bottle", Vec3(0.090, 0.170, 0.000), 0.030},
-      {"hot-glue gun", Vec3(0.190, 0.070, 0.000), 0.008},
-      {"screwdriver", Vec3(0.100, 0.200, 0.000), 0.005},
-      {"hammer", Vec3(0.130, 0.270, 0.000), 0.030},
-      {"brush", Vec3(0.110, 0.230, 0.040), 0.040},
+      {"pen", Vec3(0.000, 0.110, 0.005), 0.004},
+      {"finger", Vec3(0.075, 0.025, 0.030), 0.018},
+      {"pliers", Vec3(0.005, 0.160, 0.020), 0.010},
+      {"electrical plug", Vec3(0.030, 0.080, 0.030), 0.020},
+      {"scissors", Vec3(-0.010, 0.150, -0.020), 0.006},
+      {"bottle", Vec3(0.000, 0.170, 0.000), 0.030},
+      {"hot-glue gun", Vec3(0.100, 0.070, 0.000), 0.008},
+      {"screwdriver", Vec3(0.010, 0.200, 0.000), 0.005},
+      {"hammer", Vec3(0.040, 0.270, 0.000), 0.030},
+      {"brush", Vec3(0.020, 0.230, 0.040), 0.040},
   };
 }
 
-/// The four task categories of §9.4.2, three objects each.
+/// The four task categories of §9.4.2, three objects each; every tip lies within the k_d = 500 mm
+/// histogram cube of §9.4.1 (|x|, |y|, |z| < 250 mm).
 struct TaskCategory {
   std::string name;
   std::vector<Tool> objects;
@@ -187,19 +201,34 @@ struct TaskCategory {
 
 inline std::vector<TaskCategory> thesisTaskCategories() {
   return {
-      {"shelf_place", {{"mug", Vec3(0.085, 0.100, 0.010), 0.08},
-                       {"paper cup", Vec3(0.090, 0.110, 0.000), 0.07},
-                       {"water bottle", Vec3(0.090, 0.125, 0.005), 0.03}}},
-      {"surface_cover", {{"duster", Vec3(0.110, 0.300, 0.040), 0.08},
-                         {"large paint brush", Vec3(0.105, 0.270, 0.030), 0.06},
-                         {"hand broom", Vec3(0.120, 0.290, 0.050), 0.10}}},
-      {"point", {{"hot-glue gun", Vec3(0.200, 0.060, -0.010), 0.01},
-                 {"heat gun", Vec3(0.230, 0.070, 0.000), 0.03},
-                 {"toy gun", Vec3(0.210, 0.050, -0.020), 0.01}}},
-      {"insert", {{"large stirring spoon", Vec3(0.095, 0.240, -0.030), 0.04},
-                  {"small stirring spoon", Vec3(0.090, 0.200, -0.025), 0.03},
-                  {"condiment bottle", Vec3(0.095, 0.190, -0.035), 0.02}}},
+      {"shelf_place", {{"mug", Vec3(-0.005, 0.100, 0.010), 0.08},
+                       {"paper cup", Vec3(0.000, 0.110, 0.000), 0.07},
+                       {"water bottle", Vec3(0.000, 0.125, 0.005), 0.03}}},
+      {"surface_cover", {{"duster", Vec3(0.020, 0.235, 0.050), 0.08},
+                         {"large paint brush", Vec3(0.010, 0.215, 0.030), 0.06},
+                         {"hand broom", Vec3(0.035, 0.225, 0.060), 0.10}}},
+      {"point", {{"hot-glue gun", Vec3(0.110, 0.060, -0.010), 0.01},
+                 {"heat gun", Vec3(0.140, 0.070, 0.000), 0.03},
+                 {"toy gun", Vec3(0.120, 0.050, -0.020), 0.01}}},
+      {"insert", {{"large stirring spoon", Vec3(0.005, 0.240, -0.030), 0.04},
+                  {"small stirring spoon", Vec3(0.000, 0.200, -0.025), 0.03},
+                  {"condiment bottle", Vec3(0.005, 0.190, -0.035), 0.02}}},
   };
+}
+
+/// Points of the hand that the motion detector fires on when the object's tip is hidden (§9.4.2):
+/// the knuckles and a fingertip, in {H}.
+inline std::vector<Vec3> handFeatures() {
+  return {Vec3(0.035, -0.020, 0.040), Vec3(0.060, 0.020, 0.045), Vec3(0.030, 0.030, 0.035)};
+}
+
+/// One detection for the §9.4.2 protocol (see PriorDetectionMix).
+inline TipObservation detectForPrior(const WristRig& rig, const WristSample& s, const Vec3& tip,
+                                     const PriorDetectionMix& mix, Rng& rng) {
+  const double u = rng.uniform();
+  if (u < mix.hand) return detectTip(rig, s, handFeatures()[1], {mix.sigma, 0.0}, rng);
+  if (u < mix.hand + mix.false_detection) return detectTip(rig, s, tip, {mix.sigma, 1.0}, rng);
+  return detectTip(rig, s, tip, {mix.sigma, 0.0}, rng);
 }
 
 }  // namespace domo::tip::synthetic

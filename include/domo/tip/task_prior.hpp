@@ -5,7 +5,9 @@
 //     the rays pass within k_ray = 10 mm and the wrist turned at least 15° between the two views;
 //   - candidates of all the task's objects form X_q; those with w(x) = 0 (‖x‖ ≤ 50 mm or ≥ 500 mm)
 //     are dropped, X_q is split in two by k-means and the cluster nearest the hand is discarded
-//     (detections on the hand when it occludes the tip);
+//     (detections on the hand when it occludes the tip); the 2-means starts from the two strongest
+//     separated histogram modes (ours: the start is then the tip and the hand clusters, not the
+//     scattered false intersections);
 //   - the rest fill a k_b³ = 64³ histogram over a k_d = 500 mm cube centred on the hand (Eq. 9.11);
 //     p(x_t | q) is the normalised bin weight (Eq. 9.12) and x_q its maximal bin.
 // Priors are saved and loaded per task category (TaskPriorLibrary).
@@ -32,6 +34,8 @@ struct TaskPriorParams {
   double max_radius = 0.5;            // m, w(x) = 0 for ‖x‖ >= max_radius (§9.4.1)
   bool drop_hand_cluster = true;      // 2-means on X_q, discard the cluster nearest the hand (§9.4.2)
   int kmeans_iterations = 100;        // max Lloyd iterations of the 2-means (ours)
+  double kmeans_separation = 0.04;    // m, the 2-means starts at the two strongest histogram modes
+                                      // at least this far apart (ours)
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -56,7 +60,8 @@ std::vector<Vec3> collectRayPairCandidates(const vision::CameraIntrinsics& camer
 struct TaskPriorClusters {
   std::vector<Vec3> kept;      // the distal cluster, histogrammed
   std::vector<Vec3> dropped;   // the cluster nearest the hand
-  std::vector<Vec3> outside;   // w(x) = 0
+  std::vector<Vec3> outside;   // w(x) = 0 or outside the cube
+  Vec3 centres[2] = {Vec3::Zero(), Vec3::Zero()};  // means of the kept and the dropped cluster
 };
 
 class TaskPrior {
@@ -96,6 +101,8 @@ class TaskPrior {
   /// Adds one candidate with weight w(x) (no clustering). Returns false if it falls outside the
   /// cube, has zero weight or is not finite.
   bool add(const Vec3& x_H);
+  /// Adds many candidates with weight w(x) (no clustering); O(n log n).
+  void accumulate(const std::vector<Vec3>& points);
 
   /// Writes the prior as text. Throws std::runtime_error naming the file on failure.
   void save(const std::string& path) const;

@@ -1,0 +1,213 @@
+// Grasping in the simulated world: a bottle in a power grasp stays put while the arm moves; the
+// scripted person hands a bottle into the robot's open, extended, still hand and lets go once the
+// robot holds it; the person takes objects back and away.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "domo/sim/robot_script.hpp"
+#include "domo/sim/sim_robot.hpp"
+
+using namespace domo;
+using namespace domo::sim;
+using actuation::JointArray;
+using actuation::JointCommand;
+using actuation::JointMode;
+using body::Joint;
+
+namespace {
+
+SimParams physicsOnly() {
+  SimParams p;
+  p.render_eyes = false;
+  return p;
+}
+
+JointArray<double> reachPosture() {
+  JointArray<double> q{};
+  q[body::index(Joint::right_shoulder_pitch)] = 0.9;
+  q[body::index(Joint::right_shoulder_roll)] = 0.1;
+  q[body::index(Joint::right_elbow_pitch)] = 0.9;
+  return q;
+}
+
+JointArray<JointCommand> hold(const JointArray<double>& q, double kps) {
+  JointArray<JointCommand> c{};
+  for (std::size_t j = 0; j < body::kJointCount; ++j) c[j] = JointCommand{q[j], kps, 0.0, JointMode::angle};
+  return c;
+}
+
+void closeRightHand(JointArray<JointCommand>& c, double torque) {
+  for (std::size_t k = 0; k < 3; ++k) c[body::handBegin(body::Side::right) + k] = JointCommand{1.4, 1.0, torque, JointMode::angle};
+}
+
+/// The power-grasp pose of a cylinder in the right hand: its axis along the palm's width.
+Iso3 graspPose(const SimRobot& r, double radius) {
+  const Iso3 palm = r.bodyPose("right_palm");
+  Iso3 T = Iso3::Identity();
+  T.linear() = palm.rotation() * Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX()).toRotationMatrix();
+  T.translation() = palm * Vec3(0.0, 0.015 + radius + 0.004, -0.072);
+  return T;
+}
+
+/// Robot script of the hand-over demonstration: extend the open right hand, wait for the object,
+/// close with a grip torque and hold.
+std::vector<RobotAction> extendAndGrasp() {
+  std::vector<RobotAction> a(5);
+  a[0].type = RobotAction::Type::posture;
+  a[0].duration = 1.0;
+  a[0].stiffness = 0.7;
+  a[0].joints = {{"right_shoulder_pitch", 0.3}, {"right_elbow_pitch", 1.3}};
+  a[1].type = RobotAction::Type::posture;
+  a[1].duration = 1.5;
+  a[1].stiffness = 0.7;
+  a[1].joints = {{"right_shoulder_pitch", 0.9}, {"right_shoulder_roll", 0.1}, {"right_elbow_pitch", 0.9}};
+  a[2].type = RobotAction::Type::wait_grasp;
+  a[2].timeout = 8.0;
+  a[3].type = RobotAction::Type::hand;
+  a[3].grip = "close";
+  a[3].torque = 0.3;
+  a[4].type = RobotAction::Type::wait;
+  a[4].duration = 30.0;
+  return a;
+}
+
+void runScript(SimRobot& r, RobotScript& s, double seconds) {
+  const int quanta = static_cast<int>(std::lround(seconds / 0.01));
+  for (int i = 0; i < quanta; ++i) {
+    s.update(r);
+    r.run(0.01);
+  }
+}
+
+}  // namespace
+
+TEST(SimGrasp, PowerGraspHoldsABottleForFiveSecondsWhileTheArmMoves) {
+  const Scenario s = parseScenario(R"({"table": {"enabled": false}, "shelf": {"enabled": false},
+    "objects": [{"name": "bottle", "kind": "bottle", "diameter": 0.06, "length": 0.18, "mass": 0.3,
+                 "position": [0.5, -0.3, 0.3]}]})");
+  SimRobot r(s, physicsOnly());
+  const JointArray<double> q = reachPosture();
+  r.setPosture(q);
+  JointArray<JointCommand> c = hold(q, 0.8);
+  // Put the bottle between thumb and fingers, held by a fixture while the hand closes.
+  r.setObjectPose("bottle", graspPose(r, 0.03));
+  r.fixObjectToPalm("bottle", body::Side::right, true);
+  closeRightHand(c, 0.3);
+  for (int i = 0; i < 100; ++i) {
+    r.setCommands(c);
+    r.run(0.01);
+  }
+  r.fixObjectToPalm("bottle", body::Side::right, false);
+  for (int i = 0; i < 30; ++i) {
+    r.setCommands(c);
+    r.run(0.01);
+  }
+  ASSERT_TRUE(r.objectInHand("bottle", body::Side::right));
+  const Iso3 rel0 = r.bodyPose("right_palm").inverse() * r.objectPose("bottle");
+  const double z0 = r.objectPose("bottle").translation().z();
+  double worst = 0.0, worst_angle = 0.0, moved = 0.0;
+  const Vec3 start = r.bodyPose("right_palm").translation();
+  for (int i = 0; i < 500; ++i) {  // 5 s of shoulder and elbow motion
+    const double w = 2.0 * M_PI * 0.4 * 0.01 * i;
+    c[0].angle = q[0] + 0.35 * std::sin(w);
+    c[3].angle = q[3] + 0.3 * std::sin(1.3 * w);
+    c[2].angle = 0.3 * std::sin(0.7 * w);
+    r.setCommands(c);
+    r.run(0.01);
+    const Iso3 rel = r.bodyPose("right_palm").inverse() * r.objectPose("bottle");
+    worst = std::max(worst, (rel.translation() - rel0.translation()).norm());
+    worst_angle = std::max(worst_angle, Eigen::AngleAxisd(rel.rotation() * rel0.rotation().transpose()).angle());
+    moved = std::max(moved, (r.bodyPose("right_palm").translation() - start).norm());
+  }
+  EXPECT_GT(moved, 0.15);          // the hand really moved
+  EXPECT_LT(worst, 0.008);         // the bottle stayed put in the hand (measured about 2.5 mm)
+  EXPECT_LT(worst_angle, 0.15);    // and did not turn in it
+  EXPECT_TRUE(r.objectInHand("bottle", body::Side::right));
+  EXPECT_GT(r.objectPose("bottle").translation().z(), z0 - 0.3);  // not dropped
+  EXPECT_EQ(r.instabilityCount(), 0u);
+}
+
+TEST(SimGrasp, AnOpenHandLetsTheBottleFall) {
+  // The counterpart: without closing the hand the same bottle falls once the fixture lets go.
+  const Scenario s = parseScenario(R"({"table": {"enabled": false}, "shelf": {"enabled": false},
+    "objects": [{"name": "bottle", "kind": "bottle", "position": [0.5, -0.3, 0.3]}]})");
+  SimRobot r(s, physicsOnly());
+  const JointArray<double> q = reachPosture();
+  r.setPosture(q);
+  const JointArray<JointCommand> c = hold(q, 0.8);
+  r.setObjectPose("bottle", graspPose(r, 0.03));
+  const double z0 = r.objectPose("bottle").translation().z();
+  for (int i = 0; i < 80; ++i) {
+    r.setCommands(c);
+    r.run(0.01);
+  }
+  EXPECT_LT(r.objectPose("bottle").translation().z(), z0 - 0.3);
+  EXPECT_FALSE(r.objectInHand("bottle", body::Side::right));
+}
+
+TEST(SimPerson, HandsABottleIntoTheOpenStillHandAndLetsGoOnceHeld) {
+  const Scenario s = parseScenario(R"({"seed": 5, "table": {"enabled": false}, "shelf": {"enabled": false},
+    "objects": [{"name": "bottle", "kind": "bottle", "diameter": 0.06, "length": 0.18, "mass": 0.3, "held_by": "person_right"}],
+    "person": {"position": [1.1, -0.15, 0], "script": [
+      {"action": "hand_over", "object": "bottle", "hand": "right", "side": "right", "orientation_error_deg": 9, "timeout": 12}]}})");
+  SimRobot r(s, physicsOnly());
+  RobotScript script(r, extendAndGrasp());
+  EXPECT_EQ(r.person().holding(0), "bottle");
+  // The person does not move the bottle toward the hand while the robot's arm is still moving.
+  runScript(r, script, 2.0);
+  EXPECT_EQ(r.person().holding(0), "bottle");
+  EXPECT_GT((r.objectPose("bottle").translation() - r.graspPoint(body::Side::right)).norm(), 0.15);
+  // Within a few seconds the bottle is in the hand, the robot closes, the person lets go.
+  double released_at = -1.0;
+  for (int i = 0; i < 600 && released_at < 0; ++i) {
+    runScript(r, script, 0.01);
+    if (r.person().holding(0).empty()) released_at = r.time();
+  }
+  ASSERT_GT(released_at, 0.0) << "the person never let go (" << r.person().currentAction() << ")";
+  EXPECT_TRUE(r.objectInHand("bottle", body::Side::right));
+  // The robot holds it after the person let go: still in the hand 2 s later, near the grasp point.
+  runScript(r, script, 2.0);
+  EXPECT_TRUE(r.objectInHand("bottle", body::Side::right));
+  EXPECT_LT((r.objectPose("bottle").translation() - r.graspPoint(body::Side::right)).norm(), 0.05);
+  EXPECT_LT(r.objectVelocity("bottle").norm(), 0.05);
+  runScript(r, script, 2.0);
+  EXPECT_TRUE(r.person().idle());
+  EXPECT_EQ(r.person().failedCount(), 0);
+  EXPECT_EQ(script.timeouts(), 0);
+  // The orientation error is the drawn one (N(0, 9°)): finite and within a few σ.
+  EXPECT_LT(r.person().lastHandOverError(), 4 * 9.0 * M_PI / 180.0);
+}
+
+TEST(SimPerson, HandOverPresentsTheObjectWithTheDrawnOrientationError) {
+  // With a large error the presented bottle's axis is off the hand's grasp axis by the drawn angle.
+  const Scenario s = parseScenario(R"({"seed": 9, "table": {"enabled": false}, "shelf": {"enabled": false},
+    "objects": [{"name": "bottle", "kind": "bottle", "held_by": "person_right"}],
+    "person": {"position": [1.1, -0.15, 0], "script": [
+      {"action": "hand_over", "object": "bottle", "orientation_error_deg": 25, "timeout": 12}]}})");
+  SimRobot r(s, physicsOnly());
+  std::vector<RobotAction> a = extendAndGrasp();
+  a.resize(3);
+  a[2].type = RobotAction::Type::wait;  // never grasps
+  a[2].duration = 30.0;
+  RobotScript script(r, a);
+  // Wait for the approach to start, then for the object to arrive (2 s: approach + insert).
+  double approach_start = -1.0;
+  for (int i = 0; i < 800 && approach_start < 0; ++i) {
+    const Vec3 before = r.objectPose("bottle").translation();
+    runScript(r, script, 0.01);
+    if (r.time() > 3.0 && (r.objectPose("bottle").translation() - before).norm() > 1e-4) approach_start = r.time();
+  }
+  ASSERT_GT(approach_start, 0.0);
+  runScript(r, script, 2.05);
+  const double drawn = r.person().lastHandOverError();
+  const Vec3 axis = r.objectPose("bottle").rotation() * Vec3::UnitZ();
+  const Vec3 grasp_axis = r.bodyPose("right_palm").rotation() * Vec3::UnitX();
+  const double actual = std::acos(std::min(1.0, std::abs(axis.dot(grasp_axis))));
+  EXPECT_GT(drawn, 0.02);
+  EXPECT_NEAR(actual, drawn, 0.06);
+  // The robot never grasped: the person gives up at the timeout and keeps the bottle.
+  runScript(r, script, 10.0);
+  EXPECT_EQ(r.person().holding(0), "bottle");
+  EXPECT_EQ(r.person().failedCount(), 1);
+}

@@ -6,4 +6,7 @@ domo_add_test(NAME tip LABEL tip
     tip_objective_test.cpp
     tip_estimator_test.cpp
     task_prior_test.cpp
+    online_tip_test.cpp
+    tip_size_test.cpp
+    tip_detection_test.cpp
   LIBS domo::tip)

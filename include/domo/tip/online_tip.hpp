@@ -41,7 +41,7 @@ class OnlineTip {
   void resetEstimate(const Vec3& x_hat) noexcept {
     if (!x_hat.allFinite()) return;
     x_hat_ = x_hat;
-    y_ = Stamped<Vec3>{};
+    y_ = Stamped<Vec3>{0.0, Status::no_estimate, Vec3::Zero()};
   }
 
   /// Step 2-3: true if the detection is probably the tip, p(d | x̂_t, c) > ε, so the tracker should
@@ -79,7 +79,7 @@ class OnlineTip {
   TipLikelihood likelihood_;
   Vec3 x_hat_;
   OnlineTipParams p_;
-  Stamped<Vec3> y_{};
+  Stamped<Vec3> y_{0.0, Status::no_estimate, Vec3::Zero()};
 };
 
 }  // namespace domo::tip

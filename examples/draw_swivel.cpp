@@ -1,5 +1,6 @@
 // domo_draw_swivel: draws the swivel circle of the right arm for one target (thesis Fig. 4-7) and
-// the canonical postures of both arms (§4.3.3) to docs/images/kinematics_swivel.png.
+// the canonical postures of both arms (§4.3.3) to a PNG (docs/images/kinematics_swivel.png is made
+// with `domo_draw_swivel --out docs/images/kinematics_swivel.png`).
 //
 // Left: the arm seen from the front right, above. The wrist target x, the shoulder centre s, the
 // circle of elbow positions (centre c, radius r, axes u and v), the arm at several swivel angles,
@@ -7,7 +8,7 @@
 // Right: the hands of the 100 canonical postures of each arm seen from the front, coloured by
 // their swivel angle, over the hands of the ~4000 recorded samples (grey).
 //
-// usage: domo_draw_swivel [--out FILE]
+// usage: domo_draw_swivel [--out FILE]   (default: kinematics_swivel.png)
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -94,7 +95,7 @@ void drawArm(cv::Mat& img, const View& v, const Vec3& s, const Vec3& e, const Ve
 
 int main(int argc, char** argv) {
   try {
-    std::string out = dataDirectory() + "/../docs/images/kinematics_swivel.png";
+    std::string out = "kinematics_swivel.png";
     for (int i = 1; i + 1 < argc; ++i) {
       if (std::string(argv[i]) == "--out") out = argv[i + 1];
     }

@@ -2,13 +2,15 @@
 // and both together, against the OpenCV pipelines a user would reach for, on the same synthetic
 // frames at 160×120 and 320×240. Counters report the accuracy next to the time: epe_px is the mean
 // endpoint error of the estimated background affine against the truth over the image; recall and
-// small_recall are the fractions of drawn circles (all, r ≤ 10 px at 160×120) found.
+// small_recall are the fractions of drawn circles (all, r ≤ 10 px at 160×120) found. OpenCV is
+// limited to one thread.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <vector>
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
@@ -236,4 +238,13 @@ BENCHMARK(BM_PeerHoughCircles)->Arg(160)->Arg(320)->Unit(benchmark::kMillisecond
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// libdomo's vision runs on one thread; OpenCV's peers are held to one thread too, so the CPU times
+// compare one core with one core.
+int main(int argc, char** argv) {
+  cv::setNumThreads(1);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

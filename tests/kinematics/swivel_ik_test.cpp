@@ -200,6 +200,24 @@ TEST(SwivelIK, ReportsJointLimitViolationsPerJointWithoutClamping) {
   EXPECT_LT((arm.handPose(f.q).translation() - x).norm(), 1e-9);
 }
 
+TEST(SwivelIK, AtTheShouldersGimbalLockKeepsTheReferencePitch) {
+  // arm straight out to the side (roll = π/2): the yaw axis is parallel to the pitch axis, so pitch
+  // and yaw are coupled; the solver keeps the reference's pitch and still reaches the target
+  const body::ArmModel arm(domo(), body::Side::right);
+  const SwivelIK ik(arm);
+  for (double pitch : {-0.4, 0.0, 0.7}) {
+    const ArmVec q = (ArmVec() << pitch, M_PI / 2, 0.3, 1.0, 0.0, 0.0).finished();
+    Vec3 e, x;
+    ik.elbowAndWrist(q, e, x);
+    const IkSolution s = ik.solve(x, ik.swivelAngle(e, x), Vec2::Zero(), q);
+    ASSERT_TRUE(s.reachable());
+    EXPECT_LT((arm.handPose(s.q).translation() - x).norm(), 1e-9);
+    EXPECT_LT((s.elbow - e).norm(), 1e-9);
+    EXPECT_NEAR(s.q[0], pitch, 1e-6);
+    EXPECT_NEAR(s.q[1], M_PI / 2, 1e-6);
+  }
+}
+
 TEST(SwivelIK, RejectsNonFiniteInput) {
   const body::ArmModel arm(domo(), body::Side::left);
   const SwivelIK ik(arm);

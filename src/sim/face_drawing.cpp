@@ -74,7 +74,7 @@ cv::Mat drawFace(const FaceDrawingParams& p, std::uint64_t seed) {
     cv::Mat skin_img(size, CV_32FC3, skin);
     cv::Mat m3;
     cv::merge(std::vector<cv::Mat>{skin_mask, skin_mask, skin_mask}, m3);
-    img = img.mul(1.0 - m3) + skin_img.mul(m3);
+    img = img.mul(cv::Scalar::all(1.0) - m3) + skin_img.mul(m3);
   }
   // Tone variation: low-frequency tint (notes §B: ±5 %) and rosy cheeks.
   tint(img, skin_mask, p.tint_variation, rng);

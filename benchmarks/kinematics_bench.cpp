@@ -154,7 +154,7 @@ void BM_HeadControllerStep(benchmark::State& state) {
   int t = 0;
   for (auto _ : state) {
     const double a = 0.01 * t++;
-    const kinematics::HeadCommand c = head.step(q, Vec3(1.0, 0.3 * std::cos(a), 0.7 + 0.2 * std::sin(a)), 0.01);
+    const kinematics::GazeCommand c = head.step(q, Vec3(1.0, 0.3 * std::cos(a), 0.7 + 0.2 * std::sin(a)), 0.01);
     for (Eigen::Index i = 0; i < 9; ++i) {
       if (c.commanded[static_cast<std::size_t>(i)]) q[i] = c.angle[i];
     }

@@ -93,9 +93,9 @@ bool HeadController::project(const HeadVec& q, const Vec3& p_W, Vec2& right_px, 
   return fr && fl;
 }
 
-HeadCommand HeadController::step(const HeadVec& q, const Vec3& target_W, double dt) noexcept {
+GazeCommand HeadController::step(const HeadVec& q, const Vec3& target_W, double dt) noexcept {
   if (!q.allFinite() || !target_W.allFinite() || !(dt > 0.0) || !std::isfinite(dt)) {
-    HeadCommand c;
+    GazeCommand c;
     c.angle = q.allFinite() ? q : HeadVec::Zero();
     return c;
   }
@@ -114,13 +114,13 @@ HeadCommand HeadController::step(const HeadVec& q, const Vec3& target_W, double 
   bool fr = false, fl = false;
   const Vec2 er = pixelOf(Tr, fix, fr);
   const Vec2 el = pixelOf(Tl, fix, fl);
-  HeadCommand c = stepPixels(q, er, el, dt);
+  GazeCommand c = stepPixels(q, er, el, dt);
   c.fixation = fix;
   return c;
 }
 
-HeadCommand HeadController::stepPixels(const HeadVec& q, const Vec2& right_px, const Vec2& left_px, double dt) noexcept {
-  HeadCommand c;
+GazeCommand HeadController::stepPixels(const HeadVec& q, const Vec2& right_px, const Vec2& left_px, double dt) noexcept {
+  GazeCommand c;
   c.angle = q.allFinite() ? q : HeadVec::Zero();
   c.error_right = right_px;
   c.error_left = left_px;

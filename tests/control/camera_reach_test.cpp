@@ -25,7 +25,7 @@ struct Rig {
     kinematics::HeadVec q = kinematics::HeadVec::Zero();
     const Vec3 target(0.40, -0.22, 0.30);
     for (int t = 0; t < 800; ++t) {
-      const kinematics::HeadCommand c = head.step(q, target, 0.01);
+      const kinematics::GazeCommand c = head.step(q, target, 0.01);
       for (Eigen::Index i = 0; i < 9; ++i) {
         if (c.commanded[static_cast<std::size_t>(i)]) q[i] = c.angle[i];
       }

@@ -20,7 +20,7 @@ constexpr Eigen::Index kNeckPan = 0, kNeckRoll = 2, kHeadRoll = 3, kEyeTilt = 5,
                        kEyelids = 8;
 
 // A kinematic head: every commanded joint reaches its command in one step.
-void apply(HeadVec& q, const HeadCommand& c) {
+void apply(HeadVec& q, const GazeCommand& c) {
   for (Eigen::Index i = 0; i < 9; ++i) {
     if (c.commanded[static_cast<std::size_t>(i)]) q[i] = c.angle[i];
   }
@@ -30,7 +30,7 @@ TEST(HeadController, ThePanLoopIsThetaDotEqualsMinusKpU) {
   HeadController head(domo());
   const HeadControllerParams& p = head.params();
   const HeadVec q = HeadVec::Zero();
-  const HeadCommand c = head.stepPixels(q, Vec2(10.0, -20.0), Vec2(-4.0, 6.0), 0.01);
+  const GazeCommand c = head.stepPixels(q, Vec2(10.0, -20.0), Vec2(-4.0, 6.0), 0.01);
   ASSERT_TRUE(c.ok());
   // a target right of the image centre (u > 0) turns the eye right, i.e. toward −pan (+pan looks
   // left in data/domo.urdf): θ̇ = −Kp u exactly as in the thesis
@@ -42,7 +42,7 @@ TEST(HeadController, ThePanLoopIsThetaDotEqualsMinusKpU) {
   EXPECT_NEAR(c.velocity[kEyeTilt], p.eye_gain * 0.5 * (-20.0 + 6.0), 1e-15);
   EXPECT_NEAR(c.angle[kRightPan], -p.eye_gain * 10.0 * 0.01, 1e-15);
   // the error is limited to 50 px at 320×240
-  const HeadCommand s = head.stepPixels(q, Vec2(400.0, 0.0), Vec2(-90.0, 0.0), 0.01);
+  const GazeCommand s = head.stepPixels(q, Vec2(400.0, 0.0), Vec2(-90.0, 0.0), 0.01);
   EXPECT_DOUBLE_EQ(s.velocity[kRightPan], -p.eye_gain * 50.0);
   EXPECT_DOUBLE_EQ(s.velocity[kLeftPan], p.eye_gain * 50.0);
   EXPECT_EQ(s.error_right.x(), 400.0);  // reported before limiting
@@ -59,14 +59,14 @@ TEST(HeadController, NeckPanHelpsTheEyePan) {
   HeadVec q = HeadVec::Zero();
   q[kRightPan] = q[kLeftPan] = 0.3;  // both eyes looking left, target centred
   const double dt = 0.01;
-  const HeadCommand c = head.stepPixels(q, Vec2::Zero(), Vec2::Zero(), dt);
+  const GazeCommand c = head.stepPixels(q, Vec2::Zero(), Vec2::Zero(), dt);
   // θ_d = θ_n + Kc θ_e, Kc = gain·dt
   EXPECT_NEAR(c.angle[kNeckPan], 0.0 + head.params().neck_pan_gain * dt * 0.3, 1e-15);
   EXPECT_DOUBLE_EQ(c.velocity[kRightPan], 0.0);
   // the tilt helpers
   q.setZero();
   q[kEyeTilt] = -0.2;
-  const HeadCommand t = head.stepPixels(q, Vec2::Zero(), Vec2::Zero(), dt);
+  const GazeCommand t = head.stepPixels(q, Vec2::Zero(), Vec2::Zero(), dt);
   EXPECT_NEAR(t.angle[1], head.params().neck_pitch_gain * dt * -0.2, 1e-15);
   EXPECT_NEAR(t.angle[4], head.params().head_pitch_gain * dt * -0.2, 1e-15);
 }
@@ -103,7 +103,7 @@ TEST(HeadController, TracksAMovingTarget) {
     // a target circling 0.25 m in radius, 1.2 m in front, once every 8 s (~0.2 m/s)
     const double a = 2 * M_PI * t * dt / 8.0;
     const Vec3 x(1.2, 0.25 * std::cos(a), 0.7 + 0.25 * std::sin(a));
-    const HeadCommand c = head.step(q, x, dt);
+    const GazeCommand c = head.step(q, x, dt);
     ASSERT_TRUE(c.ok());
     max_eye_speed = std::max({max_eye_speed, std::abs(c.velocity[kRightPan]), std::abs(c.velocity[kLeftPan])});
     apply(q, c);
@@ -119,7 +119,7 @@ TEST(HeadController, TracksAMovingTarget) {
 
 TEST(HeadController, VergesOnTheTargetDepthButNoNearerThan200mm) {
   HeadController head(domo());
-  auto settle = [&](const Vec3& target, HeadCommand& last) {
+  auto settle = [&](const Vec3& target, GazeCommand& last) {
     HeadVec q = HeadVec::Zero();
     for (int t = 0; t < 1500; ++t) {
       last = head.step(q, target, 0.01);
@@ -130,7 +130,7 @@ TEST(HeadController, VergesOnTheTargetDepthButNoNearerThan200mm) {
   const Iso3 Tr = head.cameraPose(HeadVec::Zero(), body::Side::right);
   const Iso3 Tl = head.cameraPose(HeadVec::Zero(), body::Side::left);
   const Vec3 mid = 0.5 * (Tr.translation() + Tl.translation());
-  HeadCommand c;
+  GazeCommand c;
   const HeadVec far = settle(mid + Vec3(0.6, 0.0, 0.0), c);
   const double verge_far = far[kRightPan] - far[kLeftPan];
   const HeadVec near = settle(mid + Vec3(0.25, 0.0, 0.0), c);
@@ -160,7 +160,7 @@ TEST(HeadController, VergesOnTheTargetDepthButNoNearerThan200mm) {
 TEST(HeadController, RejectsInvalidInputAndHoldsThePosture) {
   HeadController head(domo());
   HeadVec q = HeadVec::Constant(0.1);
-  const HeadCommand c = head.step(q, Vec3(NAN, 0, 0), 0.01);
+  const GazeCommand c = head.step(q, Vec3(NAN, 0, 0), 0.01);
   EXPECT_EQ(c.status, Status::invalid_input);
   EXPECT_EQ(c.angle, q);
   EXPECT_EQ(head.step(q, Vec3(1, 0, 0.6), 0.0).status, Status::invalid_input);
@@ -174,7 +174,7 @@ TEST(HeadController, RejectsInvalidInputAndHoldsThePosture) {
 TEST(HeadController, TargetBehindTheHeadTurnsTowardIt) {
   HeadController head(domo());
   HeadVec q = HeadVec::Zero();
-  const HeadCommand c = head.step(q, Vec3(-1.0, 0.5, 0.7), 0.01);
+  const GazeCommand c = head.step(q, Vec3(-1.0, 0.5, 0.7), 0.01);
   ASSERT_TRUE(c.ok());
   EXPECT_GT(c.velocity[kRightPan], 0.0);  // behind and to the left: turn left
 }

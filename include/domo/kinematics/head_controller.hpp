@@ -39,7 +39,7 @@ struct HeadControllerParams {
   double head_pitch_gain = 1.2;     // 1/s: the same for the head pitch helping the eye tilt (ours)
 };
 
-struct HeadCommand {
+struct GazeCommand {
   Status status = Status::invalid_input;  // ok, or invalid_input (then angle holds the current posture)
   HeadVec angle = HeadVec::Zero();        // desired joint angles (rad), clamped to the joint limits
   HeadVec velocity = HeadVec::Zero();     // the velocities the step commands (rad/s)
@@ -57,11 +57,11 @@ class HeadController {
 
   /// One step toward fixating the world point target_W with the head at q (9 joints, head order)
   /// after dt seconds. Non-finite input or dt ≤ 0 gives status invalid_input and holds q.
-  HeadCommand step(const HeadVec& q, const Vec3& target_W, double dt) noexcept;
+  GazeCommand step(const HeadVec& q, const Vec3& target_W, double dt) noexcept;
 
   /// One step from the target's pixels in each camera, relative to the image centres (the thesis's
   /// [u_r, v_r], [u_l, v_l]); no depth limit is applied here.
-  HeadCommand stepPixels(const HeadVec& q, const Vec2& right_px, const Vec2& left_px, double dt) noexcept;
+  GazeCommand stepPixels(const HeadVec& q, const Vec2& right_px, const Vec2& left_px, double dt) noexcept;
 
   /// Pixels (relative to the image centre) of p_W in each camera at posture q; false if p_W is not
   /// in front of both cameras. Uses the same model and focal length as step().

@@ -25,10 +25,16 @@ Quat zTo(const Vec3& d) { return Quat::FromTwoVectors(Vec3::UnitZ(), d.normalize
 /// (a cup or a bowl). Outer radius r_top at the rim, height h, wall thickness t.
 void container(std::vector<GeomDef>& gs, double r_top, double r_bottom, double h, double t, int n,
                const Vec3& rgb) {
-  gs.push_back(makeGeom(GeomDef::Type::cylinder, Vec3(r_bottom, 0.5 * t, 0.0), Vec3(0, 0, -0.5 * h + 0.5 * t),
+  // The bottom is a thin square plate inscribed in the base circle (box-box contacts are analytic:
+  // four contacts with a table instead of libccd's one), and the walls start on top of it, so only
+  // the plate touches a surface the container stands on.
+  const double tb = std::max(t, 0.004);
+  const double half_side = r_bottom / std::sqrt(2.0);
+  gs.push_back(makeGeom(GeomDef::Type::box, Vec3(half_side, half_side, 0.5 * tb), Vec3(0, 0, -0.5 * h + 0.5 * tb),
                         Quat::Identity(), rgb));
-  const double flare = std::atan2(r_top - r_bottom, h);
-  const double slant = std::hypot(r_top - r_bottom, h);
+  const double wall_h = h - tb;
+  const double flare = std::atan2(r_top - r_bottom, wall_h);
+  const double slant = std::hypot(r_top - r_bottom, wall_h);
   const double r_mid = 0.5 * (r_top + r_bottom) - 0.5 * t;
   const double chord = 2.0 * (0.5 * (r_top + r_bottom)) * std::tan(M_PI / n) * 1.08;  // overlap closes the gaps
   for (int i = 0; i < n; ++i) {
@@ -37,8 +43,8 @@ void container(std::vector<GeomDef>& gs, double r_top, double r_bottom, double h
     // Panel frame: local x radial (thickness), y tangential (chord), z along the slant.
     const Quat yaw = axisAngle(phi, Vec3::UnitZ());
     const Quat tilt = axisAngle(flare, Vec3::UnitY());  // lean the top outward (about the tangent)
-    gs.push_back(makeGeom(GeomDef::Type::box, Vec3(0.5 * t, 0.5 * chord, 0.5 * slant), r_mid * radial,
-                          yaw * tilt, rgb));
+    gs.push_back(makeGeom(GeomDef::Type::box, Vec3(0.5 * t, 0.5 * chord, 0.5 * slant),
+                          r_mid * radial + Vec3(0, 0, 0.5 * tb), yaw * tilt, rgb));
   }
 }
 

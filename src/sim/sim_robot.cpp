@@ -773,6 +773,8 @@ std::string SimRobot::stateJson() const {
                  {"holding", {p.holdingObject(0) >= 0 ? p.objectName(p.holdingObject(0)) : "",
                               p.holdingObject(1) >= 0 ? p.objectName(p.holdingObject(1)) : ""}}};
   j["watchdog_expired"] = I.watchdog_expired;
+  j["contacts"] = I.world.d()->ncon;
+  j["constraints"] = I.world.d()->nefc;
   return j.dump();
 }
 

@@ -139,6 +139,10 @@ SwivelIK::SwivelIK(const body::ArmModel& arm, const SwivelIkParams& params) : ar
   normal_sign_ = t >= 0.0 ? 1.0 : -1.0;
 
   yaw_ref_ = w_[2].unitOrthogonal();
+  // With mutually perpendicular shoulder axes the two decompositions are (q1, q2, q3) and
+  // (q1 + π, π − q2, q3 + π); a yaw range narrower than π holds at most one of them.
+  single_branch_within_limits_ = std::abs(w_[0].dot(w_[1])) < 1e-9 && std::abs(w_[1].dot(w_[2])) < 1e-9 &&
+                                 upper_[2] - lower_[2] < M_PI;
 
   // φ reference directions: u hangs along gravity; the only singular direction points across the
   // body (toward the other shoulder), where no target can be; φ grows as the elbow swings outward.
@@ -283,6 +287,8 @@ IkSolution SwivelIK::solveImpl(const Vec3& x, double phi, const Vec2& wrist, con
       out.limit_violations = mask;
       out.limit_excess = excess;
     }
+    // the other branch differs by π in yaw: it cannot also be inside a yaw range narrower than π
+    if (nv == 0 && single_branch_within_limits_) break;
   }
   out.q = best;
   if (status == IkStatus::ok && out.limit_violations != 0) status = IkStatus::joint_limits;

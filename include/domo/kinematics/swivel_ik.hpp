@@ -125,6 +125,7 @@ class SwivelIK {
   double elbow_amplitude_ = 0.0, elbow_phase_ = 0.0;  // ea cos q + eb sin q = amplitude cos(q − phase)
   double d_min_ = 0.0, d_max_ = 0.0;
   double normal_sign_ = 1.0;              // sign of (a × w0)·ω_elbow inside the elbow's range
+  bool single_branch_within_limits_ = false;  // at most one shoulder branch can be inside the limits
   Vec3 singular_ = Vec3::UnitY();
   Vec3 down_ = -Vec3::UnitZ();
   double side_ = 1.0;

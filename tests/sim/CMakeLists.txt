@@ -7,6 +7,7 @@ if(TARGET domo_sim)
       sim_robot_test.cpp
       grasp_test.cpp
       camera_test.cpp
+      world_test.cpp
     LIBS domo::sim ${OpenCV_LIBS}
     TIMEOUT 300)
   if(DOMO_SIM_SCRATCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scratch_test.cpp)

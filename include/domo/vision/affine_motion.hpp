@@ -28,7 +28,8 @@
 // translation from A's prediction; along the edge (undetermined) it is discounted.
 //
 // The model owns all its buffers; after the first frame of a given size estimate() does not
-// allocate. The result is a reference into the model, valid until the next estimate().
+// allocate. The result is a reference into the model, valid until the next estimate(); a copy of it
+// shares weight_map and edge_map with the model (cv::Mat semantics), so clone() those to keep them.
 #include <cstdint>
 #include <vector>
 

@@ -57,6 +57,12 @@ const MotionEstimate& AffineMotionModel::fail(Status s, const char* why) {
   result_.A = identityAffine();
   result_.matched = result_.lost = result_.inliers = result_.iterations = 0;
   result_.residual_px = 0.0;
+  if (s == Status::invalid_input) {
+    // Nothing of this call's frames is known: no edges either (clear() keeps the capacity).
+    result_.edges.clear();
+    result_.motion.clear();
+    result_.edge_map = cv::Mat();
+  }
   for (WeightedEdge& e : result_.edges) e.weight = 0.0f;
   for (EdgeMotion& m : result_.motion) m = EdgeMotion{};
   result_.salient.clear();

@@ -277,7 +277,9 @@ TEST(AffineMotionModel, BadInputGivesAClearStatus) {
     EXPECT_STRNE(e.message, "") << what;
     EXPECT_TRUE(e.A.isApprox(identityAffine())) << what;
     EXPECT_TRUE(e.salient.empty()) << what;
+    EXPECT_TRUE(e.edges.empty()) << what;
   };
+  ASSERT_EQ(model.estimate(pair.prev, pair.next).status, Status::ok);  // edges from a good frame first
   check(cv::Mat(), pair.next, "empty prev");
   check(pair.prev, cv::Mat(), "empty next");
   check(pair.prev, pair.next(cv::Rect(0, 0, 60, 48)), "sizes differ");

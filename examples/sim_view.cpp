@@ -4,6 +4,10 @@
 //
 //   domo_sim_view [scenario.json] --out DIR [--duration S] [--size 320x240|160x120]
 //                 [--png-every N] [--video-fps F] [--no-video] [--no-png] [--speech] [--quiet]
+//                 [--stills DIR] [--stills-at T1,T2,...]
+//
+// --stills writes sim_<scenario>_{external,right,left}_t<T>.png at the given times (the images of
+// docs/sim.md are made this way).
 //
 // Without a scenario it runs data/sim/scenarios/handover.json (the person hands Domo a bottle).
 #include <chrono>
@@ -13,7 +17,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -36,12 +42,15 @@ struct Options {
   int png_every = 3;        // write every n-th eye frame as PNG
   double video_fps = 15.0;  // MP4 frame rate (frames are taken from the 30 Hz eye stream)
   bool video = true, png = true, speech = false, quiet = false;
+  std::string stills;                    // directory for still images ("" = none)
+  std::vector<double> stills_at = {1.0, 4.5, 6.0, 9.0};
 };
 
 [[noreturn]] void usage(const std::string& error) {
   std::cerr << "domo_sim_view: " << error << "\n"
             << "usage: domo_sim_view [scenario.json] --out DIR [--duration S] [--size 320x240|160x120]\n"
-            << "                     [--png-every N] [--video-fps F] [--no-video] [--no-png] [--speech] [--quiet]\n";
+            << "                     [--png-every N] [--video-fps F] [--no-video] [--no-png] [--speech] [--quiet]\n"
+            << "                     [--stills DIR] [--stills-at T1,T2,...]\n";
   std::exit(2);
 }
 
@@ -68,6 +77,13 @@ Options parse(int argc, char** argv) {
       else if (a == "--no-png") o.png = false;
       else if (a == "--speech") o.speech = true;
       else if (a == "--quiet") o.quiet = true;
+      else if (a == "--stills") o.stills = value();
+      else if (a == "--stills-at") {
+        o.stills_at.clear();
+        std::stringstream ss(value());
+        std::string item;
+        while (std::getline(ss, item, ',')) o.stills_at.push_back(std::stod(item));
+      }
       else if (a == "-h" || a == "--help") usage("help");
       else if (!a.empty() && a[0] == '-') usage("unknown option " + a);
       else if (o.scenario.empty()) o.scenario = a;
@@ -120,6 +136,8 @@ int main(int argc, char** argv) {
   if (opt.png) {
     for (const char* d : {"right", "left", "external"}) fs::create_directories(fs::path(opt.out) / d);
   }
+  if (!opt.stills.empty()) fs::create_directories(opt.stills);
+  std::size_t next_still = 0;
 
   sim::SimRobot robot(scenario, params);
   sim::RobotScript script(robot, scenario.robot.script);
@@ -174,6 +192,15 @@ int main(int argc, char** argv) {
           next_video += 1.0 / opt.video_fps;
         }
       }
+    }
+    while (!opt.stills.empty() && next_still < opt.stills_at.size() && t + 1e-9 >= opt.stills_at[next_still]) {
+      char tag[32];
+      std::snprintf(tag, sizeof(tag), "t%g", opt.stills_at[next_still]);
+      const std::string stem = (fs::path(opt.stills) / ("sim_" + scenario.name + "_")).string();
+      cv::imwrite(stem + "external_" + tag + ".png", robot.renderExternal());
+      cv::imwrite(stem + "right_" + tag + ".png", robot.latestFrame(sim::Eye::right).image);
+      cv::imwrite(stem + "left_" + tag + ".png", robot.latestFrame(sim::Eye::left).image);
+      ++next_still;
     }
     if (!opt.quiet && t + 1e-9 >= next_progress) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -176,6 +176,8 @@ struct SimRobot::Impl {
     shelf_mocap = world.mocapOf(world.bodyOrMinus1(detail::kShelfBody));
     forces.reserve(16);
     speech_audio = p.speech_audio && detail::speechSynthesisAvailable();
+    // Microphone noise floor: a nominal speech level (RMS 3000) over the person's SNR.
+    mic_sigma = 3000.0 / std::pow(10.0, s.person.speech_noise_db / 20.0);
     mic.assign(static_cast<std::size_t>(p.microphone_rate_hz * 30.0), 0);  // 30 s ring
     pending_utterances.reserve(64);
 

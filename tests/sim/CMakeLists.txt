@@ -8,6 +8,7 @@ if(TARGET domo_sim)
       grasp_test.cpp
       camera_test.cpp
       world_test.cpp
+      slate_test.cpp
     LIBS domo::sim ${OpenCV_LIBS}
     TIMEOUT 300)
   if(DOMO_SIM_SCRATCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scratch_test.cpp)

@@ -39,7 +39,7 @@ struct Options {
   std::string out = "out/sim_view";
   double duration = -1.0;
   int width = 320, height = 240;
-  int png_every = 3;        // write every n-th eye frame as PNG
+  int png_every = 10;       // write every n-th eye frame as PNG (3 Hz; the MP4 has every other frame)
   double video_fps = 15.0;  // MP4 frame rate (frames are taken from the 30 Hz eye stream)
   bool video = true, png = true, speech = false, quiet = false;
   std::string stills;                    // directory for still images ("" = none)

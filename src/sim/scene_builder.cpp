@@ -232,8 +232,8 @@ void writeLights(std::ostringstream& os, const Scenario& s) {
     // Night: one warm lamp above the table, low ambient light.
     os << "    <light name=\"lamp\" pos=\"0.7 0.2 1.3\" dir=\"0 0 -1\" directional=\"false\" attenuation=\"1 0.1 0\" "
           "cutoff=\"80\" exponent=\"2\" diffuse=\""
-       << num(0.75 * k) << " " << num(0.62 * k) << " " << num(0.45 * k) << "\" ambient=\"" << num(0.12 * k) << " "
-       << num(0.11 * k) << " " << num(0.10 * k) << "\" specular=\"0.05 0.05 0.05\" castshadow=\"false\"/>\n";
+       << num(0.8 * k) << " " << num(0.66 * k) << " " << num(0.48 * k) << "\" ambient=\"" << num(0.17 * k) << " "
+       << num(0.155 * k) << " " << num(0.14 * k) << "\" specular=\"0.05 0.05 0.05\" castshadow=\"false\"/>\n";
   }
 }
 

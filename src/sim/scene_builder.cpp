@@ -158,12 +158,16 @@ void writeDefaults(std::ostringstream& os, const SimParams& p) {
   const std::string pad_contact = "friction=\"" + num(c.finger_friction) + " 0.01 0.0002\" condim=\"4\" solref=\"" +
                                   num(c.finger_solref_timeconst) + " 1\" solimp=\"0.9 0.99 " +
                                   num(c.finger_solimp_width) + " 0.5 2\"";
-  // Collision bits: 1 environment, 2 objects, 4 right arm, 8 left arm, 16 torso and head. The arms
-  // collide with the world, the objects and each other, not with themselves or the torso.
+  // Collision bits: 1 environment (table, shelf), 2 objects, 4 right arm, 8 left arm, 16 torso and
+  // head, 32 floor. The arms collide with the furniture, the objects and each other, not with
+  // themselves, the torso or the floor (out of reach). Only objects collide with the floor. The walls
+  // are visual: far from everything, their large bounding spheres would otherwise send every robot
+  // geom to the narrow phase each step (38 us of a 68 us step).
   os << "  <default>\n"
         "    <geom friction=\"0.7 0.005 0.0001\"/>\n"
         "    <default class=\"env\"><geom contype=\"1\" conaffinity=\"0\" condim=\"3\"/></default>\n"
-        "    <default class=\"object\"><geom contype=\"2\" conaffinity=\"3\" condim=\"4\"/></default>\n"
+        "    <default class=\"object\"><geom contype=\"2\" conaffinity=\"35\" condim=\"4\"/></default>\n"
+        "    <default class=\"floor\"><geom contype=\"32\" conaffinity=\"0\" condim=\"3\"/></default>\n"
         "    <default class=\"robot_right\"><geom contype=\"4\" conaffinity=\"11\" condim=\"3\"/></default>\n"
         "    <default class=\"robot_left\"><geom contype=\"8\" conaffinity=\"7\" condim=\"3\"/></default>\n"
         "    <default class=\"robot_core\"><geom contype=\"16\" conaffinity=\"3\" condim=\"3\"/></default>\n"
@@ -239,7 +243,7 @@ void writeLights(std::ostringstream& os, const Scenario& s) {
 
 void writeWorld(std::ostringstream& os, const Scenario& s) {
   const double floor_z = -s.robot.base_height;
-  os << "    <geom name=\"floor\" class=\"env\" type=\"plane\" pos=\"0 0 " << num(floor_z)
+  os << "    <geom name=\"floor\" class=\"floor\" type=\"plane\" pos=\"0 0 " << num(floor_z)
      << "\" size=\"6 6 0.1\" material=\"floor\"/>\n";
   // Pedestal under the torso (visual: the torso is fixed to the world).
   os << "    <geom name=\"pedestal\" class=\"visual\" type=\"box\" pos=\"0 0 " << num(0.5 * floor_z - 0.001)
@@ -247,7 +251,7 @@ void writeWorld(std::ostringstream& os, const Scenario& s) {
   // Walls: thin boxes whose local +z faces the robot, so the 2D texture maps onto the visible face.
   const double wx = s.background.wall_distance, wall_h = 3.0, zc = floor_z + 0.5 * wall_h;
   auto wall = [&](const char* name, const char* mat, const Vec3& pos, const Vec3& normal, double width) {
-    os << "    <geom name=\"" << name << "\" class=\"env\" type=\"box\" pos=\"" << vec(pos) << "\" quat=\""
+    os << "    <geom name=\"" << name << "\" class=\"visual\" type=\"box\" pos=\"" << vec(pos) << "\" quat=\""
        << quat(panelFacing(normal)) << "\" size=\"" << num(0.5 * width) << " " << num(0.5 * wall_h)
        << " 0.02\" material=\"" << mat << "\"/>\n";
   };

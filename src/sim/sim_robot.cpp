@@ -97,6 +97,9 @@ struct SimRobot::Impl {
   JointArray<double> gravity{};
   JointArray<JointOutput> out{};
   std::vector<MimicJoint> mimics;
+  body::Matrix6X arm_jacobian;           // workspace of the 100 Hz HIC speed limit
+  std::array<const body::Chain*, 2> arm_chain{};
+  std::array<safety::ArmVector, 2> nominal_arm_speed{};
   std::int64_t steps = 0;
   std::int64_t dt_ns = 1000000;
   double dt = 1e-3;
@@ -168,6 +171,13 @@ struct SimRobot::Impl {
       mimics.push_back(MimicJoint{mm->jnt_qposadr[jid], static_cast<std::size_t>(J.master), J.multiplier, J.offset});
     }
     head_body = world.bodyOrMinus1("head_link");
+    arm_jacobian.setZero(6, static_cast<Eigen::Index>(body::kArmDof));
+    arm_chain[0] = &model.armChain(body::Side::right);
+    arm_chain[1] = &model.armChain(body::Side::left);
+    for (int side = 0; side < 2; ++side) {
+      nominal_arm_speed[static_cast<std::size_t>(side)] =
+          safety::SafetyMonitor::nominalArmSpeeds(static_cast<body::Side>(side), ctrl_params);
+    }
     for (int e = 0; e < 2; ++e) {
       eyes[e].camera = world.camera(detail::kEyeCamera[e]);
       eyes[e].link = world.body(e == 0 ? "right_camera" : "left_camera");
@@ -282,7 +292,8 @@ struct SimRobot::Impl {
     measure();
     person->update(t, dt, meas);
     // DSP layer (§5.1): safety monitor, then the joint controller of Eq. 4.2-4.4, on G(Θ).
-    computeGravity();
+    computeGravity();  // forward kinematics of this tick's posture, then G(Θ)
+    if (params.run_safety_monitor && params.hic_speed_limit && steps % 10 == 0) updateSpeedLimits();
     if (params.run_safety_monitor) {
       watchdog_expired = safety.filter(t, commands, filtered);
     } else {
@@ -318,6 +329,19 @@ struct SimRobot::Impl {
         captureEyes();
         ++next_frame;
       }
+    }
+  }
+
+  /// §4.6.1: joint speed limits that keep each hand below the HIC-derived hand speed (0.84 m/s),
+  /// from the arm's position Jacobian at the current posture; 100 Hz, written into the DSP controller.
+  /// Needs the forward kinematics of computeGravity() (this tick's posture).
+  void updateSpeedLimits() noexcept {
+    for (int side = 0; side < 2; ++side) {
+      const body::Side s = static_cast<body::Side>(side);
+      body::chainJacobian(model, data, *arm_chain[static_cast<std::size_t>(side)], arm_jacobian);
+      const safety::ArmJacobian Jp = arm_jacobian.topRows<3>();
+      const safety::ArmVector limits = safety.armSpeedLimits(Jp, nominal_arm_speed[static_cast<std::size_t>(side)]);
+      safety::SafetyMonitor::applyArmSpeedLimits(s, limits, controller);
     }
   }
 

@@ -156,7 +156,8 @@ TEST(SimSea, SpringTorqueSensesAnExternalLoad) {
   // joint torque of that force, (axis × (p − anchor)) · F, computed independently from the geometry.
   SimRobot r(emptyScenario(), physicsOnly());
   const JointArray<double> q = reachPosture();
-  runWith(r, hold(q, 1.0), 2.0);
+  r.setPosture(q);
+  runWith(r, hold(q, 1.0), 1.5);
   JointArray<double> before{};
   for (std::size_t j = 0; j < body::kArmDof; ++j) before[j] = r.measurements()[j].spring_torque;
   const Vec3 p = r.bodyPose("right_palm") * Vec3(0.0, 0.0, -0.05);
@@ -176,7 +177,8 @@ TEST(SimSea, StiffnessSetsHowFarAPushMovesTheArm) {
   auto displacement = [](double kps, JointMode mode) {
     SimRobot r(emptyScenario(), physicsOnly());
     const JointArray<double> q = reachPosture();
-    runWith(r, hold(q, 1.0), 1.5);
+    r.setPosture(q);
+    runWith(r, hold(q, 1.0), 1.0);
     JointArray<JointCommand> c = hold(q, kps);
     for (std::size_t j = 0; j < body::kArmDof; ++j) c[j].mode = mode;
     const Vec3 start = r.bodyPose("right_palm").translation();
@@ -197,7 +199,8 @@ TEST(SimDsp, WatchdogPutsTheArmsInZeroForceWhenCommandsStop) {
   // §5.1: lost commands put the arms in zero-force mode (gravity compensated: they do not fall).
   SimRobot r(emptyScenario(), physicsOnly());
   const JointArray<double> q = reachPosture();
-  runWith(r, hold(q, 0.8), 1.5);
+  r.setPosture(q);
+  runWith(r, hold(q, 0.8), 1.0);
   EXPECT_FALSE(r.watchdogExpired());
   r.run(0.5);  // no commands for 0.5 s > 0.1 s timeout
   EXPECT_TRUE(r.watchdogExpired());
@@ -216,6 +219,35 @@ TEST(SimDsp, WatchdogPutsTheArmsInZeroForceWhenCommandsStop) {
   runWith(r, hold(q, 0.8), 2.5);
   EXPECT_FALSE(r.watchdogExpired());
   EXPECT_NEAR(r.measurements()[0].angle, q[0], 0.02);
+}
+
+TEST(SimDsp, HicSpeedLimitKeepsTheHandBelow084MetresPerSecond) {
+  // §4.6.1: the DSPs limit joint speeds so that the hand moves at most 0.84 m/s (HIC ≈ 100).
+  auto peakHandSpeed = [](bool limit) {
+    SimParams p = physicsOnly();
+    p.hic_speed_limit = limit;
+    SimRobot r(emptyScenario(), p);
+    JointArray<double> q{};
+    q[body::index(Joint::right_elbow_pitch)] = 0.2;
+    r.setPosture(q);
+    JointArray<JointCommand> c = hold(q, 1.0);
+    runWith(r, c, 0.5);
+    c[0].angle = 1.9;   // a big, fast reach: shoulder pitch forward
+    c[1].angle = 0.6;   // and out
+    c[3].angle = 1.6;   // while flexing the elbow
+    double peak = 0.0;
+    Vec3 last = r.handPose(body::Side::right).translation();
+    for (int i = 0; i < 250; ++i) {
+      runWith(r, c, 0.01);
+      const Vec3 now = r.handPose(body::Side::right).translation();
+      peak = std::max(peak, (now - last).norm() / 0.01);
+      last = now;
+    }
+    return peak;
+  };
+  const double limited = peakHandSpeed(true), unlimited = peakHandSpeed(false);
+  EXPECT_GT(unlimited, 0.9);           // the nominal joint limits alone allow more
+  EXPECT_LT(limited, 0.84 * 1.1);      // the HIC limit holds (the reference is limited; tracking adds a little)
 }
 
 TEST(SimRobotInterface, StateCommandsAndRejections) {

@@ -10,8 +10,8 @@
 //
 //   domo_tip_experiment [out_dir=docs/experiments]
 #include <algorithm>
-#include <chrono>
 #include <cmath>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -55,11 +55,12 @@ std::string fmt(double v, int digits = 1) {
 std::string vec(const Vec3& v) {  // in mm
   return "(" + fmt(1e3 * v.x(), 0) + ", " + fmt(1e3 * v.y(), 0) + ", " + fmt(1e3 * v.z(), 0) + ")";
 }
+// CPU time per call, µs (steadier than the wall clock on a shared machine).
 template <typename F>
 double microseconds(F&& f, int repeats) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t t0 = std::clock();
   for (int i = 0; i < repeats; ++i) f();
-  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / repeats;
+  return 1e6 * static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC / repeats;
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -111,8 +112,8 @@ ToolResult runTool(const Tool& tool, int index, const WristRig& rig, const Wrist
   r.lm_nm_mm = 1e3 * (a.value.x_H - c.value.x_H).norm();
   r.lm_evals = a.value.evaluations;
   r.nm_evals = c.value.evaluations;
-  r.lm_us = microseconds([&] { lm.estimate(motion); }, 50);
-  r.nm_us = microseconds([&] { nm.estimate(motion); }, 20);
+  r.lm_us = microseconds([&] { lm.estimate(motion); }, 400);
+  r.nm_us = microseconds([&] { nm.estimate(motion); }, 100);
   if (!a.ok() || !b.ok() || !c.ok() || !d.ok()) {
     std::fprintf(stderr, "%s: estimate not ok (%s, %s, %s, %s)\n", tool.name.c_str(), std::string(toString(a.status)).c_str(),
                  std::string(toString(b.status)).c_str(), std::string(toString(c.status)).c_str(),
@@ -442,8 +443,8 @@ int main(int argc, char** argv) {
   }
   TipEstimator lm(rig.camera().intrinsics());
   NelderMeadTipEstimator nm(rig.camera().intrinsics());
-  const double lm300 = microseconds([&] { lm.estimate(bench); }, 200);
-  const double nm300 = microseconds([&] { nm.estimate(bench); }, 50);
+  const double lm300 = microseconds([&] { lm.estimate(bench); }, 1000);
+  const double nm300 = microseconds([&] { nm.estimate(bench); }, 200);
 
   // The report --------------------------------------------------------------------------------
   std::ofstream md(out / "tip_estimation.md");
@@ -493,7 +494,7 @@ int main(int argc, char** argv) {
      << "motion detections, half of them false — their rays scatter, while the true detections still meet at the\n"
      << "estimate.\n\n"
      << "**Ceres against Nelder-Mead** on each tool's motion detections (400, same start-point protocol):\n\n"
-     << "| tool | Ceres (µs) | Ceres evaluations | Nelder-Mead (µs) | Nelder-Mead evaluations | ‖x̂_Ceres − x̂_NM‖ (mm) |\n"
+     << "| tool | Ceres (µs CPU) | Ceres evaluations | Nelder-Mead (µs CPU) | Nelder-Mead evaluations | ‖x̂_Ceres − x̂_NM‖ (mm) |\n"
      << "|---|---|---|---|---|---|\n";
   std::vector<double> ratio;
   for (const auto& r : results) {
@@ -501,9 +502,9 @@ int main(int argc, char** argv) {
        << " | " << fmt(r.lm_nm_mm, 3) << " |\n";
     ratio.push_back(r.nm_us / r.lm_us);
   }
-  md << "\nNelder-Mead / Ceres time: median " << fmt(median(ratio)) << "× (wall clock on a shared machine; the benchmark\n"
-     << "`domo_bench_tip` measures it properly). On the benchmark's 300 detections: Ceres " << fmt(lm300, 0)
-     << " µs, Nelder-Mead " << fmt(nm300, 0) << " µs.\n\n";
+  md << "\nNelder-Mead / Ceres CPU time: median " << fmt(median(ratio)) << "× (a shared machine; `domo_bench_tip` measures\n"
+     << "it with repetitions). On the benchmark's 300 detections: Ceres " << fmt(lm300, 0) << " µs, Nelder-Mead "
+     << fmt(nm300, 0) << " µs of CPU time.\n\n";
 
   md << "## §9.3 Generalised tip and tip size (Fig. 9-10)\n\n"
      << "Per frame pair, InterestRegions' ten strongest regions are simulated — the tip's region (centre with 3 px\n"

@@ -73,9 +73,11 @@ struct TipObjective::Data {
   std::vector<double> h_far;    // n, cost when the tip term vanishes (log(a + b) − log b)
   std::vector<double> u_far;    // n, beyond this u the tip term is below double precision
   double sum_log_max = 0.0;
-  // Cache of the last residual evaluation (the Jacobian call follows a residual call at the same x).
+  // Scratch of the last cost() evaluation, read by derivatives() at the same x: two passes keep the
+  // accumulators out of the loop that calls exp and log.
   mutable Vec3 cache_x = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
-  mutable std::vector<double> cache;  // 8n: px, py, iz, ex, ey, h, w, flag
+  mutable std::vector<double> cache;  // 6n: X/Z, Y/Z, 1/Z, ex, ey, w (w < 1e-12: no derivative terms)
+  mutable double cache_cost = 0.0;    // Σ h_i at cache_x
 
   void project(int i, const Vec3& x, double& X, double& Y, double& Z) const noexcept {
     const double* r = &R[9 * i];
@@ -159,41 +161,52 @@ void TipObjective::setObservations(const std::vector<TipObservation>& obs) {
   D.log_max.resize(n);
   D.h_far.resize(n);
   D.u_far.resize(n);
-  D.cache.resize(8 * n);
+  D.cache.resize(6 * n);
   D.cache_x.setConstant(std::numeric_limits<double>::quiet_NaN());
   D.sum_log_max = 0.0;
   const double log_m = D.lp.m > 0.0 ? std::log(D.lp.m) : -kInf;
   const double log_norm_f = -std::log(2.0 * M_PI * D.lp.sigma_f * D.lp.sigma_f);
   const double inv_2sf2 = 1.0 / (2.0 * D.lp.sigma_f * D.lp.sigma_f);
-  Eigen::ArrayXd lb(n);
+  Eigen::Map<Eigen::ArrayXd> lb(D.log_b.data(), n);
   for (int i = 0; i < n; ++i) {
     const TipObservation& o = obs[i];
-    if (!o.finite()) {
+    const Mat3 Rm = o.T_C_H.linear();
+    const Vec3 tm = o.T_C_H.translation();
+    if (!o.pixel.allFinite() || !Rm.allFinite() || !tm.allFinite()) {
       throw std::invalid_argument("TipObjective: observation " + std::to_string(i) + " is not finite");
     }
-    const Mat3& Rm = o.T_C_H.linear();
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) D.R[9 * i + 3 * r + c] = Rm(r, c);
-      D.t[3 * i + r] = o.T_C_H.translation()[r];
-    }
+    double* R = &D.R[9 * i];
+    R[0] = Rm(0, 0), R[1] = Rm(0, 1), R[2] = Rm(0, 2);
+    R[3] = Rm(1, 0), R[4] = Rm(1, 1), R[5] = Rm(1, 2);
+    R[6] = Rm(2, 0), R[7] = Rm(2, 1), R[8] = Rm(2, 2);
+    D.t[3 * i] = tm.x();
+    D.t[3 * i + 1] = tm.y();
+    D.t[3 * i + 2] = tm.z();
     const double dx = o.pixel.x() - D.uc, dy = o.pixel.y() - D.vc;
     D.d[2 * i] = dx;
     D.d[2 * i + 1] = dy;
     lb[i] = log_m + log_norm_f - (dx * dx + dy * dy) * inv_2sf2;  // log(m N(0, σ_f² I)(d))
   }
   if (D.lp.m > 0.0) {
-    // ρ = b/a: w0 = 1/(1 + ρ), 1 − w0 = ρ/(1 + ρ), log(a + b) = log a + log(1 + ρ) (vectorised).
-    const Eigen::ArrayXd rho = (lb - D.log_a).exp();
-    const Eigen::ArrayXd l1p = rho.log1p();
-    Eigen::Map<Eigen::ArrayXd>(D.log_b.data(), n) = lb;
-    Eigen::Map<Eigen::ArrayXd>(D.w0.data(), n) = (1.0 + rho).inverse();
-    Eigen::Map<Eigen::ArrayXd>(D.omw0.data(), n) = rho / (1.0 + rho);
-    Eigen::Map<Eigen::ArrayXd>(D.log_max.data(), n) = D.log_a + l1p;
-    Eigen::Map<Eigen::ArrayXd>(D.h_far.data(), n) = l1p - (lb - D.log_a);
+    // ρ = b/a: w0 = 1/(1 + ρ), 1 − w0 = ρ/(1 + ρ), log(a + b) = log a + log(1 + ρ) — vectorised;
+    // log(1 + ρ) is accurate to ~1e-16 absolute, which is what sums of log-likelihoods need.
+    Eigen::Map<Eigen::ArrayXd> w0(D.w0.data(), n), omw0(D.omw0.data(), n), log_max(D.log_max.data(), n),
+        h_far(D.h_far.data(), n), u_far(D.u_far.data(), n);
+    omw0 = (lb - D.log_a).exp();  // ρ, for now
+    // log(1 + ρ), for now. ρ ≤ (m/(1 − m)) σ_t²/σ_f² (= 1.1e-3 with the defaults): then the series to
+    // ρ⁵ is exact to < 1e-15.
+    if (omw0.maxCoeff() < 1e-2) {
+      h_far = omw0 * (1.0 - omw0 * (0.5 - omw0 * (1.0 / 3.0 - omw0 * (0.25 - omw0 * 0.2))));
+    } else {
+      h_far = (1.0 + omw0).log();
+    }
+    w0 = (1.0 + omw0).inverse();
+    omw0 *= w0;                          // ρ/(1 + ρ)
+    log_max = D.log_a + h_far;
+    h_far -= lb - D.log_a;               // log(1 + ρ) − log ρ
     // Beyond u_far, e^{log_a − u} < 1e-17 e^{log_b}: the tip term no longer changes log p.
-    Eigen::Map<Eigen::ArrayXd>(D.u_far.data(), n) = D.log_a - lb + 39.2;
+    u_far = D.log_a - lb + 39.2;
   } else {
-    std::fill(D.log_b.begin(), D.log_b.end(), -kInf);
     std::fill(D.w0.begin(), D.w0.end(), 1.0);
     std::fill(D.omw0.begin(), D.omw0.end(), 0.0);
     std::fill(D.log_max.begin(), D.log_max.end(), D.log_a);
@@ -251,11 +264,9 @@ void TipObjective::residuals(const Vec3& x, double* r, double* J) const noexcept
   const Data& D = *d_;
   const int n = D.n;
   const int nr = residualCount();
-  const bool cached = x == D.cache_x;
-  double* cache = D.cache.data();
   for (int i = 0; i < n; ++i) {
-    double* c = cache + 8 * i;
-    if (!cached) {
+    double c[8];
+    {
       double X, Y, Z;
       D.project(i, x, X, Y, Z);
       if (!(Z > kMinDepth)) {
@@ -312,7 +323,6 @@ void TipObjective::residuals(const Vec3& x, double* r, double* J) const noexcept
       J[2 * i + 1 + col * nr] = m01 * e0 + m11 * e1;
     }
   }
-  D.cache_x = x;
   // Prior residuals: one for the distance limit, one per body capsule.
   const double s = D.prior.softness;
   int row = 2 * n;
@@ -347,76 +357,73 @@ double TipObjective::cost(const Vec3& x) const noexcept {
   double* cache = D.cache.data();
   double c = 0.0;
   for (int i = 0; i < D.n; ++i) {
-    double* k = cache + 8 * i;
+    double* k = cache + 6 * i;
     double X, Y, Z;
     D.project(i, x, X, Y, Z);
     if (!(Z > kMinDepth)) {
-      k[7] = 0.0;
-      k[5] = D.h_far[i];
-      k[6] = 0.0;
-    } else {
-      const double iz = 1.0 / Z;
-      k[0] = X * iz;
-      k[1] = Y * iz;
-      k[2] = iz;
-      k[3] = D.f * k[0] - D.d[2 * i];
-      k[4] = D.f * k[1] - D.d[2 * i + 1];
-      D.costAt(i, (k[3] * k[3] + k[4] * k[4]) / (2.0 * D.sigma2), k[5], k[6]);
-      k[7] = 1.0;
+      k[5] = 0.0;
+      c += D.h_far[i];
+      continue;
     }
-    c += k[5];
+    const double iz = 1.0 / Z;
+    const double xn = X * iz, yn = Y * iz;
+    const double ex = D.f * xn - D.d[2 * i], ey = D.f * yn - D.d[2 * i + 1];
+    double h, w;
+    D.costAt(i, (ex * ex + ey * ey) / (2.0 * D.sigma2), h, w);
+    c += h;
+    k[5] = w;
+    if (w < 1e-12) continue;  // no derivative terms (see derivatives())
+    k[0] = xn;
+    k[1] = yn;
+    k[2] = iz;
+    k[3] = ex;
+    k[4] = ey;
   }
   D.cache_x = x;
+  D.cache_cost = c;
   return c + D.priorCost(x);
 }
 
 TipObjective::Derivatives TipObjective::derivatives(const Vec3& x) const noexcept {
   const Data& D = *d_;
-  Derivatives out;
   if (!(x == D.cache_x)) cost(x);
+  Derivatives out;
+  out.cost = D.cache_cost;
   const double is2 = 1.0 / D.sigma2;
-  // Symmetric accumulators of the Hessian: xx, xy, xz, yy, yz, zz.
-  double H[6] = {0, 0, 0, 0, 0, 0};
-  double F[6] = {0, 0, 0, 0, 0, 0};
-  double g[3] = {0, 0, 0};
+  Mat3 H = Mat3::Zero(), F = Mat3::Zero();
+  Vec3 g = Vec3::Zero();
   const double* cache = D.cache.data();
   for (int i = 0; i < D.n; ++i) {
-    const double* k = cache + 8 * i;
-    out.cost += k[5];
-    const double w = k[6];
-    if (k[7] == 0.0 || w < 1e-12) continue;  // detections this improbable add nothing measurable
+    const double* k = cache + 6 * i;
+    const double w = k[5];
+    if (w < 1e-12) continue;  // detections this improbable add nothing measurable
     if (w > 0.5) ++out.inliers;
     // h(e) with ∂h/∂e = (w/σ²) e and ∂²h/∂e² = (w/σ²) I − (w(1 − w)/σ⁴) e eᵀ (h'' = −w(1 − w) in u).
-    const double xn = k[0], yn = k[1], fz = D.f * k[2], ex = k[3], ey = k[4];
-    const double* R = &D.R[9 * i];
+    const double xn = k[0], yn = k[1], iz = k[2], fz = D.f * iz;
+    const Vec2 e(k[3], k[4]);
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(&D.R[9 * i]);
     // E = ∂T_c/∂x = (f/Z) [r0 − (X/Z) r2; r1 − (Y/Z) r2], r_k the rows of R.
-    double E0[3], E1[3], v[3], c[3];
-    for (int a = 0; a < 3; ++a) {
-      E0[a] = fz * (R[a] - xn * R[6 + a]);
-      E1[a] = fz * (R[3 + a] - yn * R[6 + a]);
-      v[a] = E0[a] * ex + E1[a] * ey;          // Eᵀe
-      c[a] = ex * R[a] + ey * R[3 + a];        // Rᵀ[ex, ey, 0]
-    }
+    Eigen::Matrix<double, 2, 3> E = R.topRows<2>();
+    E.row(0) -= xn * R.row(2);
+    E.row(1) -= yn * R.row(2);
+    E *= fz;
+    const Vec3 v = E.transpose() * e;               // Eᵀe
+    const Vec3 c = R.topRows<2>().transpose() * e;  // Rᵀ[ex, ey, 0]
+    const Vec3 r2 = R.row(2).transpose();
     const double gw = w * is2;
-    const double curv = -w * (1.0 - w) * is2 * is2;
-    // Second derivative of the projection, contracted with ∂h/∂e:
-    // (w/σ²)(f/Z)[ −(c r2ᵀ + r2 cᵀ) + 2 (ex X/Z + ey Y/Z) r2 r2ᵀ ] / Z, with f/Z folded into fz.
-    const double kp = gw * fz * k[2];
-    const double sp = 2.0 * (ex * xn + ey * yn);
-    const double* r2 = &R[6];
-    int idx = 0;
-    for (int a = 0; a < 3; ++a) {
-      g[a] += gw * v[a];
-      for (int b = a; b < 3; ++b) {
-        const double ee = gw * (E0[a] * E0[b] + E1[a] * E1[b]);
-        F[idx] += ee;
-        H[idx++] += ee + curv * v[a] * v[b] + kp * (-(c[a] * r2[b] + r2[a] * c[b]) + sp * r2[a] * r2[b]);
-      }
-    }
+    g += gw * v;
+    const Mat3 ee = gw * (E.transpose() * E);
+    F += ee;
+    // The projection's second derivative contracted with ∂h/∂e:
+    // (w/σ²)(f/Z²)[ −(c r2ᵀ + r2 cᵀ) + 2 (ex X/Z + ey Y/Z) r2 r2ᵀ ] = q r2ᵀ + r2 qᵀ.
+    const double kp = gw * fz * iz;
+    const double sp = 2.0 * (e.x() * xn + e.y() * yn);
+    const Vec3 q = kp * (0.5 * sp * r2 - c);
+    H.noalias() += ee - (w * (1.0 - w) * is2 * is2) * (v * v.transpose()) + q * r2.transpose() + r2 * q.transpose();
   }
-  out.gradient = Vec3(g[0], g[1], g[2]);
-  out.hessian << H[0], H[1], H[2], H[1], H[3], H[4], H[2], H[4], H[5];
-  out.fisher << F[0], F[1], F[2], F[1], F[3], F[4], F[2], F[4], F[5];
+  out.gradient = g;
+  out.hessian = H;
+  out.fisher = F;
   // Prior: ½ Σ (depth/s)², with its Gauss-Newton Hessian.
   const double s = D.prior.softness;
   out.scoring = out.fisher;
@@ -489,20 +496,24 @@ struct LmFunction {
   int* evaluations = nullptr;                 // evaluations of Eq. 9.5 over all detections
   TipObjective::Derivatives* last = nullptr;  // derivatives of the latest Jacobian call ...
   Vec3* last_derivatives_x = nullptr;         // ... and where they were taken
-  Vec3* last_x = nullptr;                     // the latest x evaluated (residuals or Jacobian)
+  Vec3* last_x = nullptr;                     // the latest x evaluated
   double max_step = 0.02;                     // m, longest undamped step
   bool operator()(const double* x, double* r, double* J) const {
+    // A trial point costs one evaluation of Eq. 9.5; the Jacobian call that follows an accepted step
+    // reuses it (TipObjective keeps the per-detection terms of its last evaluation).
     const Vec3 v(x[0], x[1], x[2]);
-    if (!(v == *last_x)) ++*evaluations;  // a Jacobian call right after cost() at x reuses it
-    *last_x = v;
     if (!J) {
+      ++*evaluations;
+      *last_x = v;
       r[0] = r[1] = r[2] = 0.0;
       r[3] = std::sqrt(2.0 * std::max(0.0, objective->cost(v)));
       return true;
     }
-    const TipObjective::Derivatives d = objective->derivatives(v);
-    *last = d;
+    if (!(v == *last_x)) ++*evaluations;
+    *last_x = v;
+    *last = objective->derivatives(v);
     *last_derivatives_x = v;
+    const TipObjective::Derivatives& d = *last;
     // Newton where the objective is convex; Fisher scoring (always positive semi-definite) where
     // it is not, e.g. from a start point among the concave tails of the mixture.
     Eigen::SelfAdjointEigenSolver<Mat3> eig;
@@ -572,14 +583,17 @@ class EstimatorCore {
       const double max_dist = pass == 0 ? p_.seed_max_ray_distance : 5.0 * p_.seed_max_ray_distance;
       int found = 0;
       for (int a = 0; a < p_.seed_attempts && found < p_.seed_pairs; ++a) {
-        const int i = rng.uniformInt(0, n - 1);
-        const int j = rng.uniformInt(0, n - 1);
+        const std::uint64_t bits = rng.engine()();  // both indices from one draw
+        const int i = static_cast<int>((bits >> 32) % static_cast<std::uint64_t>(n));
+        const int j = static_cast<int>((bits & 0xffffffffu) % static_cast<std::uint64_t>(n));
         if (i == j) continue;
         const Mat3& Ri = obs[i].T_C_H.linear();
         const Mat3& Rj = obs[j].T_C_H.linear();
         if (0.5 * (Ri.cwiseProduct(Rj).sum() - 1.0) > cos_min) continue;  // cos of the relative rotation
-        const Ray ri{origins_[i], Ri.transpose() * cam.ray(obs[i].pixel)};
-        const Ray rj{origins_[j], Rj.transpose() * cam.ray(obs[j].pixel)};
+        // Unnormalised directions: closestPointsBetweenRays does not need unit vectors.
+        const auto& k = cam.intrinsics();
+        const Ray ri{origins_[i], Ri.transpose() * Vec3((obs[i].pixel.x() - k.uc) / k.f, (obs[i].pixel.y() - k.vc) / k.f, 1.0)};
+        const Ray rj{origins_[j], Rj.transpose() * Vec3((obs[j].pixel.x() - k.uc) / k.f, (obs[j].pixel.y() - k.vc) / k.f, 1.0)};
         const auto c = closestPointsBetweenRays(ri, rj);
         if (!c || c->distance > max_dist || supportViolation(p_.prior, c->midpoint) > 0.0) continue;
         candidates_.push_back({c->midpoint, -full_.rankingCost(c->midpoint, ns), false});
@@ -700,7 +714,7 @@ struct TipEstimator::Impl final : EstimatorCore {
 
   bool refine(Vec3& x, int& evaluations, int& iterations, TipObjective::Derivatives& at_x) override {
     const Vec3 nan = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
-    Vec3 last_x = nan, derivatives_x = nan;
+    Vec3 derivatives_x = nan, last_x = nan;
     LmFunction fn;
     fn.objective = &full_;
     fn.evaluations = &evaluations;
@@ -711,8 +725,9 @@ struct TipEstimator::Impl final : EstimatorCore {
     solver.options.max_num_iterations = p_.max_iterations;
     solver.options.function_tolerance = 1e-6;     // nats
     solver.options.parameter_tolerance = 1e-8;    // relative step (~2 nm at 0.2 m)
-    // Jacobi-scaled gradient g/(1 + √H_ii) ~ √(2 × remaining decrease in nats): 1e-3 is converged.
-    solver.options.gradient_tolerance = 1e-3;
+    // Jacobi-scaled gradient g/(1 + √H_ii) ~ √(2 × remaining decrease in nats): 1e-2 leaves ~1e-4
+    // nats and ~10 µm to go (Nelder-Mead stops at 0.1 mm).
+    solver.options.gradient_tolerance = 1e-2;
     Eigen::Vector3d v = x;
     const auto& summary = solver.Solve(fn, &v);
     iterations = summary.iterations;

@@ -9,10 +9,11 @@
 
 namespace domo::tip {
 
-/// The half-line x_α = s + α u, α > 0, with u a unit vector.
+/// The half-line x_α = s + α u, α > 0.
 struct Ray {
   Vec3 origin = Vec3::Zero();          // s: start point (the camera focal point)
-  Vec3 direction = Vec3::UnitZ();      // u: unit direction
+  Vec3 direction = Vec3::UnitZ();      // u = p − s: direction (unit from handRay; closestPointsBetweenRays
+                                       // accepts any length, closestPointOnRay needs a unit vector)
 };
 
 /// The ray in {H} through the focal point and the pixel of a detection, given T_C_H (§9.4.1).
@@ -26,8 +27,8 @@ inline Ray handRay(const vision::PinholeCamera& camera, const Vec2& pixel, const
 
 /// The closest points of two rays (§9.4.1).
 struct RayPairClosest {
-  double alpha1 = 0.0;           // m along ray 1 to its closest point x_α1
-  double alpha2 = 0.0;           // m along ray 2 to its closest point x_α2
+  double alpha1 = 0.0;           // α of ray 1's closest point x_α1 (m for a unit direction)
+  double alpha2 = 0.0;           // α of ray 2's closest point x_α2
   Vec3 midpoint = Vec3::Zero();  // x_m = (x_α1 + x_α2) / 2
   double distance = 0.0;         // ‖x_α1 − x_α2‖, m
 };

@@ -37,11 +37,11 @@ struct TipEstimatorParams {
   PositionPriorParams prior;        // Eq. 9.5 prior p(x_t): ≤ 0.5 m from the hand, outside the body
 
   // Start points (ours; documented in docs/tip.md).
-  int seed_pairs = 24;                    // candidate tips triangulated from pairs of detection rays
+  int seed_pairs = 16;                    // candidate tips triangulated from pairs of detection rays
   int seed_attempts = 256;                // pairs drawn at most to find seed_pairs valid candidates
   double seed_min_rotation = 0.2618;      // rad, min hand rotation between the two views of a pair (15°, as §9.4.2)
   double seed_max_ray_distance = 0.02;    // m, max distance between the two rays of a pair
-  int seed_score_detections = 60;         // detections (evenly spaced) used to rank the candidates
+  int seed_score_detections = 40;         // detections (evenly spaced) used to rank the candidates
   int refinements = 1;                    // best distinct triangulated candidates refined on all
                                           // detections (x_q, when given, is refined in addition)
   double refinement_separation = 0.01;    // m, candidates closer than this count as one

@@ -522,7 +522,7 @@ void PersonModel::stepAction(double t, double dt,
           const int palm = world_.palmBody(target_side_);
           const Iso3 T_W_palm = world_.bodyPose(palm);
           const double r = 0.5 * obj->spec.diameter;
-          const Vec3 grasp = T_W_palm * Vec3(0.0, 0.015 + r + 0.004, -0.072);
+          const Vec3 grasp = T_W_palm * world_.graspPointInPalm(target_side_, r);
           Vec3 axis = T_W_palm.rotation() * Vec3::UnitX();
           const Iso3 T_W_O = world_.bodyPose(obj->body);
           const Vec3 z_now = T_W_O.rotation() * Vec3::UnitZ();

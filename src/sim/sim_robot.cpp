@@ -692,9 +692,9 @@ Iso3 SimRobot::handPose(body::Side side) const noexcept {
   return impl_->world.bodyPose(impl_->world.handFrameBody(static_cast<int>(side)));
 }
 
-Vec3 SimRobot::graspPoint(body::Side side) const noexcept {
-  const Iso3 T = impl_->world.bodyPose(impl_->world.palmBody(static_cast<int>(side)));
-  return T * Vec3(0.0, 0.05, -0.072);
+Vec3 SimRobot::graspPoint(body::Side side, double radius) const noexcept {
+  const int s = static_cast<int>(side);
+  return impl_->world.bodyPose(impl_->world.palmBody(s)) * impl_->world.graspPointInPalm(s, radius);
 }
 
 bool SimRobot::objectInHand(const std::string& object, body::Side side, int min_links) const {

@@ -104,6 +104,21 @@ World::World(const body::RobotModel& robot, const Scenario& scenario, const SimP
     forearm_body_[static_cast<std::size_t>(side)] = bodyOrMinus1(prefix + "forearm");
     hand_body_[static_cast<std::size_t>(side)] = bodyOrMinus1(prefix + "hand");
   }
+  // Power-grasp geometry of each hand from the URDF: the thumb (finger 0) stands on the palm face;
+  // a grasped cylinder lies between the thumb's knuckle and the two fingers' knuckles (the spread
+  // joint's origin), 12 mm toward the fingers from the midpoint (where the fingers wrap it).
+  for (int side = 0; side < 2; ++side) {
+    const std::string prefix = side == 0 ? "right_" : "left_";
+    if (!robot.hasLink(prefix + "palm")) continue;
+    try {
+      const Vec3 thumb = robot.joint(robot.jointIndex(prefix + "finger0")).origin.translation();
+      const Vec3 spread = robot.joint(robot.jointIndex(prefix + "spread")).origin.translation();
+      grasp_[static_cast<std::size_t>(side)].palm_face = std::abs(thumb.y());
+      grasp_[static_cast<std::size_t>(side)].height = 0.5 * (thumb.z() + spread.z()) - 0.012;
+    } catch (const std::out_of_range&) {
+      // A hand without these joints keeps the defaults.
+    }
+  }
   hand_geom_.assign(static_cast<std::size_t>(m->ngeom), {false, false});
   for (int g = 0; g < m->ngeom; ++g) {
     const int b = m->geom_bodyid[g];

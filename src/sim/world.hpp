@@ -70,6 +70,12 @@ class World {
   int palmBody(int side) const noexcept { return palm_body_[static_cast<std::size_t>(side)]; }
   int forearmBody(int side) const noexcept { return forearm_body_[static_cast<std::size_t>(side)]; }
   int handFrameBody(int side) const noexcept { return hand_body_[static_cast<std::size_t>(side)]; }
+  /// Where a cylinder of radius r sits in a power grasp, in the palm link's frame: against the palm
+  /// face, between the thumb (finger 0) and the two fingers, from the URDF's finger joint origins.
+  Vec3 graspPointInPalm(int side, double radius) const noexcept {
+    const GraspGeometry& g = grasp_[static_cast<std::size_t>(side)];
+    return Vec3(0.0, g.palm_face + radius + 0.004, g.height);
+  }
   /// Is geom g part of the robot's hand `side` (palm or finger)?
   bool isHandGeom(int side, int g) const noexcept;
 
@@ -93,6 +99,11 @@ class World {
   std::array<int, 2> forearm_body_{{-1, -1}};
   std::array<int, 2> hand_body_{{-1, -1}};
   std::vector<std::array<bool, 2>> hand_geom_;  // per geom: belongs to right / left hand
+  struct GraspGeometry {
+    double palm_face = 0.015;  // [m] palm-link y of the palm surface (finger 0 stands on it)
+    double height = -0.072;    // [m] palm-link z of a grasped cylinder's axis
+  };
+  std::array<GraspGeometry, 2> grasp_{};
 };
 
 }  // namespace domo::sim::detail

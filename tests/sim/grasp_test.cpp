@@ -46,7 +46,7 @@ Iso3 graspPose(const SimRobot& r, double radius) {
   const Iso3 palm = r.bodyPose("right_palm");
   Iso3 T = Iso3::Identity();
   T.linear() = palm.rotation() * Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX()).toRotationMatrix();
-  T.translation() = palm * Vec3(0.0, 0.015 + radius + 0.004, -0.072);
+  T.translation() = r.graspPoint(body::Side::right, radius);
   return T;
 }
 

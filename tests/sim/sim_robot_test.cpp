@@ -310,6 +310,27 @@ TEST(SimRealTime, PhysicsAndDspStepDoesNotAllocate) {
   EXPECT_EQ(count.allocations(), 0u);
 }
 
+TEST(SimRealTime, StepsThatRenderTheEyesDoNotAllocateEither) {
+  SimParams p;
+  p.image_width = 160;
+  p.image_height = 120;
+  SimRobot r(emptyScenario(), p);
+  r.run(0.05);
+  const std::int64_t before = r.latestFrameIndex(Eye::right);
+  domo::test::AllocationCounter count;
+  for (int i = 0; i < 100; ++i) r.step();
+  EXPECT_EQ(count.allocations(), 0u);
+  EXPECT_EQ(r.latestFrameIndex(Eye::right) - before, 3);  // 0.1 s at 30 Hz
+  // Grabbing into a frame whose buffer has the right size reuses it.
+  robot::CameraFrame f;
+  ASSERT_EQ(r.grabFrame(Eye::right, f), Status::ok);
+  const uchar* data = f.image.data;
+  domo::test::AllocationCounter grab;
+  ASSERT_EQ(r.grabFrame(Eye::left, f), Status::ok);
+  EXPECT_EQ(f.image.data, data);
+  EXPECT_EQ(grab.allocations(), 0u);
+}
+
 TEST(SimDeterminism, SameSeedSameStateLog) {
   const Scenario s = parseScenario(R"({
     "seed": 11,

@@ -52,7 +52,7 @@ void graspInRightHand(SimRobot& r, const std::string& object, JointArray<JointCo
   const Iso3 palm = r.bodyPose("right_palm");
   Iso3 T = Iso3::Identity();
   T.linear() = palm.rotation() * Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX()).toRotationMatrix();
-  T.translation() = palm * Vec3(0.0, 0.049, -0.072);
+  T.translation() = r.graspPoint(body::Side::right, 0.03);
   r.setObjectPose(object, T);
   r.fixObjectToPalm(object, body::Side::right, true);
   for (std::size_t k = 0; k < 3; ++k) c[body::handBegin(body::Side::right) + k] = JointCommand{1.4, 1.0, 0.3, JointMode::angle};

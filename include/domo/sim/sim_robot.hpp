@@ -132,9 +132,10 @@ class SimRobot final : public robot::Robot, public Steppable {
   Vec3 objectFeaturePoint(const std::string& object) const;
   /// Robot hand frame {H} of one side in {W} (x out of the palm, z toward the fingers).
   Iso3 handPose(body::Side side) const noexcept;
-  /// Where an object held in a power grasp sits: the point in front of the palm between thumb and
-  /// fingers, in {W}.
-  Vec3 graspPoint(body::Side side) const noexcept;
+  /// Where the axis of a cylinder of `radius` [m] held in a power grasp passes: in front of the
+  /// palm between thumb and fingers (from the URDF's finger geometry), in {W}. The cylinder's axis
+  /// runs along the palm's width (x of the palm link).
+  Vec3 graspPoint(body::Side side, double radius = 0.03) const noexcept;
   /// True when the object touches the palm or a finger of that hand on at least `min_links`
   /// distinct links.
   bool objectInHand(const std::string& object, body::Side side, int min_links = 2) const;

@@ -11,7 +11,4 @@ if(TARGET domo_sim)
       slate_test.cpp
     LIBS domo::sim ${OpenCV_LIBS}
     TIMEOUT 300)
-  if(DOMO_SIM_SCRATCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scratch_test.cpp)
-    domo_add_test(NAME sim_scratch LABEL sim_scratch SOURCES scratch_test.cpp LIBS domo::sim ${OpenCV_LIBS})
-  endif()
 endif()

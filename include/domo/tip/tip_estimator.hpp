@@ -15,8 +15,9 @@
 //   4. report indeterminate when the tip is not determined by the data (§9.1.4: e.g. rotations only
 //      in the image plane leave the depth free): the Cramér-Rao standard deviation of x̂_t along its
 //      worst direction, from the Fisher information of the probable detections, exceeds max_stddev.
-// TipEstimator refines with Ceres (ceres::TinySolver, Levenberg-Marquardt with analytic
-// derivatives, on an exact square-root form of the negative log-posterior);
+// TipEstimator refines with Ceres (ceres::TinySolver, Levenberg-Marquardt whose model is the
+// analytic Hessian of the negative log-posterior, i.e. damped Newton steps, accepted on its exact
+// value);
 // NelderMeadTipEstimator refines with NLopt's LN_NELDERMEAD, the thesis's own method.
 // Neither header exposes Ceres or NLopt.
 #include <cstdint>
@@ -49,7 +50,7 @@ struct TipEstimatorParams {
 
   // Refinement.
   int max_iterations = 100;               // Levenberg-Marquardt iterations per start
-  double max_step = 0.02;                 // m, longest Newton step Levenberg-Marquardt tries
+  double max_step = 0.02;                 // m, longest undamped Newton step Levenberg-Marquardt tries
   int max_evaluations = 2000;             // Nelder-Mead objective evaluations per start
   double nelder_mead_step = 0.01;         // m, initial simplex size of Nelder-Mead
   double nelder_mead_xtol = 1e-4;         // m, Nelder-Mead stops when a step moves x less than this (SciPy's xtol)
@@ -74,14 +75,16 @@ struct TipEstimate {
   int detections = 0;                 // detections used
   int inliers = 0;                    // detections with tip probability > 0.5 at x̂_t
   int starts = 0;                     // start points refined
-  int evaluations = 0;                // Eq. 9.5 evaluations on all detections (refinement)
+  int evaluations = 0;                // Eq. 9.5 evaluations on all detections (refinement; for
+                                      // Ceres each accepted one is followed by a derivative pass)
   int ranking_evaluations = 0;        // start points scored (rankingCost on the sample)
   int iterations = 0;                 // optimiser iterations summed over the starts
   bool from_prior = false;            // the winning start was the task prior x_q
 };
 
 /// Fast evaluation of Eq. 9.5 over a fixed set of detections (the detections are copied once into
-/// a flat layout). Used by both estimators; exposed for tests and benchmarks.
+/// a flat layout). Used by both estimators; exposed for tests and benchmarks. Not thread-safe: cost()
+/// keeps per-detection scratch that derivatives() reuses.
 class TipObjective {
  public:
   TipObjective(const vision::CameraIntrinsics& camera, const TipLikelihoodParams& likelihood,
@@ -107,8 +110,7 @@ class TipObjective {
 
   /// The square-root form used by Levenberg-Marquardt: residuals r (2 per detection, then one per
   /// prior constraint) with ½‖r‖² = −logPosterior(x) + Σ_i log max_d p(d | x, c_i), and optionally
-  /// their Jacobian dr/dx (column-major, residualCount() × 3). Not thread-safe (it caches the last
-  /// evaluation).
+  /// their Jacobian dr/dx (column-major, residualCount() × 3).
   int residualCount() const noexcept;
   void residuals(const Vec3& x_H, double* r, double* jacobian) const noexcept;
 

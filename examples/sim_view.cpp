@@ -7,7 +7,8 @@
 //                 [--stills DIR] [--stills-at T1,T2,...]
 //
 // --stills writes sim_<scenario>_{external,right,left}_t<T>.png at the given times (the images of
-// docs/sim.md are made this way).
+// docs/sim.md are made this way). --speech synthesises what the person says into the microphone
+// (espeak-ng) and writes the microphone stream to microphone.wav.
 //
 // Without a scenario it runs data/sim/scenarios/handover.json (the person hands Domo a bottle).
 #include <chrono>
@@ -96,6 +97,27 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
+/// 16-bit mono PCM WAV.
+void writeWav(const std::string& path, const std::vector<std::int16_t>& samples, int rate) {
+  std::ofstream f(path, std::ios::binary);
+  auto u32 = [&](std::uint32_t v) { f.write(reinterpret_cast<const char*>(&v), 4); };
+  auto u16 = [&](std::uint16_t v) { f.write(reinterpret_cast<const char*>(&v), 2); };
+  const std::uint32_t bytes = static_cast<std::uint32_t>(samples.size() * 2);
+  f.write("RIFF", 4);
+  u32(36 + bytes);
+  f.write("WAVEfmt ", 8);
+  u32(16);
+  u16(1);  // PCM
+  u16(1);  // mono
+  u32(static_cast<std::uint32_t>(rate));
+  u32(static_cast<std::uint32_t>(rate * 2));
+  u16(2);
+  u16(16);
+  f.write("data", 4);
+  u32(bytes);
+  f.write(reinterpret_cast<const char*>(samples.data()), static_cast<std::streamsize>(bytes));
+}
+
 cv::Mat composite(const cv::Mat& external, const cv::Mat& right, const cv::Mat& left, double t, const std::string& what) {
   cv::Mat out = external.clone();
   const int w = out.cols / 4, h = w * right.rows / right.cols;
@@ -156,6 +178,7 @@ int main(int argc, char** argv) {
   double next_log = 0.0, next_video = 0.0, next_progress = 1.0;
   const int steps_per_quantum = static_cast<int>(std::lround(0.01 / robot.dt()));
   std::vector<std::int16_t> mic(16000);
+  std::vector<std::int16_t> recording;  // with --speech: the whole microphone stream (microphone.wav)
   std::size_t mic_samples = 0;
   std::vector<sim::HeardSpeech> heard;
   while (robot.time() < duration - 1e-9) {
@@ -168,7 +191,9 @@ int main(int argc, char** argv) {
       next_log += params.log_period;
     }
     for (const sim::HeardSpeech& u : robot.takeUtterances()) heard.push_back(u);
-    mic_samples += robot.readMicrophone(mic.data(), mic.size());
+    const std::size_t got = robot.readMicrophone(mic.data(), mic.size());
+    mic_samples += got;
+    if (opt.speech) recording.insert(recording.end(), mic.begin(), mic.begin() + static_cast<std::ptrdiff_t>(got));
     const std::int64_t frame = robot.latestFrameIndex(sim::Eye::right);
     if (frame != last_frame && frame >= 0) {
       last_frame = frame;
@@ -212,6 +237,8 @@ int main(int argc, char** argv) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (!opt.quiet) std::fprintf(stderr, "\n");
+
+  if (opt.speech && !recording.empty()) writeWav((fs::path(opt.out) / "microphone.wav").string(), recording, 16000);
 
   // Summary: what each object ended up doing.
   std::ofstream summary(fs::path(opt.out) / "summary.json");

@@ -305,7 +305,7 @@ RobotAction parseRobotAction(const Reader& r) {
 Scenario parse(const json& root, const std::string& file) {
   Reader r(root, "", file);
   r.onlyKeys({"name", "seed", "duration", "robot", "table", "shelf", "objects", "markers", "person", "lighting",
-              "background", "description"});
+              "background", "external_view", "description"});
   Scenario s;
   s.source = file;
   s.name = r.string("name", "scenario");
@@ -409,6 +409,16 @@ Scenario parse(const json& root, const std::string& file) {
     s.background.clutter = b.boolean("clutter", true);
     s.background.seed = b.seed("seed", s.background.seed);
     s.background.wall_distance = b.number("wall_distance", s.background.wall_distance, 1.0, 5.0);
+  }
+  if (r.has("external_view")) {
+    const Reader v = child(r, "external_view");
+    v.onlyKeys({"position", "target", "fovy_deg"});
+    s.external_view.position = v.vec3("position", s.external_view.position, -10.0, 10.0);
+    s.external_view.target = v.vec3("target", s.external_view.target, -10.0, 10.0);
+    s.external_view.fovy_deg = v.number("fovy_deg", s.external_view.fovy_deg, 5.0, 150.0);
+    if ((s.external_view.position - s.external_view.target).norm() < 1e-3) {
+      v.fail("target", "must differ from the position");
+    }
   }
   validate(s);
   return s;

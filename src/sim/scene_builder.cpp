@@ -159,8 +159,8 @@ void writeDefaults(std::ostringstream& os, const SimParams& p) {
                                   num(c.finger_solref_timeconst) + " 1\" solimp=\"0.9 0.99 " +
                                   num(c.finger_solimp_width) + " 0.5 2\"";
   // Collision bits: 1 environment (table, shelf), 2 objects, 4 right arm, 8 left arm, 16 torso and
-  // head, 32 floor. The arms collide with the furniture, the objects and each other, not with
-  // themselves, the torso or the floor (out of reach). Only objects collide with the floor. The walls
+  // head, 32 floor. The arms collide with the furniture, the objects, each other and the torso and
+  // head, not with themselves or the floor (out of reach). Only objects collide with the floor. The walls
   // are visual: far from everything, their large bounding spheres would otherwise send every robot
   // geom to the narrow phase each step (38 us of a 68 us step).
   os << "  <default>\n"
@@ -170,7 +170,7 @@ void writeDefaults(std::ostringstream& os, const SimParams& p) {
         "    <default class=\"floor\"><geom contype=\"32\" conaffinity=\"0\" condim=\"3\"/></default>\n"
         "    <default class=\"robot_right\"><geom contype=\"4\" conaffinity=\"11\" condim=\"3\"/></default>\n"
         "    <default class=\"robot_left\"><geom contype=\"8\" conaffinity=\"7\" condim=\"3\"/></default>\n"
-        "    <default class=\"robot_core\"><geom contype=\"16\" conaffinity=\"3\" condim=\"3\"/></default>\n"
+        "    <default class=\"robot_core\"><geom contype=\"16\" conaffinity=\"15\" condim=\"3\"/></default>\n"
         "    <default class=\"pad_right\"><geom contype=\"4\" conaffinity=\"11\" "
      << pad_contact << "/></default>\n"
         "    <default class=\"pad_left\"><geom contype=\"8\" conaffinity=\"7\" "
@@ -413,9 +413,9 @@ SceneDescription buildScene(const body::RobotModel& robot, const Scenario& s, co
   writeAssets(os, s, out.textures);
   os << "  <worldbody>\n";
   writeLights(os, s);
-  const Vec3 ext_pos(-0.85, -1.25, 0.85), ext_target(0.55, 0.1, 0.05);
-  os << "    <camera name=\"" << kExternalCamera << "\" pos=\"" << vec(ext_pos) << "\" quat=\""
-     << quat(lookAt(ext_pos, ext_target)) << "\" fovy=\"" << num(p.external_fovy_deg) << "\"/>\n";
+  const ViewSpec& view = s.external_view;
+  os << "    <camera name=\"" << kExternalCamera << "\" pos=\"" << vec(view.position) << "\" quat=\""
+     << quat(lookAt(view.position, view.target)) << "\" fovy=\"" << num(view.fovy_deg) << "\"/>\n";
   writeWorld(os, s);
 
   // The robot: the URDF tree from its root link, which is fixed to the world ({W} = torso base).

@@ -598,6 +598,7 @@ Vec3 SimRobot::headGyro() const noexcept {
 
 bool SimRobot::watchdogExpired() const noexcept { return impl_->watchdog_expired; }
 std::size_t SimRobot::instabilityCount() const noexcept { return impl_->instabilities; }
+int SimRobot::contactCount() const noexcept { return impl_->world.d()->ncon; }
 
 void SimRobot::step() noexcept { impl_->tick(); }
 

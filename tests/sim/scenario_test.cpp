@@ -130,6 +130,8 @@ TEST(Scenario, ErrorsNameTheKeyAndTheReason) {
               "shelf.moves[1].time", "sorted");
   expectError("{\"table\": {\"position\": [0.8, 0, -1.2]}}", "table.position", "below the floor");
   expectError("{\"seed\": -3}", "seed", "non-negative integer");
+  expectError("{\"external_view\": {\"position\": [1, 1, 1], \"target\": [1, 1, 1]}}", "external_view.target",
+              "must differ");
   expectError("{\"objects\": [{\"name\": \"b\", \"kind\": \"bottle\", \"held_by\": \"person_right\"}]}",
               "objects[0].held_by", "no person");
 }

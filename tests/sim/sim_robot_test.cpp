@@ -91,6 +91,30 @@ TEST(SimModel, JointsAndMassesMatchTheUrdf) {
   }
 }
 
+TEST(SimModel, NothingTouchesAtRest) {
+  // Arms hanging or held out: no self-contact (arm-torso, arm-arm) and no contact with the world.
+  SimRobot r(emptyScenario(), physicsOnly());
+  r.run(0.3);
+  EXPECT_EQ(r.contactCount(), 0);
+  r.setPosture(reachPosture());
+  r.run(0.3);
+  EXPECT_EQ(r.contactCount(), 0);
+  // An arm swung across the body meets the torso (arm-torso collisions are on).
+  JointArray<double> q{};
+  q[body::index(Joint::right_shoulder_roll)] = -0.35;  // adduction into the torso
+  q[body::index(Joint::right_shoulder_yaw)] = 0.0;
+  r.setPosture(q);
+  JointArray<JointCommand> c{};
+  for (std::size_t j = 0; j < body::kJointCount; ++j) c[j] = JointCommand{q[j], 1.0, 0.0, JointMode::angle};
+  bool touched = false;
+  for (int i = 0; i < 50 && !touched; ++i) {
+    r.setCommands(c);
+    r.run(0.01);
+    touched = r.contactCount() > 0;
+  }
+  EXPECT_TRUE(touched);
+}
+
 TEST(SimModel, EyeCamerasSitOnTheHeadChain) {
   SimRobot r(emptyScenario(), physicsOnly());
   JointArray<double> q{};

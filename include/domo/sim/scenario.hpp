@@ -122,6 +122,13 @@ struct BackgroundSpec {
   double wall_distance = 2.2;         // [m] front wall distance from the robot along x
 };
 
+/// The external viewpoint camera (videos, documentation images).
+struct ViewSpec {
+  Vec3 position = Vec3(-0.85, -1.25, 0.85);  // [m] camera position in {W}
+  Vec3 target = Vec3(0.55, 0.1, 0.05);       // [m] the point it looks at
+  double fovy_deg = 55.0;                    // [deg] vertical field of view
+};
+
 /// One step of a scripted person. Steps run in order; a step starts at max(end of the previous
 /// step, at). Which fields matter depends on the action (docs/sim.md lists them).
 struct PersonAction {
@@ -216,6 +223,7 @@ struct Scenario {
   PersonSpec person;
   LightingSpec lighting;
   BackgroundSpec background;
+  ViewSpec external_view;
 
   const ObjectSpec* findObject(const std::string& name) const noexcept;
 };

@@ -51,10 +51,9 @@ struct SimParams {
   int image_width = 320;             // [px] eye image width (320×240 or 160×120)
   int image_height = 240;            // [px]
   vision::CameraIntrinsics eye_intrinsics{};  // at 320×240; scaled to image_width (square pixels)
-  // External viewpoint camera for videos (rendered on request).
+  // External viewpoint camera for videos (rendered on request; its pose is Scenario::external_view).
   int external_width = 640;          // [px]
   int external_height = 480;         // [px]
-  double external_fovy_deg = 55.0;   // [deg]
   // Render settings (notes §4).
   bool shadows = false;              // shadow maps cost 12-20 ms per image on llvmpipe
   int msaa_samples = 0;              // offscreen multisampling (0: off)

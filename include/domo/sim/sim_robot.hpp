@@ -91,6 +91,8 @@ class SimRobot final : public robot::Robot, public Steppable {
   Vec3 headGyro() const noexcept;
   /// True while the command watchdog holds the arms in zero-force mode (§5.1).
   bool watchdogExpired() const noexcept;
+  /// Number of active contacts in the physics (robot, objects, furniture).
+  int contactCount() const noexcept;
   /// Non-zero when the physics went unstable and was reset (MuJoCo bad-acceleration warnings).
   std::size_t instabilityCount() const noexcept;
 

@@ -17,9 +17,12 @@ if(DOMO_WITH_SPEECH)
   endif()
   domo_add_layer(speech
     SOURCES vocabulary.cpp voice_activity.cpp speech_synthesizer.cpp command_recognizer.cpp
+            recognition_worker.cpp vocal_request.cpp
     DEPENDS domo::robot domo::slate
     PRIVATE_LIBS PkgConfig::POCKETSPHINX PkgConfig::ESPEAKNG)
+  pkg_get_variable(_espeak_libdir espeak-ng libdir)
   target_compile_definitions(domo_speech
     PRIVATE DOMO_POCKETSPHINX_MODELDIR="${DOMO_POCKETSPHINX_MODELDIR}"
+            DOMO_ESPEAKNG_DATADIR="${_espeak_libdir}/espeak-ng-data"
     INTERFACE DOMO_HAVE_SPEECH=1)
 endif()

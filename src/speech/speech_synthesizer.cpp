@@ -2,9 +2,16 @@
 
 #include <espeak-ng/speak_lib.h>
 
+#include <atomic>
+#include <cctype>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
+#include <unistd.h>
 
 #include "resampler.hpp"
 
@@ -34,6 +41,69 @@ int initialiseEngine() {
   return rate;
 }
 
+#ifndef DOMO_ESPEAKNG_DATADIR
+#define DOMO_ESPEAKNG_DATADIR "/usr/lib/x86_64-linux-gnu/espeak-ng-data"
+#endif
+
+std::string lowerCase(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string readFile(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  if (!in) return {};
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// espeak-ng keeps state from one utterance to the next (the pitch "flutter" phase, and more), so the
+// same text gives different samples each time. Determinism (ours): a private copy of the voice with
+// flutter 0, and a fixed primer utterance synthesised (and discarded) before every synthesis, which
+// puts the engine into the same state whatever was said before (tests/speech/synthesizer_test.cpp).
+// Returns the text of that voice file. Call under the engine mutex.
+std::string deterministicVoice(const std::string& voice) {
+  const std::size_t plus = voice.find('+');
+  const std::string base = lowerCase(voice.substr(0, plus));
+  const std::string variant = plus == std::string::npos ? "" : voice.substr(plus + 1);
+  const char* env = std::getenv("ESPEAK_DATA_PATH");
+  const std::filesystem::path data = env && *env ? std::filesystem::path(env) / "espeak-ng-data"
+                                                 : std::filesystem::path(DOMO_ESPEAKNG_DATADIR);
+  std::string identifier;
+  const espeak_VOICE** voices = espeak_ListVoices(nullptr);
+  for (int i = 0; voices && voices[i] && identifier.empty(); ++i) {
+    const espeak_VOICE* v = voices[i];
+    const std::string id = v->identifier ? v->identifier : "";
+    const std::string lid = lowerCase(id);
+    bool match = (v->name && lowerCase(v->name) == base) || lid == base ||
+                 (lid.size() > base.size() && lid.compare(lid.size() - base.size() - 1, std::string::npos, "/" + base) == 0);
+    // languages: pairs of a priority byte and a NUL-terminated name, ended by a 0 priority
+    for (const char* l = v->languages; l && *l && !match; l += std::char_traits<char>::length(l + 1) + 2) {
+      match = lowerCase(l + 1) == base;
+    }
+    if (match) identifier = id;
+  }
+  if (identifier.empty()) return {};
+  std::string text = readFile(data / "lang" / identifier);
+  if (text.empty()) text = readFile(data / "voices" / identifier);
+  if (text.empty()) return {};
+  if (!variant.empty()) {
+    const std::string v = readFile(data / "voices" / "!v" / variant);
+    if (v.empty()) return {};
+    std::istringstream lines(v);
+    std::string line;
+    text += "\n";
+    while (std::getline(lines, line)) {
+      const std::string key = line.substr(0, line.find_first_of(" \t"));
+      if (key == "name" || key == "language") continue;
+      text += line + "\n";
+    }
+  }
+  text += "\nflutter 0\n";
+  return text;
+}
+
 void checkRange(const char* field, int v, int lo, int hi) {
   if (v < lo || v > hi) {
     throw std::invalid_argument(std::string("SynthesizerParams.") + field + " = " + std::to_string(v) +
@@ -47,11 +117,17 @@ struct SpeechSynthesizer::Impl {
   SynthesizerParams params;
   int native_rate = 0;
   std::optional<detail::Resampler> resampler;
+  std::filesystem::path voice_file;  // the deterministic copy of the voice (deleted with the synthesizer)
+
+  ~Impl() {
+    std::error_code ec;
+    if (!voice_file.empty()) std::filesystem::remove(voice_file, ec);
+  }
 
   // Select the voice and parameters (called under the engine mutex before every synthesis, since
   // other synthesizers may have changed the global engine's settings).
   espeak_ERROR apply() const {
-    espeak_ERROR e = espeak_SetVoiceByName(params.voice.c_str());
+    espeak_ERROR e = espeak_SetVoiceByFile(voice_file.c_str());
     if (e != EE_OK) return e;
     if ((e = espeak_SetParameter(espeakRATE, params.rate_wpm, 0)) != EE_OK) return e;
     if ((e = espeak_SetParameter(espeakPITCH, params.pitch, 0)) != EE_OK) return e;
@@ -73,8 +149,18 @@ SpeechSynthesizer::SpeechSynthesizer(const SynthesizerParams& params) : impl_(st
   if (params.voice.empty()) throw std::invalid_argument("SynthesizerParams.voice is empty");
   std::lock_guard<std::mutex> lock(engineMutex());
   impl_->native_rate = initialiseEngine();
+  const std::string voice = deterministicVoice(params.voice);
+  if (voice.empty()) throw std::runtime_error("SpeechSynthesizer: espeak-ng has no voice '" + params.voice + "'");
+  static std::atomic<unsigned> counter{0};
+  impl_->voice_file = std::filesystem::temp_directory_path() /
+                      ("domo-voice-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+  {
+    std::ofstream out(impl_->voice_file);
+    out << voice;
+    if (!out) throw std::runtime_error("SpeechSynthesizer: cannot write " + impl_->voice_file.string());
+  }
   if (impl_->apply() != EE_OK) {
-    throw std::runtime_error("SpeechSynthesizer: espeak-ng has no voice '" + params.voice + "'");
+    throw std::runtime_error("SpeechSynthesizer: espeak-ng rejected the voice '" + params.voice + "'");
   }
   if (params.sample_rate != impl_->native_rate) impl_->resampler.emplace(impl_->native_rate, params.sample_rate);
 }
@@ -101,6 +187,8 @@ Status SpeechSynthesizer::synthesize(std::string_view text, std::vector<std::int
     std::lock_guard<std::mutex> lock(engineMutex());
     if (impl_->apply() != EE_OK) return Status::indeterminate;
     espeak_SetSynthCallback(&collect);
+    static const char kPrimer[] = "a";  // resets the engine's state (see deterministicVoice)
+    espeak_Synth(kPrimer, sizeof kPrimer, 0, POS_CHARACTER, 0, espeakCHARS_AUTO, nullptr, nullptr);
     const espeak_ERROR e =
         espeak_Synth(z.c_str(), z.size() + 1, 0, POS_CHARACTER, 0, espeakCHARS_AUTO, nullptr, &native);
     if (e != EE_OK) return Status::indeterminate;

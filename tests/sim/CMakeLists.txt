@@ -9,6 +9,7 @@ if(TARGET domo_sim)
       camera_test.cpp
       world_test.cpp
       slate_test.cpp
+      lsan_suppressions.cpp
     LIBS domo::sim ${OpenCV_LIBS}
     TIMEOUT 300)
 endif()

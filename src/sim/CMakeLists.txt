@@ -14,7 +14,7 @@ if(DOMO_WITH_SIM)
       speech_synth.cpp
       world.cpp
     NO_UMBRELLA
-    DEPENDS domo::robot domo::body domo::actuation domo::safety
+    DEPENDS domo::robot domo::vision domo::body domo::actuation domo::safety
     PUBLIC_LIBS ${OpenCV_LIBS}
     PRIVATE_LIBS mujoco::mujoco PkgConfig::OSMESA nlohmann_json::nlohmann_json)
   if(DOMO_WITH_SPEECH AND TARGET PkgConfig::ESPEAKNG)

@@ -303,6 +303,24 @@ TEST(SimRobotInterface, StateCommandsAndRejections) {
   EXPECT_EQ(r.grabFrame(Eye::right, f), Status::no_estimate);
 }
 
+TEST(SimRobotInterface, HeadGyroMeasuresTheHeadsAngularVelocity) {
+  // §4.5.1: the gyroscope in the head. Panning the neck (head upright) turns the head about its z.
+  SimRobot r(emptyScenario(), physicsOnly());
+  JointArray<JointCommand> c = hold(JointArray<double>{}, 1.0);
+  c[body::index(Joint::neck_pan)].angle = 1.0;
+  double worst = 0.0, peak = 0.0;
+  for (int i = 0; i < 40; ++i) {
+    runWith(r, c, 0.01);
+    robot::RobotState st;
+    r.readState(st);
+    const double pan_rate = st.velocity[static_cast<Eigen::Index>(body::index(Joint::neck_pan))];
+    worst = std::max(worst, std::abs(st.head_gyro.z() - pan_rate));
+    peak = std::max(peak, std::abs(st.head_gyro.z()));
+  }
+  EXPECT_GT(peak, 1.0);        // the neck pans at up to its 3 rad/s limit
+  EXPECT_LT(worst, 0.05 * peak);
+}
+
 TEST(SimRobotInterface, SteppedClockAdvancesTenPhysicsStepsPerQuantum) {
   SimRobot r(emptyScenario(), physicsOnly());
   SteppedClock clock;

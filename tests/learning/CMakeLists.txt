@@ -1,0 +1,6 @@
+# domo::learning tests: the regressor, the detectors on synthetic data with known answers, the
+# shipped models loaded and checked. The checks of the shipped models on fresh simulated data
+# (ramp, reaching, grasps of held-out cylinders) link domo::sim and are built when it is.
+domo_add_test(NAME learning LABEL learning
+  SOURCES support_vector_regressor_test.cpp
+  LIBS domo::learning ${OpenCV_LIBS})

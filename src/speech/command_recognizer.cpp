@@ -314,8 +314,12 @@ CommandRecognizer::CommandRecognizer(const RecognizerParams& params) : impl_(std
     throw std::runtime_error(hmm + ": not a pocketsphinx acoustic model directory (no mdef; install pocketsphinx-en-us)");
   }
   if (!fs::exists(dict)) throw std::runtime_error(dict + ": dictionary file not found");
+  // The front end's noise removal and silence removal keep noise statistics from one utterance to
+  // the next, so the same samples would decode differently depending on what came before. Both are
+  // off: the endpointer (voice_activity.hpp) cuts the speech, and recognition is a pure function of
+  // the samples (ours; costs 1-3 points of accuracy, docs/speech.md). Dither is ours (seeded).
   I.config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", dict.c_str(), "-dither", "no",
-                         "-samprate", "16000", nullptr);
+                         "-samprate", "16000", "-remove_noise", "no", "-remove_silence", "no", nullptr);
   if (!I.config) throw std::runtime_error("CommandRecognizer: pocketsphinx rejected its configuration");
   I.ps = ps_init(I.config);
   if (!I.ps) throw std::runtime_error("CommandRecognizer: pocketsphinx failed to load " + hmm + " with " + dict);

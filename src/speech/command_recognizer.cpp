@@ -291,9 +291,13 @@ struct CommandRecognizer::Impl {
         r.phrase = phrase;
         r.phrase_text.assign(p.text);
         // Confidence: how much better the command explains the audio than the phone loop alone.
-        const Decoded g = decode(kGarbageSearch, work.data(), work.size());
-        const double margin = (g.frames > 0 && d.frames > 0) ? (d.score - g.score) / d.frames : 0.0;
-        r.confidence = margin > 0.0 ? 1.0 - std::exp(-margin / params.confidence_scale) : 0.0;
+        if (params.compute_confidence) {
+          const Decoded g = decode(kGarbageSearch, work.data(), work.size());
+          const double margin = (g.frames > 0 && d.frames > 0) ? (d.score - g.score) / d.frames : 0.0;
+          r.confidence = margin > 0.0 ? 1.0 - std::exp(-margin / params.confidence_scale) : 0.0;
+        } else {
+          r.confidence = 1.0;
+        }
       }
     }
     r.decode_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

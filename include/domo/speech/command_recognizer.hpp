@@ -41,6 +41,7 @@ struct RecognizerParams {
   std::uint64_t dither_seed = 1;            // seed of that noise (the same for every call: recognition is a pure function)
   double padding_s = 0.3;                   // audio kept before and after the detected speech, s (notes C.4: 300 ms)
   double max_duration_s = 30.0;             // longer buffers are rejected (invalid_input), s
+  bool compute_confidence = true;           // decode an accepted command a second time with the phone loop alone for the confidence (about doubles its cost); false: confidence 1
   double confidence_scale = 0.001;          // margin per frame over the phone loop (pocketsphinx's scaled log units) at which confidence is 1 - 1/e (ours, docs/speech.md)
   VadParams vad{};                          // endpointer (sample_rate must be 16000)
 

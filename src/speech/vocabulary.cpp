@@ -64,6 +64,23 @@ std::optional<Command> parseCommand(std::string_view n) noexcept {
   return std::nullopt;
 }
 
+std::array<std::string_view, 2> defaultModules(Command c) noexcept {
+  switch (c) {
+    case Command::take:
+    case Command::hold:
+    case Command::help: return {"AssistedGrasp", ""};
+    case Command::give: return {"AssistedGive", ""};
+    case Command::shelf: return {"PuttingStuffAway", "SurfacePlace"};
+    case Command::box: return {"BimanualFixture", ""};
+    case Command::lower: return {"BimanualPlace", ""};
+    case Command::stir: return {"ContainerInsert", ""};
+    case Command::switch_hands: return {"SwitchHands", ""};
+    case Command::stop:
+    case Command::none: break;
+  }
+  return {"", ""};
+}
+
 std::string_view name(Rejection r) noexcept {
   switch (r) {
     case Rejection::none: return "none";

@@ -99,6 +99,29 @@ void VocalRequest::bind(Command command, slate::Arbitrator& arbitrator, const sl
   targets_[index(command)].push_back(Target{&arbitrator, module.id(), inc});
 }
 
+std::size_t VocalRequest::bindDefaults() {
+  std::size_t bound = 0;
+  for (Command c : kCommands) {
+    for (std::string_view wanted : defaultModules(c)) {
+      if (wanted.empty()) continue;
+      std::size_t found = 0;
+      for (slate::ModuleId id = 0; id < process().moduleCount(); ++id) {
+        const slate::Module& m = process().module(id);
+        const std::string& n = m.name();
+        const bool match = n == wanted || (n.size() > wanted.size() && n.compare(0, wanted.size(), wanted) == 0 &&
+                                           n[wanted.size()] == '.');
+        if (match && !m.priorities().empty()) {
+          bind(c, m);
+          ++found;
+        }
+      }
+      bound += found;
+      if (found > 0) break;  // the first name present wins
+    }
+  }
+  return bound;
+}
+
 bool VocalRequest::hear(std::string_view text) noexcept {
   FixedText<Vocabulary::kMaxTextLength + 1> t;
   if (!t.assign(text) || !text_->queue.push(t)) {

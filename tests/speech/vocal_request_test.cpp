@@ -204,6 +204,30 @@ TEST(VocalRequest, DeclarationsAreCheckedAndPrinted) {
   EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
+TEST(VocalRequest, BindsTheDefaultSkillsByName) {
+  SteppedClock clock;
+  robot::KinematicRobot robot;
+  slate::Process p(clock);
+  robot::RobotBridge bridge(p, robot);
+  auto& rest = p.add<ArmHolder>(bridge, "RetractArm", 1.0);
+  auto& grasp = p.add<ArmHolder>(bridge, "AssistedGrasp.right", 0.5);
+  auto& give = p.add<ArmHolder>(bridge, "AssistedGive", 0.5);
+  auto& place = p.add<ArmHolder>(bridge, "SurfacePlace", 0.5);  // no PuttingStuffAway: §8.1.4's SurfacePlace
+  auto& vocal = p.add<VocalRequest>(bridge, robot, Rig::textOnly());
+  clock.attach(robot);
+  EXPECT_EQ(vocal.bindDefaults(), 5u);  // take, hold, help -> AssistedGrasp.right; give; shelf
+  const std::pair<const char*, const ArmHolder*> cases[] = {
+      {"domo take", &grasp}, {"domo give it", &give}, {"domo put this on the shelf", &place},
+      {"domo help me with this", &grasp}, {"domo stop", &rest}};
+  for (const auto& [text, module] : cases) {
+    vocal.hear(text);
+    p.runCycles(1);
+    EXPECT_EQ(bridge.owner(Resource::right_arm), module->id()) << text;
+  }
+  EXPECT_EQ(defaultModules(Command::shelf)[0], "PuttingStuffAway");
+  EXPECT_EQ(defaultModules(Command::stop)[0], "");
+}
+
 VocalRequestParams listening() {
   VocalRequestParams v;
   v.request_ms = 2000;

@@ -40,6 +40,12 @@ std::string_view name(Command c) noexcept;
 /// The command with that name (as written in data/speech/commands.txt), if any.
 std::optional<Command> parseCommand(std::string_view name) noexcept;
 
+/// The Appendix A modules a command asks for by default, in order of preference (docs/speech.md,
+/// "Vocabulary"): take, hold, help → AssistedGrasp; give → AssistedGive; shelf → PuttingStuffAway,
+/// else SurfacePlace (§8.1.4); box → BimanualFixture; lower → BimanualPlace; stir → ContainerInsert;
+/// switch_hands → SwitchHands; stop → none (it ends the others). Empty entries are unused.
+std::array<std::string_view, 2> defaultModules(Command c) noexcept;
+
 /// Why an utterance gave no command.
 enum class Rejection : std::uint8_t {
   none = 0,           // a command was recognised

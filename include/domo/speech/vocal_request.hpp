@@ -92,6 +92,11 @@ class VocalRequest final : public slate::Module {
   void bind(Command command, slate::Arbitrator& arbitrator, const slate::Module& module,
             double increment = std::numeric_limits<double>::quiet_NaN());
 
+  /// Bind every command to its default module (defaultModules: the first name for which the process
+  /// has a module called exactly that or "<name>.<anything>", e.g. "AssistedGrasp.right"); returns
+  /// the number of modules bound.
+  std::size_t bindDefaults();
+
   // --- the text channel (the simulator's, or a test's) ---------------------------------------------
   /// Queue a text utterance, parsed at the next cycle with the vocabulary's rules. From one thread
   /// at a time (e.g. between cycles); never allocates. False if the queue is full or the text

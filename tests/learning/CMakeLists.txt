@@ -4,3 +4,9 @@
 domo_add_test(NAME learning LABEL learning
   SOURCES support_vector_regressor_test.cpp contact_detect_test.cpp grasp_detect_test.cpp
   LIBS domo::learning ${OpenCV_LIBS})
+if(TARGET domo_sim)
+  domo_add_test(NAME learning_sim LABEL learning
+    SOURCES shipped_models_test.cpp
+    LIBS domo::learning domo::sim
+    TIMEOUT 300)
+endif()

@@ -109,6 +109,7 @@ struct CommandRecognizer::Impl {
   RecognizerParams params;
   Vocabulary vocabulary;
   std::string grammar;
+  std::string garbage_grammar;
   cmd_ln_t* config = nullptr;
   ps_decoder_t* ps = nullptr;
   std::vector<std::int16_t> work;  // padded, dithered utterance
@@ -219,8 +220,28 @@ struct CommandRecognizer::Impl {
     int frames = 0;
   };
 
+  // A decoder in its initial state. The front end's noise and silence removal keep noise statistics
+  // from one utterance to the next, so without this the same samples decode differently depending on
+  // what came before (scores moved by up to 10 %). Re-initialising costs about 20 ms; turning both
+  // off instead cost 1-4 points of accuracy (docs/speech.md, "Determinism").
+  void freshDecoder() {
+    if (ps_reinit(ps, nullptr) < 0) throw std::runtime_error("CommandRecognizer: pocketsphinx failed to re-initialise");
+    addPhoneWords();
+    addSearch(kCommandSearch, grammar);
+    addSearch(kGarbageSearch, garbage_grammar);
+  }
+
+  void addPhoneWords() {
+    for (const char* ph : kPhones) {
+      if (ps_add_word(ps, phoneWord(ph).c_str(), ph, FALSE) < 0) {
+        throw std::runtime_error("CommandRecognizer: the acoustic model has no phone " + std::string(ph));
+      }
+    }
+  }
+
   Decoded decode(const char* search, const std::int16_t* s, std::size_t n) {
     Decoded d;
+    freshDecoder();
     if (ps_set_search(ps, search) < 0) return d;
     if (ps_start_utt(ps) < 0) return d;
     ps_process_raw(ps, s, n, FALSE, TRUE);
@@ -318,12 +339,9 @@ CommandRecognizer::CommandRecognizer(const RecognizerParams& params) : impl_(std
     throw std::runtime_error(hmm + ": not a pocketsphinx acoustic model directory (no mdef; install pocketsphinx-en-us)");
   }
   if (!fs::exists(dict)) throw std::runtime_error(dict + ": dictionary file not found");
-  // The front end's noise removal and silence removal keep noise statistics from one utterance to
-  // the next, so the same samples would decode differently depending on what came before. Both are
-  // off: the endpointer (voice_activity.hpp) cuts the speech, and recognition is a pure function of
-  // the samples (ours; costs 1-3 points of accuracy, docs/speech.md). Dither is ours (seeded).
+  // Dither is ours (seeded, in run()); pocketsphinx's own is random.
   I.config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", dict.c_str(), "-dither", "no",
-                         "-samprate", "16000", "-remove_noise", "no", "-remove_silence", "no", nullptr);
+                         "-samprate", "16000", nullptr);
   if (!I.config) throw std::runtime_error("CommandRecognizer: pocketsphinx rejected its configuration");
   I.ps = ps_init(I.config);
   if (!I.ps) throw std::runtime_error("CommandRecognizer: pocketsphinx failed to load " + hmm + " with " + dict);
@@ -334,14 +352,11 @@ CommandRecognizer::CommandRecognizer(const RecognizerParams& params) : impl_(std
     }
     ckd_free(pron);
   }
-  for (const char* ph : kPhones) {
-    if (ps_add_word(I.ps, phoneWord(ph).c_str(), ph, FALSE) < 0) {
-      throw std::runtime_error(hmm + ": the acoustic model has no phone " + std::string(ph));
-    }
-  }
+  I.addPhoneWords();
   I.grammar = I.buildGrammar(true);
+  I.garbage_grammar = I.buildGrammar(false);
   I.addSearch(kCommandSearch, I.grammar);
-  I.addSearch(kGarbageSearch, I.buildGrammar(false));
+  I.addSearch(kGarbageSearch, I.garbage_grammar);
   if (ps_set_search(I.ps, kCommandSearch) < 0) throw std::runtime_error("CommandRecognizer: cannot select the grammar");
   I.work.reserve(static_cast<std::size_t>((params.max_duration_s + 2 * params.padding_s) * kSampleRate));
 }

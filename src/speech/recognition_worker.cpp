@@ -105,7 +105,14 @@ struct RecognitionWorker::Impl {
         bad.problem = "audio overrun: the worker fell behind the microphone";
         r.recognition = stamped(bad, job.stamp);
       } else {
-        r.recognition = recognizer.recognizeSegment(buf.data(), buf.size(), job.stamp);
+        try {
+          r.recognition = recognizer.recognizeSegment(buf.data(), buf.size(), job.stamp);
+        } catch (const std::exception&) {  // pocketsphinx failed; report, keep the thread alive
+          Recognition bad;
+          bad.rejection = Rejection::invalid_input;
+          bad.problem = "the decoder failed";
+          r.recognition = stamped(bad, job.stamp);
+        }
       }
       r.recognition.value.speech_start = 0.0;  // relative to the stamp, which is the start of speech
       r.recognition.value.speech_end = job.duration;

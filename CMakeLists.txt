@@ -8,6 +8,9 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Release is -O2, not CMake's -O3: about 10 % less compile time on the Eigen-heavy sources, and
+# the CI budget is 2 cores.
+string(REPLACE "-O3" "-O2" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -45,9 +48,9 @@ set(DOMO_LAYERS
   actuation   # SEA model and joint control, Eq. 4.1-4.4
   safety      # HIC analysis and the safety monitor, §4.6.1
   slate       # the behavior architecture, §5.2
+  vision      # camera model, motion model, InterestRegions, detectors
   robot       # the pluggable robot interface
   kinematics  # swivel IK, canonical postures, head and gaze control
-  vision      # camera model, motion model, InterestRegions, detectors
   attention   # Sensory EgoSphere and spatial distributions
   tip         # tip estimation, chapter 9
   control     # virtual springs, TipPose, bimanual servo, compliant lowering

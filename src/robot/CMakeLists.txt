@@ -2,5 +2,5 @@
 # (docs/robot-interface.md). OpenCV is public: camera frames carry cv::Mat.
 domo_add_layer(robot
   SOURCES robot.cpp kinematic_robot.cpp robot_bridge.cpp person_touch_demo.cpp
-  DEPENDS domo::slate domo::body domo::actuation
+  DEPENDS domo::slate domo::body domo::actuation domo::vision
   PUBLIC_LIBS opencv_core)

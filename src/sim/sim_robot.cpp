@@ -403,7 +403,7 @@ struct SimRobot::Impl {
     f.index = b.index;
     f.eye = static_cast<Eye>(e);
     f.T_W_C = b.T_W_C;
-    f.intrinsics = robot::fromIntrinsics(intrinsics);
+    f.intrinsics = intrinsics;
     const cv::Mat rgb(params.image_height, params.image_width, CV_8UC3, const_cast<std::uint8_t*>(b.rgb.data()));
     f.image.create(params.image_height, params.image_width, CV_8UC3);
     cv::cvtColor(rgb, f.image, cv::COLOR_RGB2BGR);

@@ -61,7 +61,7 @@ Scenario markerScene(const std::vector<Marker>& ms) {
 
 void expectMarkersAtPredictedPixels(SimRobot& r, Eye eye, const std::vector<Marker>& ms) {
   const CameraFrame f = r.renderEye(eye);
-  const vision::PinholeCamera cam(robot::toIntrinsics<vision::CameraIntrinsics>(f.intrinsics));
+  const vision::PinholeCamera cam(f.intrinsics);
   ASSERT_EQ(f.image.cols, f.intrinsics.width);
   ASSERT_EQ(f.image.rows, f.intrinsics.height);
   int seen = 0;
@@ -164,7 +164,7 @@ int detectFaceAt(double d, double y, int width, int height, const char* cascade_
   q[body::index(Joint::eye_tilt)] = -std::atan2(face.z() - 0.66, face.x());
   r.setPosture(q);
   const CameraFrame f = r.renderEye(Eye::right);
-  const vision::PinholeCamera cam(robot::toIntrinsics<vision::CameraIntrinsics>(f.intrinsics));
+  const vision::PinholeCamera cam(f.intrinsics);
   const auto centre = cam.project(f.T_W_C, face);
   if (!centre) return 0;
   cv::Mat grey;
@@ -254,7 +254,7 @@ TEST(SimSkin, TheWavingHandIsSkinColouredInTheRenderedImage) {
   const Vec3 hand = r.person().handPosition(0);
   EXPECT_GT(hand.z(), r.person().headPosition().z() - 0.25);  // the hand is raised
   const CameraFrame f = r.renderEye(Eye::right);
-  const vision::PinholeCamera cam(robot::toIntrinsics<vision::CameraIntrinsics>(f.intrinsics));
+  const vision::PinholeCamera cam(f.intrinsics);
   const auto px = cam.project(f.T_W_C, hand);
   ASSERT_TRUE(px && cam.inImage(*px, 5));
   cv::Mat hsv;

@@ -17,7 +17,7 @@ struct CameraFrame {
   Eye eye = Eye::right;              // which camera
   cv::Mat image;                     // BGR, CV_8UC3, intrinsics.width x intrinsics.height
   Iso3 T_W_C = Iso3::Identity();     // camera frame {C} in the world {W} at capture
-  PinholeIntrinsics intrinsics;      // of the camera that took the image
+  vision::CameraIntrinsics intrinsics; // of the camera that took the image
 };
 
 /// A synchronised pair (Domo's framegrabbers deliver synchronised pairs at 30 Hz, §5.1).

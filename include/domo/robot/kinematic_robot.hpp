@@ -23,7 +23,7 @@ namespace domo::robot {
 struct KinematicRobotParams {
   CommandLimits limits{};                         // command limits (the interface layer's checks)
   JointVector initial_angle = JointVector::Zero();  // joint angles at t = 0, rad
-  PinholeIntrinsics camera{};                     // intrinsics of both eyes
+  vision::CameraIntrinsics camera{};              // intrinsics of both eyes
   double eye_baseline = 0.07;                     // distance between the eyes, m (ours)
   Vec3 head_position = Vec3(0.0, 0.0, 1.3);       // midpoint of the eyes in {W} for the default camera poses, m (ours)
   double camera_rate = 30.0;                      // frames per second (§5.1: 30 Hz pairs)

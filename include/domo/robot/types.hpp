@@ -16,6 +16,7 @@
 #include "domo/body/robot_model.hpp"
 #include "domo/core/status.hpp"
 #include "domo/core/types.hpp"
+#include "domo/vision/pinhole_camera.hpp"
 
 namespace domo::robot {
 
@@ -169,32 +170,5 @@ struct AudioChunk {
 
 enum class Eye : std::uint8_t { right = 0, left = 1 };
 inline constexpr std::string_view name(Eye e) noexcept { return e == Eye::right ? "right" : "left"; }
-
-/// Pinhole intrinsics of an eye camera (thesis §4.1.1), field for field those of
-/// domo::vision::CameraIntrinsics (the robot layer comes before vision, so it cannot include it;
-/// use toIntrinsics / fromIntrinsics to convert).
-struct PinholeIntrinsics {
-  double f = 277.1;                     // focal length, pixels
-  double uc = 159.5;                    // principal point column, pixels
-  double vc = 119.5;                    // principal point row, pixels
-  int width = 320;                      // image width, pixels
-  int height = 240;                     // image height, pixels
-  std::array<double, 5> distortion{};   // OpenCV (k1, k2, p1, p2, k3)
-};
-template <typename I>
-I toIntrinsics(const PinholeIntrinsics& p) {
-  I i;
-  i.f = p.f;
-  i.uc = p.uc;
-  i.vc = p.vc;
-  i.width = p.width;
-  i.height = p.height;
-  i.distortion = p.distortion;
-  return i;
-}
-template <typename I>
-PinholeIntrinsics fromIntrinsics(const I& i) {
-  return PinholeIntrinsics{i.f, i.uc, i.vc, i.width, i.height, i.distortion};
-}
 
 }  // namespace domo::robot

@@ -1,0 +1,19 @@
+# domo::skills — the Slate modules of thesis Appendix A used by the cooperative-manipulation skills
+# of chapter 8: PersonDetect (faces, skin, hands, waving; §8.1.2) and PersonSeek (§8.1.3), the
+# ContactDetect and GraspDetect modules over domo::learning's detectors (§7.2, §7.3), the arm and hand
+# primitives (PersonReach, RetractArm, PowerGrasp, GraspRelease) and the task skills AssistedGrasp
+# and AssistedGive (§8.2, Fig. 8-8). Skills depend on domo::robot::Robot only, never on domo::sim.
+domo_add_layer(skills
+  SOURCES
+    arm_modules.cpp
+    assisted_grasp.cpp
+    cooperative_skills.cpp
+    detect_modules.cpp
+    face_detector.cpp
+    hand_modules.cpp
+    perception_runner.cpp
+    person_detector.cpp
+    person_modules.cpp
+    skin_model.cpp
+  DEPENDS domo::control domo::attention domo::learning domo::tip domo::kinematics domo::robot domo::slate domo::vision
+  PRIVATE_LIBS ${OpenCV_LIBS})

@@ -15,7 +15,7 @@ namespace {
 std::string moduleName(const char* base, body::Side s) { return std::string(base) + "." + std::string(body::sideName(s)); }
 
 void checkResources(const ArmResources& r, const char* who) {
-  if (!r.bridge || !r.stiffness_wires || !r.stiffness) throw std::invalid_argument(std::string(who) + ": ArmResources incomplete");
+  if (!r.bridge || !r.stiffness || !r.stiffness_wires.arbitrators[0]) throw std::invalid_argument(std::string(who) + ": ArmResources incomplete");
 }
 
 ArmVec measuredArm(const robot::RobotBridge& b, body::Side side) {
@@ -52,8 +52,8 @@ RetractArm::RetractArm(slate::Process& p, const ArmResources& resources, body::S
   if (!params_.posture.allFinite()) throw std::invalid_argument("RetractArmParams.posture: must be finite");
   if (!(params_.stiffness >= 0.0 && params_.stiffness <= 1.0)) throw std::invalid_argument("RetractArmParams.stiffness: must be in [0, 1]");
   arm_ = res_.bridge->claimArm(*this, side, params_.fixed_priority);
-  arm_stiffness_ = res_.stiffness_wires->claim(*this, control::armGroup(side), params_.stiffness_priority);
-  wrist_stiffness_ = res_.stiffness_wires->claim(*this, control::wristGroup(side), params_.stiffness_priority);
+  arm_stiffness_ = res_.stiffness_wires.claim(*this, control::armGroup(side), params_.stiffness_priority);
+  wrist_stiffness_ = res_.stiffness_wires.claim(*this, control::wristGroup(side), params_.stiffness_priority);
   granted_ = reads(*res_.stiffness);
   status_wire_ = &p.wire<MotorStatus>(name() + ".Status");
   status_ = writes(*status_wire_);
@@ -78,8 +78,8 @@ void RetractArm::update() noexcept {
     setPhase(s_, done ? MotorPhase::arrived : MotorPhase::moving, t);
   } else {
     trajectory_.stop();
-    release(res_.stiffness_wires->arbitrator(control::armGroup(side_)));
-    release(res_.stiffness_wires->arbitrator(control::wristGroup(side_)));
+    release(res_.stiffness_wires.arbitrator(control::armGroup(side_)));
+    release(res_.stiffness_wires.arbitrator(control::wristGroup(side_)));
     setPhase(s_, MotorPhase::idle, t);
   }
   arm_.write(commandWith(desired, *granted_, side_));  // always a request: the default arm module
@@ -110,8 +110,8 @@ PersonReach::PersonReach(slate::Process& p, const ArmResources& resources, body:
     has_orientation_ = true;
   }
   arm_ = res_.bridge->claimArm(*this, side, params_.fixed_priority);
-  arm_stiffness_ = res_.stiffness_wires->claim(*this, control::armGroup(side), params_.stiffness_priority);
-  wrist_stiffness_ = res_.stiffness_wires->claim(*this, control::wristGroup(side), params_.stiffness_priority);
+  arm_stiffness_ = res_.stiffness_wires.claim(*this, control::armGroup(side), params_.stiffness_priority);
+  wrist_stiffness_ = res_.stiffness_wires.claim(*this, control::wristGroup(side), params_.stiffness_priority);
   granted_ = reads(*res_.stiffness);
   status_wire_ = &p.wire<MotorStatus>(name() + ".Status");
   status_ = writes(*status_wire_);
@@ -173,8 +173,8 @@ void PersonReach::update() noexcept {
     }
   } else {
     trajectory_.stop();
-    release(res_.stiffness_wires->arbitrator(control::armGroup(side_)));
-    release(res_.stiffness_wires->arbitrator(control::wristGroup(side_)));
+    release(res_.stiffness_wires.arbitrator(control::armGroup(side_)));
+    release(res_.stiffness_wires.arbitrator(control::wristGroup(side_)));
     setPhase(s_, MotorPhase::idle, t);
   }
   arm_.write(commandWith(desired, *granted_, side_));  // a request at its low fixed priority

@@ -11,7 +11,7 @@ using slate::Stage;
 using slate::StageResult;
 
 void HandOverModules::validate() const {
-  if (!bridge || !task || !stiffness || !person || !seek || !contact || !grasp || !reach || !power_grasp || !release) {
+  if (!bridge || !task || !stiffness.arbitrators[0] || !person || !seek || !contact || !grasp || !reach || !power_grasp || !release) {
     throw std::invalid_argument("HandOverModules: every module and wire must be given");
   }
 }
@@ -41,8 +41,8 @@ HandOverSkill::HandOverSkill(slate::Process& p, std::string name, const HandOver
   reach_status_ = reads(m_.reach->status());
   grasp_status_ = reads(m_.power_grasp->status());
   release_status_ = reads(m_.release->status());
-  arm_stiffness_ = m_.stiffness->claim(*this, control::armGroup(m_.side), params_.stiffness_priority);
-  wrist_stiffness_ = m_.stiffness->claim(*this, control::wristGroup(m_.side), params_.stiffness_priority);
+  arm_stiffness_ = m_.stiffness.claim(*this, control::armGroup(m_.side), params_.stiffness_priority);
+  wrist_stiffness_ = m_.stiffness.claim(*this, control::wristGroup(m_.side), params_.stiffness_priority);
   competes(m_.contact->tareArbitrator(), 1.0);
   tare_ = writes(m_.contact->tareWire());
   tare_now_ = reads(m_.contact->tareWire());
@@ -52,8 +52,11 @@ HandOverSkill::HandOverSkill(slate::Process& p, std::string name, const HandOver
 
 bool HandOverSkill::activated() {
   // Requested while some module raises this skill's priority on its task arbitrator (§8.1.4).
+  // After giving up, the skill waits until the request is withdrawn and made again.
   const slate::Arbitrator& a = *m_.task;
-  return a.lastPriority(id()) > a.fixedPriority(id()) + 1e-9;
+  const bool raised = a.lastPriority(id()) > a.fixedPriority(id()) + 1e-9;
+  if (!raised) gave_up_ = false;
+  return raised && !gave_up_;
 }
 
 bool HandOverSkill::personLocated() const noexcept {
@@ -99,6 +102,7 @@ bool HandOverSkill::contactSinceOffer() const noexcept {
 void HandOverSkill::onFinished(bool succeeded) {
   releaseStiffness();
   if (succeeded) last_success_ = now();
+  if (!succeeded) gave_up_ = true;
   cues_ = 0;
   withdraw_pending_ = false;
 }
@@ -114,8 +118,8 @@ void HandOverSkill::lowerStiffness() noexcept {
 }
 
 void HandOverSkill::releaseStiffness() noexcept {
-  release(m_.stiffness->arbitrator(control::armGroup(m_.side)));
-  release(m_.stiffness->arbitrator(control::wristGroup(m_.side)));
+  release(m_.stiffness.arbitrator(control::armGroup(m_.side)));
+  release(m_.stiffness.arbitrator(control::wristGroup(m_.side)));
   lowered_ = false;
   lowered_at_ = -1.0;
 }

@@ -35,7 +35,7 @@ CooperativeSkills CooperativeSkills::declare(slate::Process& p, robot::RobotBrid
   s.task = &p.arbitrator(S + "ArmTask");
   s.reach_orientation = &p.wire<ReachOrientation>(S + "ReachOrientation");
   s.stiffness_adapt = &p.add<control::StiffnessAdapt>(s.stiffness_wires, params.stiffness);
-  ArmResources res{&bridge, &s.stiffness_wires, &s.stiffness_adapt->output()};
+  ArmResources res{&bridge, s.stiffness_wires, &s.stiffness_adapt->output()};
 
   s.person_detect = &p.add<PersonDetect>(percepts, params.person_detect);
   s.person_seek = &p.add<PersonSeek>(bridge, s.person_detect->output(), model, params.person_seek);
@@ -50,7 +50,7 @@ CooperativeSkills CooperativeSkills::declare(slate::Process& p, robot::RobotBrid
   m.bridge = &bridge;
   m.side = side;
   m.task = s.task;
-  m.stiffness = &s.stiffness_wires;
+  m.stiffness = s.stiffness_wires;
   m.person = &s.person_detect->output();
   m.seek = s.person_seek;
   m.contact = s.contact;

@@ -36,7 +36,7 @@ namespace domo::skills {
 /// What an arm primitive needs of the process: the bridge, the stiffness wires and StiffnessAdapt's output.
 struct ArmResources {
   robot::RobotBridge* bridge = nullptr;
-  const control::StiffnessWires* stiffness_wires = nullptr;
+  control::StiffnessWires stiffness_wires{};                  // the per-group arbitrators and wires (pointers, copied)
   slate::Wire<control::JointStiffness>* stiffness = nullptr;  // StiffnessAdapt's "JointStiffness"
 };
 

@@ -22,7 +22,8 @@
 //
 // Activation: a skill is requested while some module raises its priority on its task arbitrator
 // ("VocalRequest then increases the dynamic priority of the command's module", §8.1.4; any task
-// skill may do the same, §8.2: "AssistedGrasp is typically activated by other modules").
+// skill may do the same, §8.2: "AssistedGrasp is typically activated by other modules"). A skill
+// that gave up stays in Wait until the request is withdrawn and made again.
 //
 // Choices (ours, docs/skills.md): the template runs Compensatory before Precondition, but Fig. 8-8's
 // text lowers the stiffness "once PersonReach has achieved its target and the arm is nearly
@@ -50,7 +51,7 @@ struct HandOverModules {
   robot::RobotBridge* bridge = nullptr;
   body::Side side = body::Side::right;
   slate::Arbitrator* task = nullptr;                     // the arm's task arbitrator ("RightArmTask")
-  const control::StiffnessWires* stiffness = nullptr;
+  control::StiffnessWires stiffness{};                    // StiffnessAdapt's per-group arbitrators and wires
   slate::Wire<PersonState>* person = nullptr;            // PersonDetect's output
   PersonSeek* seek = nullptr;
   ContactDetect* contact = nullptr;
@@ -91,6 +92,7 @@ struct HandOverSkillParams {
 class HandOverSkill : public slate::ManualSkill {
  public:
   int cues() const noexcept { return cues_; }
+  bool gaveUp() const noexcept { return gave_up_; }
   std::uint64_t totalCues() const noexcept { return total_cues_; }
   HandOverTrigger lastTrigger() const noexcept { return last_trigger_; }
   double lastControlStart() const noexcept { return control_start_; }
@@ -143,6 +145,7 @@ class HandOverSkill : public slate::ManualSkill {
   HandOverTrigger last_trigger_ = HandOverTrigger::none;
   double control_start_ = -1.0;
   double last_success_ = -1.0;
+  bool gave_up_ = false;
 };
 
 /// AssistedGrasp.<side>: cue the person to hand an object, grasp it (Fig. 8-8).

@@ -1,0 +1,6 @@
+# domo::skills tests: perception and motion units, the module graph on the KinematicRobot test double
+# (arbitration, re-cueing, giving up, no allocation in the tick), and — when domo::sim is built —
+# PersonDetect/PersonSeek on rendered images and AssistedGrasp/AssistedGive end to end on SimRobot.
+domo_add_test(NAME skills LABEL skills
+  SOURCES perception_units_test.cpp kinematic_skills_test.cpp
+  LIBS domo::skills ${OpenCV_LIBS} Threads::Threads)

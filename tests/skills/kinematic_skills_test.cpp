@@ -1,0 +1,212 @@
+// The chapter 8 module graph on the KinematicRobot test double with scripted perception: where
+// PersonReach reaches (§8.2: [θ, φ + π/4, r] of the face), who owns the arm and the hand at each
+// stage, re-cueing and giving up when nobody hands anything, the arm going back to RetractArm when
+// the person leaves, and no allocation in the tick.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "allocation_counter.hpp"
+#include "domo/body/arm_model.hpp"
+#include "domo/robot/kinematic_robot.hpp"
+#include "domo/robot/robot_bridge.hpp"
+#include "domo/skills/cooperative_skills.hpp"
+#include "domo/slate/process.hpp"
+
+using namespace domo;
+using namespace domo::skills;
+using robot::Resource;
+
+namespace {
+
+const body::RobotModel& model() {
+  static const body::RobotModel m = body::RobotModel::loadDefault();
+  return m;
+}
+
+/// The robot, a process, the skills and a scripted person whose face is at face_W.
+struct Rig {
+  robot::KinematicRobot robot;
+  SteppedClock clock;
+  std::unique_ptr<slate::Process> process;
+  std::unique_ptr<robot::RobotBridge> bridge;
+  LatestValue<PersonPercept> percepts;
+  CooperativeSkills s;
+  TaskRequest* take = nullptr;
+  TaskRequest* give = nullptr;
+  attention::EgoSphereFrame frame{egoSphereOrigin(model())};
+  Vec3 face_W = Vec3(1.1, -0.15, 0.72);
+  bool person_present = true;
+  std::int64_t frame_index = 0;
+
+  explicit Rig(CooperativeSkillsParams params = {}) {
+    // The arms' SEAs feel their own weight: τ = G(Θ) (the body model's holding torque).
+    robot.setTorqueScript([](double, const robot::RobotState& st, robot::JointVector& tau) {
+      static const body::ArmModel right(model(), body::Side::right), left(model(), body::Side::left);
+      tau.setZero();
+      tau.segment<6>(0) = right.gravityTorques(st.angle.segment<6>(0));
+      tau.segment<6>(6) = left.gravityTorques(st.angle.segment<6>(6));
+    });
+    clock.attach(robot);
+    process = std::make_unique<slate::Process>(clock);
+    bridge = std::make_unique<robot::RobotBridge>(*process, robot);
+    s = CooperativeSkills::declare(*process, *bridge, model(), percepts, params);
+    take = &process->add<TaskRequest>("TakeRequest", *s.task, *s.assisted_grasp);
+    give = &process->add<TaskRequest>("GiveRequest", *s.task, *s.assisted_give);
+    process->start();
+  }
+  /// What the perception front end would report at 30 Hz (every third cycle).
+  void perceive() {
+    if (process->cycle().index % 3 != 0) return;
+    PersonPercept p;
+    p.frame = frame_index++;
+    if (person_present) {
+      p.face.present = p.face.detected = true;
+      p.face.x_W = face_W;
+      p.face.x_S = frame.fromWorld(face_W);
+    }
+    percepts.write(p);
+  }
+  void run(double seconds) {
+    for (int i = 0; i < int(std::lround(seconds * 100)); ++i) {
+      process->runCycles(1);
+      perceive();
+    }
+  }
+  std::string owner(Resource r) const {
+    const slate::ModuleId id = bridge->owner(r);
+    return id == slate::kNoModule ? "none" : process->moduleName(id);
+  }
+  slate::Stage graspStage() const { return s.assisted_grasp->stage(); }
+};
+
+}  // namespace
+
+TEST(KinematicSkills, PersonReachAimsBelowTheFaceAtTheReachDistance) {
+  Rig rig;
+  const attention::SesPoint face = rig.frame.fromWorld(rig.face_W);
+  Vec3 wrist;
+  ArmVec q;
+  ASSERT_TRUE(rig.s.reach->reachTarget(face, wrist, q));
+  const body::ArmModel arm(model(), body::Side::right);
+  // The solved posture puts the wrist there (FK of the body model, independent of the IK).
+  EXPECT_LT((arm.handPose(q).translation() - wrist).norm(), 1e-6);
+  // 0.44 m from the shoulder centre, toward the point [θ, φ − π/4, r] of the SES (φ up).
+  const Vec3 shoulder = arm.shoulderCentre();
+  EXPECT_NEAR((wrist - shoulder).norm(), 0.44, 1e-6);
+  const Vec3 aim = rig.frame.toWorld(attention::SesPoint{face.theta, face.phi - M_PI / 4, face.r});
+  EXPECT_GT((wrist - shoulder).normalized().dot((aim - shoulder).normalized()), std::cos(0.02));
+  // Below the face and in front of the robot: toward the person's midriff.
+  EXPECT_LT(wrist.z(), rig.face_W.z() - 0.3);
+  EXPECT_GT(wrist.x(), 0.25);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_GE(q[i], arm.lowerLimits()[i]);
+    EXPECT_LE(q[i], arm.upperLimits()[i]);
+  }
+}
+
+TEST(KinematicSkills, WithoutARequestTheDefaultModulesHoldTheLimbs) {
+  Rig rig;
+  rig.run(4.0);
+  EXPECT_EQ(rig.graspStage(), slate::Stage::wait);
+  EXPECT_EQ(rig.owner(Resource::right_arm), "RetractArm.right");
+  EXPECT_EQ(rig.owner(Resource::right_hand), "GraspRelease.right");
+  EXPECT_EQ(rig.owner(Resource::head), "PersonSeek");
+  EXPECT_EQ(rig.s.person_seek->mode(), SeekMode::track_face);
+  // RetractArm brought the arm to its posture.
+  const ArmVec q = rig.robot.trueState().angle.segment<6>(0);
+  EXPECT_LT((q - RetractArmParams{}.posture).cwiseAbs().maxCoeff(), 0.02);
+  EXPECT_EQ(rig.s.retract->status().value().phase, MotorPhase::arrived);
+}
+
+TEST(KinematicSkills, AssistedGrasp_RequestedReachesLowersStiffnessAndReCuesThenGivesUp) {
+  // Nobody hands anything: the hand closes on nothing, GraspDetect fails, the person is cued again;
+  // after max_cues the skill gives up and RetractArm lowers the arm (§8.2).
+  Rig rig;
+  rig.take->set(true);
+  rig.run(0.5);
+  EXPECT_EQ(rig.graspStage(), slate::Stage::precondition);
+  EXPECT_EQ(rig.owner(Resource::right_arm), "PersonReach.right");
+  // PersonReach moves the wrist to its target.
+  rig.run(3.0);
+  EXPECT_LT((rig.robot.trueState().angle.segment<6>(0) - rig.s.reach->goal()).cwiseAbs().maxCoeff(), 0.02);
+  // Detect: the skill's lowered stiffness is what the arm is commanded.
+  bool saw_detect = false, saw_low = false;
+  for (int i = 0; i < 600 && !saw_low; ++i) {
+    rig.run(0.01);
+    if (rig.graspStage() == slate::Stage::detect) {
+      saw_detect = true;
+      saw_low = rig.robot.commands()[0].stiffness == HandOverSkillParams{}.detect_stiffness;
+    }
+  }
+  EXPECT_TRUE(saw_detect);
+  EXPECT_TRUE(saw_low);
+  // Control: PowerGrasp closes the hand.
+  bool closed = false;
+  for (int i = 0; i < 600 && !closed; ++i) {
+    rig.run(0.01);
+    closed = rig.owner(Resource::right_hand) == "PowerGrasp.right";
+  }
+  EXPECT_TRUE(closed);
+  EXPECT_EQ(rig.s.assisted_grasp->lastTrigger(), HandOverTrigger::offer_timeout);  // nobody touched the hand
+  // Every cue fails: three cues, then the skill gives up.
+  int reach_activations = 0;
+  for (int i = 0; i < 6000 && rig.s.assisted_grasp->failures() == 0; ++i) {
+    rig.run(0.01);
+    reach_activations = int(rig.s.reach->status().value().activations);
+  }
+  EXPECT_EQ(rig.s.assisted_grasp->failures(), 1u);
+  EXPECT_EQ(rig.s.assisted_grasp->successes(), 0u);
+  EXPECT_EQ(rig.s.assisted_grasp->totalCues(), 3u);
+  EXPECT_EQ(reach_activations, 3);  // PersonReach was reactivated for each cue
+  EXPECT_TRUE(rig.s.assisted_grasp->gaveUp());
+  rig.run(3.0);
+  EXPECT_EQ(rig.graspStage(), slate::Stage::wait);  // still requested, but it gave up
+  EXPECT_EQ(rig.owner(Resource::right_arm), "RetractArm.right");
+  EXPECT_EQ(rig.owner(Resource::right_hand), "GraspRelease.right");
+  // A new request starts it again.
+  rig.take->set(false);
+  rig.run(0.1);
+  rig.take->set(true);
+  rig.run(1.0);
+  EXPECT_EQ(rig.graspStage(), slate::Stage::precondition);
+}
+
+TEST(KinematicSkills, ThePersonLeavingHandsTheArmBackAndPersonSeekSearches) {
+  Rig rig;
+  rig.take->set(true);
+  rig.run(4.0);
+  ASSERT_EQ(rig.owner(Resource::right_arm), "PersonReach.right");
+  rig.person_present = false;
+  rig.run(1.0);  // the SES forgets the face after 1 s, PersonDetect keeps it located for person_memory
+  EXPECT_EQ(rig.owner(Resource::right_arm), "PersonReach.right");
+  rig.run(2.5);
+  EXPECT_EQ(rig.graspStage(), slate::Stage::ready);
+  EXPECT_EQ(rig.owner(Resource::right_arm), "RetractArm.right");
+  EXPECT_EQ(rig.s.person_seek->mode(), SeekMode::search);
+  EXPECT_GT(rig.s.assisted_grasp->regressions(), 0u);
+  // The person comes back: the skill reaches again.
+  rig.person_present = true;
+  rig.run(1.0);
+  EXPECT_EQ(rig.owner(Resource::right_arm), "PersonReach.right");
+}
+
+TEST(KinematicSkills, AssistedGiveIsNotReadyWithAnEmptyHand) {
+  Rig rig;
+  rig.give->set(true);
+  rig.run(2.0);
+  EXPECT_EQ(rig.s.assisted_give->stage(), slate::Stage::ready);  // GraspDetect is not signalled
+  EXPECT_EQ(rig.owner(Resource::right_arm), "RetractArm.right");
+}
+
+TEST(KinematicSkills, TheTickDoesNotAllocate) {
+  Rig rig;
+  rig.take->set(true);
+  rig.run(3.0);  // warm up: every module has run, the skill is reaching
+  domo::test::AllocationCounter count;
+  rig.run(20.0);  // reach, detect, control, success, re-cue...
+  EXPECT_EQ(count.allocations(), 0u);
+  EXPECT_GT(rig.s.assisted_grasp->totalCues(), 0u);
+  EXPECT_EQ(rig.process->faults(), 0u);
+}

@@ -91,14 +91,25 @@ double PersonDetector::facePrior(const attention::SesPoint& x_S) const noexcept 
 double PersonDetector::wavingProbability(attention::SesPoint* x_Sh) const noexcept {
   const auto& h = hands_.histogram();
   const double total = hands_.totalWeight();
-  const auto peak = h.argmax();
-  if (!peak || total <= 0.0) return 0.0;
+  if (total <= 0.0) return 0.0;
+  // x_Sh = argmax p(x_S | hand), with p over the (2k+1)² window around each bin (ours: bins are 1.8°).
+  const int k = params_.waving_window;
+  double best = 0.0;
+  std::array<int, 2> peak{0, 0};
+  h.forEachBin([&](const std::array<int, 2>& idx, double) {
+    const double w = windowWeight(h, idx, k);
+    if (w > best) {
+      best = w;
+      peak = idx;
+    }
+  });
+  if (!(best > 0.0)) return 0.0;
   if (x_Sh) {
-    const Vec2 c = h.binCentre(*peak);
-    *x_Sh = attention::SesPoint{c[0], c[1], params_.hand_distribution.radius};
+    const Vec2 c = h.binCentre(peak);
+    *x_Sh = attention::SesPoint{c[0], c[1], hand_depth_};
   }
   if (total < params_.min_hand_weight) return 0.0;
-  return windowWeight(h, *peak, params_.waving_window) / total;  // p(x_Sh | hand), Eq. 6.5
+  return best / total;  // p(x_Sh | hand), Eq. 6.5
 }
 
 bool PersonDetector::faceFromPixel(const Vec2& pixel, double width_px, const robot::CameraFrame& frame,
@@ -213,15 +224,19 @@ void PersonDetector::findHands(const robot::CameraFrame& frame) {
     const cv::Rect box(int(std::lround(r.centre.x())) - rad, int(std::lround(r.centre.y())) - rad, 2 * rad + 1, 2 * rad + 1);
     const double skin = skin_.probability(box);
     if (skin <= params_.min_skin) continue;                       // p(K|skin) > ε_s
-    const auto x_S = ses_.fromPixel(r.centre, camera, frame.T_W_C, 0.5);  // unknown depth: the 500 mm sphere (§6.3)
-    if (!x_S) continue;
-    if (faces_.totalWeight() >= params_.min_face_weight && facePrior(*x_S) >= params_.max_hand_face_prior) continue;  // p(x_S|face) < ε_f
+    // The hand's depth: the face's (ours; a hand of the person is about as far as their face — the
+    // 500 mm sphere of §6.3 would shift it by the eye's parallax).
+    const Vec3 p_W = frame.T_W_C * camera.backproject(r.centre, face.depth);
+    const attention::SesPoint x_S = ses_.fromWorld(p_W);
+    if (!x_S.finite()) continue;
+    if (faces_.totalWeight() >= params_.min_face_weight && facePrior(x_S) >= params_.max_hand_face_prior) continue;  // p(x_S|face) < ε_f
     HandObservation& h = percept_.hands[std::size_t(percept_.hand_count++)];
     h.pixel = r.centre;
     h.radius_px = r.radius;
-    h.x_S = *x_S;
+    h.x_S = x_S;
     h.skin = skin;
-    hands_.add(*x_S, frame.stamp);  // p(x_S | hand), Δw_hand = 0.1 (§8.1.2)
+    hand_depth_ = x_S.r;
+    hands_.add(x_S, frame.stamp);  // p(x_S | hand), Δw_hand = 0.1 (§8.1.2)
   }
 }
 

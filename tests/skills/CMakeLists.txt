@@ -4,3 +4,9 @@
 domo_add_test(NAME skills LABEL skills
   SOURCES perception_units_test.cpp kinematic_skills_test.cpp
   LIBS domo::skills ${OpenCV_LIBS} Threads::Threads)
+if(TARGET domo_sim)
+  domo_add_test(NAME skills_sim LABEL skills
+    SOURCES sim_skills_test.cpp
+    LIBS domo::skills domo::sim
+    TIMEOUT 300)
+endif()

@@ -16,11 +16,11 @@
 //    colored, it is not a face, and a face is present in the SES": p(K|skin) > ε_s and
 //    p(x_S|face) < ε_f, on the InterestRegions of the motion-weighted edges (§6.1-6.2, with the
 //    ego-motion prediction from the camera poses at capture); regions overlapping the face box are
-//    not hands either (ours).
+//    not hands either (ours). A hand is placed at the face's depth (ours; see findHands).
 //  * Waving: hand detections accumulate in p(x_S|hand) (Eq. 6.5, Δw_hand = 0.1); with x_Sh =
 //    argmax p(x_S|hand), waving is signalled while p(x_Sh|hand) > ε_h (ε_h = 0.1, Fig. 8-7). Ours:
-//    p(x_Sh|hand) over a (2k+1)² window around the peak bin, and only once the distribution holds
-//    min_hand_weight.
+//    the argmax and p(x_Sh|hand) over (2k+1)² bin windows, only interest regions of moving edges
+//    (response above min_region_response), and only once the distribution holds min_hand_weight.
 //  * A search target for PersonSeek is drawn from p(x_S|face) with every image (§8.1.3).
 //
 // process() allocates the first time (OpenCV buffers) and inside the cascade detector every time:
@@ -65,7 +65,7 @@ struct PersonDetectorParams {
   double max_hand_face_prior = 0.35;  // ε_f: p(x_S|face) below this is not a face (ours)
   attention::SpatialDistributionParams hand_distribution{100, 0.1, 0.01, 1u << 16, 0.5};  // Δw_hand = 0.1 (§8.1.2)
   double waving_threshold = 0.1;      // ε_h (Fig. 8-7)
-  int waving_window = 0;              // bins each side of x_Sh summed for p(x_Sh|hand) (0: Eq. 6.5 on the peak bin)
+  int waving_window = 1;              // bins each side of a bin summed for argmax and p(x_Sh|hand) (ours; 0: Eq. 6.5 per bin)
   double min_hand_weight = 10.0;      // waving needs at least this much weight in p(x_S|hand) (ours: about 1/3 s of detections)
   Vec3 ses_origin_W = Vec3(0.095, 0.0, 0.66);  // t_SW_org: the eye midpoint with the head straight ahead ({W}, from the body model)
   std::uint64_t seed = 1;             // for the search targets drawn from p(x_S|face)
@@ -118,6 +118,7 @@ class PersonDetector {
   Iso3 prev_T_W_C_ = Iso3::Identity();
   bool have_prev_ = false;
   double tracked_width_ = 0.0;          // box width of the detection the tracker started from
+  double hand_depth_ = 0.5;             // r of the latest hand detection, m
   std::int64_t images_ = 0;
   std::int64_t detector_runs_ = 0;
 };

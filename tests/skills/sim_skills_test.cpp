@@ -1,0 +1,224 @@
+// The cooperative skills end to end on the simulated Domo (domo::sim): PersonDetect and PersonSeek
+// on rendered images (§8.1.2-8.1.3), AssistedGrasp taking a bottle from the person (§8.2, Fig. 8-8),
+// its recovery when nobody hands anything and when the person takes the object back, and
+// AssistedGive handing it over. Images at 160×120 and 15 Hz (resolution and rate do not matter here).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "domo/core/data_path.hpp"
+#include "domo/robot/robot_bridge.hpp"
+#include "domo/sim/sim_robot.hpp"
+#include "domo/skills/cooperative_skills.hpp"
+#include "domo/skills/perception_runner.hpp"
+#include "domo/slate/process.hpp"
+
+using namespace domo;
+using namespace domo::skills;
+using robot::Resource;
+
+namespace {
+
+sim::SimParams simParams() {
+  sim::SimParams p;
+  p.image_width = 160;
+  p.image_height = 120;
+  p.camera_rate_hz = 15.0;
+  return p;
+}
+
+PersonDetectorParams detectorParams(const body::RobotModel& model) {
+  PersonDetectorParams p;
+  p.ses_origin_W = egoSphereOrigin(model);
+  return p;
+}
+
+/// A holding fixture: raises PowerGrasp for the first second so that a bottle placed in the hand by
+/// the test stays held until GraspDetect has seen the grasp (then PowerGrasp holds it itself).
+class HoldAtStart final : public slate::Module {
+ public:
+  HoldAtStart(slate::Process& p, robot::RobotBridge& bridge, const PowerGrasp& grasp)
+      : Module(p, "HoldAtStart"), bridge_(bridge), grasp_(grasp.id()) {
+    addThread("hold", 10, [this] {
+      if (now() < 1.0) bridge_.arbitrator(Resource::right_hand).adjust(grasp_, 5.0);
+    });
+  }
+
+ private:
+  robot::RobotBridge& bridge_;
+  slate::ModuleId grasp_;
+};
+
+struct SimRig {
+  sim::SimRobot robot;
+  SteppedClock clock;
+  std::unique_ptr<slate::Process> process;
+  std::unique_ptr<robot::RobotBridge> bridge;
+  LatestValue<PersonPercept> percepts;
+  CooperativeSkills s;
+  TaskRequest* take = nullptr;
+  TaskRequest* give = nullptr;
+  PersonDetector detector;
+  PerceptionRunner runner;
+
+  explicit SimRig(const std::string& scenario, CooperativeSkillsParams params = {}, bool holding = false)
+      : robot(sim::loadScenario(dataPath("skills/scenarios/" + scenario)), simParams()),
+        detector(detectorParams(robot.robotModel())),
+        runner(robot, detector, percepts) {
+    if (holding) placeBottleInHand();
+    clock.attach(robot);
+    process = std::make_unique<slate::Process>(clock);
+    bridge = std::make_unique<robot::RobotBridge>(*process, robot);
+    s = CooperativeSkills::declare(*process, *bridge, robot.robotModel(), percepts, params);
+    take = &process->add<TaskRequest>("TakeRequest", *s.task, *s.assisted_grasp);
+    give = &process->add<TaskRequest>("GiveRequest", *s.task, *s.assisted_give);
+    if (holding) process->add<HoldAtStart>(*bridge, *s.power_grasp);
+    process->start();
+  }
+
+  /// The robot starts with the bottle in a power grasp of its right hand, arm at the retract posture.
+  void placeBottleInHand() {
+    actuation::JointArray<double> q{};
+    const ArmVec rest = RetractArmParams{}.posture;
+    for (int i = 0; i < 6; ++i) q[std::size_t(i)] = rest[i];
+    robot.setPosture(q);
+    const Iso3 palm = robot.bodyPose("right_palm");
+    Iso3 T = Iso3::Identity();
+    T.linear() = palm.rotation() * Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX()).toRotationMatrix();
+    T.translation() = robot.graspPoint(body::Side::right, 0.03);
+    robot.setObjectPose("bottle", T);
+    robot.fixObjectToPalm("bottle", body::Side::right, true);
+    actuation::JointArray<actuation::JointCommand> c{};
+    for (std::size_t j = 0; j < body::kJointCount; ++j) c[j] = {q[j], 0.8, 0.0, actuation::JointMode::angle};
+    const robot::HandCommand g = powerGraspCommand();
+    for (std::size_t k = 0; k < 4; ++k) c[body::handBegin(body::Side::right) + k] = g.joints[k];
+    for (int i = 0; i < 80; ++i) {
+      robot.setCommands(c);
+      robot.run(0.01);
+    }
+    robot.fixObjectToPalm("bottle", body::Side::right, false);
+  }
+
+  void run(double seconds) { runWithPerception(*process, runner, seconds); }
+  /// Runs until pred() holds (checked every cycle) or max_seconds pass; true if it held.
+  template <typename Pred>
+  bool runUntil(Pred pred, double max_seconds) {
+    for (int i = 0; i < int(std::lround(max_seconds * 100)); ++i) {
+      run(0.01);
+      if (pred()) return true;
+    }
+    return false;
+  }
+  std::string owner(Resource r) const {
+    const slate::ModuleId id = bridge->owner(r);
+    return id == slate::kNoModule ? "none" : process->moduleName(id);
+  }
+  double angleTo(const attention::SesPoint& x, const Vec3& p_W) const {
+    const attention::EgoSphereFrame f(egoSphereOrigin(robot.robotModel()));
+    const Vec3 a = (f.toWorld(x) - f.origin()).normalized(), b = (p_W - f.origin()).normalized();
+    return std::acos(std::clamp(a.dot(b), -1.0, 1.0));
+  }
+};
+
+}  // namespace
+
+TEST(SimSkills, PersonDetectFindsTheFaceAndTheWavingHandAndPersonSeekLooksAtThem) {
+  SimRig rig("waving.json");
+  rig.run(2.5);
+  const PersonState& p = rig.s.person_detect->output().value();
+  const Vec3 head = rig.robot.person().headPosition();
+  ASSERT_TRUE(p.face.ok()) << "no face after 2.5 s";
+  EXPECT_LT(rig.angleTo(p.face.value, head), 3.0 * M_PI / 180.0);  // the direction of the face
+  const double distance = (head - egoSphereOrigin(rig.robot.robotModel())).norm();
+  EXPECT_NEAR(p.face.value.r, distance, 0.25 * distance);          // its depth from the box width
+  EXPECT_TRUE(rig.detector.skinModel().trained());
+  EXPECT_GT(rig.detector.faceDistribution().detections(), 10u);
+  EXPECT_FALSE(p.waving.ok());                                     // standing still: no waving
+  // PersonSeek fixates the face: it projects near the image centre.
+  EXPECT_EQ(rig.s.person_seek->mode(), SeekMode::track_face);
+  const vision::PinholeCamera eye(rig.robot.eyeIntrinsics());
+  const auto px = eye.project(rig.robot.cameraPose(robot::Eye::right), head);
+  ASSERT_TRUE(px.has_value());
+  EXPECT_LT((*px - Vec2(eye.intrinsics().uc, eye.intrinsics().vc)).norm(), 25.0) << px->transpose();
+  // The person waves (from t = 3 s): waving is detected where the hand is, and PersonSeek looks there.
+  ASSERT_TRUE(rig.runUntil([&] { return rig.s.person_detect->output().value().waving.ok(); }, 4.5)) << "no waving detected";
+  EXPECT_GT(rig.process->now(), 3.0);
+  rig.run(1.0);  // the evidence accumulates at the waving location
+  const PersonState& q = rig.s.person_detect->output().value();
+  ASSERT_TRUE(q.waving.ok());
+  EXPECT_LT(rig.angleTo(q.waving.value, rig.robot.person().handPosition(1)), 10.0 * M_PI / 180.0);
+  EXPECT_EQ(rig.s.person_seek->mode(), SeekMode::watch_waving);
+}
+
+TEST(SimSkills, AssistedGraspTakesTheBottleThePersonHandsOver) {
+  SimRig rig("handover_short.json");
+  rig.take->set(true);
+  ASSERT_TRUE(rig.runUntil([&] { return rig.s.assisted_grasp->successes() > 0; }, 14.0))
+      << "stage " << slate::toString(rig.s.assisted_grasp->stage()) << ", person " << rig.robot.person().currentAction();
+  EXPECT_EQ(rig.s.assisted_grasp->failures(), 0u);
+  EXPECT_TRUE(rig.robot.person().holding(0).empty());  // the person let go
+  const GraspPercept& g = rig.s.grasp->output().value();
+  EXPECT_TRUE(g.grasped);
+  EXPECT_NEAR(g.aperture, 0.06, 0.01);  // GraspAperture on the bottle's 60 mm
+  // RetractArm brings the grasped bottle to the robot's side; PowerGrasp keeps holding it.
+  rig.run(3.0);
+  EXPECT_EQ(rig.owner(Resource::right_arm), "RetractArm.right");
+  EXPECT_EQ(rig.owner(Resource::right_hand), "PowerGrasp.right");
+  EXPECT_EQ(rig.s.retract->status().value().phase, MotorPhase::arrived);
+  EXPECT_TRUE(rig.robot.objectInHand("bottle", body::Side::right));
+  EXPECT_LT((rig.robot.objectPose("bottle").translation() - rig.robot.graspPoint(body::Side::right)).norm(), 0.05);
+  EXPECT_EQ(rig.s.assisted_grasp->stage(), slate::Stage::ready);  // holding: not ready for another grasp
+  EXPECT_EQ(rig.robot.instabilityCount(), 0u);
+}
+
+TEST(SimSkills, AssistedGraspReCuesAndGivesUpWhenNobodyHandsAnything) {
+  CooperativeSkillsParams params;
+  params.assisted_grasp.max_cues = 2;
+  params.assisted_grasp.offer_timeout = 2.0;
+  SimRig rig("nobody_hands.json", params);
+  rig.take->set(true);
+  ASSERT_TRUE(rig.runUntil([&] { return rig.s.assisted_grasp->failures() > 0; }, 30.0));
+  EXPECT_EQ(rig.s.assisted_grasp->totalCues(), 2u);
+  EXPECT_EQ(rig.s.reach->status().value().activations, 2u);  // reached once per cue
+  EXPECT_EQ(rig.s.assisted_grasp->successes(), 0u);
+  rig.run(2.5);
+  EXPECT_EQ(rig.s.assisted_grasp->stage(), slate::Stage::wait);  // gave up
+  EXPECT_EQ(rig.owner(Resource::right_arm), "RetractArm.right");
+  EXPECT_EQ(rig.owner(Resource::right_hand), "GraspRelease.right");
+  EXPECT_TRUE(rig.s.grasp->output().value().fingers_open);
+  EXPECT_EQ(rig.robot.person().holding(0), "bottle");
+}
+
+TEST(SimSkills, AssistedGraspCuesAgainWhenThePersonTakesTheObjectBack) {
+  SimRig rig("take_away.json");
+  rig.take->set(true);
+  ASSERT_TRUE(rig.runUntil([&] { return rig.s.assisted_grasp->successes() > 0; }, 14.0));
+  const std::uint32_t reaches = rig.s.reach->status().value().activations;
+  // The person takes the bottle out of the hand: GraspDetect drops, the still-requested skill is
+  // ready again and reaches out once more.
+  ASSERT_TRUE(rig.runUntil([&] { return rig.robot.person().holding(0) == "bottle"; }, 8.0));
+  ASSERT_TRUE(rig.runUntil([&] { return rig.s.reach->status().value().activations > reaches; }, 6.0))
+      << "stage " << slate::toString(rig.s.assisted_grasp->stage());
+  EXPECT_FALSE(rig.s.grasp->output().value().grasped);
+  EXPECT_EQ(rig.owner(Resource::right_arm), "PersonReach.right");
+  EXPECT_EQ(rig.s.assisted_grasp->successes(), 1u);
+}
+
+TEST(SimSkills, AssistedGiveHandsTheBottleToThePerson) {
+  SimRig rig("give_take_back.json", {}, true);
+  rig.run(1.5);
+  ASSERT_TRUE(rig.s.grasp->output().value().grasped) << "the fixture's grasp was not held";
+  ASSERT_EQ(rig.owner(Resource::right_hand), "PowerGrasp.right");
+  rig.give->set(true);
+  ASSERT_TRUE(rig.runUntil([&] { return rig.s.assisted_give->successes() > 0; }, 14.0))
+      << "stage " << slate::toString(rig.s.assisted_give->stage()) << ", person " << rig.robot.person().currentAction();
+  EXPECT_EQ(rig.s.assisted_give->failures(), 0u);
+  ASSERT_TRUE(rig.runUntil([&] { return rig.robot.person().idle() || rig.robot.person().currentAction() == "wait"; }, 4.0));
+  EXPECT_EQ(rig.robot.person().holding(0), "bottle");  // the person has it
+  EXPECT_FALSE(rig.robot.objectInHand("bottle", body::Side::right));
+  rig.run(1.0);
+  EXPECT_EQ(rig.owner(Resource::right_arm), "RetractArm.right");
+  EXPECT_EQ(rig.owner(Resource::right_hand), "GraspRelease.right");
+}

@@ -1,0 +1,355 @@
+// domo_assisted_grasp: AssistedGrasp (thesis §8.2, Fig. 8-8) end to end on the simulated Domo.
+//
+// The person of the hand-over scenario says "Domo, take" and holds out a bottle; Domo finds their
+// face (PersonDetect, §8.1.2), looks at them (PersonSeek, §8.1.3), reaches out with its open hand
+// toward their midriff (PersonReach), lowers its arm stiffness (StiffnessAdapt, §7.1), waits for the
+// bottle (ContactDetect, §7.2), closes its hand (PowerGrasp), checks the grasp (GraspDetect with the
+// learned g_a(Θ), §7.3) and brings the bottle to its side (RetractArm) — or cues the person again.
+//
+//   domo_assisted_grasp --out DIR [--seed N] [--scenario FILE] [--duration S] [--size 320x240|160x120]
+//                       [--no-video] [--request-at S]
+//
+// Writes into DIR: log.jsonl (one line every 100 ms: the skill's stage, who owns each limb, what the
+// robot perceives, what the person does), trace.jsonl (Slate's trace: every stage change and change
+// of ownership), right_eye_*.png (the right eye with PersonDetect's face and hands at the key
+// moments) and external_*.png (the external view then), assisted_grasp.mp4 (the external view with both eyes inset), report.md (what happened,
+// timings, success). Skills are requested when the person says "domo take" (the text channel of the
+// simulated microphone), or at --request-at seconds if nothing is said.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "domo/core/data_path.hpp"
+#include "domo/robot/robot_bridge.hpp"
+#include "domo/sim/sim_robot.hpp"
+#include "domo/skills/cooperative_skills.hpp"
+#include "domo/skills/perception_runner.hpp"
+#include "domo/slate/process.hpp"
+
+using namespace domo;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Options {
+  std::string out;
+  std::string scenario;
+  std::optional<std::uint64_t> seed;
+  double duration = -1.0;
+  int width = 320, height = 240;
+  bool video = true;
+  double request_at = 1.0;
+};
+
+void usage() {
+  std::cerr << "usage: domo_assisted_grasp --out DIR [--seed N] [--scenario FILE] [--duration S] "
+               "[--size 320x240|160x120] [--no-video] [--request-at S]\n";
+}
+
+std::string ownerName(const slate::Process& p, const robot::RobotBridge& b, robot::Resource r) {
+  const slate::ModuleId id = b.owner(r);
+  return id == slate::kNoModule ? "none" : p.moduleName(id);
+}
+
+std::string json(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    o += c;
+  }
+  return o + "\"";
+}
+
+/// The right eye with what PersonDetect found (face box, hands, waving) and the stage.
+cv::Mat annotate(const cv::Mat& eye, const skills::PersonPercept& p, double scale, const std::string& stage, double t) {
+  cv::Mat img = eye.clone();
+  if (p.face.present) {
+    const double w = p.face.width_px * scale;
+    const cv::Point c(int(p.face.pixel.x() * scale), int(p.face.pixel.y() * scale));
+    cv::rectangle(img, cv::Rect(c.x - int(w / 2), c.y - int(w / 2), int(w), int(w)),
+                  p.face.detected ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 200, 255), 1);
+  }
+  for (int i = 0; i < p.hand_count; ++i) {
+    const auto& h = p.hands[std::size_t(i)];
+    cv::circle(img, cv::Point(int(h.pixel.x() * scale), int(h.pixel.y() * scale)), std::max(2, int(h.radius_px * scale)),
+               cv::Scalar(255, 0, 255), 1);
+  }
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%.2f s  %s%s", t, stage.c_str(), p.waving ? "  waving" : "");
+  cv::putText(img, buf, cv::Point(4, img.rows - 6), cv::FONT_HERSHEY_SIMPLEX, 0.35 * scale, cv::Scalar(0, 0, 0), 2);
+  cv::putText(img, buf, cv::Point(4, img.rows - 6), cv::FONT_HERSHEY_SIMPLEX, 0.35 * scale, cv::Scalar(255, 255, 255), 1);
+  return img;
+}
+
+cv::Mat composite(const cv::Mat& external, const cv::Mat& right, const cv::Mat& left, const std::string& caption) {
+  cv::Mat out = external.clone();
+  const int w = out.cols / 3, h = w * right.rows / right.cols;
+  cv::Mat r, l;
+  cv::resize(right, r, cv::Size(w, h));
+  cv::resize(left, l, cv::Size(w, h));
+  l.copyTo(out(cv::Rect(8, 8, w, h)));
+  r.copyTo(out(cv::Rect(16 + w, 8, w, h)));
+  cv::rectangle(out, cv::Rect(8, 8, w, h), cv::Scalar(255, 255, 255), 1);
+  cv::rectangle(out, cv::Rect(16 + w, 8, w, h), cv::Scalar(255, 255, 255), 1);
+  cv::putText(out, caption, cv::Point(10, out.rows - 12), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+  cv::putText(out, caption, cv::Point(10, out.rows - 12), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  return out;
+}
+
+struct Event {
+  double t;
+  std::string what;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto next = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--out") opt.out = next();
+      else if (a == "--scenario") opt.scenario = next();
+      else if (a == "--seed") opt.seed = std::stoull(next());
+      else if (a == "--duration") opt.duration = std::stod(next());
+      else if (a == "--request-at") opt.request_at = std::stod(next());
+      else if (a == "--no-video") opt.video = false;
+      else if (a == "--size") {
+        const std::string s = next();
+        if (s == "320x240") opt.width = 320, opt.height = 240;
+        else if (s == "160x120") opt.width = 160, opt.height = 120;
+        else throw std::invalid_argument("--size must be 320x240 or 160x120");
+      } else if (a == "--help" || a == "-h") {
+        usage();
+        return 0;
+      } else {
+        throw std::invalid_argument("unknown option " + a);
+      }
+    }
+    if (opt.out.empty()) throw std::invalid_argument("--out DIR is required");
+  } catch (const std::exception& e) {
+    std::cerr << "domo_assisted_grasp: " << e.what() << "\n";
+    usage();
+    return 2;
+  }
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  sim::Scenario scenario;
+  try {
+    scenario = sim::loadScenario(opt.scenario.empty() ? dataPath("sim/scenarios/handover.json") : opt.scenario);
+  } catch (const std::exception& e) {
+    std::cerr << "domo_assisted_grasp: " << e.what() << "\n";
+    return 1;
+  }
+  scenario.robot.script.clear();  // the skills drive the robot
+  if (opt.seed) scenario.seed = *opt.seed;
+  const double duration = opt.duration > 0.0 ? opt.duration : scenario.duration;
+  fs::create_directories(opt.out);
+
+  sim::SimParams sp;
+  sp.image_width = opt.width;
+  sp.image_height = opt.height;
+  sim::SimRobot robot(scenario, sp);
+  SteppedClock clock;
+  clock.attach(robot);
+  slate::ProcessParams pp;
+  pp.name = "assisted_grasp";
+  pp.trace_capacity = 1 << 14;
+  slate::Process process(clock, pp);
+  robot::RobotBridge bridge(process, robot);
+  skills::LatestValue<skills::PersonPercept> percepts;
+  skills::CooperativeSkills s = skills::CooperativeSkills::declare(process, bridge, robot.robotModel(), percepts);
+  auto& take = process.add<skills::TaskRequest>("TakeRequest", *s.task, *s.assisted_grasp);
+  skills::PersonDetectorParams dp;
+  dp.ses_origin_W = skills::egoSphereOrigin(robot.robotModel());
+  dp.seed = scenario.seed;
+  skills::PersonDetector detector(dp);
+  skills::PerceptionRunner perception(robot, detector, percepts);
+  std::ofstream trace(fs::path(opt.out) / "trace.jsonl");
+  process.setTraceSink(&trace);
+  process.start();
+
+  std::ofstream log(fs::path(opt.out) / "log.jsonl");
+  cv::VideoWriter video;
+  if (opt.video) {
+    video.open((fs::path(opt.out) / "assisted_grasp.mp4").string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 15.0,
+               cv::Size(sp.external_width, sp.external_height));
+    if (!video.isOpened()) std::cerr << "domo_assisted_grasp: cannot open the video writer; no video\n";
+  }
+  const double scale = double(opt.width) / dp.width;
+  std::vector<Event> events;
+  std::vector<std::string> pngs;
+  auto snapshot = [&](const std::string& tag) {
+    const std::string name = "right_eye_" + tag + ".png";
+    cv::imwrite((fs::path(opt.out) / name).string(),
+                annotate(robot.latestFrame(robot::Eye::right).image, detector.last(), scale,
+                         std::string(slate::toString(s.assisted_grasp->stage())), process.now()));
+    pngs.push_back(name);
+    if (tag != "face") {
+      const std::string ext = "external_" + tag + ".png";
+      cv::imwrite((fs::path(opt.out) / ext).string(), robot.renderExternal());
+      pngs.push_back(ext);
+    }
+  };
+
+  slate::Stage last_stage = s.assisted_grasp->stage();
+  std::string last_arm, last_hand;
+  bool requested = false, saw_face = false, snapped_grasp = false;
+  double first_face = -1.0, request_time = -1.0, reach_start = -1.0, offer_time = -1.0, grasp_time = -1.0, success_time = -1.0;
+  const int cycles = static_cast<int>(std::lround(duration * 100));
+  for (int i = 0; i < cycles; ++i) {
+    skills::runWithPerception(process, perception, 0.01);
+    const double t = process.now();
+    // "Domo, take" on the text channel of the microphone requests AssistedGrasp.
+    for (const sim::HeardSpeech& h : robot.takeUtterances()) {
+      events.push_back({t, "the person says \"" + h.text + "\""});
+      if (!requested && h.text.find("take") != std::string::npos) {
+        requested = true;
+        request_time = t;
+        take.set(true);
+        events.push_back({t, "AssistedGrasp requested"});
+      }
+    }
+    if (!requested && t >= opt.request_at && opt.request_at >= 0.0) {
+      requested = true;
+      request_time = t;
+      take.set(true);
+      events.push_back({t, "AssistedGrasp requested (nothing was said)"});
+    }
+    const skills::PersonState& person = s.person_detect->output().value();
+    if (!saw_face && person.face.ok()) {
+      saw_face = true;
+      first_face = t;
+      events.push_back({t, "PersonDetect: a face"});
+      snapshot("face");
+    }
+    const slate::Stage stage = s.assisted_grasp->stage();
+    if (stage != last_stage) {
+      events.push_back({t, std::string("AssistedGrasp: ") + std::string(slate::toString(last_stage)) + " -> " +
+                               std::string(slate::toString(stage))});
+      if (stage == slate::Stage::precondition && reach_start < 0.0) reach_start = t;
+      if (stage == slate::Stage::detect) {
+        offer_time = t;
+        snapshot("offer");
+      }
+      if (stage == slate::Stage::control) {
+        grasp_time = t;
+        events.push_back({t, std::string("  triggered by ") +
+                                 (s.assisted_grasp->lastTrigger() == skills::HandOverTrigger::contact ? "ContactDetect" : "the offer timeout")});
+      }
+      last_stage = stage;
+    }
+    if (success_time < 0.0 && s.assisted_grasp->successes() > 0) {
+      success_time = t;
+      events.push_back({t, "AssistedGrasp: success (GraspDetect, g_a = " +
+                               std::to_string(int(std::lround(1000 * s.grasp->output().value().aperture))) + " mm)"});
+    }
+    if (!snapped_grasp && s.grasp->output().value().grasped) {
+      snapped_grasp = true;
+      snapshot("grasp");
+    }
+    const std::string arm = ownerName(process, bridge, robot::Resource::right_arm);
+    const std::string hand = ownerName(process, bridge, robot::Resource::right_hand);
+    if (arm != last_arm) events.push_back({t, "right arm: " + arm});
+    if (hand != last_hand) events.push_back({t, "right hand: " + hand});
+    last_arm = arm;
+    last_hand = hand;
+
+    if (i % 10 == 0) {
+      const skills::GraspPercept& g = s.grasp->output().value();
+      const skills::ContactState& c = s.contact->output().value();
+      std::ostringstream l;
+      l.precision(4);
+      l << "{\"t\": " << t << ", \"stage\": " << json(std::string(slate::toString(stage))) << ", \"arm\": " << json(arm)
+        << ", \"hand\": " << json(hand) << ", \"head\": " << json(ownerName(process, bridge, robot::Resource::head))
+        << ", \"seek\": " << int(s.person_seek->mode()) << ", \"face\": " << (person.face.ok() ? "true" : "false");
+      if (person.face.ok()) {
+        l << ", \"face_S\": [" << person.face.value.theta << ", " << person.face.value.phi << ", " << person.face.value.r << "]";
+      }
+      l << ", \"waving\": " << (person.waving.ok() ? "true" : "false") << ", \"contact\": " << (c.contact ? "true" : "false")
+        << ", \"hand_speed\": " << c.hand_speed << ", \"grasped\": " << (g.grasped ? "true" : "false")
+        << ", \"aperture\": " << g.aperture << ", \"cues\": " << s.assisted_grasp->totalCues()
+        << ", \"person\": " << json(robot.person().currentAction())
+        << ", \"person_holding\": " << json(robot.person().holding(0))
+        << ", \"bottle_in_hand\": " << (scenario.findObject("bottle") && robot.objectInHand("bottle", body::Side::right) ? "true" : "false")
+        << "}";
+      log << l.str() << "\n";
+    }
+    if (video.isOpened() && i % 7 == 0) {  // about 15 frames per simulated second
+      const cv::Mat right = annotate(robot.latestFrame(robot::Eye::right).image, detector.last(), scale,
+                                     std::string(slate::toString(stage)), t);
+      char cap[200];
+      std::snprintf(cap, sizeof cap, "t = %5.2f s  AssistedGrasp: %s  arm: %s  person: %s", t,
+                    std::string(slate::toString(stage)).c_str(), arm.c_str(), robot.person().currentAction().c_str());
+      video.write(composite(robot.renderExternal(), right, robot.latestFrame(robot::Eye::left).image, cap));
+    }
+    if (i % 100 == 0) std::fprintf(stderr, "\r%5.1f / %.1f s  %s      ", t, duration, std::string(slate::toString(stage)).c_str());
+  }
+  std::fprintf(stderr, "\n");
+  snapshot("end");
+  process.drainTrace(trace);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  const bool holding = scenario.findObject("bottle") && robot.objectInHand("bottle", body::Side::right);
+  const bool success = s.assisted_grasp->successes() > 0 && holding;
+  std::ofstream md(fs::path(opt.out) / "report.md");
+  md << "# AssistedGrasp on the simulated Domo\n\n"
+     << "`domo_assisted_grasp` (examples/assisted_grasp.cpp), scenario `" << scenario.source << "` (" << scenario.name
+     << "), seed " << scenario.seed << ", " << duration << " s simulated in " << std::round(wall * 10) / 10
+     << " s of wall time (" << std::round(duration / wall * 100) / 100 << "x real time), eye images " << opt.width << "x"
+     << opt.height << ".\n\n"
+     << "**Result: " << (success ? "success" : "no success") << "** — the bottle is " << (holding ? "" : "not ")
+     << "in Domo's right hand at the end; AssistedGrasp succeeded " << s.assisted_grasp->successes() << " time(s), failed "
+     << s.assisted_grasp->failures() << " time(s) and cued the person " << s.assisted_grasp->totalCues() << " more time(s).\n\n"
+     << "## Timings\n\n| what | time (s) |\n|---|---|\n";
+  auto row = [&](const char* what, double t) {
+    char buf[160];
+    if (t >= 0.0) std::snprintf(buf, sizeof buf, "| %s | %.2f |\n", what, t);
+    else std::snprintf(buf, sizeof buf, "| %s | — |\n", what);
+    md << buf;
+  };
+  row("AssistedGrasp requested", request_time);
+  row("first face (PersonDetect)", first_face);
+  row("reach begins (Precondition)", reach_start);
+  row("hand offered, stiffness lowered (Detect)", offer_time);
+  row("grasp begins (Control)", grasp_time);
+  row("grasp confirmed (GraspDetect), RetractArm takes the arm", success_time);
+  if (grasp_time >= 0.0) {
+    md << "\nThe grasp was triggered by " << (s.assisted_grasp->lastTrigger() == skills::HandOverTrigger::contact
+                                                  ? "ContactDetect (the object was felt in the hand)."
+                                                  : "the offer timeout: the simulated person places the bottle in the "
+                                                    "open hand without pushing on it, so there was no contact to feel "
+                                                    "(docs/skills.md).")
+       << "\n";
+  }
+  md << "\n## What happened\n\n| t (s) | event |\n|---|---|\n";
+  for (const Event& e : events) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "| %.2f | ", e.t);
+    md << buf << e.what << " |\n";
+  }
+  md << "\n## Pictures\n\n";
+  for (const std::string& p : pngs) md << "![" << p << "](" << p << ")\n";
+  md << "\nGreen box: a face detected by the Viola-Jones detector; orange: followed by the block tracker; magenta: "
+        "hands (skin-coloured moving interest regions).\n\nFiles: `log.jsonl` (every 100 ms), `trace.jsonl` (Slate's "
+        "trace)" << (video.isOpened() ? ", `assisted_grasp.mp4` (external view, both eyes inset)" : "") << ".\n";
+  std::printf("%s: %s (bottle %sin hand), %zu events, %.1f s wall for %.1f s simulated\n", opt.out.c_str(),
+              success ? "success" : "no success", holding ? "" : "not ", events.size(), wall, duration);
+  return success ? 0 : 3;
+}

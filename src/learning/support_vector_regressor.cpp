@@ -132,11 +132,18 @@ Status SupportVectorRegressor::predict(const Eigen::Ref<const VecX>& x, double& 
   if (!trained()) return Status::no_estimate;
   const Eigen::Index d = input_mean_.size();
   if (x.size() != d || !x.allFinite()) return Status::invalid_input;
+  constexpr Eigen::Index kStack = 16;  // standardised input on the stack for the usual small models
+  double s_stack[kStack];
+  const bool on_stack = d <= kStack;
   double sum = 0.0;
+  if (on_stack) {
+    for (Eigen::Index j = 0; j < d; ++j) s_stack[j] = (x[j] - input_mean_[j]) / input_scale_[j];
+  }
   for (Eigen::Index i = 0; i < support_vectors_.rows(); ++i) {
     double dist2 = 0.0;
     for (Eigen::Index j = 0; j < d; ++j) {
-      const double e = (x[j] - input_mean_[j]) / input_scale_[j] - support_vectors_(i, j);
+      const double sj = on_stack ? s_stack[j] : (x[j] - input_mean_[j]) / input_scale_[j];
+      const double e = sj - support_vectors_(i, j);
       dist2 += e * e;
     }
     sum += coefficients_[i] * std::exp(-gamma_ * dist2);

@@ -435,11 +435,21 @@ int main(int argc, char** argv) {
     std::snprintf(buf, sizeof buf, " %.2f |", motion.expectedSpeed(k));
     md << buf;
   }
-  md << "\n\nIn the thesis (Fig. 7-1) the maximum hand speed falls steadily as the stiffness is lowered. On the simulated "
-     << "arm it stays near the DSP's HIC-derived hand speed limit (0.84 m/s, §4.6.1) down to low stiffness and only "
-     << "falls off close to Kps = 0: the simulated drive trains have less friction and reflected inertia than Domo's "
-     << "ballscrews, so even a small fraction of the Eq. 4.4 torque accelerates the arm to the speed limit. The motion "
-     << "detector is therefore only sensitive near Kps = 0 here (docs/learning.md).\n\n"
+  const double v_hi = motion.expectedSpeed(1.0), v_lo = motion.expectedSpeed(0.1);
+  char trend[1400];
+  std::snprintf(trend, sizeof trend,
+                "\n\nIn the thesis (Fig. 7-1) the maximum hand speed falls steadily as the stiffness is lowered, so a "
+                "disturbed low-stiffness hand moves faster than it can move by itself. On the simulated arm g_v is %.2f m/s "
+                "at Kps = 1 and %.2f m/s at Kps = 0.1: it %s. Every move is limited by the DSP's joint speed limit and its "
+                "HIC-derived hand speed limit (§4.6.1), and the simulated drive trains have far less friction and reflected "
+                "inertia than Domo's ballscrews, so even a small fraction of the Eq. 4.4 torque reaches that limit; at low "
+                "Kps the loop, whose damping also scales with Kps, overshoots. The motion detector is therefore sensitive "
+                "only to disturbances faster than about %.1f m/s here, which is why ContactDetect also runs the force "
+                "detector at low stiffness (docs/learning.md).\n\n",
+                v_hi, v_lo, v_lo > v_hi + 0.02 ? "rises as the stiffness is lowered instead" :
+                            (v_lo < v_hi - 0.02 ? "falls as in the thesis, but only a little" : "hardly changes"),
+                std::min(v_hi, v_lo));
+  md << trend
      << "## Torque-error histograms (§7.2.2, Fig. 7-4)\n\n" << fdesc.str() << "\n\n![error histograms](contact_histograms.png)\n\n"
      << "| joint | threshold (N m) | overlap of free and contact histograms | signals |\n|---|---|---|---|\n";
   const char* jn[6] = {"shoulder pitch", "shoulder roll", "shoulder yaw", "elbow pitch", "wrist roll", "wrist pitch"};

@@ -17,8 +17,9 @@ if(DOMO_WITH_SIM)
     DEPENDS domo::robot domo::vision domo::body domo::actuation domo::safety
     PUBLIC_LIBS ${OpenCV_LIBS}
     PRIVATE_LIBS mujoco::mujoco PkgConfig::OSMESA nlohmann_json::nlohmann_json)
-  if(DOMO_WITH_SPEECH AND TARGET PkgConfig::ESPEAKNG)
-    target_link_libraries(domo_sim PRIVATE PkgConfig::ESPEAKNG)
-    target_compile_definitions(domo_sim PRIVATE DOMO_SIM_HAVE_ESPEAK=1)
+  if(TARGET domo_speech)
+    # The person's voice is the speech layer's synthesizer (espeak-ng).
+    target_link_libraries(domo_sim PRIVATE domo::speech)
+    target_compile_definitions(domo_sim PRIVATE DOMO_SIM_HAVE_SPEECH=1)
   endif()
 endif()

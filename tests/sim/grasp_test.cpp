@@ -7,6 +7,7 @@
 
 #include "domo/sim/robot_script.hpp"
 #include "domo/sim/sim_robot.hpp"
+#include "sim_test_util.hpp"
 
 using namespace domo;
 using namespace domo::sim;
@@ -15,27 +16,9 @@ using actuation::JointCommand;
 using actuation::JointMode;
 using body::Joint;
 
+using namespace domo::sim::test;
+
 namespace {
-
-SimParams physicsOnly() {
-  SimParams p;
-  p.render_eyes = false;
-  return p;
-}
-
-JointArray<double> reachPosture() {
-  JointArray<double> q{};
-  q[body::index(Joint::right_shoulder_pitch)] = 0.9;
-  q[body::index(Joint::right_shoulder_roll)] = 0.1;
-  q[body::index(Joint::right_elbow_pitch)] = 0.9;
-  return q;
-}
-
-JointArray<JointCommand> hold(const JointArray<double>& q, double kps) {
-  JointArray<JointCommand> c{};
-  for (std::size_t j = 0; j < body::kJointCount; ++j) c[j] = JointCommand{q[j], kps, 0.0, JointMode::angle};
-  return c;
-}
 
 void closeRightHand(JointArray<JointCommand>& c, double torque) {
   for (std::size_t k = 0; k < 3; ++k) c[body::handBegin(body::Side::right) + k] = JointCommand{1.4, 1.0, torque, JointMode::angle};

@@ -10,6 +10,7 @@
 #include "domo/body/kinematics.hpp"
 #include "domo/core/clock.hpp"
 #include "domo/sim/sim_robot.hpp"
+#include "sim_test_util.hpp"
 
 using namespace domo;
 using namespace domo::sim;
@@ -18,37 +19,9 @@ using actuation::JointCommand;
 using actuation::JointMode;
 using body::Joint;
 
+using namespace domo::sim::test;
+
 namespace {
-
-SimParams physicsOnly() {
-  SimParams p;
-  p.render_eyes = false;
-  return p;
-}
-
-/// Angle-mode commands holding every joint at `q` with stiffness kps.
-JointArray<JointCommand> hold(const JointArray<double>& q, double kps) {
-  JointArray<JointCommand> c{};
-  for (std::size_t j = 0; j < body::kJointCount; ++j) c[j] = JointCommand{q[j], kps, 0.0, JointMode::angle};
-  return c;
-}
-
-/// Runs `seconds` re-sending the commands every 10 ms (as the sensorimotor layer does).
-void runWith(SimRobot& r, const JointArray<JointCommand>& c, double seconds) {
-  const int quanta = static_cast<int>(std::lround(seconds / 0.01));
-  for (int i = 0; i < quanta; ++i) {
-    ASSERT_TRUE(r.setCommands(c).ok());
-    r.run(0.01);
-  }
-}
-
-JointArray<double> reachPosture() {
-  JointArray<double> q{};
-  q[body::index(Joint::right_shoulder_pitch)] = 0.9;
-  q[body::index(Joint::right_shoulder_roll)] = 0.1;
-  q[body::index(Joint::right_elbow_pitch)] = 0.9;
-  return q;
-}
 
 }  // namespace
 

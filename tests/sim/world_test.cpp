@@ -7,6 +7,7 @@
 
 #include "domo/sim/robot_script.hpp"
 #include "domo/sim/sim_robot.hpp"
+#include "sim_test_util.hpp"
 
 using namespace domo;
 using namespace domo::sim;
@@ -15,34 +16,9 @@ using actuation::JointCommand;
 using actuation::JointMode;
 using body::Joint;
 
+using namespace domo::sim::test;
+
 namespace {
-
-SimParams physicsOnly() {
-  SimParams p;
-  p.render_eyes = false;
-  return p;
-}
-
-JointArray<double> reachPosture() {
-  JointArray<double> q{};
-  q[body::index(Joint::right_shoulder_pitch)] = 0.9;
-  q[body::index(Joint::right_shoulder_roll)] = 0.1;
-  q[body::index(Joint::right_elbow_pitch)] = 0.9;
-  return q;
-}
-
-JointArray<JointCommand> hold(const JointArray<double>& q, double kps) {
-  JointArray<JointCommand> c{};
-  for (std::size_t j = 0; j < body::kJointCount; ++j) c[j] = JointCommand{q[j], kps, 0.0, JointMode::angle};
-  return c;
-}
-
-void runWith(SimRobot& r, const JointArray<JointCommand>& c, double seconds) {
-  for (int i = 0; i < static_cast<int>(std::lround(seconds / 0.01)); ++i) {
-    r.setCommands(c);
-    r.run(0.01);
-  }
-}
 
 /// A robot holding `object` (a bottle) in a power grasp of the right hand at the reach posture.
 void graspInRightHand(SimRobot& r, const std::string& object, JointArray<JointCommand>& c) {

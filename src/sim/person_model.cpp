@@ -521,13 +521,26 @@ void PersonModel::stepAction(double t, double dt,
           // point, then rotated by the person's orientation error (§8.3.1).
           const int palm = world_.palmBody(target_side_);
           const Iso3 T_W_palm = world_.bodyPose(palm);
-          const double r = 0.5 * obj->spec.diameter;
-          const Vec3 grasp = T_W_palm * world_.graspPointInPalm(target_side_, r);
+          double r = 0.5 * obj->spec.diameter;
           Vec3 axis = T_W_palm.rotation() * Vec3::UnitX();
           const Iso3 T_W_O = world_.bodyPose(obj->body);
           const Vec3 z_now = T_W_O.rotation() * Vec3::UnitZ();
           if (axis.dot(z_now) < 0) axis = -axis;
-          const Quat align = Quat::FromTwoVectors(z_now, axis) * Quat(T_W_O.rotation());
+          Quat align = Quat::FromTwoVectors(z_now, axis) * Quat(T_W_O.rotation());
+          const bool boxy = obj->spec.kind == ObjectKind::box || obj->spec.kind == ObjectKind::cracker_box;
+          if (boxy) {
+            // A box is laid flat on the palm: turn it about its long axis (the smallest turn) so that a
+            // face lies against the palm, and seat it by that face's half-extent, not a diameter.
+            const Vec3 normal = T_W_palm.rotation() * Vec3::UnitY();
+            const Mat3 Ra = align.toRotationMatrix();
+            const double angle_x = std::atan2(Ra.col(0).cross(normal).dot(axis), Ra.col(0).dot(normal));
+            const double quarter = M_PI / 2.0;
+            const double k = std::round(angle_x / quarter);
+            const double turn = angle_x - k * quarter;  // in [−45°, 45°]
+            align = Quat(Eigen::AngleAxisd(turn, axis)) * align;
+            r = 0.5 * ((static_cast<long>(k) % 2 == 0) ? obj->spec.size.x() : obj->spec.size.y());
+          }
+          const Vec3 grasp = T_W_palm * world_.graspPointInPalm(target_side_, r);
           // Error: angle ~ N(0, σ) about a random axis perpendicular to the object's axis.
           Vec3 perp = rng_.unitVector();
           perp -= perp.dot(axis) * axis;

@@ -162,6 +162,38 @@ TEST(SimPerson, HandsABottleIntoTheOpenStillHandAndLetsGoOnceHeld) {
   EXPECT_LT(r.person().lastHandOverError(), 4 * 9.0 * M_PI / 180.0);
 }
 
+TEST(SimPerson, PicksUpATurnedBoxAndHandsItOverFlatAgainstThePalm) {
+  // A box picked up from the table sits in the person's hand at whatever roll it had (here turned by
+  // 0.6 rad and 1.1 rad about its long axis). It is laid flat on the palm — one face against it, seated
+  // by that face's half-extent — so the fingers close around it; a box presented on an edge or seated
+  // by a round-object radius jams the palm and the fingers close in front of it.
+  for (const double roll : {0.6, 1.1}) {
+    const std::string js = R"({"seed": 4, "table": {"position": [0.75, 0.0, -0.15], "size": [0.5, 1.0]}, "shelf": {"enabled": false},
+      "objects": [{"name": "box", "kind": "box", "size": [0.085, 0.06, 0.2], "mass": 0.2, "position": [0.72, 0.05, -0.11],
+                   "rpy": [1.5708, 0, )" + std::to_string(roll) + R"(]}],
+      "person": {"position": [1.1, -0.15, 0], "script": [
+        {"action": "pick_up", "object": "box", "hand": "right"},
+        {"action": "hand_over", "object": "box", "hand": "right", "side": "right", "orientation_error_deg": 0, "timeout": 15}]}})";
+    SimRobot r(parseScenario(js), physicsOnly());
+    RobotScript script(r, extendAndGrasp());
+    double released_at = -1.0;
+    for (int i = 0; i < 1400 && released_at < 0; ++i) {
+      runScript(r, script, 0.01);
+      if (r.time() > 1.0 && r.person().currentAction() == "hand_over" && r.person().holding(0).empty()) released_at = r.time();
+    }
+    ASSERT_GT(released_at, 0.0) << "roll " << roll << ": the person never let go (" << r.person().currentAction() << ")";
+    runScript(r, script, 2.0);
+    EXPECT_TRUE(r.objectInHand("box", body::Side::right)) << "roll " << roll;
+    EXPECT_LT((r.objectPose("box").translation() - r.graspPoint(body::Side::right)).norm(), 0.06) << "roll " << roll;
+    // One of the box's short axes is along the palm normal (a face lies on the palm).
+    const Mat3 Rb = r.objectPose("box").rotation();
+    const Vec3 normal = r.bodyPose("right_palm").rotation() * Vec3::UnitY();
+    const double flat = std::max(std::abs(Rb.col(0).dot(normal)), std::abs(Rb.col(1).dot(normal)));
+    EXPECT_GT(flat, std::cos(15.0 * M_PI / 180.0)) << "roll " << roll;
+    EXPECT_EQ(r.person().failedCount(), 0) << "roll " << roll;
+  }
+}
+
 TEST(SimPerson, HandOverPresentsTheObjectWithTheDrawnOrientationError) {
   // With a large error the presented bottle's axis is off the hand's grasp axis by the drawn angle.
   const Scenario s = parseScenario(R"({"seed": 9, "table": {"enabled": false}, "shelf": {"enabled": false},

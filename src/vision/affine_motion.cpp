@@ -29,6 +29,7 @@ void AffineMotionParams::validate() const {
     bad("search_window must be odd, 1 to 255");
   }
   if (prediction_tile < 4) bad("prediction_tile must be >= 4");
+  if (!(refine_margin >= 0.0) || !(refine_margin <= 255.0)) bad("refine_margin must be 0 to 255");
   if (!(noise_floor > 0.0)) bad("noise_floor must be > 0");
   if (!(max_match_rms > 0.0)) bad("max_match_rms must be > 0");
   if (!(max_match_sigma > 0.0)) bad("max_match_sigma must be > 0");
@@ -55,7 +56,7 @@ const MotionEstimate& AffineMotionModel::fail(Status s, const char* why) {
   result_.status = s;
   result_.message = why;
   result_.A = identityAffine();
-  result_.matched = result_.lost = result_.inliers = result_.iterations = 0;
+  result_.matched = result_.lost = result_.inliers = result_.iterations = result_.refined = 0;
   result_.residual_px = 0.0;
   if (s == Status::invalid_input) {
     // Nothing of this call's frames is known: no edges either (clear() keeps the capacity).
@@ -76,6 +77,10 @@ void AffineMotionModel::prepare(int width, int height) {
   const std::size_t n = static_cast<std::size_t>(width) * height;
   best_sad_.create(height, width, CV_16UC1);
   best_index_.create(height, width, CV_16UC1);
+  if (params_.refine) {
+    rows_next_.reserve(n);
+    first_.reserve(n);
+  }
   result_.weight_map.create(height, width, CV_32FC1);
   result_.edges.reserve(n);
   result_.motion.reserve(n);
@@ -134,7 +139,7 @@ const MotionEstimate& AffineMotionModel::estimate(const cv::Mat& prev, const cv:
   result_.status = Status::no_estimate;
   result_.message = "";
   result_.A = identityAffine();
-  result_.matched = result_.lost = result_.inliers = result_.iterations = 0;
+  result_.matched = result_.lost = result_.inliers = result_.iterations = result_.refined = 0;
   result_.residual_px = 0.0;
   if (ep.empty()) return fail(Status::no_estimate, "no edges in prev");
 
@@ -145,7 +150,14 @@ const MotionEstimate& AffineMotionModel::estimate(const cv::Mat& prev, const cv:
   if (result_.matched < params_.min_inliers) return fail(Status::no_estimate, "too few matched edges");
 
   // Steps 4-5: weighted least squares with iterated outlier removal.
-  const bool fitted = fitBackground();
+  bool fitted = fitBackground();
+  // Refinement (a departure from the thesis, docs/vision.md): every edge matched again around the
+  // first fit's prediction, the better match kept, and the fit repeated.
+  if (fitted && params_.refine && refine(g1, g2)) {
+    const int fits = result_.iterations;
+    fitted = fitBackground(true);
+    result_.iterations += fits;
+  }
   if (!fitted && prediction.kind != MotionPrediction::Kind::hand) {
     return fail(result_.status, result_.message);
   }
@@ -235,98 +247,225 @@ void AffineMotionModel::searchBlocks(const cv::Mat& prev, const cv::Mat& next, c
   }
 }
 
-void AffineMotionModel::measureTranslations(const cv::Mat& prev, const cv::Mat& next) {
-  const int T = params_.prediction_tile;
+namespace {
+
+// The quadratic through a 3×3 matching-error surface E (gradient and Hessian by finite differences),
+// with the Hessian's smaller eigenvalue raised to λmax / max_anisotropy.
+struct SurfaceFit {
+  bool ok = false;                // λmax > 0: a minimum to locate
+  double lmax = 0.0, lmin = 0.0;  // eigenvalues of H
+  double Huu = 0.0, Huv = 0.0, Hvv = 0.0;  // H with the raised λmin
+  double iuu = 0.0, iuv = 0.0, ivv = 0.0;  // its inverse
+  double du = 0.0, dv = 0.0;      // the quadratic's minimum relative to the centre (clamped to ±1 px)
+  double Emin = 0.0;              // E there
+};
+
+template <typename T>
+SurfaceFit fitSurface(const T* e, double max_anisotropy) {
+  SurfaceFit f;
+  const double E0 = e[4];
+  const double gx = 0.5 * (double(e[5]) - e[3]), gy = 0.5 * (double(e[7]) - e[1]);
+  const double hxx = double(e[5]) + e[3] - 2.0 * E0, hyy = double(e[7]) + e[1] - 2.0 * E0;
+  const double hxy = 0.25 * (double(e[8]) - e[6] - e[2] + e[0]);
+  const double m = 0.5 * (hxx + hyy);
+  const double q = std::sqrt(0.25 * (hxx - hyy) * (hxx - hyy) + hxy * hxy);
+  f.lmax = m + q;
+  if (!(f.lmax > 0.0)) return f;  // flat or a maximum: nothing to match
+  f.lmin = std::max(m - q, f.lmax / max_anisotropy);
+  double ex, ey;  // unit eigenvector of λ_max
+  if (std::abs(hxy) > 1e-12 * f.lmax) {
+    ex = f.lmax - hyy;
+    ey = hxy;
+    const double nn = std::sqrt(ex * ex + ey * ey);
+    ex /= nn;
+    ey /= nn;
+  } else if (hxx >= hyy) {
+    ex = 1.0, ey = 0.0;
+  } else {
+    ex = 0.0, ey = 1.0;
+  }
+  // H_c = λmax e eᵀ + λmin e⊥ e⊥ᵀ, and its inverse.
+  f.Huu = f.lmax * ex * ex + f.lmin * ey * ey;
+  f.Hvv = f.lmax * ey * ey + f.lmin * ex * ex;
+  f.Huv = (f.lmax - f.lmin) * ex * ey;
+  f.iuu = ex * ex / f.lmax + ey * ey / f.lmin;
+  f.ivv = ey * ey / f.lmax + ex * ex / f.lmin;
+  f.iuv = (1.0 / f.lmax - 1.0 / f.lmin) * ex * ey;
+  // The step to the minimum, −H⁻¹g, clamped to a pixel along each eigenvector (clamping u and v
+  // separately would turn a long step along an edge into an error across it).
+  const double a = std::clamp(-(ex * gx + ey * gy) / f.lmax, -1.0, 1.0);
+  const double c = std::clamp(-(ex * gy - ey * gx) / f.lmin, -1.0, 1.0);
+  f.du = a * ex - c * ey;
+  f.dv = a * ey + c * ex;
+  f.Emin = std::max(0.0, E0 + 0.5 * (gx * f.du + gy * f.dv));
+  f.ok = true;
+  return f;
+}
+
+}  // namespace
+
+// The translation of edge i's block from the SSD surface e at (qu, qv) in next, re-centred once on
+// its minimum if that stays within `reach` of `centre` (qu, qv and e are then the re-centred ones).
+AffineMotionModel::Match AffineMotionModel::measureEdge(const cv::Mat& prev, const cv::Mat& next, std::size_t i,
+                                                       int& qu, int& qv, cv::Point centre, int reach,
+                                                       std::int32_t e[9], FitRow& row) {
   const int b = params_.block_size / 2;
-  const int R = params_.search_window / 2;
   const double npix = double(params_.block_size) * params_.block_size;
   const double floor2 = params_.noise_floor * params_.noise_floor;
   const double rms2 = params_.max_match_rms * params_.max_match_rms;
   const double sig2 = params_.max_match_sigma * params_.max_match_sigma;
   const double cx = 0.5 * (width_ - 1), cy = 0.5 * (height_ - 1);
   const double s = 0.5 * std::max(width_, height_);
+  const EdgePixel& ep = canny_.edges()[i];
+  const int u = ep.u, v = ep.v;
+  EdgeMotion& em = result_.motion[i];
+  em = EdgeMotion{};
+  const int arg = int(std::min_element(e, e + 9) - e);
+  if (arg != 4) {  // SAD and SSD minima differ: re-centre once, staying within one pixel of the window
+    const int mu = qu + arg % 3 - 1, mv = qv + arg / 3 - 1;
+    if (std::abs(mu - centre.x) <= reach && std::abs(mv - centre.y) <= reach) {
+      blockSsdSurfaceMoved(prev, next, u, v, qu, qv, b, mu - qu, mv - qv, e, e);
+      qu = mu;
+      qv = mv;
+    }
+  }
+  // Quadratic fit of the 3×3 SSD surface: the sub-pixel translation and the Hessian H.
+  const SurfaceFit f = fitSurface(e, params_.max_anisotropy);
+  if (!f.ok) return Match::unmatched;
+  const double mu = qu + f.du, mv = qv + f.dv;
+  if (f.Emin / npix > rms2) {  // the block is not in the window (occluded, too fast)
+    em.lost = true;
+    return Match::lost;
+  }
+  const double sigma2 = std::max(f.Emin / npix, floor2);
+  if (2.0 * sigma2 / f.lmax > sig2) return Match::unmatched;  // too little texture to locate the block
+  em.matched = true;
+  em.du = float(mu - u);
+  em.dv = float(mv - v);
+  const double k = 2.0 * sigma2;  // Step 3: C_i = 2σ² H⁻¹
+  em.cov_uu = float(k * f.iuu);
+  em.cov_uv = float(k * f.iuv);
+  em.cov_vv = float(k * f.ivv);
+  row.edge = int(i);
+  row.x = (u - cx) / s;
+  row.y = (v - cy) / s;
+  row.mu = mu;
+  row.mv = mv;
+  row.w_uu = f.Huu / k;
+  row.w_uv = f.Huv / k;
+  row.w_vv = f.Hvv / k;
+  row.n_uu = f.Huu / f.lmax;
+  row.n_uv = f.Huv / f.lmax;
+  row.n_vv = f.Hvv / f.lmax;
+  row.inlier = false;
+  return Match::matched;
+}
+
+void AffineMotionModel::measureTranslations(const cv::Mat& prev, const cv::Mat& next) {
+  const int T = params_.prediction_tile;
+  const int b = params_.block_size / 2;
+  const int R = params_.search_window / 2;
+  const bool keep_first = params_.refine;
   rows_.clear();
+  first_.clear();
   int matched = 0, lost = 0;
   const std::vector<EdgePixel>& ep = canny_.edges();
   for (std::size_t i = 0; i < ep.size(); ++i) {
     const int u = ep[i].u, v = ep[i].v;
-    if (best_sad_.at<std::uint16_t>(v, u) == 0xFFFF) continue;  // window outside next
-    const cv::Point o = tile_offset_[(v / T) * tiles_x_ + u / T];
+    if (best_sad_.at<std::uint16_t>(v, u) == 0xFFFF) {  // window outside next
+      if (keep_first) first_.push_back(FirstMatch{0, 0, {0, 0, 0, 0, INT32_MAX, 0, 0, 0, 0}});
+      continue;
+    }
+    const cv::Point o = tile_offset_[std::size_t((v / T) * tiles_x_ + u / T)];
     const cv::Point d = order_[best_index_.at<std::uint16_t>(v, u)];
     int qu = u + o.x + d.x, qv = v + o.y + d.y;
     std::int32_t e[9];
     blockSsdSurface(prev, next, u, v, qu, qv, b, e);
-    const int arg = int(std::min_element(e, e + 9) - e);
-    if (arg != 4) {  // SAD and SSD minima differ: re-centre once, staying within one pixel of the window
-      const int mu = qu + arg % 3 - 1, mv = qv + arg / 3 - 1;
-      if (std::abs(mu - u - o.x) <= R + 1 && std::abs(mv - v - o.y) <= R + 1) {
-        qu = mu;
-        qv = mv;
-        blockSsdSurface(prev, next, u, v, qu, qv, b, e);
-      }
-    }
-    // Quadratic fit of the 3×3 SSD surface: gradient g and Hessian H (finite differences).
-    const double E0 = e[4];
-    const double gx = 0.5 * (e[5] - e[3]), gy = 0.5 * (e[7] - e[1]);
-    const double hxx = e[5] + e[3] - 2.0 * E0, hyy = e[7] + e[1] - 2.0 * E0;
-    const double hxy = 0.25 * (e[8] - e[6] - e[2] + e[0]);
-    const double m = 0.5 * (hxx + hyy);
-    const double q = std::sqrt(0.25 * (hxx - hyy) * (hxx - hyy) + hxy * hxy);
-    const double lmax = m + q;
-    if (!(lmax > 0.0)) continue;  // flat or a maximum: nothing to match
-    const double lmin = std::max(m - q, lmax / params_.max_anisotropy);
-    double ex, ey;  // unit eigenvector of λ_max
-    if (std::abs(hxy) > 1e-12 * lmax) {
-      ex = lmax - hyy;
-      ey = hxy;
-      const double nn = std::sqrt(ex * ex + ey * ey);
-      ex /= nn;
-      ey /= nn;
-    } else if (hxx >= hyy) {
-      ex = 1.0, ey = 0.0;
-    } else {
-      ex = 0.0, ey = 1.0;
-    }
-    // H_c = λmax e eᵀ + λmin e⊥ e⊥ᵀ, and its inverse.
-    const double Huu = lmax * ex * ex + lmin * ey * ey, Hvv = lmax * ey * ey + lmin * ex * ex;
-    const double Huv = (lmax - lmin) * ex * ey;
-    const double iuu = ex * ex / lmax + ey * ey / lmin, ivv = ey * ey / lmax + ex * ex / lmin;
-    const double iuv = (1.0 / lmax - 1.0 / lmin) * ex * ey;
-    const double du = std::clamp(-(iuu * gx + iuv * gy), -1.0, 1.0);
-    const double dv = std::clamp(-(iuv * gx + ivv * gy), -1.0, 1.0);
-    const double Emin = std::max(0.0, E0 + 0.5 * (gx * du + gy * dv));
-    if (Emin / npix > rms2) {  // the block is not in the window (occluded, too fast)
-      result_.motion[i].lost = true;
-      ++lost;
-      continue;
-    }
-    const double sigma2 = std::max(Emin / npix, floor2);
-    if (2.0 * sigma2 / lmax > sig2) continue;  // too little texture to locate the block
-    EdgeMotion& em = result_.motion[i];
-    em.matched = true;
-    em.du = float(qu + du - u);
-    em.dv = float(qv + dv - v);
-    const double k = 2.0 * sigma2;  // Step 3: C_i = 2σ² H⁻¹
-    em.cov_uu = float(k * iuu);
-    em.cov_uv = float(k * iuv);
-    em.cov_vv = float(k * ivv);
     FitRow row;
-    row.edge = int(i);
-    row.x = (u - cx) / s;
-    row.y = (v - cy) / s;
-    row.mu = qu + du;
-    row.mv = qv + dv;
-    row.w_uu = Huu / k;
-    row.w_uv = Huv / k;
-    row.w_vv = Hvv / k;
-    row.n_uu = Huu / lmax;
-    row.n_uv = Huv / lmax;
-    row.n_vv = Hvv / lmax;
-    rows_.push_back(row);
-    ++matched;
+    const Match r = measureEdge(prev, next, i, qu, qv, cv::Point(u + o.x, v + o.y), R + 1, e, row);
+    if (keep_first) {  // where measureEdge ended, and the surface there
+      FirstMatch fm{qu, qv, {}};
+      std::copy(e, e + 9, fm.e);
+      first_.push_back(fm);
+    }
+    if (r == Match::matched) {
+      rows_.push_back(row);
+      ++matched;
+    }
+    lost += r == Match::lost;
   }
   result_.matched = matched;
   result_.lost = lost;
+}
+
+bool AffineMotionModel::refine(const cv::Mat& prev, const cv::Mat& next) {
+  const int b = params_.block_size / 2;
+  const double npix = double(params_.block_size) * params_.block_size;
+  const Mat23& A = result_.A;
+  const double lim = 4.0 * (width_ + height_);
+  // Merge into rows_next_, in edge order as rows_.
+  rows_next_.clear();
+  std::size_t r = 0;
+  int refined = 0, matched = 0, lost = 0;
+  const std::vector<EdgePixel>& ep = canny_.edges();
+  for (std::size_t i = 0; i < ep.size(); ++i) {
+    const bool had_row = r < rows_.size() && rows_[r].edge == int(i);
+    const int u = ep[i].u, v = ep[i].v;
+    const FirstMatch& f = first_[i];
+    const Vec2 pred = applyAffine(A, Vec2(u, v));
+    const int pu = int(std::lround(std::clamp(pred.x(), -lim, lim)));
+    const int pv = int(std::lround(std::clamp(pred.y(), -lim, lim)));
+    auto keep = [&] {
+      if (had_row) {
+        rows_next_.push_back(rows_[r]);
+        ++matched;
+      }
+      lost += result_.motion[i].lost;
+      r += had_row;
+    };
+    // The block nearest the prediction, its surface and one re-centring step inside next?
+    const int m = b + 2;
+    const bool searched = f.e[4] != INT32_MAX;
+    if ((searched && pu == f.qu && pv == f.qv) || u < b || v < b || u >= width_ - b || v >= height_ - b || pu < m ||
+        pv < m || pu >= width_ - m || pv >= height_ - m) {
+      keep();
+      continue;
+    }
+    // The best block around it against the first match: the first match stands if clearly better.
+    const int du = pu - f.qu, dv = pv - f.qv;
+    std::int32_t e[9];
+    if (searched && std::abs(du) <= 1 && std::abs(dv) <= 1) {
+      blockSsdSurfaceMoved(prev, next, u, v, f.qu, f.qv, b, du, dv, f.e, e);
+    } else {
+      blockSsdSurface(prev, next, u, v, pu, pv, b, e);
+    }
+    if (searched) {
+      const double rms = std::sqrt(f.e[4] / npix) + params_.refine_margin;
+      if (*std::min_element(e, e + 9) > rms * rms * npix) {
+        keep();
+        continue;
+      }
+    }
+    // Only a match replaces the first result (a block near the prediction that is lost or too
+    // flat says nothing about an edge that moved elsewhere or was not searched).
+    const EdgeMotion first = result_.motion[i];
+    FitRow row;
+    int qu = pu, qv = pv;
+    if (measureEdge(prev, next, i, qu, qv, cv::Point(pu, pv), 1, e, row) != Match::matched) {
+      result_.motion[i] = first;
+      keep();
+      continue;
+    }
+    r += had_row;
+    rows_next_.push_back(row);
+    ++matched;
+    ++refined;
+  }
+  rows_.swap(rows_next_);
+  result_.matched = matched;
+  result_.lost = lost;
+  result_.refined = refined;
+  return refined > 0;
 }
 
 namespace {
@@ -337,24 +476,38 @@ inline double mahalanobisPx(double ru, double rv, double nuu, double nuv, double
 
 }  // namespace
 
-bool AffineMotionModel::fitBackground() {
+bool AffineMotionModel::fitBackground(bool warm) {
   using Mat6 = Eigen::Matrix<double, 6, 6>;
   using Vec6d = Eigen::Matrix<double, 6, 1>;
   const double cx = 0.5 * (width_ - 1), cy = 0.5 * (height_ - 1);
   const double s = 0.5 * std::max(width_, height_);
-  // rows_ holds the matched edges; the inlier flags live in their EdgeMotion.
-  const std::size_t n = rows_.size();
-  auto forMatched = [&](auto&& f) {
-    for (std::size_t r = 0; r < n; ++r) f(std::size_t(rows_[r].edge), r);
+  // rows_ holds the matched edges with their inlier flags; EdgeMotion::inlier is set on return.
+  auto sync = [&] {
+    for (const FitRow& f : rows_) result_.motion[std::size_t(f.edge)].inlier = f.inlier;
   };
-  forMatched([&](std::size_t i, std::size_t) { result_.motion[i].inlier = true; });
+  auto sqDistance = [](const FitRow& f, const Eigen::Matrix<double, 2, 3>& M) {  // Mahalanobis², px²
+    const double ru = f.mu - (M(0, 0) * f.x + M(0, 1) * f.y + M(0, 2));
+    const double rv = f.mv - (M(1, 0) * f.x + M(1, 1) * f.y + M(1, 2));
+    return f.n_uu * ru * ru + 2.0 * f.n_uv * ru * rv + f.n_vv * rv * rv;
+  };
   double thr = params_.outlier_start_px;
   Eigen::Matrix<double, 2, 3> Ahat = Eigen::Matrix<double, 2, 3>::Zero();
-  int inliers = int(n);
+  if (warm) {
+    // From the current A: the edges within the final threshold of it are the first inliers.
+    thr = params_.outlier_final_px;
+    Ahat.leftCols<2>() = result_.A.leftCols<2>() * s;
+    Ahat.col(2) = result_.A.col(2) + result_.A.leftCols<2>() * Vec2(cx, cy);
+    for (FitRow& f : rows_) f.inlier = sqDistance(f, Ahat) <= thr * thr;
+  } else {
+    for (FitRow& f : rows_) f.inlier = true;
+  }
+  int inliers = 0;
+  for (const FitRow& f : rows_) inliers += f.inlier;
   bool changed = true;
   int fits = 0;
   for (int it = 0; it <= params_.fit_iterations && changed; ++it) {
     if (inliers < params_.min_inliers) {
+      sync();
       result_.status = Status::no_estimate;
       result_.message = "too few edges fit the background";
       return false;
@@ -362,9 +515,8 @@ bool AffineMotionModel::fitBackground() {
     // Step 4 (§6.1.1): normal equations of Σ rᵢᵀ Cᵢ⁻¹ rᵢ, r = y − Â [x̂, ŷ, 1]ᵀ.
     double Suu[6] = {0}, Suv[6] = {0}, Svv[6] = {0};  // Σ w · (p pᵀ) upper triangle, p = (x, y, 1)
     double bu[3] = {0}, bv[3] = {0};
-    forMatched([&](std::size_t i, std::size_t r) {
-      if (!result_.motion[i].inlier) return;
-      const FitRow& f = rows_[r];
+    for (const FitRow& f : rows_) {
+      if (!f.inlier) continue;
       const double p[3] = {f.x, f.y, 1.0};
       const double pp[6] = {f.x * f.x, f.x * f.y, f.x, f.y * f.y, f.y, 1.0};
       for (int k = 0; k < 6; ++k) {
@@ -378,7 +530,7 @@ bool AffineMotionModel::fitBackground() {
         bu[k] += tu * p[k];
         bv[k] += tv * p[k];
       }
-    });
+    }
     auto sym = [](const double* S, int a, int b) {
       static constexpr int idx[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
       return S[idx[a][b]];
@@ -398,12 +550,14 @@ bool AffineMotionModel::fitBackground() {
     const Eigen::SelfAdjointEigenSolver<Mat6> eig(N, Eigen::EigenvaluesOnly);
     const double emax = eig.eigenvalues()(5), emin = eig.eigenvalues()(0);
     if (!(emax > 0.0) || !(emin > 1e-10 * emax)) {
+      sync();
       result_.status = Status::indeterminate;
       result_.message = "edges do not determine the affine motion (degenerate layout)";
       return false;
     }
     const Vec6d a = N.ldlt().solve(rhs);
     if (!a.allFinite()) {
+      sync();
       result_.status = Status::indeterminate;
       result_.message = "affine least squares did not converge";
       return false;
@@ -414,15 +568,13 @@ bool AffineMotionModel::fitBackground() {
     // Step 5: keep the edges within thr of the fit.
     changed = false;
     inliers = 0;
-    forMatched([&](std::size_t i, std::size_t r) {
-      const FitRow& f = rows_[r];
-      const double ru = f.mu - (Ahat(0, 0) * f.x + Ahat(0, 1) * f.y + Ahat(0, 2));
-      const double rv = f.mv - (Ahat(1, 0) * f.x + Ahat(1, 1) * f.y + Ahat(1, 2));
-      const bool in = mahalanobisPx(ru, rv, f.n_uu, f.n_uv, f.n_vv) <= thr;
-      if (in != result_.motion[i].inlier) changed = true;
-      result_.motion[i].inlier = in;
+    const double thr2 = thr * thr;
+    for (FitRow& f : rows_) {
+      const bool in = sqDistance(f, Ahat) <= thr2;
+      changed |= in != f.inlier;
+      f.inlier = in;
       inliers += in;
-    });
+    }
     if (thr > params_.outlier_final_px) {
       changed = true;  // keep tightening
       thr = std::max(params_.outlier_final_px, 0.5 * thr);
@@ -436,15 +588,12 @@ bool AffineMotionModel::fitBackground() {
   result_.A = A;
   double ss = 0.0;
   inliers = 0;
-  forMatched([&](std::size_t i, std::size_t r) {
-    if (!result_.motion[i].inlier) return;
-    const FitRow& f = rows_[r];
-    const double ru = f.mu - (Ahat(0, 0) * f.x + Ahat(0, 1) * f.y + Ahat(0, 2));
-    const double rv = f.mv - (Ahat(1, 0) * f.x + Ahat(1, 1) * f.y + Ahat(1, 2));
-    const double M = mahalanobisPx(ru, rv, f.n_uu, f.n_uv, f.n_vv);
-    ss += M * M;
+  for (const FitRow& f : rows_) {
+    if (!f.inlier) continue;
+    ss += std::max(0.0, sqDistance(f, Ahat));
     ++inliers;
-  });
+  }
+  sync();
   result_.inliers = inliers;
   if (inliers < params_.min_inliers) {
     result_.status = Status::no_estimate;

@@ -188,7 +188,43 @@ int blockSad(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, i
   return s;
 }
 
+namespace {
+#if defined(__SSE2__)
+// 8 pixels from p as 16-bit lanes; only the first `valid` are needed. Loaded directly when the 8
+// bytes are inside the row (a copy through the stack would stall on store forwarding), else copied.
+inline __m128i load8(const std::uint8_t* p, int x, int cols, int valid) {
+  const __m128i zero = _mm_setzero_si128();
+  if (x + 8 <= cols) return _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)), zero);
+  std::uint8_t buf[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  std::memcpy(buf, p, std::size_t(valid));
+  return _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(buf)), zero);
+}
+
+inline std::int32_t hsum(__m128i v) {
+  v = _mm_add_epi32(v, _mm_shuffle_epi32(v, _MM_SHUFFLE(1, 0, 3, 2)));
+  v = _mm_add_epi32(v, _mm_shuffle_epi32(v, _MM_SHUFFLE(2, 3, 0, 1)));
+  return _mm_cvtsi128_si32(v);
+}
+
+// The 5×5 block SSD with 16-bit lanes (5 of 8 used).
+int blockSsd5(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, int qv) {
+  const __m128i mask = _mm_setr_epi16(-1, -1, -1, -1, -1, 0, 0, 0);
+  __m128i acc = _mm_setzero_si128();
+  for (int j = 0; j < 5; ++j) {
+    const __m128i a = load8(prev.ptr<std::uint8_t>(pv - 2 + j) + pu - 2, pu - 2, prev.cols, 5);
+    const __m128i c = load8(next.ptr<std::uint8_t>(qv - 2 + j) + qu - 2, qu - 2, next.cols, 5);
+    const __m128i d = _mm_and_si128(_mm_sub_epi16(a, c), mask);
+    acc = _mm_add_epi32(acc, _mm_madd_epi16(d, d));
+  }
+  return hsum(acc);
+}
+#endif
+}  // namespace
+
 int blockSsd(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, int qv, int b) {
+#if defined(__SSE2__)
+  if (b == 2) return blockSsd5(prev, next, pu, pv, qu, qv);
+#endif
   int s = 0;
   for (int j = -b; j <= b; ++j) {
     const std::uint8_t* a = prev.ptr<std::uint8_t>(pv + j) + pu;
@@ -241,17 +277,11 @@ void ssdSurface5(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int q
   const __m128i zero = _mm_setzero_si128();
   const __m128i mask = _mm_setr_epi16(-1, -1, -1, -1, -1, 0, 0, 0);
   __m128i a[5];
-  for (int j = 0; j < 5; ++j) {
-    std::uint8_t buf[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-    std::memcpy(buf, prev.ptr<std::uint8_t>(pv - 2 + j) + pu - 2, 5);
-    a[j] = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(buf)), zero);
-  }
+  for (int j = 0; j < 5; ++j) a[j] = load8(prev.ptr<std::uint8_t>(pv - 2 + j) + pu - 2, pu - 2, prev.cols, 5);
   __m128i acc[9];
   for (__m128i& v : acc) v = zero;
   for (int j = 0; j < 7; ++j) {
-    std::uint8_t buf[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-    std::memcpy(buf, next.ptr<std::uint8_t>(qv - 3 + j) + qu - 3, 7);
-    const __m128i c0 = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(buf)), zero);
+    const __m128i c0 = load8(next.ptr<std::uint8_t>(qv - 3 + j) + qu - 3, qu - 3, next.cols, 7);
     const __m128i c[3] = {c0, _mm_srli_si128(c0, 2), _mm_srli_si128(c0, 4)};
     for (int sj = 0; sj < 3; ++sj) {
       const int aj = j - sj;
@@ -262,11 +292,7 @@ void ssdSurface5(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int q
       }
     }
   }
-  for (int i = 0; i < 9; ++i) {
-    alignas(16) std::int32_t t[4];
-    _mm_store_si128(reinterpret_cast<__m128i*>(t), acc[i]);
-    out[i] = t[0] + t[1] + t[2] + t[3];
-  }
+  for (int i = 0; i < 9; ++i) out[i] = hsum(acc[i]);
 }
 #endif
 
@@ -289,6 +315,20 @@ void blockSsdSurface(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, i
         }
       }
   }
+}
+
+void blockSsdSurfaceMoved(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, int qv,
+                          int block_half, int dx, int dy, const std::int32_t in[9], std::int32_t out[9]) {
+  std::int32_t e[9];
+  for (int j = -1; j <= 1; ++j) {
+    for (int i = -1; i <= 1; ++i) {
+      const int si = i + dx, sj = j + dy;  // the same block in the old surface
+      e[(j + 1) * 3 + i + 1] = std::abs(si) <= 1 && std::abs(sj) <= 1
+                                   ? in[(sj + 1) * 3 + si + 1]
+                                   : blockSsd(prev, next, pu, pv, qu + si, qv + sj, block_half);
+    }
+  }
+  std::copy(e, e + 9, out);
 }
 
 }  // namespace domo::vision

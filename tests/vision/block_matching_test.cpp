@@ -126,6 +126,52 @@ TEST(BlockSsdSurface, EqualsNineBlockSsds) {
   }
 }
 
+// Direct sums in the test, at every block position of a small image: the SIMD 5×5 path loads 8
+// pixels at once and must fall back to a copy where those run past the right edge.
+TEST(BlockSsd, EqualsTheDirectSumUpToTheImageBorders) {
+  Rng rng(12);
+  const cv::Mat prev = noiseImage(cv::Size(23, 17), rng), next = noiseImage(cv::Size(23, 17), rng);
+  for (int b = 1; b <= 3; ++b) {
+    for (int pv = b; pv < prev.rows - b; ++pv) {
+      for (int pu = b; pu < prev.cols - b; ++pu) {
+        const int qu = prev.cols - 1 - pu, qv = prev.rows - 1 - pv;  // the mirrored block
+        int direct = 0;
+        for (int j = -b; j <= b; ++j) {
+          for (int i = -b; i <= b; ++i) {
+            const int d = int(prev.at<std::uint8_t>(pv + j, pu + i)) - int(next.at<std::uint8_t>(qv + j, qu + i));
+            direct += d * d;
+          }
+        }
+        ASSERT_EQ(blockSsd(prev, next, pu, pv, qu, qv, b), direct) << "b " << b << " at " << pu << ", " << pv;
+      }
+    }
+  }
+}
+
+TEST(BlockSsdSurfaceMoved, EqualsTheSurfaceAtTheNewLocation) {
+  Rng rng(10);
+  const cv::Mat prev = noiseImage(cv::Size(30, 24), rng), next = noiseImage(cv::Size(30, 24), rng);
+  for (int b = 1; b <= 3; ++b) {
+    for (int trial = 0; trial < 30; ++trial) {
+      const int pu = rng.uniformInt(b, 29 - b), pv = rng.uniformInt(b, 23 - b);
+      const int qu = rng.uniformInt(b + 2, 27 - b), qv = rng.uniformInt(b + 2, 21 - b);  // up to the right edge
+      std::int32_t at[9], moved[9], expected[9];
+      blockSsdSurface(prev, next, pu, pv, qu, qv, b, at);
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          blockSsdSurface(prev, next, pu, pv, qu + dx, qv + dy, b, expected);
+          blockSsdSurfaceMoved(prev, next, pu, pv, qu, qv, b, dx, dy, at, moved);
+          for (int k = 0; k < 9; ++k) ASSERT_EQ(moved[k], expected[k]) << "b " << b << " move " << dx << ", " << dy;
+          std::int32_t in_place[9];
+          std::copy(at, at + 9, in_place);
+          blockSsdSurfaceMoved(prev, next, pu, pv, qu, qv, b, dx, dy, in_place, in_place);
+          for (int k = 0; k < 9; ++k) ASSERT_EQ(in_place[k], expected[k]);
+        }
+      }
+    }
+  }
+}
+
 TEST(BlockSsd, IsTheSumOfSquaredDifferences) {
   cv::Mat a(5, 5, CV_8UC1, cv::Scalar(10)), c(5, 5, CV_8UC1, cv::Scalar(13));
   c.at<std::uint8_t>(2, 2) = 20;

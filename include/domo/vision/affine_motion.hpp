@@ -52,6 +52,13 @@ struct AffineMotionParams {
   int search_window = 11;           // side of the search window, pixels (odd; 11 → ±5 px)
   int prediction_tile = 16;         // side of the tiles over which a predicted window centre is
                                     // constant (pixels); the exact prediction is rounded per tile
+  bool refine = true;               // after the first fit A1, match each edge's block again at the
+                                    // pixel nearest A1 x (its 3×3 SSD surface, re-centred once) and
+                                    // keep the better of the two matches; then fit again (not in
+                                    // the thesis, docs/vision.md)
+  double refine_margin = 1.0;       // the refinement's match replaces the first one unless the
+                                    // first one's RMS difference is lower by more than this (grey
+                                    // levels per block pixel): near-ties go to the fit's side
   // Step 3: matching-error covariance.
   double noise_floor = 2.0;         // smallest per-pixel matching noise σ, grey levels
   double max_match_rms = 20.0;      // an edge whose best block differs by more than this RMS
@@ -102,7 +109,8 @@ struct MotionEstimate {
   int matched = 0;                      // edges with a measured translation
   int lost = 0;                         // edges searched but not found in their window
   int inliers = 0;                      // edges in the final background fit
-  int iterations = 0;                   // least-squares fits made
+  int iterations = 0;                   // least-squares fits made (both passes)
+  int refined = 0;                      // edges whose match the refinement replaced
   double residual_px = 0.0;             // RMS Mahalanobis distance (px) of the inliers from A
   std::vector<WeightedEdge> edges;      // every Canny edge of prev with its weight (0 if unmatched)
   std::vector<EdgeMotion> motion;       // parallel to edges
@@ -131,8 +139,13 @@ class AffineMotionModel {
   void prepare(int width, int height);
   const cv::Mat& toGray(const cv::Mat& in, cv::Mat& buffer);
   void searchBlocks(const cv::Mat& prev, const cv::Mat& next, const Mat23& P);
+  struct FitRow;
+  enum class Match { matched, lost, unmatched };
+  Match measureEdge(const cv::Mat& prev, const cv::Mat& next, std::size_t i, int& qu, int& qv, cv::Point centre,
+                    int reach, std::int32_t e[9], FitRow& row);
   void measureTranslations(const cv::Mat& prev, const cv::Mat& next);
-  bool fitBackground();
+  bool refine(const cv::Mat& prev, const cv::Mat& next);
+  bool fitBackground(bool warm = false);  // warm: start from result_.A at the final threshold
   void weightEdges(const MotionPrediction& prediction);
   void selectSalient();
 
@@ -152,8 +165,16 @@ class AffineMotionModel {
     double mu, mv;          // measured next pixel, px
     double w_uu, w_uv, w_vv;  // C_i⁻¹, px⁻²
     double n_uu, n_uv, n_vv;  // (C_i / λ_min)⁻¹: the pixel-unit Mahalanobis metric
+    bool inlier;              // in the current background fit
   };
-  std::vector<FitRow> rows_;
+  std::vector<FitRow> rows_, rows_next_;
+  // Each edge's first match: the block of next it ended on and the SSD surface there (centre
+  // INT32_MAX: not searched).
+  struct FirstMatch {
+    int qu, qv;
+    std::int32_t e[9];
+  };
+  std::vector<FirstMatch> first_;
   std::vector<int> order_by_weight_;
   int width_ = 0, height_ = 0;
 };

@@ -59,4 +59,10 @@ int blockSsd(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, i
 void blockSsdSurface(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, int qv,
                      int block_half, std::int32_t out[9]);
 
+/// The 3×3 surface at (qu + dx, qv + dy) from the one at (qu, qv) (|dx|, |dy| ≤ 1): the entries the
+/// two share are copied, the others computed. Same preconditions as blockSsdSurface() at the new
+/// location. `in` and `out` may be the same array.
+void blockSsdSurfaceMoved(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, int qv,
+                          int block_half, int dx, int dy, const std::int32_t in[9], std::int32_t out[9]);
+
 }  // namespace domo::vision

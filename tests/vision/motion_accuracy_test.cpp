@@ -14,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
+#include "domo/core/random.hpp"
 #include "domo/vision/affine_motion.hpp"
 #include "domo/vision/synthetic_scene.hpp"
 
@@ -125,6 +126,74 @@ TEST(MotionAccuracy, AtLeastAsAccurateAsTheLkPeerAt160x120) {
 TEST(MotionAccuracy, AtLeastAsAccurateAsTheLkPeerAt320x240) {
   const Means m = compareAt(cv::Size(320, 240));
   EXPECT_LE(m.ours, m.lk);
+}
+
+// An image whose motion is exact: soft-edged discs (an erf profile across each outline) evaluated
+// at every pixel centre through the inverse motion, so next is prev moved by A to within the 8-bit
+// rounding (makeAffinePair's frames are warped with bilinear sampling on OpenCV's 1/32-px grid).
+struct SoftDisc {
+  double x, y, r, contrast, softness;
+};
+
+cv::Mat renderDiscs(cv::Size size, const std::vector<SoftDisc>& discs, const Mat23& A, double noise, Rng& rng) {
+  cv::Mat acc(size, CV_64FC1, cv::Scalar(128.0));
+  Mat3 H = Mat3::Identity();
+  H.topRows<2>() = A;
+  const Mat3 Hinv = H.inverse();
+  for (const SoftDisc& d : discs) {
+    // The disc's footprint in this image, with a margin for the soft edge.
+    const Vec3 c = H * Vec3(d.x, d.y, 1.0);
+    const double reach = 1.1 * (d.r + 6.0 * d.softness) + 1.0;
+    const int x0 = std::max(0, int(c.x() - reach)), x1 = std::min(size.width - 1, int(c.x() + reach));
+    const int y0 = std::max(0, int(c.y() - reach)), y1 = std::min(size.height - 1, int(c.y() + reach));
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        const Vec3 p = Hinv * Vec3(x, y, 1.0);
+        const double rho = std::hypot(p.x() - d.x, p.y() - d.y);
+        acc.at<double>(y, x) += d.contrast * 0.5 * std::erfc((rho - d.r) / (d.softness * std::sqrt(2.0)));
+      }
+    }
+  }
+  cv::Mat out(size, CV_8UC1);
+  for (int y = 0; y < size.height; ++y) {
+    for (int x = 0; x < size.width; ++x) {
+      out.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(std::lround(acc.at<double>(y, x) + rng.normal(0.0, noise)));
+    }
+  }
+  return out;
+}
+
+// On exactly moved frames the block-matching estimate has no bias of its own: translations with
+// fractional parts across the pixel and one beyond the 11×11 window (reached by the refinement).
+TEST(MotionAccuracy, UnbiasedOnExactlyMovedFrames) {
+  const cv::Size size(320, 240);
+  Rng rng(5);
+  std::vector<SoftDisc> discs;
+  for (int i = 0; i < 960; ++i) {
+    discs.push_back({rng.uniform(-10.0, 330.0), rng.uniform(-10.0, 250.0), std::exp(rng.uniform(std::log(1.5), std::log(40.0))),
+                     rng.uniform(-60.0, 60.0), rng.uniform(0.6, 1.2)});
+  }
+  const cv::Mat prev = renderDiscs(size, discs, identityAffine(), 1.5, rng);
+  AffineMotionModel model;
+  AffineMotionParams first_only;
+  first_only.refine = false;
+  AffineMotionModel unrefined(first_only);
+  for (const double tx : {0.3, 2.3, 4.6, 6.8}) {
+    Mat23 A = identityAffine();
+    A(0, 2) = tx;
+    A(1, 2) = 0.37 * tx;
+    const cv::Mat next = renderDiscs(size, discs, A, 1.5, rng);
+    const MotionEstimate& est = model.estimate(prev, next);
+    ASSERT_EQ(est.status, Status::ok) << est.message;
+    const double epe = affineEndpointError(est.A, A, size.width, size.height);
+    const double epe_first = affineEndpointError(unrefined.estimate(prev, next).A, A, size.width, size.height);
+    std::printf("[ exact t = (%.2f, %.2f) ] EPE %.4f px (first match only %.4f px), %d edges refined\n", tx, 0.37 * tx,
+                epe, epe_first, est.refined);
+    EXPECT_LT(epe, 0.012) << tx;
+    if (tx > 5.5) {
+      EXPECT_GT(epe_first, 2.0 * epe) << "beyond the window only the refinement reaches";
+    }
+  }
 }
 
 }  // namespace

@@ -77,10 +77,7 @@ void AffineMotionModel::prepare(int width, int height) {
   const std::size_t n = static_cast<std::size_t>(width) * height;
   best_sad_.create(height, width, CV_16UC1);
   best_index_.create(height, width, CV_16UC1);
-  if (params_.refine) {
-    rows_next_.reserve(n);
-    first_.reserve(n);
-  }
+  if (params_.refine) first_.reserve(n);
   result_.weight_map.create(height, width, CV_32FC1);
   result_.edges.reserve(n);
   result_.motion.reserve(n);
@@ -400,35 +397,28 @@ void AffineMotionModel::measureTranslations(const cv::Mat& prev, const cv::Mat& 
 
 bool AffineMotionModel::refine(const cv::Mat& prev, const cv::Mat& next) {
   const int b = params_.block_size / 2;
+  const int m = b + 2;  // the block nearest the prediction, its surface and one re-centring in next
   const double npix = double(params_.block_size) * params_.block_size;
   const Mat23& A = result_.A;
   const double lim = 4.0 * (width_ + height_);
-  // Merge into rows_next_, in edge order as rows_.
-  rows_next_.clear();
+  // rows_ is in edge order; a replaced match is updated in place, a new one appended.
+  const std::size_t n0 = rows_.size();
   std::size_t r = 0;
-  int refined = 0, matched = 0, lost = 0;
+  int refined = 0, lost = 0;
   const std::vector<EdgePixel>& ep = canny_.edges();
   for (std::size_t i = 0; i < ep.size(); ++i) {
-    const bool had_row = r < rows_.size() && rows_[r].edge == int(i);
+    const bool had_row = r < n0 && rows_[r].edge == int(i);
+    const std::size_t row_index = r;
+    r += had_row;
     const int u = ep[i].u, v = ep[i].v;
     const FirstMatch& f = first_[i];
     const Vec2 pred = applyAffine(A, Vec2(u, v));
     const int pu = int(std::lround(std::clamp(pred.x(), -lim, lim)));
     const int pv = int(std::lround(std::clamp(pred.y(), -lim, lim)));
-    auto keep = [&] {
-      if (had_row) {
-        rows_next_.push_back(rows_[r]);
-        ++matched;
-      }
-      lost += result_.motion[i].lost;
-      r += had_row;
-    };
-    // The block nearest the prediction, its surface and one re-centring step inside next?
-    const int m = b + 2;
     const bool searched = f.e[4] != INT32_MAX;
     if ((searched && pu == f.qu && pv == f.qv) || u < b || v < b || u >= width_ - b || v >= height_ - b || pu < m ||
         pv < m || pu >= width_ - m || pv >= height_ - m) {
-      keep();
+      lost += result_.motion[i].lost;
       continue;
     }
     // The best block around it against the first match: the first match stands if clearly better.
@@ -442,7 +432,7 @@ bool AffineMotionModel::refine(const cv::Mat& prev, const cv::Mat& next) {
     if (searched) {
       const double rms = std::sqrt(f.e[4] / npix) + params_.refine_margin;
       if (*std::min_element(e, e + 9) > rms * rms * npix) {
-        keep();
+        lost += result_.motion[i].lost;
         continue;
       }
     }
@@ -453,16 +443,17 @@ bool AffineMotionModel::refine(const cv::Mat& prev, const cv::Mat& next) {
     int qu = pu, qv = pv;
     if (measureEdge(prev, next, i, qu, qv, cv::Point(pu, pv), 1, e, row) != Match::matched) {
       result_.motion[i] = first;
-      keep();
+      lost += first.lost;
       continue;
     }
-    r += had_row;
-    rows_next_.push_back(row);
-    ++matched;
+    if (had_row) {
+      rows_[row_index] = row;
+    } else {
+      rows_.push_back(row);  // within the capacity reserved for every edge
+    }
     ++refined;
   }
-  rows_.swap(rows_next_);
-  result_.matched = matched;
+  result_.matched = int(rows_.size());
   result_.lost = lost;
   result_.refined = refined;
   return refined > 0;
@@ -607,17 +598,17 @@ bool AffineMotionModel::fitBackground(bool warm) {
 void AffineMotionModel::weightEdges(const MotionPrediction& prediction) {
   const bool hand = prediction.kind == MotionPrediction::Kind::hand;
   const Mat23& A = hand ? prediction.A : result_.A;
-  std::size_t r = 0;
   for (std::size_t i = 0; i < result_.motion.size(); ++i) {
-    EdgeMotion& em = result_.motion[i];
+    const EdgeMotion& em = result_.motion[i];
     WeightedEdge& e = result_.edges[i];
-    if (!em.matched) {
-      // A lost edge is farther from any prediction than the window can measure.
-      e.weight = em.lost && !hand ? float(params_.lost_weight) : 0.0f;
-      if (e.weight > 0.0f) result_.weight_map.at<float>(int(e.v), int(e.u)) = e.weight;
-      continue;
-    }
-    const FitRow& f = rows_[r++];
+    if (em.matched) continue;
+    // A lost edge is farther from any prediction than the window can measure.
+    e.weight = em.lost && !hand ? float(params_.lost_weight) : 0.0f;
+    if (e.weight > 0.0f) result_.weight_map.at<float>(int(e.v), int(e.u)) = e.weight;
+  }
+  for (const FitRow& f : rows_) {  // the matched edges
+    EdgeMotion& em = result_.motion[std::size_t(f.edge)];
+    WeightedEdge& e = result_.edges[std::size_t(f.edge)];
     const Vec2 pred = applyAffine(A, Vec2(e.u, e.v));
     const double M = mahalanobisPx(f.mu - pred.x(), f.mv - pred.y(), f.n_uu, f.n_uv, f.n_vv);
     em.mahalanobis = float(M);

@@ -167,7 +167,7 @@ class AffineMotionModel {
     double n_uu, n_uv, n_vv;  // (C_i / λ_min)⁻¹: the pixel-unit Mahalanobis metric
     bool inlier;              // in the current background fit
   };
-  std::vector<FitRow> rows_, rows_next_;
+  std::vector<FitRow> rows_;  // the matched edges (in edge order, then those the refinement added)
   // Each edge's first match: the block of next it ended on and the SSD surface there (centre
   // INT32_MAX: not searched).
   struct FirstMatch {

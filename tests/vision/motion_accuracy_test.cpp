@@ -157,7 +157,8 @@ cv::Mat renderDiscs(cv::Size size, const std::vector<SoftDisc>& discs, const Mat
   cv::Mat out(size, CV_8UC1);
   for (int y = 0; y < size.height; ++y) {
     for (int x = 0; x < size.width; ++x) {
-      out.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(std::lround(acc.at<double>(y, x) + rng.normal(0.0, noise)));
+      const double grey = acc.at<double>(y, x) + rng.normal(0.0, noise);
+      out.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(std::lround(grey));
     }
   }
   return out;
@@ -170,8 +171,13 @@ TEST(MotionAccuracy, UnbiasedOnExactlyMovedFrames) {
   Rng rng(5);
   std::vector<SoftDisc> discs;
   for (int i = 0; i < 960; ++i) {
-    discs.push_back({rng.uniform(-10.0, 330.0), rng.uniform(-10.0, 250.0), std::exp(rng.uniform(std::log(1.5), std::log(40.0))),
-                     rng.uniform(-60.0, 60.0), rng.uniform(0.6, 1.2)});
+    SoftDisc d;
+    d.x = rng.uniform(-10.0, 330.0);
+    d.y = rng.uniform(-10.0, 250.0);
+    d.r = std::exp(rng.uniform(std::log(1.5), std::log(40.0)));  // radius, px
+    d.contrast = rng.uniform(-60.0, 60.0);                         // grey levels
+    d.softness = rng.uniform(0.6, 1.2);                            // σ of the edge profile, px
+    discs.push_back(d);
   }
   const cv::Mat prev = renderDiscs(size, discs, identityAffine(), 1.5, rng);
   AffineMotionModel model;

@@ -273,9 +273,9 @@ SurfaceFit fitSurface(const T* e, double max_anisotropy) {
   if (std::abs(hxy) > 1e-12 * f.lmax) {
     ex = f.lmax - hyy;
     ey = hxy;
-    const double nn = std::sqrt(ex * ex + ey * ey);
-    ex /= nn;
-    ey /= nn;
+    const double inn = 1.0 / std::sqrt(ex * ex + ey * ey);
+    ex *= inn;
+    ey *= inn;
   } else if (hxx >= hyy) {
     ex = 1.0, ey = 0.0;
   } else {
@@ -285,13 +285,14 @@ SurfaceFit fitSurface(const T* e, double max_anisotropy) {
   f.Huu = f.lmax * ex * ex + f.lmin * ey * ey;
   f.Hvv = f.lmax * ey * ey + f.lmin * ex * ex;
   f.Huv = (f.lmax - f.lmin) * ex * ey;
-  f.iuu = ex * ex / f.lmax + ey * ey / f.lmin;
-  f.ivv = ey * ey / f.lmax + ex * ex / f.lmin;
-  f.iuv = (1.0 / f.lmax - 1.0 / f.lmin) * ex * ey;
+  const double imax = 1.0 / f.lmax, imin = 1.0 / f.lmin;
+  f.iuu = ex * ex * imax + ey * ey * imin;
+  f.ivv = ey * ey * imax + ex * ex * imin;
+  f.iuv = (imax - imin) * ex * ey;
   // The step to the minimum, −H⁻¹g, clamped to a pixel along each eigenvector (clamping u and v
   // separately would turn a long step along an edge into an error across it).
-  const double a = std::clamp(-(ex * gx + ey * gy) / f.lmax, -1.0, 1.0);
-  const double c = std::clamp(-(ex * gy - ey * gx) / f.lmin, -1.0, 1.0);
+  const double a = std::clamp(-(ex * gx + ey * gy) * imax, -1.0, 1.0);
+  const double c = std::clamp(-(ex * gy - ey * gx) * imin, -1.0, 1.0);
   f.du = a * ex - c * ey;
   f.dv = a * ey + c * ex;
   f.Emin = std::max(0.0, E0 + 0.5 * (gx * f.du + gy * f.dv));
@@ -312,7 +313,7 @@ AffineMotionModel::Match AffineMotionModel::measureEdge(const cv::Mat& prev, con
   const double rms2 = params_.max_match_rms * params_.max_match_rms;
   const double sig2 = params_.max_match_sigma * params_.max_match_sigma;
   const double cx = 0.5 * (width_ - 1), cy = 0.5 * (height_ - 1);
-  const double s = 0.5 * std::max(width_, height_);
+  const double is = 2.0 / std::max(width_, height_);  // 1 / (half the larger side)
   const EdgePixel& ep = canny_.edges()[i];
   const int u = ep.u, v = ep.v;
   EdgeMotion& em = result_.motion[i];
@@ -344,16 +345,17 @@ AffineMotionModel::Match AffineMotionModel::measureEdge(const cv::Mat& prev, con
   em.cov_uv = float(k * f.iuv);
   em.cov_vv = float(k * f.ivv);
   row.edge = int(i);
-  row.x = (u - cx) / s;
-  row.y = (v - cy) / s;
+  row.x = (u - cx) * is;
+  row.y = (v - cy) * is;
   row.mu = mu;
   row.mv = mv;
-  row.w_uu = f.Huu / k;
-  row.w_uv = f.Huv / k;
-  row.w_vv = f.Hvv / k;
-  row.n_uu = f.Huu / f.lmax;
-  row.n_uv = f.Huv / f.lmax;
-  row.n_vv = f.Hvv / f.lmax;
+  const double ik = 1.0 / k, il = 1.0 / f.lmax;
+  row.w_uu = f.Huu * ik;
+  row.w_uv = f.Huv * ik;
+  row.w_vv = f.Hvv * ik;
+  row.n_uu = f.Huu * il;
+  row.n_uv = f.Huv * il;
+  row.n_vv = f.Hvv * il;
   row.inlier = false;
   return Match::matched;
 }
@@ -415,9 +417,12 @@ bool AffineMotionModel::refine(const cv::Mat& prev, const cv::Mat& next) {
     const Vec2 pred = applyAffine(A, Vec2(u, v));
     const int pu = int(std::lround(std::clamp(pred.x(), -lim, lim)));
     const int pv = int(std::lround(std::clamp(pred.y(), -lim, lim)));
+    // Nothing to do where the first match ended at that pixel, or where the block would leave an
+    // image. (A first match whose sub-pixel translation merely rounds to it is measured again: its
+    // quadratic was extrapolated more than half a pixel from the surface's centre.)
     const bool searched = f.e[4] != INT32_MAX;
-    if ((searched && pu == f.qu && pv == f.qv) || u < b || v < b || u >= width_ - b || v >= height_ - b || pu < m ||
-        pv < m || pu >= width_ - m || pv >= height_ - m) {
+    if ((searched && pu == f.qu && pv == f.qv) || u < b || v < b || u >= width_ - b || v >= height_ - b ||
+        pu < m || pv < m || pu >= width_ - m || pv >= height_ - m) {
       lost += result_.motion[i].lost;
       continue;
     }

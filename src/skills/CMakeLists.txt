@@ -14,6 +14,10 @@ domo_add_layer(skills
     perception_runner.cpp
     person_detector.cpp
     person_modules.cpp
+    shelf_detect.cpp
     skin_model.cpp
+    surface_place.cpp
+    surface_skills.cpp
+    surface_test.cpp
   DEPENDS domo::control domo::attention domo::learning domo::tip domo::kinematics domo::robot domo::slate domo::vision
   PRIVATE_LIBS ${OpenCV_LIBS})

@@ -10,3 +10,9 @@ if(TARGET domo_sim)
     LIBS domo::skills domo::sim
     TIMEOUT 300)
 endif()
+if(TARGET domo_sim)
+  domo_add_test(NAME surface_sim LABEL skills
+    SOURCES surface_detect_test.cpp surface_skill_test.cpp
+    LIBS domo::skills domo::sim ${OpenCV_LIBS}
+    TIMEOUT 300)
+endif()

@@ -1,0 +1,154 @@
+#pragma once
+// SurfacePlace (thesis §7.5, Fig. 7-9; Appendix A 27: "Places a grasped object on a surface") with
+// SurfaceReach (Appendix A 28: "Reaches to just above a known surface") and the placement rule:
+//
+//   alignment axis   a = x_t − p_t   (x_t the object's tip, p_t the palm centre, both in {H})
+//   stability        η = g_a(Θ) / ‖a‖
+//   "An object with η < 0.25 or g_a(Θ) < 30mm is first rotated so a is parallel to the surface (lying
+//   down) because it would likely fall over if placed upright."
+//
+// Fig. 7-9:
+//   Ready          Wait until SurfaceTest detects a useable surface, GraspDetect signals a grasp on an
+//                  object, and TipEstimate finds the alignment axis of the object.
+//   Precondition   Estimate if the object is to be placed upright or lying down. Use SurfaceReach and
+//                  TipPose to reach to above the surface and align the object to the surface.
+//   Compensatory   Use StiffnessAdapt to decrease the wrist stiffness, allowing the object to
+//                  self-align during contact.
+//   Control        Use CompliantLower to lower the object on to the surface.
+//   Success        When ContactDetect is signaled, release the grasp and relinquish control to RetractArm.
+//
+// Ours (docs/surface.md): the tip x_t comes on a wire (TipEstimate's output in the full system; the
+// tests and the example write it); the alignment is a search over Domo's two wrist angles for the
+// posture whose a is closest to the surface normal (upright) or to the horizontal (lying down) at the
+// SurfaceReach wrist position — the role of TipPose with Domo's 2-DOF wrist; the lowered wrist
+// stiffness is the last step of Precondition (as AssistedGrasp does, the template runs Compensatory
+// first); contact is the hand stalling on the surface or ContactDetect; after the release the palm
+// withdraws a few centimetres away from the object before RetractArm takes the arm.
+#include <cstdint>
+
+#include "domo/body/arm_model.hpp"
+#include "domo/control/compliant_lower.hpp"
+#include "domo/control/stiffness_adapt.hpp"
+#include "domo/kinematics/canonical_postures.hpp"
+#include "domo/kinematics/swivel_ik.hpp"
+#include "domo/skills/joint_trajectory.hpp"
+#include "domo/skills/surface_test.hpp"
+
+namespace domo::skills {
+
+// --- the placement rule (§7.5) --------------------------------------------------------------------------
+
+struct PlacementParams {
+  double min_stability = 0.25;   // η below this → lying down (§7.5)
+  double min_aperture = 0.030;   // m: g_a below this → lying down (§7.5)
+};
+
+enum class Placement : std::uint8_t { upright, lying_down };
+const char* toString(Placement p) noexcept;
+
+struct PlacementDecision {
+  Status status = Status::invalid_input;  // ok, or invalid_input (non-finite, g_a ≤ 0 or ‖a‖ ≈ 0)
+  double stability = 0.0;                 // η = g_a / ‖a‖
+  Placement placement = Placement::lying_down;
+  bool ok() const noexcept { return status == Status::ok; }
+};
+
+/// η = g_a(Θ) / ‖a‖ with a = x_t − p_t (§7.5); the upright / lying-down choice.
+PlacementDecision choosePlacement(double grasp_aperture, const Vec3& alignment_axis, const PlacementParams& p = {}) noexcept;
+
+// --- SurfacePlace ------------------------------------------------------------------------------------------
+
+/// The object's tip in {H} (TipEstimate's output, §9.1), on "SurfacePlace.<side>.Tip".
+struct ObjectTip {
+  Stamped<Vec3> tip_H;            // x_t in {H}, m
+};
+
+struct SurfacePlaceParams {
+  double task_priority = 1.0;        // fixed priority on the task arbitrator
+  double arm_priority = 2.0;         // on the arm arbitrator: above RetractArm's 1.0
+  double release_boost = 3.0;        // raise of GraspRelease above a holding PowerGrasp
+  double stiffness_priority = 2.0;   // on the stiffness arbitrators
+  PlacementParams placement{};
+  Vec3 palm_point_H = Vec3(0.015, 0.0, 0.05);  // p_t: the palm centre in {H}, m (the palm's contact face, docs/control.md)
+  double inset = 0.08;               // m: the object goes this far past the edge onto the board (ours)
+  double clearance = 0.05;           // m: the object's base this high above the surface after SurfaceReach (ours)
+  double reach_stiffness = 0.5;      // Kps of SurfaceReach (ours)
+  double wrist_stiffness = 0.0;      // Kps of the wrist once above the surface: "decrease the wrist stiffness" (§7.5; Fig. 7-10: Kps = 0 best)
+  double max_speed = 0.6;            // rad/s of SurfaceReach's joint move (ours)
+  double min_duration = 1.5;         // s
+  double still_speed = 0.02;         // m/s: at rest (ours)
+  double still_time = 0.3;           // s (ours)
+  control::CompliantLowerParams lower{};  // f_z (the thesis measured about 4 N at the hand, §7.5.1), max_descent
+  double stall_speed = 0.01;         // m/s: the object stopped on the surface (ours)
+  double stall_time = 0.25;          // s (ours)
+  double min_descent_time = 0.3;     // s (ours)
+  double settle_time = 0.4;          // s before ContactDetect counts (ours)
+  double release_time = 1.2;         // s: the longest the fingers take to open (ours)
+  double withdraw_distance = 0.07;   // m the palm moves away from the object after the release (ours)
+  double withdraw_time = 1.0;        // s (ours)
+  double reach_timeout = 8.0;        // s (ours)
+  double lower_timeout = 5.0;        // s (ours)
+  slate::ManualSkillParams skill{};
+
+  void validate() const;
+};
+
+class SurfacePlace final : public slate::ManualSkill {
+ public:
+  SurfacePlace(slate::Process& p, const SurfaceModules& modules, const body::RobotModel& model,
+               slate::Wire<SurfaceModel>& surface, const SurfacePlaceParams& params = {});
+  slate::Wire<ObjectTip>& tipWire() noexcept { return *tip_wire_; }
+  const PlacementDecision& decision() const noexcept { return decision_; }
+  /// Angle between a and its goal direction at the SurfaceReach posture (rad).
+  double alignmentError() const noexcept { return alignment_error_; }
+  const ArmVec& reachGoal() const noexcept { return goal_; }
+  double contactTime() const noexcept { return contact_time_; }
+  const SurfacePlaceParams& params() const noexcept { return params_; }
+
+ protected:
+  bool activated() override;
+  bool ready() override;
+  slate::StageResult precondition() override;
+  slate::StageResult control() override;
+  slate::StageResult success() override;
+  void onEnter(slate::Stage s) override;
+  void onFinished(bool succeeded) override;
+
+ private:
+  ArmVec measuredArm() const noexcept;
+  bool planReach() noexcept;
+  void requestStiffness(double arm, double wrist) noexcept;
+  void releaseStiffness() noexcept;
+  double inStage() const noexcept { return now() - stage_start_; }
+
+  SurfaceModules m_;
+  SurfacePlaceParams params_;
+  body::ArmModel arm_;
+  kinematics::SwivelIK ik_;
+  kinematics::CanonicalPostures postures_;
+  control::CompliantLower lower_;
+  slate::Reader<SurfaceModel> surface_;
+  slate::Reader<GraspPercept> grasp_;
+  slate::Reader<ContactState> contact_;
+  slate::Reader<ObjectTip> tip_;
+  slate::Wire<ObjectTip>* tip_wire_ = nullptr;
+  slate::Reader<MotorStatus> release_status_;
+  slate::Writer<robot::ArmCommand> arm_cmd_;
+  slate::Writer<double> arm_stiffness_, wrist_stiffness_;
+  JointTrajectory trajectory_;
+  PlacementDecision decision_;
+  ArmVec goal_ = ArmVec::Zero();
+  ArmVec hold_q_ = ArmVec::Zero();
+  double alignment_error_ = 0.0;
+  slate::Stage stage_ = slate::Stage::wait;
+  double stage_start_ = 0.0;
+  double still_since_ = -1.0;
+  double stall_since_ = -1.0;
+  double last_hand_z_ = 0.0;
+  double contact_time_ = -1.0;
+  bool planned_ = false;
+  bool finished_ = false;
+  bool withdrawing_ = false;
+};
+
+}  // namespace domo::skills

@@ -369,6 +369,14 @@ TEST(AffineMotionParams, ValidateNamesTheBadField) {
   p = AffineMotionParams{};
   p.outlier_final_px = 5.0;  // above the start
   EXPECT_THROW(AffineMotionModel{p}, std::invalid_argument);
+  p = AffineMotionParams{};
+  p.refine_margin = -1.0;
+  try {
+    AffineMotionModel m(p);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("refine_margin"), std::string::npos);
+  }
 }
 
 }  // namespace

@@ -7,6 +7,10 @@
 //   3. the covariance C_i of each translation t_i from the block-matching error surface;
 //   4. weighted linear least squares for the 2×3 background motion A, each edge weighted by C_i⁻¹;
 //   5. iterated removal of the edges that do not fit the background;
+//   5b. (not in the thesis, `refine`) each edge's block matched again at the pixel nearest its
+//      position predicted by that fit A1, the better match kept, and the fit repeated from A1: it
+//      reaches background motion beyond the ±5 px window and removes the pull of the window
+//      centre on matches along straight edges (docs/vision.md);
 //   6. each edge weighted by its Mahalanobis distance (pixels) from A, which selects fast-moving
 //      foreground edges; the top n above a threshold are the salient points.
 //

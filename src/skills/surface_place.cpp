@@ -180,7 +180,7 @@ StageResult SurfacePlace::precondition() {
   requestStiffness(params_.reach_stiffness, wrist);
   robot::ArmCommand c = control::makeArmCommand(trajectory_.at(t), params_.reach_stiffness, ArmVec::Zero());
   c.joints[4].stiffness = c.joints[5].stiffness = wrist;
-  arm_cmd_.write(c);
+  arm_cmd_.write(withinLimits(c, arm_));
   const ArmVec q = measuredArm();
   const ArmVec qd = m_.bridge->state().velocity.segment<6>(static_cast<Eigen::Index>(body::armBegin(m_.side)));
   if (above && learning::handSpeed(arm_, q, qd) < params_.still_speed) {
@@ -199,7 +199,7 @@ StageResult SurfacePlace::control() {
   const ArmVec q = measuredArm();
   const control::CompliantLower::Result r = lower_.step(q);
   if (!r.ok() || r.phase == control::CompliantLower::Phase::no_surface) return StageResult::failed();
-  arm_cmd_.write(r.command);
+  arm_cmd_.write(withinLimits(r.command, arm_));
   const double vz = (r.hand.z() - last_hand_z_) / (params_.skill.period_ms * 1e-3);
   last_hand_z_ = r.hand.z();
   if (inStage() > params_.min_descent_time && std::abs(vz) < params_.stall_speed) {
@@ -223,7 +223,7 @@ StageResult SurfacePlace::success() {
   requestStiffness(params_.reach_stiffness, params_.reach_stiffness);
   if (!withdrawing_) {
     m_.bridge->arbitrator(robot::hand(m_.side)).adjust(m_.release->id(), params_.release_boost);
-    arm_cmd_.write(control::makeArmCommand(hold_q_, params_.reach_stiffness, ArmVec::Zero()));
+    arm_cmd_.write(withinLimits(control::makeArmCommand(hold_q_, params_.reach_stiffness, ArmVec::Zero()), arm_));
     const MotorStatus& r = *release_status_;
     if ((r.owns && r.phase == MotorPhase::arrived) || inStage() >= params_.release_time) {
       // The palm withdraws away from the object (−x_H, out of the palm is +x_H) and a little up (ours).
@@ -241,7 +241,7 @@ StageResult SurfacePlace::success() {
     return StageResult::running();
   }
   m_.bridge->arbitrator(robot::hand(m_.side)).adjust(m_.release->id(), params_.release_boost);
-  arm_cmd_.write(control::makeArmCommand(trajectory_.at(t), params_.reach_stiffness, ArmVec::Zero()));
+  arm_cmd_.write(withinLimits(control::makeArmCommand(trajectory_.at(t), params_.reach_stiffness, ArmVec::Zero()), arm_));
   if (trajectory_.finished(t)) return StageResult::done();
   return StageResult::running();
 }

@@ -19,6 +19,15 @@ kinematics::HeadVec headAngles(const robot::RobotState& s) noexcept {
 }
 }  // namespace
 
+robot::ArmCommand withinLimits(robot::ArmCommand c, const body::ArmModel& arm) noexcept {
+  // The measured posture may sit a hair outside the limits; the robot interface rejects such angles.
+  for (std::size_t i = 0; i < body::kArmDof; ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    c.joints[i].angle = std::clamp(c.joints[i].angle, arm.lowerLimits()[k], arm.upperLimits()[k]);
+  }
+  return c;
+}
+
 const char* toString(SurfaceOutcome o) noexcept {
   switch (o) {
     case SurfaceOutcome::none: return "none";
@@ -255,8 +264,24 @@ void SurfaceTest::onEnter(Stage s) {
     target_S_ = seek_->target_W;
     model_.edge_mid_W = shelf_->edge_mid.value;
     model_.edge_dir_W = shelf_->edge_dir_W;
-    const Vec3 ray_C = (T_W_C.inverse() * target_S_).normalized();
-    reach_.start(T_W_C, measuredArm(), ray_C);
+    T_W_C_ = T_W_C;
+    ray_C_ = (T_W_C.inverse() * target_S_).normalized();
+    start_q_ = measuredArm().cwiseMax(arm_.lowerLimits()).cwiseMin(arm_.upperLimits());
+    reach_.start(T_W_C_, start_q_, ray_C_);
+    // Ours: the hand first comes in close to the body (approach_offset from the shoulder), so that the
+    // joint move to [0, 0, z_start] does not sweep the fingers under the shelf (§7.4.1: "the arm can get
+    // trapped under the shelf").
+    approaching_ = false;
+    const Vec3 x = ik_.shoulder() + params_.approach_offset;
+    const kinematics::CanonicalMatch match = postures_.nearest(x);
+    if (match.ok() && params_.approach_time > 0.0) {
+      const kinematics::IkSolution sol = ik_.solveWithinLimits(x, match.phi, start_q_.tail<2>(),
+                                                               postures_.postures()[static_cast<std::size_t>(match.index)].q);
+      if (sol.reachable() && sol.withinLimits()) {
+        approach_.start(measuredArm(), sol.q, now(), 0.8, params_.approach_time);
+        approaching_ = true;
+      }
+    }
   }
   if (s == Stage::control) {
     // "the joint posture of the arm prior to CompliantLower is recorded" (§7.4).
@@ -273,6 +298,16 @@ StageResult SurfaceTest::precondition() {
   m_.bridge->arbitrator(robot::Resource::head).adjust(m_.seek->id(), params_.seek_boost);
   hold_.write(true);
   const ArmVec q = measuredArm();
+  if (approaching_) {
+    requestStiffness(params_.approach_stiffness);
+    arm_cmd_.write(withinLimits(control::makeArmCommand(approach_.at(now()), params_.approach_stiffness, ArmVec::Zero()), arm_));
+    if (approach_.finished(now())) {
+      approaching_ = false;
+      reach_.start(T_W_C_, start_q_, ray_C_);
+      stage_start_ = now();
+    }
+    return StageResult::running();
+  }
   const control::CameraReach::Result r = reach_.step(params_.skill.period_ms * 1e-3);
   last_reach_ = r;
   if (!r.ok()) {
@@ -280,12 +315,16 @@ StageResult SurfaceTest::precondition() {
     return StageResult::failed();
   }
   requestStiffness(params_.reach.stiffness);
-  arm_cmd_.write(r.command);
+  arm_cmd_.write(withinLimits(r.command, arm_));
   const Vec3 hand = arm_.handPose(q).translation();
   // "If ContactDetect is signaled prior to reaching z_end, the arm posture is adjusted by retracting a
   // fixed distance from the contact posture" (§7.4).
   const double lag_now = (hand - r.target).norm();
-  if (lag_now < 0.5 * params_.contact_error) tracking_ = true;  // the hand has joined the ray
+  last_lag_ = lag_now;
+  // "the hand is brought to a defined location [0, 0, z_start] in the camera frame" before it extends:
+  // the reach starts again at z_start until the hand has joined the ray.
+  if (!tracking_ && lag_now < 0.5 * params_.contact_error) tracking_ = true;
+  if (!tracking_) reach_.start(T_W_C_, start_q_, ray_C_);
   if (!retracted_ && tracking_ && inStage() > params_.settle_time && r.phase == control::CameraReach::Phase::reaching) {
     const bool lag = lag_now > params_.contact_error;
     if (contactSince(stage_start_) || lag) {
@@ -294,7 +333,7 @@ StageResult SurfaceTest::precondition() {
       model_.premature_contact = true;
     }
   }
-  const bool moving_done = r.phase != control::CameraReach::Phase::reaching;
+  const bool moving_done = tracking_ && r.phase != control::CameraReach::Phase::reaching;
   const ArmVec qd = m_.bridge->state().velocity.segment<6>(static_cast<Eigen::Index>(body::armBegin(m_.side)));
   const bool still = learning::handSpeed(arm_, q, qd) < params_.still_speed;
   if (moving_done && still) {
@@ -321,7 +360,7 @@ StageResult SurfaceTest::control() {
     model_.outcome = SurfaceOutcome::lost;
     return StageResult::failed();
   }
-  arm_cmd_.write(r.command);
+  arm_cmd_.write(withinLimits(r.command, arm_));
   last_descent_ = r.descent;
   if (r.phase == control::CompliantLower::Phase::no_surface) {
     // "If a large hand displacement is detected, SurfaceTest assumes that either the shelf is out of reach

@@ -16,3 +16,9 @@ if(TARGET domo_sim)
     LIBS domo::skills domo::sim ${OpenCV_LIBS}
     TIMEOUT 300)
 endif()
+if(TARGET domo_sim)
+  domo_add_test(NAME surface_skills_sim LABEL skills
+    SOURCES surface_sim_skill_test.cpp
+    LIBS domo::skills domo::sim ${OpenCV_LIBS}
+    TIMEOUT 300)
+endif()

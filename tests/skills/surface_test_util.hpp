@@ -9,7 +9,7 @@
 
 namespace domo::skills::test {
 
-inline sim::Scenario shelfScenario(const Vec3& edge = Vec3(0.40, -0.22, 0.30), double yaw = 0.0) {
+inline sim::Scenario shelfScenario(const Vec3& edge = Vec3(0.50, -0.22, 0.30), double yaw = 0.0) {
   sim::Scenario s = sim::emptyScenario();
   s.name = "surface_test";
   s.seed = 11;

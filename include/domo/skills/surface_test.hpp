@@ -48,6 +48,7 @@
 #include "domo/robot/robot_bridge.hpp"
 #include "domo/skills/detect_modules.hpp"
 #include "domo/skills/hand_modules.hpp"
+#include "domo/skills/joint_trajectory.hpp"
 #include "domo/skills/shelf_detect.hpp"
 #include "domo/slate/manual_skill.hpp"
 
@@ -117,6 +118,9 @@ class ShelfSeek final : public slate::Module {
 
 // --- SurfaceTest -----------------------------------------------------------------------------------------
 
+/// The command with every arm angle clamped to the arm's joint limits.
+robot::ArmCommand withinLimits(robot::ArmCommand c, const body::ArmModel& arm) noexcept;
+
 enum class SurfaceOutcome : std::uint8_t { none, found, out_of_reach, unreachable, lost };
 const char* toString(SurfaceOutcome o) noexcept;
 
@@ -158,6 +162,9 @@ struct SurfaceTestParams {
   double centred_time = 0.3;        // s the target must stay centred before the reach (ours)
   control::CameraReachParams reach{};   // z_start, z_end, speed, "low stiffness" (§7.4)
   control::CompliantLowerParams lower{};// f_z, max_descent (§7.4)
+  Vec3 approach_offset = Vec3(0.18, 0.0, -0.02);  // m from the shoulder centre ({W}): the hand comes in close first (ours)
+  double approach_time = 1.5;       // s of that joint move (0: none; ours)
+  double approach_stiffness = 0.6;  // Kps of that move (ours)
   double contact_error = 0.05;      // m: the hand lagging the reach target this much is contact (ours)
   double settle_time = 0.4;         // s after a stage starts before a contact counts (ours)
   double still_speed = 0.02;        // m/s: the arm is at rest below this hand speed (ours)
@@ -196,6 +203,8 @@ class SurfaceTest final : public slate::ManualSkill {
   /// The reach's last controller result (for logs).
   const control::CameraReach::Result& lastReach() const noexcept { return last_reach_; }
   double lastDescent() const noexcept { return last_descent_; }
+  /// Distance of the hand from the reach target in the last Precondition cycle (m).
+  double lastLag() const noexcept { return last_lag_; }
 
  protected:
   bool activated() override;
@@ -240,6 +249,12 @@ class SurfaceTest final : public slate::ManualSkill {
   bool finished_ = false;
   bool retracted_ = false;
   bool tracking_ = false;
+  double last_lag_ = 0.0;
+  Iso3 T_W_C_ = Iso3::Identity();
+  Vec3 ray_C_ = Vec3::UnitZ();
+  ArmVec start_q_ = ArmVec::Zero();
+  JointTrajectory approach_;
+  bool approaching_ = false;
   Vec3 target_S_ = Vec3::Zero();
   control::CameraReach::Result last_reach_;
   robot::ArmCommand hold_cmd_{};

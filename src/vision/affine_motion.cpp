@@ -77,7 +77,10 @@ void AffineMotionModel::prepare(int width, int height) {
   const std::size_t n = static_cast<std::size_t>(width) * height;
   best_sad_.create(height, width, CV_16UC1);
   best_index_.create(height, width, CV_16UC1);
-  if (params_.refine) first_.reserve(n);
+  if (params_.refine) {
+    first_.reserve(n);
+    first_rows_.reserve(n);
+  }
   result_.weight_map.create(height, width, CV_32FC1);
   result_.edges.reserve(n);
   result_.motion.reserve(n);
@@ -372,7 +375,7 @@ void AffineMotionModel::measureTranslations(const cv::Mat& prev, const cv::Mat& 
   for (std::size_t i = 0; i < ep.size(); ++i) {
     const int u = ep[i].u, v = ep[i].v;
     if (best_sad_.at<std::uint16_t>(v, u) == 0xFFFF) {  // window outside next
-      if (keep_first) first_.push_back(FirstMatch{0, 0, {0, 0, 0, 0, INT32_MAX, 0, 0, 0, 0}});
+      if (keep_first) first_.push_back(FirstMatch{0, 0, {0, 0, 0, 0, INT32_MAX, 0, 0, 0, 0}, -1});
       continue;
     }
     const cv::Point o = tile_offset_[std::size_t((v / T) * tiles_x_ + u / T)];
@@ -383,7 +386,7 @@ void AffineMotionModel::measureTranslations(const cv::Mat& prev, const cv::Mat& 
     FitRow row;
     const Match r = measureEdge(prev, next, i, qu, qv, cv::Point(u + o.x, v + o.y), R + 1, e, row);
     if (keep_first) {  // where measureEdge ended, and the surface there
-      FirstMatch fm{qu, qv, {}};
+      FirstMatch fm{qu, qv, {}, -1};
       std::copy(e, e + 9, fm.e);
       first_.push_back(fm);
     }
@@ -405,6 +408,7 @@ bool AffineMotionModel::refine(const cv::Mat& prev, const cv::Mat& next) {
   const double lim = 4.0 * (width_ + height_);
   // rows_ is in edge order; a replaced match is updated in place, a new one appended.
   const std::size_t n0 = rows_.size();
+  first_rows_.clear();
   std::size_t r = 0;
   int refined = 0, lost = 0;
   const std::vector<EdgePixel>& ep = canny_.edges();
@@ -413,7 +417,7 @@ bool AffineMotionModel::refine(const cv::Mat& prev, const cv::Mat& next) {
     const std::size_t row_index = r;
     r += had_row;
     const int u = ep[i].u, v = ep[i].v;
-    const FirstMatch& f = first_[i];
+    FirstMatch& f = first_[i];
     const Vec2 pred = applyAffine(A, Vec2(u, v));
     const int pu = int(std::lround(std::clamp(pred.x(), -lim, lim)));
     const int pv = int(std::lround(std::clamp(pred.y(), -lim, lim)));
@@ -441,24 +445,32 @@ bool AffineMotionModel::refine(const cv::Mat& prev, const cv::Mat& next) {
         continue;
       }
     }
-    // Only a match replaces the first result (a block near the prediction that is lost or too
-    // flat says nothing about an edge that moved elsewhere or was not searched).
+    // Only a match replaces the first one in the fit (a block near the prediction that is lost or
+    // too flat says nothing about an edge that moved elsewhere or was not searched). An edge the
+    // first pass searched keeps its first result for its weight and EdgeMotion: near A1 a block of
+    // a weakly textured foreground object can match about as well as where it went.
     const EdgeMotion first = result_.motion[i];
     FitRow row;
     int qu = pu, qv = pv;
-    if (measureEdge(prev, next, i, qu, qv, cv::Point(pu, pv), 1, e, row) != Match::matched) {
-      result_.motion[i] = first;
+    const bool ok = measureEdge(prev, next, i, qu, qv, cv::Point(pu, pv), 1, e, row) == Match::matched;
+    if (!ok || searched) result_.motion[i] = first;
+    if (!ok) {
       lost += first.lost;
       continue;
     }
+    lost += result_.motion[i].lost;
     if (had_row) {
+      f.first_row = int(first_rows_.size());
+      first_rows_.push_back(rows_[row_index]);
       rows_[row_index] = row;
     } else {
       rows_.push_back(row);  // within the capacity reserved for every edge
     }
     ++refined;
   }
-  result_.matched = int(rows_.size());
+  int matched = 0;
+  for (const EdgeMotion& em : result_.motion) matched += em.matched;
+  result_.matched = matched;
   result_.lost = lost;
   result_.refined = refined;
   return refined > 0;
@@ -611,9 +623,12 @@ void AffineMotionModel::weightEdges(const MotionPrediction& prediction) {
     e.weight = em.lost && !hand ? float(params_.lost_weight) : 0.0f;
     if (e.weight > 0.0f) result_.weight_map.at<float>(int(e.v), int(e.u)) = e.weight;
   }
-  for (const FitRow& f : rows_) {  // the matched edges
-    EdgeMotion& em = result_.motion[std::size_t(f.edge)];
-    WeightedEdge& e = result_.edges[std::size_t(f.edge)];
+  for (const FitRow& fit : rows_) {  // the matched edges, each with its first match if it had one
+    EdgeMotion& em = result_.motion[std::size_t(fit.edge)];
+    if (!em.matched) continue;  // lost in the first pass: weighted above
+    const int saved = params_.refine ? first_[std::size_t(fit.edge)].first_row : -1;
+    const FitRow& f = saved >= 0 ? first_rows_[std::size_t(saved)] : fit;
+    WeightedEdge& e = result_.edges[std::size_t(fit.edge)];
     const Vec2 pred = applyAffine(A, Vec2(e.u, e.v));
     const double M = mahalanobisPx(f.mu - pred.x(), f.mv - pred.y(), f.n_uu, f.n_uv, f.n_vv);
     em.mahalanobis = float(M);

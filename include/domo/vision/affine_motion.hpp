@@ -177,8 +177,10 @@ class AffineMotionModel {
   struct FirstMatch {
     int qu, qv;
     std::int32_t e[9];
+    int first_row;  // index into first_rows_ of its first row when the refinement replaced it, or -1
   };
   std::vector<FirstMatch> first_;
+  std::vector<FitRow> first_rows_;
   std::vector<int> order_by_weight_;
   int width_ = 0, height_ = 0;
 };

@@ -8,9 +8,10 @@
 //   4. weighted linear least squares for the 2×3 background motion A, each edge weighted by C_i⁻¹;
 //   5. iterated removal of the edges that do not fit the background;
 //   5b. (not in the thesis, `refine`) each edge's block matched again at the pixel nearest its
-//      position predicted by that fit A1, the better match kept, and the fit repeated from A1: it
-//      reaches background motion beyond the ±5 px window and removes the pull of the window
-//      centre on matches along straight edges (docs/vision.md);
+//      position predicted by that fit A1, the better match kept for the fit, and the fit repeated
+//      from A1: it reaches background motion beyond the ±5 px window and removes the pull of the
+//      window centre on matches along straight edges; weights keep the first match
+//      (docs/vision.md);
 //   6. each edge weighted by its Mahalanobis distance (pixels) from A, which selects fast-moving
 //      foreground edges; the top n above a threshold are the salient points.
 //
@@ -57,9 +58,10 @@ struct AffineMotionParams {
   int prediction_tile = 16;         // side of the tiles over which a predicted window centre is
                                     // constant (pixels); the exact prediction is rounded per tile
   bool refine = true;               // after the first fit A1, match each edge's block again at the
-                                    // pixel nearest A1 x (its 3×3 SSD surface, re-centred once) and
-                                    // keep the better of the two matches; then fit again (not in
-                                    // the thesis, docs/vision.md)
+                                    // pixel nearest A1 x (its 3×3 SSD surface, re-centred once),
+                                    // keep the better of the two matches for the fit and fit again;
+                                    // weights keep the first match (not in the thesis,
+                                    // docs/vision.md)
   double refine_margin = 1.0;       // the refinement's match replaces the first one unless the
                                     // first one's RMS difference is lower by more than this (grey
                                     // levels per block pixel): near-ties go to the fit's side
@@ -114,7 +116,7 @@ struct MotionEstimate {
   int lost = 0;                         // edges searched but not found in their window
   int inliers = 0;                      // edges in the final background fit
   int iterations = 0;                   // least-squares fits made (both passes)
-  int refined = 0;                      // edges whose match the refinement replaced
+  int refined = 0;                      // edges whose match the refinement replaced in the fit
   double residual_px = 0.0;             // RMS Mahalanobis distance (px) of the inliers from A
   std::vector<WeightedEdge> edges;      // every Canny edge of prev with its weight (0 if unmatched)
   std::vector<EdgeMotion> motion;       // parallel to edges

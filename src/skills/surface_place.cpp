@@ -20,6 +20,8 @@ PlacementDecision choosePlacement(double g_a, const Vec3& a, const PlacementPara
   const double len = a.norm();
   if (!std::isfinite(g_a) || !a.allFinite() || !(g_a > 0.0) || !(len > 1e-6)) return d;
   d.stability = g_a / len;  // η = g_a(Θ) / ‖a‖, §7.5
+  d.aperture = g_a;
+  d.axis_length = len;
   // "An object with η < 0.25 or g_a(Θ) < 30mm is first rotated so a is parallel to the surface" (§7.5).
   d.placement = (d.stability < p.min_stability || g_a < p.min_aperture) ? Placement::lying_down : Placement::upright;
   d.status = Status::ok;
@@ -36,6 +38,7 @@ void SurfacePlaceParams::validate() const {
   if (!palm_point_H.allFinite() || !std::isfinite(inset) || !(clearance >= 0.0)) bad("palm_point_H/inset/clearance", "must be finite (clearance >= 0)");
   if (!(max_speed > 0.0) || !(still_speed > 0.0) || !(stall_speed > 0.0) || !(stall_time > 0.0)) bad("speeds", "must be > 0");
   if (!(release_time > 0.0) || !(withdraw_time > 0.0) || !(reach_timeout > 0.0) || !(lower_timeout > 0.0)) bad("times", "must be > 0");
+  if (!(lower_speed > 0.0) || !(lower_arm_stiffness >= 0.0 && lower_arm_stiffness <= 1.0)) bad("lower_speed/lower_arm_stiffness", "need speed > 0, Kps in [0, 1]");
   if (!(placement.min_stability > 0.0) || !(placement.min_aperture > 0.0)) bad("placement", "thresholds must be > 0");
 }
 
@@ -95,9 +98,13 @@ void SurfacePlace::releaseStiffness() noexcept {
 
 bool SurfacePlace::planReach() noexcept {
   // Precondition: "Estimate if the object is to be placed upright or lying down" (§7.5).
-  const Vec3 a_H = tip_->tip_H.value - params_.palm_point_H;  // a = x_t − p_t (§7.5)
-  decision_ = choosePlacement(grasp_->aperture, a_H, params_.placement);
+  const Vec3 a_t = tip_->tip_H.value - params_.palm_point_H;  // a = x_t − p_t (§7.5)
+  decision_ = choosePlacement(grasp_->aperture, a_t, params_.placement);
   if (!decision_.ok()) return false;
+  // Ours: the axis aligned is taken from the grasp centre, g_a/2 out of the palm (the power-grasped
+  // object's axis passes there), so that a bottle held at its middle stands straight.
+  const Vec3 grasp_centre_H = params_.palm_point_H + 0.5 * grasp_->aperture * Vec3::UnitX();
+  const Vec3 a_H = tip_->tip_H.value - grasp_centre_H;
   const SurfaceModel& s = *surface_;
   // SurfaceReach: the wrist just above the surface, `inset` past the edge onto the board (ours).
   Vec3 n = Vec3::UnitZ().cross(s.edge_dir_W);
@@ -106,7 +113,7 @@ bool SurfacePlace::planReach() noexcept {
   n.normalize();
   if (n.dot(s.edge_mid_W - ik_.shoulder()) < 0.0) n = -n;
   Vec3 x = s.hand_contact_W + params_.inset * n;
-  const Vec3 base_H = params_.palm_point_H - a_H;  // the object's far end from the tip (ours: grasped near its middle)
+  const Vec3 base_H = grasp_centre_H - a_H;  // the object's far end from the tip (ours: grasped near its middle)
   // TipPose's role with the 2-DOF wrist (ours): the wrist angles whose a is nearest the goal direction.
   const ArmVec lo = arm_.lowerLimits(), hi = arm_.upperLimits();
   double best = 1e9;
@@ -158,11 +165,16 @@ void SurfacePlace::onEnter(Stage s) {
   if (s == Stage::wait || s == Stage::ready) releaseStiffness();
   if (s == Stage::precondition) {
     planned_ = planReach();
-    if (planned_) trajectory_.start(measuredArm(), goal_, now(), params_.max_speed, params_.min_duration);
+    // SurfaceReach through SurfaceTest's approach posture (close to the body), so that the object does
+    // not pass under the shelf's edge (ours).
+    via_ = planned_ && surface_->approach_valid;
+    if (planned_) trajectory_.start(measuredArm(), via_ ? surface_->approach_posture : goal_, now(), params_.max_speed, params_.min_duration);
   }
   if (s == Stage::control) {
-    lower_.start(measuredArm());
-    last_hand_z_ = arm_.handPose(measuredArm()).translation().z();
+    lower_start_q_ = measuredArm().cwiseMax(arm_.lowerLimits()).cwiseMin(arm_.upperLimits());
+    lower_.start(lower_start_q_);
+    lower_start_x_ = arm_.handPose(lower_start_q_).translation();
+    last_hand_z_ = lower_start_x_.z();
   }
   if (s == Stage::success) {
     hold_q_ = measuredArm();
@@ -173,7 +185,11 @@ void SurfacePlace::onEnter(Stage s) {
 StageResult SurfacePlace::precondition() {
   if (!planned_) return StageResult::failed();
   const double t = now();
-  const bool above = trajectory_.finished(t);
+  if (via_ && trajectory_.finished(t)) {
+    trajectory_.start(surface_->approach_posture, goal_, t, params_.max_speed, params_.min_duration);
+    via_ = false;
+  }
+  const bool above = !via_ && trajectory_.finished(t);
   // Compensatory (Fig. 7-9), once above the surface: "decrease the wrist stiffness, allowing the object
   // to self-align during contact" (StiffnessAdapt).
   const double wrist = above ? params_.wrist_stiffness : params_.reach_stiffness;
@@ -195,11 +211,28 @@ StageResult SurfacePlace::precondition() {
 
 StageResult SurfacePlace::control() {
   // "Use CompliantLower to lower the object on to the surface" (Kps = 0, τ_bias = Jᵀ[0,0,−f_z,0,0,0], §7.4).
-  requestStiffness(0.0, 0.0);
+  requestStiffness(params_.lower_arm_stiffness, params_.wrist_stiffness);
   const ArmVec q = measuredArm();
   const control::CompliantLower::Result r = lower_.step(q);
   if (!r.ok() || r.phase == control::CompliantLower::Phase::no_surface) return StageResult::failed();
-  arm_cmd_.write(withinLimits(r.command, arm_));
+  // Ours (docs/surface.md): with the object's weight unmodelled, Kps = 0 everywhere lets the arm swing and
+  // the object tip over before it touches; the arm follows a target descending at lower_speed at low
+  // stiffness, the wrist at the lowered wrist stiffness, with CompliantLower's bias Jᵀ[0,0,−f_z,0,0,0].
+  const double drop = std::min(params_.lower_speed * inStage(), params_.lower.max_descent);
+  robot::ArmCommand cmd = r.command;
+  ArmVec goal = lower_start_q_;
+  const Vec3 x = lower_start_x_ - Vec3(0.0, 0.0, drop);
+  const kinematics::CanonicalMatch match = postures_.nearest(x);
+  if (match.ok()) {
+    const kinematics::IkSolution sol = ik_.solveWithinLimits(x, match.phi, lower_start_q_.tail<2>(), lower_start_q_);
+    if (sol.reachable() && sol.withinLimits()) goal = sol.q;
+  }
+  for (std::size_t i = 0; i < body::kArmDof; ++i) {
+    cmd.joints[i].mode = robot::JointMode::angle;
+    cmd.joints[i].angle = goal[static_cast<Eigen::Index>(i)];
+    cmd.joints[i].stiffness = i < 4 ? params_.lower_arm_stiffness : params_.wrist_stiffness;
+  }
+  arm_cmd_.write(withinLimits(cmd, arm_));
   const double vz = (r.hand.z() - last_hand_z_) / (params_.skill.period_ms * 1e-3);
   last_hand_z_ = r.hand.z();
   if (inStage() > params_.min_descent_time && std::abs(vz) < params_.stall_speed) {
@@ -246,8 +279,9 @@ StageResult SurfacePlace::success() {
   return StageResult::running();
 }
 
-void SurfacePlace::onFinished(bool /*succeeded*/) {
+void SurfacePlace::onFinished(bool succeeded) {
   finished_ = true;
+  failed_in_ = succeeded ? Stage::wait : stage_;
   releaseStiffness();
 }
 

@@ -272,17 +272,24 @@ void SurfaceTest::onEnter(Stage s) {
     // joint move to [0, 0, z_start] does not sweep the fingers under the shelf (§7.4.1: "the arm can get
     // trapped under the shelf").
     approaching_ = false;
+    approach_valid_ = false;
+    model_.approach_valid = false;
     const Vec3 x = ik_.shoulder() + params_.approach_offset;
     const kinematics::CanonicalMatch match = postures_.nearest(x);
     if (match.ok() && params_.approach_time > 0.0) {
       const kinematics::IkSolution sol = ik_.solveWithinLimits(x, match.phi, start_q_.tail<2>(),
                                                                postures_.postures()[static_cast<std::size_t>(match.index)].q);
       if (sol.reachable() && sol.withinLimits()) {
+        approach_q_ = sol.q;
+        model_.approach_posture = sol.q;
+        model_.approach_valid = true;
         approach_.start(measuredArm(), sol.q, now(), 0.8, params_.approach_time);
         approaching_ = true;
+        approach_valid_ = true;
       }
     }
   }
+  if (s == Stage::success) withdraw_step_ = 0;
   if (s == Stage::control) {
     // "the joint posture of the arm prior to CompliantLower is recorded" (§7.4).
     model_.above_posture = measuredArm();
@@ -393,9 +400,24 @@ StageResult SurfaceTest::control() {
 }
 
 StageResult SurfaceTest::success() {
-  // The surface is recorded; RetractArm brings the arm back once the skill relinquishes it.
+  // The surface is recorded; before RetractArm brings the arm back (Fig. 7-6), the hand goes back up to
+  // the recorded posture above the surface and in along the ray to the approach posture, so that the
+  // fingers do not catch on the shelf's edge (ours).
   output_.write(model_);
-  return StageResult::done();
+  const double t = now();
+  if (withdraw_step_ == 0) {
+    approach_.start(measuredArm(), model_.above_posture, t, 0.8, params_.withdraw_time);
+    withdraw_step_ = 1;
+  } else if (withdraw_step_ == 1 && approach_.finished(t)) {
+    if (!approach_valid_) return StageResult::done();
+    approach_.start(measuredArm(), approach_q_, t, 0.8, params_.approach_time);
+    withdraw_step_ = 2;
+  } else if (withdraw_step_ == 2 && approach_.finished(t)) {
+    return StageResult::done();
+  }
+  requestStiffness(params_.approach_stiffness);
+  arm_cmd_.write(withinLimits(control::makeArmCommand(approach_.at(t), params_.approach_stiffness, ArmVec::Zero()), arm_));
+  return StageResult::running();
 }
 
 void SurfaceTest::onFinished(bool /*succeeded*/) {

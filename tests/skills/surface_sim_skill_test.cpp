@@ -29,6 +29,27 @@ std::string fmt(const Vec3& v) {
   return b;
 }
 
+/// Feeds SurfacePlace the object's tip (TipEstimate's role) and raises PowerGrasp while `hold` is set.
+class TipAndHold final : public slate::Module {
+ public:
+  TipAndHold(slate::Process& p, robot::RobotBridge& bridge, SurfacePlace& place, const PowerGrasp& grasp)
+      : Module(p, "TipAndHold"), bridge_(bridge), grasp_(grasp.id()) {
+    tip_ = writes(place.tipWire());
+    addThread("feed", 10, [this] {
+      if (tip_valid) tip_.write(ObjectTip{Stamped<Vec3>{now(), Status::ok, tip_H}});
+      if (hold) bridge_.arbitrator(robot::Resource::right_hand).adjust(grasp_, 5.0);
+    });
+  }
+  bool tip_valid = false;
+  bool hold = false;
+  Vec3 tip_H = Vec3::Zero();
+
+ private:
+  robot::RobotBridge& bridge_;
+  slate::ModuleId grasp_;
+  slate::Writer<ObjectTip> tip_;
+};
+
 struct SurfaceRig {
   sim::SimRobot robot;
   SteppedClock clock;
@@ -38,6 +59,7 @@ struct SurfaceRig {
   SurfaceSkills s;
   TaskRequest* test = nullptr;
   TaskRequest* place = nullptr;
+  TipAndHold* feed = nullptr;
   ShelfDetector detector;
   ShelfPerceptionRunner runner;
 
@@ -53,6 +75,7 @@ struct SurfaceRig {
     s = SurfaceSkills::declare(*process, *bridge, robot.robotModel(), percepts, params);
     test = &process->add<TaskRequest>("TestRequest", *s.task, *s.surface_test);
     place = &process->add<TaskRequest>("PlaceRequest", *s.task, *s.surface_place);
+    feed = &process->add<TipAndHold>(*bridge, *s.surface_place, *s.power_grasp);
     process->start();
   }
 
@@ -87,7 +110,8 @@ struct SurfaceRig {
         const ArmVec q = bridge->state().angle.head<6>();
         const body::ArmModel arm(robot.robotModel(), body::Side::right);
         const auto& r = s.surface_test->lastReach();
-        std::printf("t %.2f stage %s hand %s target %s depth %.3f lag %.3f cam %s owner %s rej %d j %d %s cmd %s\n", process->now(),
+        std::printf("tilt %.0f t %.2f place %s stage %s hand %s target %s depth %.3f lag %.3f cam %s owner %s rej %d j %d %s cmd %s\n", std::acos(robot.objectPose("bottle").linear()(2, 2)) * 57.3, process->now(),
+                    std::string(slate::toString(s.surface_place->stage())).c_str(),
                     std::string(slate::toString(s.surface_test->stage())).c_str(),
                     fmt(arm.handPose(q).translation()).c_str(), fmt(r.target).c_str(), r.depth, s.surface_test->lastLag(),
                     fmt(robot.cameraPose(robot::Eye::right).translation()).c_str(), owner(robot::Resource::right_arm).c_str(),
@@ -150,4 +174,59 @@ TEST(SurfaceSim, SurfaceTestReportsAShelfOutOfReach) {
   EXPECT_FALSE(rig.s.surface_test->model().height.ok());
   rig.run(0.5);
   EXPECT_EQ(rig.owner(robot::Resource::right_arm), "RetractArm.right");
+}
+
+TEST(SurfaceSim, SurfacePlacePutsTheBottleUprightOnTheShelf) {
+  const sim::Scenario sc = test::shelfScenario();
+  SurfaceRig rig(sc);
+  // SurfaceTest first, with the empty hand (PuttingStuffAway's order, §10.4).
+  rig.test->set(true);
+  ASSERT_TRUE(rig.runUntil([&] { return finished(*rig.s.surface_test); }, 25.0));
+  ASSERT_EQ(rig.s.surface_test->successes(), 1u) << toString(rig.s.surface_test->model().outcome);
+  rig.test->set(false);
+  ASSERT_TRUE(rig.runUntil([&] { return rig.s.retract->status().value().phase == MotorPhase::arrived; }, 6.0));
+  // The bottle placed in the hand (fixObjectToPalm while PowerGrasp closes), as if just handed over.
+  const Iso3 palm = rig.robot.bodyPose("right_palm");
+  Iso3 T = Iso3::Identity();
+  T.linear() = palm.rotation() * Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX()).toRotationMatrix();
+  T.translation() = rig.robot.graspPoint(body::Side::right, 0.03);
+  rig.robot.setObjectPose("bottle", T);
+  rig.robot.fixObjectToPalm("bottle", body::Side::right, true);
+  rig.feed->hold = true;
+  rig.run(1.0);
+  rig.robot.fixObjectToPalm("bottle", body::Side::right, false);
+  rig.run(0.5);
+  rig.feed->hold = false;
+  ASSERT_TRUE(rig.s.grasp->output().value().grasped) << "the bottle was not held";
+  ASSERT_TRUE(rig.robot.objectInHand("bottle", body::Side::right));
+  // TipEstimate's output: the bottle's top in {H}.
+  rig.feed->tip_H = rig.robot.handPose(body::Side::right).inverse() * rig.robot.objectFeaturePoint("bottle");
+  rig.feed->tip_valid = true;
+  rig.place->set(true);
+  const SurfacePlace& place = *rig.s.surface_place;
+  ASSERT_TRUE(rig.runUntil([&] { return place.successes() + place.failures() > 0; }, 20.0))
+      << "stage " << slate::toString(place.stage());
+  ASSERT_EQ(place.successes(), 1u) << "failed in " << slate::toString(place.failedIn()) << ", planned " << place.planned()
+                                   << ", decision " << int(place.decision().status) << ", alignment " << place.alignmentError();
+  EXPECT_EQ(place.decision().placement, Placement::upright);
+  const PlacementDecision& d = place.decision();
+  EXPECT_NEAR(d.axis_length, (rig.feed->tip_H - place.params().palm_point_H).norm(), 1e-12);
+  EXPECT_NEAR(d.aperture, 0.06, 0.01);  // GraspAperture on the 60 mm bottle
+  EXPECT_NEAR(d.stability, d.aperture / d.axis_length, 1e-12);
+  rig.place->set(false);
+  rig.run(2.5);
+  // The bottle stands on the board, upright within 20°, out of the hand; the arm is back with RetractArm.
+  const Iso3 B = rig.robot.objectPose("bottle");
+  const double tilt = std::acos(std::clamp(B.linear().col(2).z(), -1.0, 1.0));
+  EXPECT_LT(tilt, 20.0 * M_PI / 180.0) << "tilt " << tilt * 180.0 / M_PI << " deg";
+  const Vec3 e = sc.shelf.position;
+  EXPECT_GT(B.translation().x(), e.x());
+  EXPECT_LT(B.translation().x(), e.x() + sc.shelf.depth);
+  EXPECT_LT(std::abs(B.translation().y() - e.y()), 0.5 * sc.shelf.width);
+  EXPECT_NEAR(B.translation().z(), e.z() + 0.5 * sc.objects[0].length, 0.03);  // resting on the top
+  EXPECT_FALSE(rig.robot.objectInHand("bottle", body::Side::right, 1));
+  EXPECT_EQ(rig.owner(robot::Resource::right_arm), "RetractArm.right");
+  EXPECT_GT((rig.robot.handPose(body::Side::right).translation() - B.translation()).norm(), 0.12);
+  EXPECT_EQ(rig.robot.instabilityCount(), 0u);
+  RecordProperty("bottle_tilt_deg", static_cast<int>(std::lround(tilt * 180.0 / M_PI)));
 }

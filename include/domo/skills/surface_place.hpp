@@ -49,6 +49,8 @@ const char* toString(Placement p) noexcept;
 struct PlacementDecision {
   Status status = Status::invalid_input;  // ok, or invalid_input (non-finite, g_a ≤ 0 or ‖a‖ ≈ 0)
   double stability = 0.0;                 // η = g_a / ‖a‖
+  double aperture = 0.0;                  // the g_a used, m
+  double axis_length = 0.0;               // the ‖a‖ used, m
   Placement placement = Placement::lying_down;
   bool ok() const noexcept { return status == Status::ok; }
 };
@@ -70,10 +72,12 @@ struct SurfacePlaceParams {
   double stiffness_priority = 2.0;   // on the stiffness arbitrators
   PlacementParams placement{};
   Vec3 palm_point_H = Vec3(0.015, 0.0, 0.05);  // p_t: the palm centre in {H}, m (the palm's contact face, docs/control.md)
-  double inset = 0.08;               // m: the object goes this far past the edge onto the board (ours)
+  double inset = 0.0;                // m: the wrist goes this far past the point where SurfaceTest touched the board (ours: the object sits in front of the palm, already past it)
   double clearance = 0.05;           // m: the object's base this high above the surface after SurfaceReach (ours)
   double reach_stiffness = 0.5;      // Kps of SurfaceReach (ours)
-  double wrist_stiffness = 0.0;      // Kps of the wrist once above the surface: "decrease the wrist stiffness" (§7.5; Fig. 7-10: Kps = 0 best)
+  double wrist_stiffness = 0.2;      // Kps of the wrist once above the surface: "decrease the wrist stiffness" (§7.5; ours: 0 lets the held bottle flop over in free air)
+  double lower_arm_stiffness = 0.2;  // Kps of the shoulder and elbow while lowering (ours, see docs/surface.md)
+  double lower_speed = 0.05;         // m/s of the descending target (ours)
   double max_speed = 0.6;            // rad/s of SurfaceReach's joint move (ours)
   double min_duration = 1.5;         // s
   double still_speed = 0.02;         // m/s: at rest (ours)
@@ -86,7 +90,7 @@ struct SurfacePlaceParams {
   double release_time = 1.2;         // s: the longest the fingers take to open (ours)
   double withdraw_distance = 0.07;   // m the palm moves away from the object after the release (ours)
   double withdraw_time = 1.0;        // s (ours)
-  double reach_timeout = 8.0;        // s (ours)
+  double reach_timeout = 15.0;       // s: SurfaceReach (both moves) not at rest → fail (ours)
   double lower_timeout = 5.0;        // s (ours)
   slate::ManualSkillParams skill{};
 
@@ -103,6 +107,10 @@ class SurfacePlace final : public slate::ManualSkill {
   double alignmentError() const noexcept { return alignment_error_; }
   const ArmVec& reachGoal() const noexcept { return goal_; }
   double contactTime() const noexcept { return contact_time_; }
+  /// The stage in which the last attempt failed (Wait if it succeeded).
+  slate::Stage failedIn() const noexcept { return failed_in_; }
+  /// False if no SurfaceReach posture was found for the last attempt.
+  bool planned() const noexcept { return planned_; }
   const SurfacePlaceParams& params() const noexcept { return params_; }
 
  protected:
@@ -147,6 +155,10 @@ class SurfacePlace final : public slate::ManualSkill {
   double last_hand_z_ = 0.0;
   double contact_time_ = -1.0;
   bool planned_ = false;
+  bool via_ = false;
+  ArmVec lower_start_q_ = ArmVec::Zero();
+  Vec3 lower_start_x_ = Vec3::Zero();
+  slate::Stage failed_in_ = slate::Stage::wait;
   bool finished_ = false;
   bool withdrawing_ = false;
 };

@@ -130,6 +130,8 @@ struct SurfaceModel {
   SurfaceOutcome outcome = SurfaceOutcome::none;
   ArmVec above_posture = ArmVec::Zero();     // "the joint posture of the arm prior to CompliantLower" (§7.4)
   ArmVec contact_posture = ArmVec::Zero();   // the posture at contact
+  ArmVec approach_posture = ArmVec::Zero();  // the posture close to the body the reach started from (ours)
+  bool approach_valid = false;
   Vec3 hand_above_W = Vec3::Zero();          // {H} origin at above_posture
   Vec3 hand_contact_W = Vec3::Zero();        // {H} origin at contact
   Vec3 edge_mid_W = Vec3::Zero();            // the shelf edge ShelfDetect saw
@@ -165,6 +167,7 @@ struct SurfaceTestParams {
   Vec3 approach_offset = Vec3(0.18, 0.0, -0.02);  // m from the shoulder centre ({W}): the hand comes in close first (ours)
   double approach_time = 1.5;       // s of that joint move (0: none; ours)
   double approach_stiffness = 0.6;  // Kps of that move (ours)
+  double withdraw_time = 0.8;       // s: after contact, back up to the posture above the surface (ours)
   double contact_error = 0.05;      // m: the hand lagging the reach target this much is contact (ours)
   double settle_time = 0.4;         // s after a stage starts before a contact counts (ours)
   double still_speed = 0.02;        // m/s: the arm is at rest below this hand speed (ours)
@@ -200,6 +203,8 @@ class SurfaceTest final : public slate::ManualSkill {
   slate::Wire<SurfaceModel>& output() noexcept { return *output_wire_; }
   const SurfaceModel& model() const noexcept { return model_; }
   const SurfaceTestParams& params() const noexcept { return params_; }
+  /// The posture close to the body that the reach starts from and the withdrawal ends at.
+  const ArmVec& approachPosture() const noexcept { return approach_q_; }
   /// The reach's last controller result (for logs).
   const control::CameraReach::Result& lastReach() const noexcept { return last_reach_; }
   double lastDescent() const noexcept { return last_descent_; }
@@ -255,6 +260,9 @@ class SurfaceTest final : public slate::ManualSkill {
   ArmVec start_q_ = ArmVec::Zero();
   JointTrajectory approach_;
   bool approaching_ = false;
+  bool approach_valid_ = false;
+  ArmVec approach_q_ = ArmVec::Zero();
+  int withdraw_step_ = 0;
   Vec3 target_S_ = Vec3::Zero();
   control::CameraReach::Result last_reach_;
   robot::ArmCommand hold_cmd_{};

@@ -10,6 +10,7 @@
 #include "domo/robot/robot_bridge.hpp"
 #include "domo/skills/surface_skills.hpp"
 #include "domo/slate/process.hpp"
+#include "allocation_counter.hpp"
 #include "surface_test_util.hpp"
 
 using namespace domo;
@@ -64,7 +65,7 @@ struct SurfaceRig {
   ShelfPerceptionRunner runner;
 
   explicit SurfaceRig(const sim::Scenario& scenario, bool holding = false)
-      : robot(scenario, test::shelfSimParams()), runner(robot, detector, percepts) {
+      : robot(scenario, skills::test::shelfSimParams()), runner(robot, detector, percepts) {
     if (holding) placeBottleInHand();
     clock = SteppedClock(robot.timeNs());
     clock.attach(robot);
@@ -137,7 +138,7 @@ bool finished(const SurfaceTest& t) { return t.successes() + t.failures() > 0; }
 }  // namespace
 
 TEST(SurfaceSim, SurfaceTestTouchesTheShelfAndMeasuresItsHeight) {
-  const sim::Scenario sc = test::shelfScenario();
+  const sim::Scenario sc = skills::test::shelfScenario();
   SurfaceRig rig(sc);
   rig.test->set(true);
   ASSERT_TRUE(rig.runUntil([&] { return finished(*rig.s.surface_test); }, 25.0))
@@ -164,7 +165,7 @@ TEST(SurfaceSim, SurfaceTestTouchesTheShelfAndMeasuresItsHeight) {
 
 TEST(SurfaceSim, SurfaceTestReportsAShelfOutOfReach) {
   // The shelf far away (the thesis's trials C and E): the hand descends without finding it.
-  const sim::Scenario sc = test::shelfScenario(Vec3(0.95, -0.25, 0.25));
+  const sim::Scenario sc = skills::test::shelfScenario(Vec3(0.95, -0.25, 0.25));
   SurfaceRig rig(sc);
   rig.test->set(true);
   ASSERT_TRUE(rig.runUntil([&] { return finished(*rig.s.surface_test); }, 25.0))
@@ -177,7 +178,7 @@ TEST(SurfaceSim, SurfaceTestReportsAShelfOutOfReach) {
 }
 
 TEST(SurfaceSim, SurfacePlacePutsTheBottleUprightOnTheShelf) {
-  const sim::Scenario sc = test::shelfScenario();
+  const sim::Scenario sc = skills::test::shelfScenario();
   SurfaceRig rig(sc);
   // SurfaceTest first, with the empty hand (PuttingStuffAway's order, §10.4).
   rig.test->set(true);
@@ -229,4 +230,36 @@ TEST(SurfaceSim, SurfacePlacePutsTheBottleUprightOnTheShelf) {
   EXPECT_GT((rig.robot.handPose(body::Side::right).translation() - B.translation()).norm(), 0.12);
   EXPECT_EQ(rig.robot.instabilityCount(), 0u);
   RecordProperty("bottle_tilt_deg", static_cast<int>(std::lround(tilt * 180.0 / M_PI)));
+}
+
+TEST(SurfaceSim, TheSurfaceSkillTicksDoNotAllocate) {
+  // Physics only (no rendering); ShelfDetect is fed the true edge as the perception runner would.
+  const sim::Scenario sc = skills::test::shelfScenario();
+  sim::SimParams params = skills::test::shelfSimParams();
+  params.render_eyes = false;
+  sim::SimRobot robot(sc, params);
+  SteppedClock clock;
+  clock.attach(robot);
+  slate::Process process(clock);
+  robot::RobotBridge bridge(process, robot);
+  LatestValue<ShelfPercept> percepts;
+  SurfaceSkills s = SurfaceSkills::declare(process, bridge, robot.robotModel(), percepts);
+  auto& request = process.add<TaskRequest>("TestRequest", *s.task, *s.surface_test);
+  process.start();
+  ShelfPercept truth;
+  truth.status = Status::ok;
+  truth.fiducial_W = robot.fiducialPositions();
+  truth.edge_mid_W = 0.5 * (truth.fiducial_W[0] + truth.fiducial_W[1]);
+  truth.edge_dir_W = (truth.fiducial_W[1] - truth.fiducial_W[0]).normalized();
+  request.set(true);
+  std::size_t allocations = 0;
+  for (int i = 0; i < 2500 && s.surface_test->successes() + s.surface_test->failures() == 0; ++i) {
+    if (i % 3 == 0) percepts.write(truth);  // 33 Hz
+    domo::test::AllocationCounter count;
+    process.runCycles(1);
+    if (i > 10) allocations += count.allocations();  // after the first cycles of every module
+  }
+  EXPECT_EQ(s.surface_test->successes(), 1u) << toString(s.surface_test->model().outcome);
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(process.faults(), 0u);
 }

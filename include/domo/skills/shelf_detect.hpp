@@ -50,9 +50,9 @@ struct ShelfPercept {
   Status status = Status::no_estimate;      // ok: two stickers and a world estimate; no_estimate: fewer than two
                                             // blobs; indeterminate: two blobs but no valid depth
   int blobs = 0;                            // green blobs found (≥ the minimum area)
-  std::array<Vec2, 2> pixel{};              // sticker centres, pixels (sorted by column)
+  std::array<Vec2, 2> pixel{Vec2::Zero(), Vec2::Zero()};            // sticker centres, pixels (sorted by column)
   std::array<double, 2> area_px{};          // their areas, pixels
-  std::array<Vec3, 2> fiducial_W{};         // the sticker centres in {W}, m
+  std::array<Vec3, 2> fiducial_W{Vec3::Zero(), Vec3::Zero()};         // the sticker centres in {W}, m
   Vec3 edge_mid_W = Vec3::Zero();           // the edge midpoint in {W}
   Vec3 edge_dir_W = Vec3::UnitY();          // unit direction from sticker 0 to sticker 1
   Iso3 T_W_C = Iso3::Identity();            // the camera pose at capture
@@ -109,8 +109,8 @@ class ShelfPerceptionRunner {
 struct ShelfState {
   Stamped<Vec3> edge_mid;                   // ok while the shelf is seen (within the timeout)
   Vec3 edge_dir_W = Vec3::UnitY();          // along the edge
-  std::array<Vec3, 2> fiducial_W{};
-  std::array<Vec2, 2> pixel{};              // in the last image
+  std::array<Vec3, 2> fiducial_W{Vec3::Zero(), Vec3::Zero()};
+  std::array<Vec2, 2> pixel{Vec2::Zero(), Vec2::Zero()};            // in the last image
   double last_seen = -1.0;                  // process time of the last sighting, s (−1: never)
   std::int64_t frames = 0;                  // percepts taken so far
   bool present() const noexcept { return edge_mid.ok(); }

@@ -152,7 +152,7 @@ const MotionEstimate& AffineMotionModel::estimate(const cv::Mat& prev, const cv:
   // Steps 4-5: weighted least squares with iterated outlier removal.
   bool fitted = fitBackground();
   // Refinement (a departure from the thesis, docs/vision.md): every edge matched again around the
-  // first fit's prediction, the better match kept, and the fit repeated.
+  // first fit's prediction, the better match kept for the fit, and the fit repeated from it.
   if (fitted && params_.refine && refine(g1, g2)) {
     const int fits = result_.iterations;
     fitted = fitBackground(true);

@@ -235,7 +235,9 @@ StageResult SurfacePlace::control() {
   arm_cmd_.write(withinLimits(cmd, arm_));
   const double vz = (r.hand.z() - last_hand_z_) / (params_.skill.period_ms * 1e-3);
   last_hand_z_ = r.hand.z();
-  if (inStage() > params_.min_descent_time && std::abs(vz) < params_.stall_speed) {
+  // Stalled on the surface: slow, and the descending target already below the hand (held up by the surface).
+  const bool held_up = x.z() < r.hand.z() - params_.contact_lag;
+  if (inStage() > params_.min_descent_time && std::abs(vz) < params_.stall_speed && held_up) {
     if (stall_since_ < 0.0) stall_since_ = now();
   } else {
     stall_since_ = -1.0;

@@ -84,7 +84,8 @@ struct SurfacePlaceParams {
   double still_time = 0.3;           // s (ours)
   control::CompliantLowerParams lower{};  // f_z (the thesis measured about 4 N at the hand, §7.5.1), max_descent
   double stall_speed = 0.01;         // m/s: the object stopped on the surface (ours)
-  double stall_time = 0.25;          // s (ours)
+  double stall_time = 0.15;          // s (ours)
+  double contact_lag = 0.015;        // m: the descending target this far below the stalled hand means support (ours)
   double min_descent_time = 0.3;     // s (ours)
   double settle_time = 0.4;          // s before ContactDetect counts (ours)
   double release_time = 1.2;         // s: the longest the fingers take to open (ours)

@@ -1,0 +1,232 @@
+// domo_surface_place: SurfaceTest then SurfacePlace (thesis §7.4-7.5, Fig. 7-6, Fig. 7-9) on the
+// simulated Domo. ShelfDetect finds the shelf's two green fiducials in the right eye, ShelfSeek
+// fixates the point above the edge, SurfaceTest reaches along the camera ray and lowers the hand onto
+// the shelf (recording its height); then a bottle is put into the right hand (as if handed over) and
+// SurfacePlace stands it on the shelf. Writes report.md and PNGs into --out; exits 0 on success.
+//
+//   domo_surface_place --out DIR [--scenario FILE] [--size 160x120|320x240]   (default 160x120)
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "domo/core/data_path.hpp"
+#include "domo/robot/robot_bridge.hpp"
+#include "domo/sim/sim_robot.hpp"
+#include "domo/skills/surface_skills.hpp"
+#include "domo/slate/process.hpp"
+
+using namespace domo;
+using namespace domo::skills;
+
+namespace {
+
+/// Feeds SurfacePlace the object's tip (TipEstimate's role in the full system) and raises PowerGrasp while `hold`.
+class TipAndHold final : public slate::Module {
+ public:
+  TipAndHold(slate::Process& p, robot::RobotBridge& bridge, SurfacePlace& place, const PowerGrasp& grasp)
+      : Module(p, "TipAndHold"), bridge_(bridge), grasp_(grasp.id()) {
+    tip_ = writes(place.tipWire());
+    addThread("feed", 10, [this] {
+      if (tip_valid) tip_.write(ObjectTip{Stamped<Vec3>{now(), Status::ok, tip_H}});
+      if (hold) bridge_.arbitrator(robot::Resource::right_hand).adjust(grasp_, 5.0);
+    });
+  }
+  bool tip_valid = false;
+  bool hold = false;
+  Vec3 tip_H = Vec3::Zero();
+
+ private:
+  robot::RobotBridge& bridge_;
+  slate::ModuleId grasp_;
+  slate::Writer<ObjectTip> tip_;
+};
+
+int usage() {
+  std::cerr << "usage: domo_surface_place --out DIR [--scenario FILE] [--size 320x240|160x120]\n";
+  return 2;
+}
+
+std::string fmt3(const Vec3& v) {
+  char b[96];
+  std::snprintf(b, sizeof b, "(%.3f, %.3f, %.3f)", v.x(), v.y(), v.z());
+  return b;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string out, scenario_file = dataPath("skills/scenarios/surface_place.json");
+  int width = 160, height = 120;  // the tests' size; see docs/surface.md for 320×240
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--out" && i + 1 < argc) {
+      out = argv[++i];
+    } else if (a == "--scenario" && i + 1 < argc) {
+      scenario_file = argv[++i];
+    } else if (a == "--size" && i + 1 < argc) {
+      const std::string s = argv[++i];
+      if (s == "320x240") {
+        width = 320, height = 240;
+      } else if (s == "160x120") {
+        width = 160, height = 120;
+      } else {
+        return usage();
+      }
+    } else {
+      return usage();
+    }
+  }
+  if (out.empty()) return usage();
+  try {
+    std::filesystem::create_directories(out);
+    const sim::Scenario scenario = sim::loadScenario(scenario_file);
+    if (!scenario.shelf.enabled || !scenario.findObject("bottle")) {
+      std::cerr << scenario_file << ": the scenario needs a shelf and an object named \"bottle\"\n";
+      return 2;
+    }
+    sim::SimParams sp;
+    sp.image_width = width;
+    sp.image_height = height;
+    sp.camera_rate_hz = 15.0;
+    sim::SimRobot robot(scenario, sp);
+    SteppedClock clock;
+    clock.attach(robot);
+    slate::Process process(clock);
+    robot::RobotBridge bridge(process, robot);
+    LatestValue<ShelfPercept> percepts;
+    SurfaceSkills s = SurfaceSkills::declare(process, bridge, robot.robotModel(), percepts);
+    auto& test = process.add<TaskRequest>("TestRequest", *s.task, *s.surface_test);
+    auto& place = process.add<TaskRequest>("PlaceRequest", *s.task, *s.surface_place);
+    auto& feed = process.add<TipAndHold>(bridge, *s.surface_place, *s.power_grasp);
+    ShelfDetector detector;
+    ShelfPerceptionRunner runner(robot, detector, percepts);
+    process.start();
+
+    std::vector<std::string> events;
+    auto event = [&](const std::string& e) {
+      char b[64];
+      const double bt = std::acos(std::clamp(robot.objectPose("bottle").linear()(2, 2), -1.0, 1.0)) * 180.0 / M_PI;
+      std::snprintf(b, sizeof b, "%6.2f s  [bottle tilt %3.0f°]  ", process.now(), bt);
+      events.push_back(b + e);
+    };
+    bool shelf_png = false;
+    auto runUntil = [&](auto pred, double seconds) {
+      for (int i = 0; i < static_cast<int>(seconds * 100); ++i) {
+        process.runCycles(1);
+        if (runner.poll() && !shelf_png && runner.last().ok()) {
+          // The right eye with ShelfDetect's stickers.
+          cv::Mat img = runner.frame().image.clone();
+          for (const Vec2& p : runner.last().pixel) cv::circle(img, cv::Point2d(p.x(), p.y()), 6, cv::Scalar(0, 0, 255), 1);
+          cv::line(img, cv::Point2d(runner.last().pixel[0].x(), runner.last().pixel[0].y()),
+                   cv::Point2d(runner.last().pixel[1].x(), runner.last().pixel[1].y()), cv::Scalar(0, 0, 255), 1);
+          cv::imwrite(out + "/right_eye_shelf.png", img);
+          shelf_png = true;
+          event("ShelfDetect: both fiducials in the right eye");
+        }
+        if (pred()) return true;
+      }
+      return false;
+    };
+    auto finishedTest = [&] { return s.surface_test->successes() + s.surface_test->failures() > 0; };
+
+    // 1. SurfaceTest (§7.4).
+    test.set(true);
+    event("SurfaceTest requested");
+    runUntil([&] { return s.surface_test->stage() == slate::Stage::precondition; }, 15.0);
+    event("SurfaceTest: shelf centred, CameraReach along the ray");
+    runUntil([&] { return s.surface_test->stage() == slate::Stage::control; }, 20.0);
+    event("SurfaceTest: CompliantLower");
+    runUntil([&] { return s.surface_test->stage() != slate::Stage::control; }, 10.0);
+    cv::imwrite(out + "/external_surface_test.png", robot.renderExternal());
+    runUntil(finishedTest, 10.0);
+    const SurfaceModel surface = s.surface_test->model();
+    event(std::string("SurfaceTest finished: ") + toString(surface.outcome));
+    test.set(false);
+    const auto f = robot.fiducialPositions();
+    const double truth_height = 0.5 * (f[0].z() + f[1].z()) - 0.0006;  // the stickers lie 0.6 mm above the board
+    bool ok = surface.outcome == SurfaceOutcome::found;
+
+    // 2. The bottle into the right hand, as if just handed over (AssistedGrasp's job in PuttingStuffAway).
+    PlacementDecision decision;
+    double tilt = M_PI, hand_distance = 0.0;
+    Vec3 bottle = Vec3::Zero();
+    bool placed = false;
+    if (ok) {
+      runUntil([&] { return s.retract->status().value().phase == MotorPhase::arrived; }, 6.0);
+      const Iso3 palm = robot.bodyPose("right_palm");
+      Iso3 T = Iso3::Identity();
+      T.linear() = palm.rotation() * Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX()).toRotationMatrix();
+      T.translation() = robot.graspPoint(body::Side::right, 0.5 * scenario.findObject("bottle")->diameter);
+      robot.setObjectPose("bottle", T);
+      robot.fixObjectToPalm("bottle", body::Side::right, true);
+      feed.hold = true;
+      runUntil([] { return false; }, 1.0);
+      robot.fixObjectToPalm("bottle", body::Side::right, false);
+      runUntil([] { return false; }, 0.5);
+      feed.hold = false;
+      event(s.grasp->output().value().grasped ? "the bottle is held (GraspDetect)" : "the bottle was not held");
+      feed.tip_H = robot.handPose(body::Side::right).inverse() * robot.objectFeaturePoint("bottle");
+      feed.tip_valid = true;
+      // 3. SurfacePlace (§7.5).
+      place.set(true);
+      event("SurfacePlace requested");
+      runUntil([&] { return s.surface_place->stage() == slate::Stage::control; }, 20.0);
+      event("SurfacePlace: above the shelf, lowering");
+      runUntil([&] { return s.surface_place->stage() == slate::Stage::success; }, 8.0);
+      event("SurfacePlace: contact, releasing");
+      cv::imwrite(out + "/external_contact.png", robot.renderExternal());
+      runUntil([&] { return s.surface_place->successes() + s.surface_place->failures() > 0; }, 8.0);
+      placed = s.surface_place->successes() > 0;
+      event(placed ? "SurfacePlace succeeded; RetractArm" : "SurfacePlace failed");
+      place.set(false);
+      decision = s.surface_place->decision();
+      runUntil([] { return false; }, 2.5);
+      const Iso3 B = robot.objectPose("bottle");
+      bottle = B.translation();
+      tilt = std::acos(std::clamp(B.linear().col(2).z(), -1.0, 1.0));
+      hand_distance = (robot.handPose(body::Side::right).translation() - bottle).norm();
+      cv::imwrite(out + "/external_placed.png", robot.renderExternal());
+      cv::imwrite(out + "/right_eye_placed.png", robot.renderEye(robot::Eye::right).image);
+    }
+    const Vec3 e = scenario.shelf.position;
+    const bool on_board = bottle.x() > e.x() && bottle.x() < e.x() + scenario.shelf.depth &&
+                          std::abs(bottle.y() - e.y()) < 0.5 * scenario.shelf.width;
+    const bool success = ok && placed && tilt < 20.0 * M_PI / 180.0 && on_board && !robot.objectInHand("bottle", body::Side::right, 1);
+
+    std::ofstream md(out + "/report.md");
+    md << "# SurfaceTest and SurfacePlace on the simulated Domo\n\n"
+       << "Scenario `" << scenario_file << "`, eyes " << width << "×" << height << ", " << process.now() << " s simulated.\n\n"
+       << "| | |\n|---|---|\n"
+       << "| result | " << (success ? "**success**" : "**failure**") << " |\n"
+       << "| SurfaceTest outcome | " << toString(surface.outcome) << " |\n"
+       << "| shelf top (truth) | " << truth_height << " m |\n";
+    if (surface.height.ok()) md << "| shelf top (measured) | " << surface.height.value << " m (error " << 1000.0 * (surface.height.value - truth_height) << " mm) |\n";
+    md << "| edge seen by ShelfDetect | " << fmt3(surface.edge_mid_W) << " m (truth " << fmt3(0.5 * (f[0] + f[1])) << ") |\n"
+       << "| premature contact during CameraReach | " << (surface.premature_contact ? "yes (retracted)" : "no") << " |\n"
+       << "| reach depth along the ray | " << surface.reach_depth << " m |\n"
+       << "| hand above / at contact | " << fmt3(surface.hand_above_W) << " / " << fmt3(surface.hand_contact_W) << " |\n";
+    if (decision.ok()) {
+      md << "| g_a, ‖a‖, η = g_a/‖a‖ | " << 1000.0 * decision.aperture << " mm, " << 1000.0 * decision.axis_length << " mm, "
+         << decision.stability << " → " << toString(decision.placement) << " |\n";
+    }
+    md << "| bottle after placing | " << fmt3(bottle) << ", tilt " << tilt * 180.0 / M_PI << "°, " << (on_board ? "on the board" : "not on the board") << " |\n"
+       << "| hand to bottle at the end | " << hand_distance << " m |\n\n## Events\n\n```\n";
+    for (const auto& ev : events) md << ev << "\n";
+    md << "```\n\nPictures: `right_eye_shelf.png` (ShelfDetect's stickers), `external_surface_test.png` (the hand on the shelf), "
+       << "`external_contact.png` (the bottle touching down), `external_placed.png`, `right_eye_placed.png`.\n";
+    std::cout << (success ? "success" : "failure") << ": report in " << out << "/report.md\n";
+    return success ? 0 : 1;
+  } catch (const std::exception& ex) {
+    std::cerr << "domo_surface_place: " << ex.what() << "\n";
+    return 2;
+  }
+}

@@ -13,3 +13,11 @@ foreach(src IN LISTS example_sources)
   set_target_properties(domo_${stem} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/examples)
   install(TARGETS domo_${stem} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
+
+# The README's main job, run as a test: AssistedGrasp on the simulated Domo must end with the bottle
+# in the hand (the program exits non-zero otherwise). Smaller eyes and no video to keep it short.
+if(DOMO_BUILD_TESTS AND TARGET domo_assisted_grasp)
+  add_test(NAME examples.assisted_grasp
+    COMMAND domo_assisted_grasp --out ${CMAKE_BINARY_DIR}/test-out/assisted_grasp --size 160x120 --no-video)
+  set_tests_properties(examples.assisted_grasp PROPERTIES LABELS skills TIMEOUT 300)
+endif()

@@ -64,14 +64,13 @@ struct SurfaceRig {
   ShelfDetector detector;
   ShelfPerceptionRunner runner;
 
-  explicit SurfaceRig(const sim::Scenario& scenario, bool holding = false)
+  explicit SurfaceRig(const sim::Scenario& scenario, bool holding = false, SurfaceSkillsParams params = {})
       : robot(scenario, skills::test::shelfSimParams()), runner(robot, detector, percepts) {
     if (holding) placeBottleInHand();
     clock = SteppedClock(robot.timeNs());
     clock.attach(robot);
     process = std::make_unique<slate::Process>(clock);
     bridge = std::make_unique<robot::RobotBridge>(*process, robot);
-    SurfaceSkillsParams params;
     if (const char* k = std::getenv("SURFACE_KPS")) params.surface_test.reach.stiffness = std::atof(k);
     s = SurfaceSkills::declare(*process, *bridge, robot.robotModel(), percepts, params);
     test = &process->add<TaskRequest>("TestRequest", *s.task, *s.surface_test);
@@ -262,4 +261,24 @@ TEST(SurfaceSim, TheSurfaceSkillTicksDoNotAllocate) {
   EXPECT_EQ(s.surface_test->successes(), 1u) << toString(s.surface_test->model().outcome);
   EXPECT_EQ(allocations, 0u);
   EXPECT_EQ(process.faults(), 0u);
+}
+
+TEST(SurfaceSim, SurfaceTestRetractsAfterPrematureContact) {
+  // Fig. 7-7 B: the fixation target on the edge itself, so the hand meets the edge on the way out; the
+  // reach retracts a fixed distance (5 cm) and lowers from there. Measured here: the retraction puts the
+  // hand in front of the edge, so the descent finds nothing and the skill reports out_of_reach (the
+  // thesis: "a richer search strategy could be implemented based on the contact forces"; docs/surface.md).
+  const sim::Scenario sc = skills::test::shelfScenario();
+  SurfaceSkillsParams params;
+  params.shelf_seek.fixate_height = 0.0;
+  SurfaceRig rig(sc, false, params);
+  rig.test->set(true);
+  ASSERT_TRUE(rig.runUntil([&] { return finished(*rig.s.surface_test); }, 25.0));
+  const SurfaceModel& m = rig.s.surface_test->model();
+  EXPECT_TRUE(m.premature_contact);
+  EXPECT_LT(m.reach_depth, params.surface_test.reach.z_end);
+  EXPECT_EQ(m.outcome, SurfaceOutcome::out_of_reach);
+  EXPECT_LT(m.hand_above_W.x(), sc.shelf.position.x());  // retracted to in front of the edge
+  rig.run(0.5);
+  EXPECT_EQ(rig.owner(robot::Resource::right_arm), "RetractArm.right");
 }

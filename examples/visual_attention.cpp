@@ -213,6 +213,10 @@ void circles(const std::filesystem::path& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 2 || (argc == 2 && argv[1][0] == '-')) {
+    std::fprintf(stderr, "usage: domo_visual_attention [output directory, default docs/images]\n");
+    return 2;
+  }
   try {
     const std::filesystem::path dir = argc > 1 ? argv[1] : "docs/images";
     std::filesystem::create_directories(dir);

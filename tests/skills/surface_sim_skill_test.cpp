@@ -71,7 +71,6 @@ struct SurfaceRig {
     clock.attach(robot);
     process = std::make_unique<slate::Process>(clock);
     bridge = std::make_unique<robot::RobotBridge>(*process, robot);
-    if (const char* k = std::getenv("SURFACE_KPS")) params.surface_test.reach.stiffness = std::atof(k);
     s = SurfaceSkills::declare(*process, *bridge, robot.robotModel(), percepts, params);
     test = &process->add<TaskRequest>("TestRequest", *s.task, *s.surface_test);
     place = &process->add<TaskRequest>("PlaceRequest", *s.task, *s.surface_place);
@@ -106,7 +105,7 @@ struct SurfaceRig {
     for (int i = 0; i < static_cast<int>(std::lround(max_seconds * 100)); ++i) {
       process->runCycles(1);
       runner.poll();
-      if (std::getenv("SURFACE_DEBUG") && i % 20 == 0) {
+      if (std::getenv("SURFACE_DEBUG") && i % 20 == 0) {  // SURFACE_DEBUG=1: a trace every 0.2 s
         const ArmVec q = bridge->state().angle.head<6>();
         const body::ArmModel arm(robot.robotModel(), body::Side::right);
         const auto& r = s.surface_test->lastReach();

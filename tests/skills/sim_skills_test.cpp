@@ -14,6 +14,7 @@
 #include "domo/skills/cooperative_skills.hpp"
 #include "domo/skills/perception_runner.hpp"
 #include "domo/slate/process.hpp"
+#include "hold_bottle_util.hpp"
 
 using namespace domo;
 using namespace domo::skills;
@@ -78,28 +79,7 @@ struct SimRig {
     process->start();
   }
 
-  /// The robot starts with the bottle in a power grasp of its right hand, arm at the retract posture.
-  void placeBottleInHand() {
-    actuation::JointArray<double> q{};
-    const ArmVec rest = RetractArmParams{}.posture;
-    for (int i = 0; i < 6; ++i) q[std::size_t(i)] = rest[i];
-    robot.setPosture(q);
-    const Iso3 palm = robot.bodyPose("right_palm");
-    Iso3 T = Iso3::Identity();
-    T.linear() = palm.rotation() * Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX()).toRotationMatrix();
-    T.translation() = robot.graspPoint(body::Side::right, 0.03);
-    robot.setObjectPose("bottle", T);
-    robot.fixObjectToPalm("bottle", body::Side::right, true);
-    actuation::JointArray<actuation::JointCommand> c{};
-    for (std::size_t j = 0; j < body::kJointCount; ++j) c[j] = {q[j], 0.8, 0.0, actuation::JointMode::angle};
-    const robot::HandCommand g = powerGraspCommand();
-    for (std::size_t k = 0; k < 4; ++k) c[body::handBegin(body::Side::right) + k] = g.joints[k];
-    for (int i = 0; i < 80; ++i) {
-      robot.setCommands(c);
-      robot.run(0.01);
-    }
-    robot.fixObjectToPalm("bottle", body::Side::right, false);
-  }
+  void placeBottleInHand() { domo::skills::test::placeBottleInRightHand(robot); }
 
   void run(double seconds) { runWithPerception(*process, runner, seconds); }
   /// Runs until pred() holds (checked every cycle) or max_seconds pass; true if it held.

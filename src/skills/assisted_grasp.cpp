@@ -172,11 +172,7 @@ bool AssistedGrasp::ready() {
   return personLocated() && !holding();
 }
 
-StageResult AssistedGrasp::detect() {
-  // "Using ContactDetect, signal when the object is placed in the hand."
-  holdOffer();
-  lowerStiffness();
-  requestTare();
+StageResult HandOverSkill::awaitHandOver() noexcept {
   if (contactSinceOffer()) {
     last_trigger_ = HandOverTrigger::contact;
     return StageResult::done();
@@ -187,6 +183,14 @@ StageResult AssistedGrasp::detect() {
   }
   if (inStage() > params_.detect_timeout) return recue();
   return StageResult::running();
+}
+
+StageResult AssistedGrasp::detect() {
+  // "Using ContactDetect, signal when the object is placed in the hand."
+  holdOffer();
+  lowerStiffness();
+  requestTare();
+  return awaitHandOver();
 }
 
 StageResult AssistedGrasp::control() {
@@ -233,16 +237,7 @@ StageResult AssistedGive::detect() {
   lowerStiffness();
   m_.bridge->arbitrator(robot::hand(m_.side)).adjust(m_.power_grasp->id(), params_.grasp_boost);
   requestTare();
-  if (contactSinceOffer()) {
-    last_trigger_ = HandOverTrigger::contact;
-    return StageResult::done();
-  }
-  if (params_.offer_timeout >= 0.0 && inStage() >= params_.offer_timeout) {
-    last_trigger_ = HandOverTrigger::offer_timeout;
-    return StageResult::done();
-  }
-  if (inStage() > params_.detect_timeout) return recue();
-  return StageResult::running();
+  return awaitHandOver();
 }
 
 StageResult AssistedGive::control() {

@@ -122,6 +122,9 @@ class HandOverSkill : public slate::ManualSkill {
   void requestTare() noexcept;
   /// A contact felt since the offer (after the settle time, with the tare served).
   bool contactSinceOffer() const noexcept;
+  /// The Detect stage's ending, shared by both skills: contact since the offer, else the offer timeout,
+  /// else a re-cue after detect_timeout (records last_trigger_).
+  slate::StageResult awaitHandOver() noexcept;
   double inStage() const noexcept { return now() - stage_start_; }
 
   HandOverModules m_;

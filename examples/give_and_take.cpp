@@ -266,15 +266,25 @@ int main(int argc, char** argv) {
   int subjects = 10;
   double pause = 1.0;
   std::string report = DOMO_SOURCE_DATA_DIR "/../docs/experiments";
+  const char* usage = "usage: domo_give_and_take [--subjects N (1-40)] [--pause S (0-30)] [--report DIR]\n";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--subjects" && i + 1 < argc) subjects = std::stoi(argv[++i]);
-    else if (a == "--pause" && i + 1 < argc) pause = std::stod(argv[++i]);
-    else if (a == "--report" && i + 1 < argc) report = argv[++i];
-    else {
-      std::cerr << "usage: domo_give_and_take [--subjects N] [--pause S] [--report DIR]\n";
+    try {
+      if (a == "--subjects" && i + 1 < argc) subjects = std::stoi(argv[++i]);
+      else if (a == "--pause" && i + 1 < argc) pause = std::stod(argv[++i]);
+      else if (a == "--report" && i + 1 < argc) report = argv[++i];
+      else {
+        std::cerr << usage;
+        return 2;
+      }
+    } catch (const std::exception&) {
+      std::cerr << "domo_give_and_take: " << a << ": not a number: " << argv[i] << "\n" << usage;
       return 2;
     }
+  }
+  if (subjects < 1 || subjects > 40 || !(pause >= 0.0 && pause <= 30.0)) {
+    std::cerr << "domo_give_and_take: --subjects or --pause out of range\n" << usage;
+    return 2;
   }
   const auto wall0 = std::chrono::steady_clock::now();
   std::vector<std::vector<Trial>> all;

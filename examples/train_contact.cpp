@@ -330,20 +330,27 @@ double overlap(const learning::ErrorHistogram& a, const learning::ErrorHistogram
 
 int main(int argc, char** argv) {
   Options opt;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--seed") opt.seed = std::stoull(next());
-    else if (a == "--minutes") opt.minutes = std::stod(next());
-    else if (a == "--out") opt.out = next();
-    else if (a == "--report") opt.report = next();
-    else {
-      std::cerr << "usage: domo_train_contact [--seed N] [--minutes M] [--out DIR] [--report DIR]\n";
-      return 2;
+  std::string arg;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      arg = a;
+      auto next = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--seed") opt.seed = std::stoull(next());
+      else if (a == "--minutes") opt.minutes = std::stod(next());
+      else if (a == "--out") opt.out = next();
+      else if (a == "--report") opt.report = next();
+      else {
+        std::cerr << "usage: domo_train_contact [--seed N] [--minutes M] [--out DIR] [--report DIR]\n";
+        return 2;
+      }
     }
+  } catch (const std::exception& e) {
+    std::cerr << "domo_train_contact: bad value for " << arg << " (" << e.what() << ")\n";
+    return 2;
   }
   fs::create_directories(opt.out);
   fs::create_directories(opt.report);

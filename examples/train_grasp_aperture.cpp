@@ -182,20 +182,27 @@ HeldOut summarise(const learning::GraspAperture& ga, double d, const std::vector
 
 int main(int argc, char** argv) {
   Options opt;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--seed") opt.seed = std::stoull(next());
-    else if (a == "--trials") opt.trials = std::stoi(next());
-    else if (a == "--model") opt.model = next();
-    else if (a == "--report") opt.report = next();
-    else {
-      std::cerr << "usage: domo_train_grasp_aperture [--seed N] [--trials N] [--model FILE] [--report DIR]\n";
-      return 2;
+  std::string arg;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      arg = a;
+      auto next = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--seed") opt.seed = std::stoull(next());
+      else if (a == "--trials") opt.trials = std::stoi(next());
+      else if (a == "--model") opt.model = next();
+      else if (a == "--report") opt.report = next();
+      else {
+        std::cerr << "usage: domo_train_grasp_aperture [--seed N] [--trials N] [--model FILE] [--report DIR]\n";
+        return 2;
+      }
     }
+  } catch (const std::exception& e) {
+    std::cerr << "domo_train_grasp_aperture: bad value for " << arg << " (" << e.what() << ")\n";
+    return 2;
   }
   Rng rng(opt.seed);
   const std::vector<double> train_d = {0.025, 0.0375, 0.05, 0.0625, 0.075};  // five cylinders, 25-75 mm (§7.3)

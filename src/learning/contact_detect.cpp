@@ -5,11 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "domo/core/data_path.hpp"
+#include "model_file.hpp"
 
 namespace domo::learning {
 
@@ -147,23 +147,7 @@ void ContactForceModel::save(const std::string& path) const {
 }
 
 ContactForceModel ContactForceModel::load(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ModelError(path, "<file>", "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  json j;
-  try {
-    j = json::parse(ss.str());
-  } catch (const json::parse_error& e) {
-    throw ModelError(path, "<json>", std::string("malformed JSON: ") + e.what());
-  }
-  if (!j.is_object()) throw ModelError(path, "<json>", "must be a JSON object");
-  if (!j.contains("format") || !j["format"].is_string() || j["format"].get<std::string>() != "domo-contact-histograms") {
-    throw ModelError(path, "format", "must be \"domo-contact-histograms\"");
-  }
-  if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<int>() != 1) {
-    throw ModelError(path, "version", "must be 1");
-  }
+  const json j = detail::readModelFile(path, "domo-contact-histograms");
   ContactForceModel m;
   for (const char* key : {"free", "contact", "signals", "threshold"}) {
     if (!j.contains(key)) throw ModelError(path, key, "is missing");

@@ -6,11 +6,12 @@
 #include <cmath>
 #include <fstream>
 #include <numeric>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/ml.hpp>
+
+#include "model_file.hpp"
 
 namespace domo::learning {
 
@@ -242,21 +243,7 @@ std::vector<std::string> stringArray(const json& j, const std::string& key, cons
 }  // namespace
 
 SupportVectorRegressor SupportVectorRegressor::load(const std::string& path, int expected_inputs) {
-  std::ifstream in(path);
-  if (!in) throw ModelError(path, "<file>", "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  json j;
-  try {
-    j = json::parse(ss.str());
-  } catch (const json::parse_error& e) {
-    throw ModelError(path, "<json>", std::string("malformed JSON: ") + e.what());
-  }
-  if (!j.is_object()) throw ModelError(path, "<json>", "must be a JSON object");
-  const json& format = need(j, "format", path);
-  if (!format.is_string() || format.get<std::string>() != "domo-svr") throw ModelError(path, "format", "must be \"domo-svr\"");
-  const json& version = need(j, "version", path);
-  if (!version.is_number_integer() || version.get<int>() != 1) throw ModelError(path, "version", "must be 1");
+  const json j = detail::readModelFile(path, "domo-svr");
   const json& kernel = need(j, "kernel", path);
   if (!kernel.is_string() || kernel.get<std::string>() != "rbf") throw ModelError(path, "kernel", "must be \"rbf\"");
   const double gamma = number(j, "gamma", path);

@@ -18,12 +18,6 @@ void checkResources(const ArmResources& r, const char* who) {
   if (!r.bridge || !r.stiffness || !r.stiffness_wires.arbitrators[0]) throw std::invalid_argument(std::string(who) + ": ArmResources incomplete");
 }
 
-ArmVec measuredArm(const robot::RobotBridge& b, body::Side side) {
-  return b.state().angle.segment<6>(static_cast<Eigen::Index>(body::armBegin(side)));
-}
-ArmVec measuredArmRates(const robot::RobotBridge& b, body::Side side) {
-  return b.state().velocity.segment<6>(static_cast<Eigen::Index>(body::armBegin(side)));
-}
 
 /// Angle-mode commands with the per-joint Kps StiffnessAdapt granted.
 robot::ArmCommand commandWith(const ArmVec& q, const control::JointStiffness& kps, body::Side side) noexcept {

@@ -53,8 +53,7 @@ HandOverSkill::HandOverSkill(slate::Process& p, std::string name, const HandOver
 bool HandOverSkill::activated() {
   // Requested while some module raises this skill's priority on its task arbitrator (§8.1.4).
   // After giving up, the skill waits until the request is withdrawn and made again.
-  const slate::Arbitrator& a = *m_.task;
-  const bool raised = a.lastPriority(id()) > a.fixedPriority(id()) + 1e-9;
+  const bool raised = m_.task->wasRaised(id());
   if (!raised) gave_up_ = false;
   return raised && !gave_up_;
 }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "domo/control/arm_command.hpp"
+#include "domo/skills/arm_modules.hpp"
 
 namespace domo::skills {
 
@@ -67,13 +68,8 @@ SurfacePlace::SurfacePlace(slate::Process& p, const SurfaceModules& modules, con
   wrist_stiffness_ = m_.stiffness.claim(*this, control::wristGroup(m_.side), params_.stiffness_priority);
 }
 
-ArmVec SurfacePlace::measuredArm() const noexcept {
-  return m_.bridge->state().angle.segment<6>(static_cast<Eigen::Index>(body::armBegin(m_.side)));
-}
-
 bool SurfacePlace::activated() {
-  const slate::Arbitrator& a = *m_.task;
-  const bool raised = a.lastPriority(id()) > a.fixedPriority(id()) + 1e-9;
+  const bool raised = m_.task->wasRaised(id());
   if (!raised) finished_ = false;
   return raised && !finished_;
 }
@@ -168,16 +164,16 @@ void SurfacePlace::onEnter(Stage s) {
     // SurfaceReach through SurfaceTest's approach posture (close to the body), so that the object does
     // not pass under the shelf's edge (ours).
     via_ = planned_ && surface_->approach_valid;
-    if (planned_) trajectory_.start(measuredArm(), via_ ? surface_->approach_posture : goal_, now(), params_.max_speed, params_.min_duration);
+    if (planned_) trajectory_.start(measuredArm(*m_.bridge, m_.side), via_ ? surface_->approach_posture : goal_, now(), params_.max_speed, params_.min_duration);
   }
   if (s == Stage::control) {
-    lower_start_q_ = measuredArm().cwiseMax(arm_.lowerLimits()).cwiseMin(arm_.upperLimits());
+    lower_start_q_ = measuredArm(*m_.bridge, m_.side).cwiseMax(arm_.lowerLimits()).cwiseMin(arm_.upperLimits());
     lower_.start(lower_start_q_);
     lower_start_x_ = arm_.handPose(lower_start_q_).translation();
     last_hand_z_ = lower_start_x_.z();
   }
   if (s == Stage::success) {
-    hold_q_ = measuredArm();
+    hold_q_ = measuredArm(*m_.bridge, m_.side);
     withdrawing_ = false;
   }
 }
@@ -197,8 +193,8 @@ StageResult SurfacePlace::precondition() {
   robot::ArmCommand c = control::makeArmCommand(trajectory_.at(t), params_.reach_stiffness, ArmVec::Zero());
   c.joints[4].stiffness = c.joints[5].stiffness = wrist;
   arm_cmd_.write(withinLimits(c, arm_));
-  const ArmVec q = measuredArm();
-  const ArmVec qd = m_.bridge->state().velocity.segment<6>(static_cast<Eigen::Index>(body::armBegin(m_.side)));
+  const ArmVec q = measuredArm(*m_.bridge, m_.side);
+  const ArmVec qd = measuredArmRates(*m_.bridge, m_.side);
   if (above && learning::handSpeed(arm_, q, qd) < params_.still_speed) {
     if (still_since_ < 0.0) still_since_ = t;
     if (t - still_since_ >= params_.still_time) return StageResult::done();
@@ -212,7 +208,7 @@ StageResult SurfacePlace::precondition() {
 StageResult SurfacePlace::control() {
   // "Use CompliantLower to lower the object on to the surface" (Kps = 0, τ_bias = Jᵀ[0,0,−f_z,0,0,0], §7.4).
   requestStiffness(params_.lower_arm_stiffness, params_.wrist_stiffness);
-  const ArmVec q = measuredArm();
+  const ArmVec q = measuredArm(*m_.bridge, m_.side);
   const control::CompliantLower::Result r = lower_.step(q);
   if (!r.ok() || r.phase == control::CompliantLower::Phase::no_surface) return StageResult::failed();
   // Ours (docs/surface.md): with the object's weight unmodelled, Kps = 0 everywhere lets the arm swing and

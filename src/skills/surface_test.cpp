@@ -7,6 +7,7 @@
 #include <string>
 
 #include "domo/control/arm_command.hpp"
+#include "domo/skills/arm_modules.hpp"
 
 namespace domo::skills {
 
@@ -203,13 +204,8 @@ SurfaceTest::SurfaceTest(slate::Process& p, const SurfaceModules& modules, const
   output_ = writes(*output_wire_);
 }
 
-ArmVec SurfaceTest::measuredArm() const noexcept {
-  return m_.bridge->state().angle.segment<6>(static_cast<Eigen::Index>(body::armBegin(m_.side)));
-}
-
 bool SurfaceTest::activated() {
-  const slate::Arbitrator& a = *m_.task;
-  const bool raised = a.lastPriority(id()) > a.fixedPriority(id()) + 1e-9;
+  const bool raised = m_.task->wasRaised(id());
   if (!raised) finished_ = false;
   output_.write(model_);
   return raised && !finished_;
@@ -266,7 +262,7 @@ void SurfaceTest::onEnter(Stage s) {
     model_.edge_dir_W = shelf_->edge_dir_W;
     T_W_C_ = T_W_C;
     ray_C_ = (T_W_C.inverse() * target_S_).normalized();
-    start_q_ = measuredArm().cwiseMax(arm_.lowerLimits()).cwiseMin(arm_.upperLimits());
+    start_q_ = measuredArm(*m_.bridge, m_.side).cwiseMax(arm_.lowerLimits()).cwiseMin(arm_.upperLimits());
     reach_.start(T_W_C_, start_q_, ray_C_);
     // Ours: the hand first comes in close to the body (approach_offset from the shoulder), so that the
     // joint move to [0, 0, z_start] does not sweep the fingers under the shelf (§7.4.1: "the arm can get
@@ -283,7 +279,7 @@ void SurfaceTest::onEnter(Stage s) {
         approach_q_ = sol.q;
         model_.approach_posture = sol.q;
         model_.approach_valid = true;
-        approach_.start(measuredArm(), sol.q, now(), 0.8, params_.approach_time);
+        approach_.start(measuredArm(*m_.bridge, m_.side), sol.q, now(), 0.8, params_.approach_time);
         approaching_ = true;
         approach_valid_ = true;
       }
@@ -292,7 +288,7 @@ void SurfaceTest::onEnter(Stage s) {
   if (s == Stage::success) withdraw_step_ = 0;
   if (s == Stage::control) {
     // "the joint posture of the arm prior to CompliantLower is recorded" (§7.4).
-    model_.above_posture = measuredArm();
+    model_.above_posture = measuredArm(*m_.bridge, m_.side);
     model_.hand_above_W = arm_.handPose(model_.above_posture).translation();
     model_.reach_depth = reach_.depth();
     lower_.start(model_.above_posture);
@@ -304,7 +300,7 @@ StageResult SurfaceTest::precondition() {
   // CameraReach along the ray at low stiffness (§7.4).
   m_.bridge->arbitrator(robot::Resource::head).adjust(m_.seek->id(), params_.seek_boost);
   hold_.write(true);
-  const ArmVec q = measuredArm();
+  const ArmVec q = measuredArm(*m_.bridge, m_.side);
   if (approaching_) {
     requestStiffness(params_.approach_stiffness);
     arm_cmd_.write(withinLimits(control::makeArmCommand(approach_.at(now()), params_.approach_stiffness, ArmVec::Zero()), arm_));
@@ -341,7 +337,7 @@ StageResult SurfaceTest::precondition() {
     }
   }
   const bool moving_done = tracking_ && r.phase != control::CameraReach::Phase::reaching;
-  const ArmVec qd = m_.bridge->state().velocity.segment<6>(static_cast<Eigen::Index>(body::armBegin(m_.side)));
+  const ArmVec qd = measuredArmRates(*m_.bridge, m_.side);
   const bool still = learning::handSpeed(arm_, q, qd) < params_.still_speed;
   if (moving_done && still) {
     if (still_since_ < 0.0) still_since_ = now();
@@ -361,7 +357,7 @@ StageResult SurfaceTest::control() {
   m_.bridge->arbitrator(robot::Resource::head).adjust(m_.seek->id(), params_.seek_boost);
   hold_.write(true);
   requestStiffness(0.0);
-  const ArmVec q = measuredArm();
+  const ArmVec q = measuredArm(*m_.bridge, m_.side);
   const control::CompliantLower::Result r = lower_.step(q);
   if (!r.ok()) {
     model_.outcome = SurfaceOutcome::lost;
@@ -406,11 +402,11 @@ StageResult SurfaceTest::success() {
   output_.write(model_);
   const double t = now();
   if (withdraw_step_ == 0) {
-    approach_.start(measuredArm(), model_.above_posture, t, 0.8, params_.withdraw_time);
+    approach_.start(measuredArm(*m_.bridge, m_.side), model_.above_posture, t, 0.8, params_.withdraw_time);
     withdraw_step_ = 1;
   } else if (withdraw_step_ == 1 && approach_.finished(t)) {
     if (!approach_valid_) return StageResult::done();
-    approach_.start(measuredArm(), approach_q_, t, 0.8, params_.approach_time);
+    approach_.start(measuredArm(*m_.bridge, m_.side), approach_q_, t, 0.8, params_.approach_time);
     withdraw_step_ = 2;
   } else if (withdraw_step_ == 2 && approach_.finished(t)) {
     return StageResult::done();

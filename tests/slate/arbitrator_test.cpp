@@ -97,6 +97,12 @@ TEST(Arbitrator, IncrementsWithinACycleAddUp) {
   EXPECT_EQ(a.owner(), lo.id());
   EXPECT_DOUBLE_EQ(a.lastPriority(lo.id()), 2.2);
   EXPECT_EQ(a.currentPriority(lo.id()), 1.0);  // reverted for the next cycle
+  EXPECT_TRUE(a.wasRaised(lo.id()));
+  EXPECT_FALSE(a.wasRaised(hi.id()));
+  boosts = 0;
+  p.runCycles(1);
+  EXPECT_FALSE(a.wasRaised(lo.id()));
+  EXPECT_FALSE(a.wasRaised(ModuleId(999)));  // not a candidate here
 }
 
 TEST(Arbitrator, HysteresisHoldsTheNewOwnerForItsDuration) {

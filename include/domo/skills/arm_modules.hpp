@@ -40,6 +40,14 @@ struct ArmResources {
   slate::Wire<control::JointStiffness>* stiffness = nullptr;  // StiffnessAdapt's "JointStiffness"
 };
 
+/// The measured angles and rates of one arm (arm order) in the bridge's latest state.
+inline ArmVec measuredArm(const robot::RobotBridge& b, body::Side side) noexcept {
+  return b.state().angle.segment<6>(static_cast<Eigen::Index>(body::armBegin(side)));
+}
+inline ArmVec measuredArmRates(const robot::RobotBridge& b, body::Side side) noexcept {
+  return b.state().velocity.segment<6>(static_cast<Eigen::Index>(body::armBegin(side)));
+}
+
 struct RetractArmParams {
   ArmVec posture = (ArmVec() << 0.25, 0.15, 0.0, 1.3, 0.0, 0.0).finished();  // rad, arm order: the hand in front at the side, forearm forward (ours; mirrored for the left arm by the URDF's symmetry)
   double fixed_priority = 1.0;     // on the arm arbitrator: the default arm module

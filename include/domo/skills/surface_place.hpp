@@ -124,7 +124,6 @@ class SurfacePlace final : public slate::ManualSkill {
   void onFinished(bool succeeded) override;
 
  private:
-  ArmVec measuredArm() const noexcept;
   bool planReach() noexcept;
   void requestStiffness(double arm, double wrist) noexcept;
   void releaseStiffness() noexcept;

@@ -222,7 +222,6 @@ class SurfaceTest final : public slate::ManualSkill {
   void onFinished(bool succeeded) override;
 
  private:
-  ArmVec measuredArm() const noexcept;
   void requestStiffness(double kps) noexcept;
   void releaseStiffness() noexcept;
   bool contactSince(double t0) const noexcept;

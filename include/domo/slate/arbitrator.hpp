@@ -72,6 +72,9 @@ class Arbitrator {
     const int c = candidateOf(m);
     return c >= 0 ? candidates_[c].last_effective : std::numeric_limits<double>::quiet_NaN();
   }
+  /// True if some module raised m above its fixed priority in the last arbitration (a request such
+  /// as TaskRequest's; false when m does not compete here).
+  bool wasRaised(ModuleId m) const noexcept { return lastPriority(m) > fixedPriority(m) + 1e-9; }
   /// Nominal time at which the current owner was granted the wires (ns; -1 if never).
   std::int64_t ownerSinceNs() const noexcept { return owner_since_ns_; }
   /// Until this nominal time (ns) the owner cannot be displaced by a higher priority.

@@ -23,6 +23,11 @@ const body::RobotModel& model() {
   return m;
 }
 
+const kinematics::BodyKit& kit() {
+  static const kinematics::BodyKit k(model());
+  return k;
+}
+
 /// A right-eye image of the simulated person at 1.2 m (rendered by domo_sim_view, docs/images).
 robot::CameraFrame eyeFrame() {
   robot::CameraFrame f;
@@ -86,7 +91,7 @@ void BM_CooperativeSkillsCycle(benchmark::State& state) {
   slate::Process process(clock);
   robot::RobotBridge bridge(process, robot);
   LatestValue<PersonPercept> percepts;
-  CooperativeSkills s = CooperativeSkills::declare(process, bridge, model(), percepts);
+  CooperativeSkills s = CooperativeSkills::declare(process, bridge, kit(), percepts);
   TaskRequest& take = process.add<TaskRequest>("TakeRequest", *s.task, *s.assisted_grasp);
   take.set(true);
   process.start();

@@ -35,6 +35,7 @@ class TaskModule : public Module {
     if (index < 3 * kArbitrators) {
       arb_ = arbs[static_cast<std::size_t>(index % kArbitrators)];
       competes(*arb_, 1.0 + index / kArbitrators);
+      boost_ = raises(*arb_, *this, 2.0, "benchmark");
       cmd_ = writes(*arbitrated[static_cast<std::size_t>(index % kArbitrators)]);
     }
     for (int t = 0; t < kThreadsPerModule; ++t) {
@@ -42,7 +43,7 @@ class TaskModule : public Module {
         const double v = *in_;
         if (t == 0 && out_.bound()) out_.write(v + 1.0);
         if (t == 1 && cmd_.bound()) cmd_.write({v, v, v, v, v, v});
-        if (t == 2 && arb_ && (++n_ % 7) == 0) arb_->adjust(id(), 2.0);
+        if (t == 2 && arb_ && (++n_ % 7) == 0) boost_.raise();
         sink_ += v;
       });
     }
@@ -63,6 +64,7 @@ class TaskModule : public Module {
   Writer<double> out_;
   Writer<std::array<double, 6>> cmd_;
   Arbitrator* arb_ = nullptr;
+  Raise boost_;
   unsigned n_ = 0;
 };
 

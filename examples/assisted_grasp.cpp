@@ -166,6 +166,7 @@ int main(int argc, char** argv) {
   sp.image_width = opt.width;
   sp.image_height = opt.height;
   sim::SimRobot robot(scenario, sp);
+  const kinematics::BodyKit kit(robot.robotModel());
   SteppedClock clock;
   clock.attach(robot);
   slate::ProcessParams pp;
@@ -174,7 +175,7 @@ int main(int argc, char** argv) {
   slate::Process process(clock, pp);
   robot::RobotBridge bridge(process, robot);
   skills::LatestValue<skills::PersonPercept> percepts;
-  skills::CooperativeSkills s = skills::CooperativeSkills::declare(process, bridge, robot.robotModel(), percepts);
+  skills::CooperativeSkills s = skills::CooperativeSkills::declare(process, bridge, kit, percepts);
   auto& take = process.add<skills::TaskRequest>("TakeRequest", *s.task, *s.assisted_grasp);
   skills::PersonDetectorParams dp;
   dp.ses_origin_W = skills::egoSphereOrigin(robot.robotModel());

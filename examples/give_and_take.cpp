@@ -97,6 +97,7 @@ std::vector<Trial> runSubject(int subject, bool over_table, double pause) {
   sp.image_height = 120;
   sp.camera_rate_hz = 10.0;
   sim::SimRobot robot(sim::parseScenario(scenarioJson(subject, over_table), "give_and_take"), sp);
+  const kinematics::BodyKit kit(robot.robotModel());
   SteppedClock clock;
   clock.attach(robot);
   slate::ProcessParams pp;
@@ -106,7 +107,7 @@ std::vector<Trial> runSubject(int subject, bool over_table, double pause) {
   skills::LatestValue<skills::PersonPercept> percepts;
   skills::CooperativeSkillsParams params;
   params.assisted_give.offer_timeout = pause;  // "It says the word 'Done' and pauses for one second"
-  skills::CooperativeSkills s = skills::CooperativeSkills::declare(process, bridge, robot.robotModel(), percepts, params);
+  skills::CooperativeSkills s = skills::CooperativeSkills::declare(process, bridge, kit, percepts, params);
   auto& take = process.add<skills::TaskRequest>("TakeRequest", *s.task, *s.assisted_grasp);
   auto& give = process.add<skills::TaskRequest>("GiveRequest", *s.task, *s.assisted_give);
   auto& experimenter = process.add<Experimenter>(*s.reach_orientation);

@@ -33,11 +33,12 @@ namespace {
 class TipAndHold final : public slate::Module {
  public:
   TipAndHold(slate::Process& p, robot::RobotBridge& bridge, SurfacePlace& place, const PowerGrasp& grasp)
-      : Module(p, "TipAndHold"), bridge_(bridge), grasp_(grasp.id()) {
+      : Module(p, "TipAndHold"), bridge_(bridge),
+        grasp_(raises(bridge.arbitrator(robot::Resource::right_hand), grasp, 5.0, "hold the placed object")) {
     tip_ = writes(place.tipWire());
     addThread("feed", 10, [this] {
       if (tip_valid) tip_.write(ObjectTip{Stamped<Vec3>{now(), Status::ok, tip_H}});
-      if (hold) bridge_.arbitrator(robot::Resource::right_hand).adjust(grasp_, 5.0);
+      if (hold) grasp_.raise();
     });
   }
   bool tip_valid = false;
@@ -46,7 +47,7 @@ class TipAndHold final : public slate::Module {
 
  private:
   robot::RobotBridge& bridge_;
-  slate::ModuleId grasp_;
+  slate::Raise grasp_;  // PowerGrasp on the hand
   slate::Writer<ObjectTip> tip_;
 };
 
@@ -98,12 +99,13 @@ int main(int argc, char** argv) {
     sp.image_height = height;
     sp.camera_rate_hz = 15.0;
     sim::SimRobot robot(scenario, sp);
+    const kinematics::BodyKit kit(robot.robotModel());
     SteppedClock clock;
     clock.attach(robot);
     slate::Process process(clock);
     robot::RobotBridge bridge(process, robot);
     LatestValue<ShelfPercept> percepts;
-    SurfaceSkills s = SurfaceSkills::declare(process, bridge, robot.robotModel(), percepts);
+    SurfaceSkills s = SurfaceSkills::declare(process, bridge, kit, percepts);
     auto& test = process.add<TaskRequest>("TestRequest", *s.task, *s.surface_test);
     auto& place = process.add<TaskRequest>("PlaceRequest", *s.task, *s.surface_place);
     auto& feed = process.add<TipAndHold>(bridge, *s.surface_place, *s.power_grasp);

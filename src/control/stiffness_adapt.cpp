@@ -38,6 +38,20 @@ slate::Writer<double> StiffnessWires::claim(slate::Module& m, JointGroup g, doub
   return m.writes(wire(g));
 }
 
+ArmStiffnessRequest::ArmStiffnessRequest(slate::Module& m, const StiffnessWires& wires, body::Side side,
+                                         double fixed_priority)
+    : module_(&m),
+      arm_arbitrator_(&wires.arbitrator(armGroup(side))),
+      wrist_arbitrator_(&wires.arbitrator(wristGroup(side))),
+      arm_(wires.claim(m, armGroup(side), fixed_priority)),
+      wrist_(wires.claim(m, wristGroup(side), fixed_priority)) {}
+
+void ArmStiffnessRequest::release() noexcept {
+  if (!module_) return;
+  module_->release(*arm_arbitrator_);
+  module_->release(*wrist_arbitrator_);
+}
+
 StiffnessAdapt::StiffnessAdapt(slate::Process& p, const StiffnessWires& wires, const StiffnessParams& params, int period_ms)
     : Module(p, "StiffnessAdapt"), wires_(wires), arbiter_(params) {
   for (std::size_t g = 0; g < kJointGroupCount; ++g) readers_[g] = reads(*wires_.wires[g]);

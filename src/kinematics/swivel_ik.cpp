@@ -59,7 +59,7 @@ int checkLimits(const ArmVec& q, const ArmVec& lo, const ArmVec& hi, double tol,
 
 }  // namespace
 
-SwivelIK::SwivelIK(const body::ArmModel& arm, const SwivelIkParams& params) : arm_(arm), params_(params) {
+SwivelIK::SwivelIK(const body::ArmModel& arm, const SwivelIkParams& params) : arm_(&arm), params_(params) {
   const std::string name = armName(arm);
   if (!(params.limit_tolerance >= 0.0) || !(params.reach_tolerance >= 0.0)) {
     throw std::invalid_argument("SwivelIkParams: tolerances must be >= 0");
@@ -160,7 +160,7 @@ SwivelCircle SwivelIK::circle(const Vec3& x) const noexcept {
 
 void SwivelIK::elbowAndWrist(const ArmVec& q, Vec3& elbow, Vec3& wrist) const noexcept {
   body::ArmModel::Kinematics k;
-  arm_.forwardKinematics(q, k);
+  arm_->forwardKinematics(q, k);
   elbow = body::ArmModel::elbow(k);
   wrist = k.T_W_H.translation();
 }

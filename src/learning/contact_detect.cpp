@@ -179,7 +179,7 @@ ContactForceModel ContactForceModel::load(const std::string& path) {
 
 ContactForceDetector::ContactForceDetector(const body::ArmModel& arm, ContactForceModel model,
                                            const ContactForceParams& params)
-    : arm_(arm), model_(std::move(model)), params_(params) {
+    : arm_(&arm), model_(std::move(model)), params_(params) {
   for (std::size_t i = 0; i < 6; ++i) {
     if (model_.free[i].bins() == 0 || model_.contact[i].bins() == 0) {
       throw std::invalid_argument("ContactForceDetector: joint " + std::to_string(i) + " has an empty histogram");
@@ -218,7 +218,7 @@ ContactForceResult ContactForceDetector::update(const ArmVec& q, const ArmVec& q
   qdd_ += lowPassGain(dt, params_.acceleration_time_constant) * ((qd - qd_prev_) / dt - qdd_);
   qd_prev_ = qd;
   t_prev_ = t;
-  r.tau_dyn = arm_.inverseDynamics(q, qdd_);  // τ_dyn = M(Θ)Θ̈ + G(Θ), V = 0 (§7.2.2)
+  r.tau_dyn = arm_->inverseDynamics(q, qdd_);  // τ_dyn = M(Θ)Θ̈ + G(Θ), V = 0 (§7.2.2)
   raw_error_ = r.tau_dyn - tau_sensed;        // τ_dyn − τ_sense
   if (!have_error_) {
     filtered_error_ = raw_error_;
@@ -245,7 +245,7 @@ ContactForceResult ContactForceDetector::update(const ArmVec& q, const ArmVec& q
 
 ContactDetect::ContactDetect(const body::ArmModel& arm, ContactMotionDetector motion, ContactForceDetector force,
                              const ContactDetectParams& params)
-    : arm_(arm), motion_(std::move(motion)), force_(std::move(force)), params_(params) {
+    : arm_(&arm), motion_(std::move(motion)), force_(std::move(force)), params_(params) {
   if (!(params_.force_min_stiffness >= 0.0 && params_.force_min_stiffness <= 1.0)) {
     throw std::invalid_argument("ContactDetectParams.force_min_stiffness: must be in [0, 1]");
   }
@@ -260,7 +260,7 @@ ContactDetect ContactDetect::loadDefault(const body::ArmModel& arm, const Contac
 ContactResult ContactDetect::update(const ArmVec& q, const ArmVec& qd, const ArmVec& tau_sensed, double kps,
                                     double t) noexcept {
   ContactResult r;
-  r.motion = motion_.update(q.allFinite() && qd.allFinite() ? handSpeed(arm_, q, qd) : NAN, kps);
+  r.motion = motion_.update(q.allFinite() && qd.allFinite() ? handSpeed(*arm_, q, qd) : NAN, kps);
   r.force = force_.update(q, qd, tau_sensed, t);
   if (r.motion.status == Status::invalid_input || r.force.status == Status::invalid_input) {
     r.status = Status::invalid_input;

@@ -162,11 +162,12 @@ class PersonTouch final : public slate::ManualSkill {
   PersonTouch(Process& p, RobotBridge& bridge, slate::Wire<Face>& face, slate::Wire<bool>& contact,
               const Module& seek, const PersonTouchParams& params)
       : ManualSkill(p, "PersonTouch", touchSkillParams(params)), bridge_(bridge), face_(reads(face)),
-        contact_(reads(contact)), seek_(seek.id()), params_(params), arm_(writes(bridge.armWire(body::Side::right))) {
+        contact_(reads(contact)),
+        seek_(raises(bridge.arbitrator(Resource::head), seek, params.seek_boost, "keep the person in view")), params_(params), arm_(writes(bridge.armWire(body::Side::right))) {
     needs(bridge.arbitrator(Resource::right_arm), 2.0);
     // Step 2 of §5.3.1, kept up while the skill is active: PersonSeek keeps the person in view.
     addThread("activate", 10, [this] {
-      if (stage() != Stage::wait) bridge_.arbitrator(Resource::head).adjust(seek_, params_.seek_boost);
+      if (stage() != Stage::wait) seek_.raise();
     });
   }
 
@@ -201,7 +202,7 @@ class PersonTouch final : public slate::ManualSkill {
   RobotBridge& bridge_;
   Reader<Face> face_;
   Reader<bool> contact_;
-  slate::ModuleId seek_;
+  slate::Raise seek_;  // PersonSeek on the head
   PersonTouchParams params_;
   Writer<ArmCommand> arm_;
   std::array<double, 6> target_{};

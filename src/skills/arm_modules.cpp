@@ -14,10 +14,6 @@ namespace {
 
 std::string moduleName(const char* base, body::Side s) { return std::string(base) + "." + std::string(body::sideName(s)); }
 
-void checkResources(const ArmResources& r, const char* who) {
-  if (!r.bridge || !r.stiffness || !r.stiffness_wires.arbitrators[0]) throw std::invalid_argument(std::string(who) + ": ArmResources incomplete");
-}
-
 
 /// Angle-mode commands with the per-joint Kps StiffnessAdapt granted.
 robot::ArmCommand commandWith(const ArmVec& q, const control::JointStiffness& kps, body::Side side) noexcept {
@@ -40,15 +36,16 @@ void setPhase(MotorStatus& s, MotorPhase p, double t) noexcept {
 
 // --- RetractArm -------------------------------------------------------------------------------------
 
-RetractArm::RetractArm(slate::Process& p, const ArmResources& resources, body::Side side, const RetractArmParams& params)
-    : Module(p, moduleName("RetractArm", side)), res_(resources), side_(side), params_(params) {
-  checkResources(res_, "RetractArm");
+RetractArm::RetractArm(slate::Process& p, const BodyModules& body, body::Side side, const RetractArmParams& params)
+    : Module(p, moduleName("RetractArm", side)),
+      bridge_(body.bridge),
+      side_(side),
+      params_(params) {
   if (!params_.posture.allFinite()) throw std::invalid_argument("RetractArmParams.posture: must be finite");
   if (!(params_.stiffness >= 0.0 && params_.stiffness <= 1.0)) throw std::invalid_argument("RetractArmParams.stiffness: must be in [0, 1]");
-  arm_ = res_.bridge->claimArm(*this, side, params_.fixed_priority);
-  arm_stiffness_ = res_.stiffness_wires.claim(*this, control::armGroup(side), params_.stiffness_priority);
-  wrist_stiffness_ = res_.stiffness_wires.claim(*this, control::wristGroup(side), params_.stiffness_priority);
-  granted_ = reads(*res_.stiffness);
+  arm_ = bridge_.claimArm(*this, side, params_.fixed_priority);
+  stiffness_ = control::ArmStiffnessRequest(*this, body.stiffness_wires, side, params_.stiffness_priority);
+  granted_ = reads(body.stiffness);
   status_wire_ = &p.wire<MotorStatus>(name() + ".Status");
   status_ = writes(*status_wire_);
   addThread("retract", params_.period_ms, [this] { update(); });
@@ -56,8 +53,8 @@ RetractArm::RetractArm(slate::Process& p, const ArmResources& resources, body::S
 
 void RetractArm::update() noexcept {
   const double t = now();
-  const bool owns_arm = owns(res_.bridge->arbitrator(robot::arm(side_)));
-  const ArmVec q = measuredArm(*res_.bridge, side_);
+  const bool owns_arm = owns(bridge_.arbitrator(robot::arm(side_)));
+  const ArmVec q = measuredArm(bridge_, side_);
   if (owns_arm && !owned_) {
     trajectory_.start(q, params_.posture, t, params_.max_speed, params_.min_duration);  // a fresh move each time it takes the arm
     ++s_.activations;
@@ -66,14 +63,12 @@ void RetractArm::update() noexcept {
   ArmVec desired = q;  // not in control: what it writes is "stay where you are" (the first command after a grant)
   if (owns_arm) {
     desired = trajectory_.at(t);
-    arm_stiffness_.write(params_.stiffness);
-    wrist_stiffness_.write(params_.stiffness);
+    stiffness_.request(params_.stiffness);
     const bool done = trajectory_.finished(t) && (q - params_.posture).cwiseAbs().maxCoeff() < params_.arrived_tolerance;
     setPhase(s_, done ? MotorPhase::arrived : MotorPhase::moving, t);
   } else {
     trajectory_.stop();
-    release(res_.stiffness_wires.arbitrator(control::armGroup(side_)));
-    release(res_.stiffness_wires.arbitrator(control::wristGroup(side_)));
+    stiffness_.release();
     setPhase(s_, MotorPhase::idle, t);
   }
   arm_.write(commandWith(desired, *granted_, side_));  // always a request: the default arm module
@@ -83,19 +78,15 @@ void RetractArm::update() noexcept {
 
 // --- PersonReach -------------------------------------------------------------------------------------
 
-PersonReach::PersonReach(slate::Process& p, const ArmResources& resources, body::Side side, const body::RobotModel& model,
-                         slate::Wire<PersonState>& person, const PersonReachParams& params,
-                         slate::Wire<ReachOrientation>* orientation)
+PersonReach::PersonReach(slate::Process& p, const BodyModules& body, body::Side side, slate::Wire<PersonState>& person,
+                         const PersonReachParams& params, slate::Wire<ReachOrientation>* orientation)
     : Module(p, moduleName("PersonReach", side)),
-      res_(resources),
+      bridge_(body.bridge),
       side_(side),
       params_(params),
-      arm_model_(model, side),
-      ik_(arm_model_),
-      postures_(kinematics::CanonicalPostures::loadDefault(ik_, model)),
+      kit_(body.kit.arm(side)),
       frame_(params.ses.origin_W),
       person_(reads(person)) {
-  checkResources(res_, "PersonReach");
   if (!(params_.reach_distance > 0.1)) throw std::invalid_argument("PersonReachParams.reach_distance: must be > 0.1 m");
   if (!(params_.stiffness >= 0.0 && params_.stiffness <= 1.0)) throw std::invalid_argument("PersonReachParams.stiffness: must be in [0, 1]");
   if (!(params_.max_height > params_.min_height)) throw std::invalid_argument("PersonReachParams.max_height: must exceed min_height");
@@ -103,10 +94,9 @@ PersonReach::PersonReach(slate::Process& p, const ArmResources& resources, body:
     orientation_ = reads(*orientation);
     has_orientation_ = true;
   }
-  arm_ = res_.bridge->claimArm(*this, side, params_.fixed_priority);
-  arm_stiffness_ = res_.stiffness_wires.claim(*this, control::armGroup(side), params_.stiffness_priority);
-  wrist_stiffness_ = res_.stiffness_wires.claim(*this, control::wristGroup(side), params_.stiffness_priority);
-  granted_ = reads(*res_.stiffness);
+  arm_ = bridge_.claimArm(*this, side, params_.fixed_priority);
+  stiffness_ = control::ArmStiffnessRequest(*this, body.stiffness_wires, side, params_.stiffness_priority);
+  granted_ = reads(body.stiffness);
   status_wire_ = &p.wire<MotorStatus>(name() + ".Status");
   status_ = writes(*status_wire_);
   addThread("reach", params_.period_ms, [this] { update(); });
@@ -117,7 +107,9 @@ bool PersonReach::reachTarget(const attention::SesPoint& face, Vec3& wrist_W, Ar
   // [θ, φ + π/4, r] in the thesis's frame: below the face, near the midriff (§8.2).
   const attention::SesPoint aim{face.theta, face.phi + params_.elevation_offset, face.r};
   const Vec3 p = frame_.toWorld(aim);
-  const Vec3& s = ik_.shoulder();
+  const kinematics::SwivelIK& ik = kit_.ik();
+  const kinematics::CanonicalPostures& postures = kit_.postures();
+  const Vec3& s = ik.shoulder();
   Vec3 d = p - s;
   if (!(d.norm() > 1e-6)) return false;
   Vec3 x = s + params_.reach_distance * d.normalized();
@@ -125,10 +117,10 @@ bool PersonReach::reachTarget(const attention::SesPoint& face, Vec3& wrist_W, Ar
   x.x() = std::max(x.x(), params_.min_forward);
   Vec2 wrist = params_.wrist;
   if (has_orientation_ && orientation_->valid) wrist = orientation_->wrist;
-  const kinematics::CanonicalMatch m = postures_.nearest(x);
+  const kinematics::CanonicalMatch m = postures.nearest(x);
   if (!m.ok()) return false;
   const kinematics::IkSolution sol =
-      ik_.solveWithinLimits(x, m.phi, wrist, postures_.postures()[static_cast<std::size_t>(m.index)].q);
+      ik.solveWithinLimits(x, m.phi, wrist, postures.postures()[static_cast<std::size_t>(m.index)].q);
   if (!sol.reachable() || !sol.withinLimits()) return false;
   wrist_W = sol.reached;
   q = sol.q;
@@ -137,8 +129,8 @@ bool PersonReach::reachTarget(const attention::SesPoint& face, Vec3& wrist_W, Ar
 
 void PersonReach::update() noexcept {
   const double t = now();
-  const bool owns_arm = owns(res_.bridge->arbitrator(robot::arm(side_)));
-  const ArmVec q = measuredArm(*res_.bridge, side_);
+  const bool owns_arm = owns(bridge_.arbitrator(robot::arm(side_)));
+  const ArmVec q = measuredArm(bridge_, side_);
   if (owns_arm && !owned_) {
     ++s_.activations;
     ArmVec goal;
@@ -159,16 +151,14 @@ void PersonReach::update() noexcept {
   ArmVec desired = q;
   if (owns_arm) {
     desired = trajectory_.at(t);
-    arm_stiffness_.write(params_.stiffness);
-    wrist_stiffness_.write(params_.stiffness);
+    stiffness_.request(params_.stiffness);
     if (s_.phase != MotorPhase::failed) {
-      const bool still = measuredArmRates(*res_.bridge, side_).cwiseAbs().maxCoeff() < params_.still_speed;
+      const bool still = measuredArmRates(bridge_, side_).cwiseAbs().maxCoeff() < params_.still_speed;
       setPhase(s_, trajectory_.finished(t) && still ? MotorPhase::arrived : MotorPhase::moving, t);
     }
   } else {
     trajectory_.stop();
-    release(res_.stiffness_wires.arbitrator(control::armGroup(side_)));
-    release(res_.stiffness_wires.arbitrator(control::wristGroup(side_)));
+    stiffness_.release();
     setPhase(s_, MotorPhase::idle, t);
   }
   arm_.write(commandWith(desired, *granted_, side_));  // a request at its low fixed priority

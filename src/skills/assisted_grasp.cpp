@@ -10,12 +10,6 @@ namespace domo::skills {
 using slate::Stage;
 using slate::StageResult;
 
-void HandOverModules::validate() const {
-  if (!bridge || !task || !stiffness.arbitrators[0] || !person || !seek || !contact || !grasp || !reach || !power_grasp || !release) {
-    throw std::invalid_argument("HandOverModules: every module and wire must be given");
-  }
-}
-
 void HandOverSkillParams::validate() const {
   auto bad = [](const char* f, const char* why) {
     throw std::invalid_argument(std::string("HandOverSkillParams.") + f + ": " + why);
@@ -32,28 +26,29 @@ void HandOverSkillParams::validate() const {
 HandOverSkill::HandOverSkill(slate::Process& p, std::string name, const HandOverModules& modules,
                              const HandOverSkillParams& params)
     : ManualSkill(p, std::move(name), params.skill), m_(modules), params_(params) {
-  m_.validate();
   params_.validate();
-  needs(*m_.task, params_.task_priority);
-  person_ = reads(*m_.person);
-  contact_ = reads(m_.contact->output());
-  grasp_ = reads(m_.grasp->output());
-  reach_status_ = reads(m_.reach->status());
-  grasp_status_ = reads(m_.power_grasp->status());
-  release_status_ = reads(m_.release->status());
-  arm_stiffness_ = m_.stiffness.claim(*this, control::armGroup(m_.side), params_.stiffness_priority);
-  wrist_stiffness_ = m_.stiffness.claim(*this, control::wristGroup(m_.side), params_.stiffness_priority);
-  competes(m_.contact->tareArbitrator(), 1.0);
-  tare_ = writes(m_.contact->tareWire());
-  tare_now_ = reads(m_.contact->tareWire());
-  // Raising the primitives requires that this module's increments are accepted by their arbitrators:
-  // they are, for every module competing on them (the primitives declared their fixed priorities).
+  const ArmPrimitives& a = m_.arm;
+  needs(a.task, params_.task_priority);
+  person_ = reads(m_.person);
+  contact_ = reads(a.contact.output());
+  grasp_ = reads(a.grasp.output());
+  reach_status_ = reads(m_.reach.status());
+  grasp_status_ = reads(a.power_grasp.status());
+  release_status_ = reads(a.release.status());
+  stiffness_ = control::ArmStiffnessRequest(*this, a.stiffness_wires, a.side, params_.stiffness_priority);
+  competes(a.contact.tareArbitrator(), 1.0);
+  tare_ = writes(a.contact.tareWire());
+  tare_now_ = reads(a.contact.tareWire());
+  if (params_.seek_boost > 0.0) {  // 0: the skill does not seek the person itself
+    seek_raise_ = raises(a.bridge.arbitrator(robot::Resource::head), m_.seek, params_.seek_boost, "Ready: find the person");
+  }
+  reach_raise_ = raises(a.armArbitrator(), m_.reach, params_.reach_boost, "Precondition-Success: offer the hand");
 }
 
 bool HandOverSkill::activated() {
   // Requested while some module raises this skill's priority on its task arbitrator (§8.1.4).
   // After giving up, the skill waits until the request is withdrawn and made again.
-  const bool raised = m_.task->wasRaised(id());
+  const bool raised = m_.arm.task.wasRaised(id());
   if (!raised) gave_up_ = false;
   return raised && !gave_up_;
 }
@@ -65,14 +60,12 @@ bool HandOverSkill::personLocated() const noexcept {
 
 void HandOverSkill::seekReadiness() {
   // §5.3.1 step 2: "Increase priority of modules that may cause readiness" — PersonSeek finds the person.
-  m_.bridge->arbitrator(robot::Resource::head).adjust(m_.seek->id(), params_.seek_boost);
+  seek_raise_.raise();
   releaseStiffness();
 }
 
 void HandOverSkill::onEnter(Stage s) {
-  stage_ = s;
-  stage_start_ = now();
-  if (s != Stage::detect) release(m_.contact->tareArbitrator());
+  if (s != Stage::detect) release(m_.arm.contact.tareArbitrator());
   if (s == Stage::wait || s == Stage::ready) {
     releaseStiffness();
     withdraw_pending_ = false;
@@ -87,7 +80,7 @@ void HandOverSkill::requestTare() noexcept {
   // offer; an object in the hand is not in the body model).
   if (inStage() < 0.015) requested_tare_ = *tare_now_ + 1u;
   if (contact_->tare_sequence == requested_tare_) {
-    release(m_.contact->tareArbitrator());  // served: let another skill ask next time
+    release(m_.arm.contact.tareArbitrator());  // served: let another skill ask next time
   } else {
     tare_.write(requested_tare_);
   }
@@ -95,7 +88,7 @@ void HandOverSkill::requestTare() noexcept {
 
 bool HandOverSkill::contactSinceOffer() const noexcept {
   const ContactState& c = *contact_;
-  return c.tare_sequence == requested_tare_ && c.contact && c.since >= stage_start_ + params_.settle_time;
+  return c.tare_sequence == requested_tare_ && c.contact && c.since >= stageStart() + params_.settle_time;
 }
 
 void HandOverSkill::onFinished(bool succeeded) {
@@ -108,8 +101,7 @@ void HandOverSkill::onFinished(bool succeeded) {
 
 void HandOverSkill::lowerStiffness() noexcept {
   // Compensatory (Fig. 8-8): "Using StiffnessAdapt, lower the arm stiffness to better detect contact."
-  arm_stiffness_.write(params_.detect_stiffness);
-  wrist_stiffness_.write(params_.detect_stiffness);
+  stiffness_.request(params_.detect_stiffness);
   if (!lowered_) {
     lowered_ = true;
     lowered_at_ = now();
@@ -117,14 +109,13 @@ void HandOverSkill::lowerStiffness() noexcept {
 }
 
 void HandOverSkill::releaseStiffness() noexcept {
-  release(m_.stiffness.arbitrator(control::armGroup(m_.side)));
-  release(m_.stiffness.arbitrator(control::wristGroup(m_.side)));
+  stiffness_.release();
   lowered_ = false;
   lowered_at_ = -1.0;
 }
 
 void HandOverSkill::holdOffer() noexcept {
-  m_.bridge->arbitrator(robot::arm(m_.side)).adjust(m_.reach->id(), params_.reach_boost);
+  reach_raise_.raise();
 }
 
 StageResult HandOverSkill::precondition() {
@@ -133,7 +124,7 @@ StageResult HandOverSkill::precondition() {
     releaseStiffness();
     if (inStage() < params_.withdraw_time) return StageResult::running();
     withdraw_pending_ = false;
-    stage_start_ = now();
+    restartStageClock();
     reach_activation_ = reach_status_->activations;
   }
   const MotorStatus& reach = *reach_status_;
@@ -163,11 +154,13 @@ StageResult HandOverSkill::recue() noexcept {
 // --- AssistedGrasp -----------------------------------------------------------------------------------
 
 AssistedGrasp::AssistedGrasp(slate::Process& p, const HandOverModules& modules, const HandOverSkillParams& params)
-    : HandOverSkill(p, "AssistedGrasp." + std::string(body::sideName(modules.side)), modules, params) {}
+    : HandOverSkill(p, "AssistedGrasp." + std::string(body::sideName(modules.arm.side)), modules, params) {
+  grasp_raise_ = raises(m_.arm.handArbitrator(), m_.arm.power_grasp, params_.grasp_boost, "Control-Success: grasp");
+}
 
 bool AssistedGrasp::ready() {
   // "Wait until PersonSeek and PersonDetect have located a person but GraspDetect is not signaled."
-  if (stage_ == Stage::control || stage_ == Stage::success) return true;  // the grasp is being formed
+  if (stage() == Stage::control || stage() == Stage::success) return true;  // the grasp is being formed
   return personLocated() && !holding();
 }
 
@@ -196,7 +189,7 @@ StageResult AssistedGrasp::control() {
   // "Using PowerGrasp, grasp the offered object."
   holdOffer();
   lowerStiffness();
-  m_.bridge->arbitrator(robot::hand(m_.side)).adjust(m_.power_grasp->id(), params_.grasp_boost);
+  grasp_raise_.raise();
   const MotorStatus& g = *grasp_status_;
   if ((g.owns && g.phase == MotorPhase::arrived) || inStage() >= params_.control_time) return StageResult::done();
   return StageResult::running();
@@ -205,7 +198,7 @@ StageResult AssistedGrasp::control() {
 StageResult AssistedGrasp::success() {
   // "If GraspDetect signals success, allow RetractArm to lower the arm. Otherwise, re-cue the person."
   holdOffer();
-  m_.bridge->arbitrator(robot::hand(m_.side)).adjust(m_.power_grasp->id(), params_.grasp_boost);
+  grasp_raise_.raise();
   const GraspPercept& g = *grasp_;
   if (g.grasped && now() - g.since >= params_.confirm_time) return StageResult::done();
   if (inStage() > params_.success_timeout) return recue();  // the hand opens again (GraspRelease)
@@ -222,11 +215,14 @@ HandOverSkillParams AssistedGive::giveDefaults() {
 }
 
 AssistedGive::AssistedGive(slate::Process& p, const HandOverModules& modules, const HandOverSkillParams& params)
-    : HandOverSkill(p, "AssistedGive." + std::string(body::sideName(modules.side)), modules, params) {}
+    : HandOverSkill(p, "AssistedGive." + std::string(body::sideName(modules.arm.side)), modules, params) {
+  grasp_raise_ = raises(m_.arm.handArbitrator(), m_.arm.power_grasp, params_.grasp_boost, "Detect: keep holding");
+  release_raise_ = raises(m_.arm.handArbitrator(), m_.arm.release, params_.release_boost, "Control-Success: let go");
+}
 
 bool AssistedGive::ready() {
   // The same readiness with the hand holding the object to give.
-  if (stage_ == Stage::control || stage_ == Stage::success) return true;
+  if (stage() == Stage::control || stage() == Stage::success) return true;
   return personLocated() && holding();
 }
 
@@ -234,7 +230,7 @@ StageResult AssistedGive::detect() {
   // ContactDetect signals the person taking hold of the object; the held object's weight is tared.
   holdOffer();
   lowerStiffness();
-  m_.bridge->arbitrator(robot::hand(m_.side)).adjust(m_.power_grasp->id(), params_.grasp_boost);
+  grasp_raise_.raise();
   requestTare();
   return awaitHandOver();
 }
@@ -242,7 +238,7 @@ StageResult AssistedGive::detect() {
 StageResult AssistedGive::control() {
   // GraspRelease instead of PowerGrasp (§8.2): raised above PowerGrasp's hold.
   holdOffer();
-  m_.bridge->arbitrator(robot::hand(m_.side)).adjust(m_.release->id(), params_.release_boost);
+  release_raise_.raise();
   const MotorStatus& r = *release_status_;
   if ((r.owns && r.phase == MotorPhase::arrived) || inStage() >= params_.control_time) return StageResult::done();
   return StageResult::running();
@@ -250,7 +246,7 @@ StageResult AssistedGive::control() {
 
 StageResult AssistedGive::success() {
   holdOffer();
-  m_.bridge->arbitrator(robot::hand(m_.side)).adjust(m_.release->id(), params_.release_boost);
+  release_raise_.raise();
   const GraspPercept& g = *grasp_;
   if (!g.grasped && inStage() >= params_.confirm_time) return StageResult::done();
   if (inStage() > params_.success_timeout) return recue();

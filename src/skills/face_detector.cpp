@@ -34,7 +34,7 @@ const std::vector<FaceBox>& FaceDetector::detect(const cv::Mat& grey) {
   I.boxes.clear();
   if (grey.empty() || grey.type() != CV_8UC1) return I.boxes;
   const cv::Mat* img = &grey;
-  if (params_.normalize) {  // notes §A.3: windows with a grey-level deviation ≤ 10 are never evaluated
+  if (params_.normalize) {  // windows with a grey-level deviation ≤ 10 are never evaluated
     cv::normalize(grey, I.normalized, 0, 255, cv::NORM_MINMAX);
     img = &I.normalized;
   }

@@ -25,6 +25,9 @@ PowerGrasp::PowerGrasp(slate::Process& p, robot::RobotBridge& bridge, body::Side
   }
   if (!(params_.hold_boost >= 0.0)) throw std::invalid_argument("PowerGraspModuleParams.hold_boost: must be >= 0");
   hand_ = bridge.claimHand(*this, side, params_.fixed_priority);
+  if (params_.hold_boost > 0.0) {
+    hold_ = raises(bridge.arbitrator(robot::hand(side)), *this, params_.hold_boost, "hold a grasped object");
+  }
   status_wire_ = &p.wire<MotorStatus>(name() + ".Status");
   status_ = writes(*status_wire_);
   addThread("grasp", params_.period_ms, [this] { update(); });
@@ -40,7 +43,7 @@ void PowerGrasp::update() noexcept {
   }
   owned_ = owns_hand;
   // The grasp reflex: a held object stays held after the skill that formed the grasp finished.
-  if (grasp_->grasped && params_.hold_boost > 0.0) boost(arb, params_.hold_boost);
+  if (grasp_->grasped) hold_.raise();  // an empty handle (hold_boost 0) does nothing
   hand_.write(powerGraspCommand(params_.grasp));  // always a request at the low fixed priority
   if (owns_hand) {
     const auto b = static_cast<Eigen::Index>(body::handBegin(side_));

@@ -43,33 +43,31 @@ void SurfacePlaceParams::validate() const {
   if (!(placement.min_stability > 0.0) || !(placement.min_aperture > 0.0)) bad("placement", "thresholds must be > 0");
 }
 
-SurfacePlace::SurfacePlace(slate::Process& p, const SurfaceModules& modules, const body::RobotModel& model,
-                           slate::Wire<SurfaceModel>& surface, const SurfacePlaceParams& params)
-    : ManualSkill(p, "SurfacePlace." + std::string(body::sideName(modules.side)), params.skill),
+SurfacePlace::SurfacePlace(slate::Process& p, const SurfaceModules& modules, slate::Wire<SurfaceModel>& surface,
+                           const SurfacePlaceParams& params)
+    : ManualSkill(p, "SurfacePlace." + std::string(body::sideName(modules.arm.side)), params.skill),
       m_(modules),
       params_(params),
-      arm_(model, modules.side),
-      ik_(arm_),
-      postures_(kinematics::CanonicalPostures::loadDefault(ik_, model)),
+      arm_(modules.arm.kit.arm()),
+      ik_(modules.arm.kit.ik()),
+      postures_(modules.arm.kit.postures()),
       lower_(arm_, params.lower) {
-  m_.validate();
-  if (!m_.grasp || !m_.release) throw std::invalid_argument("SurfacePlace: SurfaceModules.grasp and .release must be given");
   params_.validate();
-  needs(*m_.task, params_.task_priority);
-  needs(m_.bridge->arbitrator(robot::arm(m_.side)), params_.arm_priority);
-  arm_cmd_ = writes(m_.bridge->armWire(m_.side));
+  needs(m_.arm.task, params_.task_priority);
+  needs(m_.arm.bridge.arbitrator(robot::arm(m_.arm.side)), params_.arm_priority);
+  arm_cmd_ = writes(m_.arm.bridge.armWire(m_.arm.side));
   surface_ = reads(surface);
-  grasp_ = reads(m_.grasp->output());
-  contact_ = reads(m_.contact->output());
+  grasp_ = reads(m_.arm.grasp.output());
+  contact_ = reads(m_.arm.contact.output());
   tip_wire_ = &p.wire<ObjectTip>(name() + ".Tip");
   tip_ = reads(*tip_wire_);
-  release_status_ = reads(m_.release->status());
-  arm_stiffness_ = m_.stiffness.claim(*this, control::armGroup(m_.side), params_.stiffness_priority);
-  wrist_stiffness_ = m_.stiffness.claim(*this, control::wristGroup(m_.side), params_.stiffness_priority);
+  release_status_ = reads(m_.arm.release.status());
+  stiffness_ = control::ArmStiffnessRequest(*this, m_.arm.stiffness_wires, m_.arm.side, params_.stiffness_priority);
+  release_raise_ = raises(m_.arm.handArbitrator(), m_.arm.release, params_.release_boost, "Control-Success: let go");
 }
 
 bool SurfacePlace::activated() {
-  const bool raised = m_.task->wasRaised(id());
+  const bool raised = m_.arm.task.wasRaised(id());
   if (!raised) finished_ = false;
   return raised && !finished_;
 }
@@ -77,20 +75,12 @@ bool SurfacePlace::activated() {
 bool SurfacePlace::ready() {
   // "Wait until SurfaceTest detects a useable surface, GraspDetect signals a grasp on an object, and
   // TipEstimate find the alignment axis of the object." Control and Success change the grasp by design.
-  if (stage_ == Stage::control || stage_ == Stage::success) return true;
+  if (stage() == Stage::control || stage() == Stage::success) return true;
   const SurfaceModel& s = *surface_;
   return s.height.ok() && s.outcome == SurfaceOutcome::found && grasp_->grasped && tip_->tip_H.ok();
 }
 
-void SurfacePlace::requestStiffness(double arm, double wrist) noexcept {
-  arm_stiffness_.write(arm);
-  wrist_stiffness_.write(wrist);
-}
-
-void SurfacePlace::releaseStiffness() noexcept {
-  release(m_.stiffness.arbitrator(control::armGroup(m_.side)));
-  release(m_.stiffness.arbitrator(control::wristGroup(m_.side)));
-}
+void SurfacePlace::releaseStiffness() noexcept { stiffness_.release(); }
 
 bool SurfacePlace::planReach() noexcept {
   // Precondition: "Estimate if the object is to be placed upright or lying down" (§7.5).
@@ -154,8 +144,6 @@ bool SurfacePlace::planReach() noexcept {
 }
 
 void SurfacePlace::onEnter(Stage s) {
-  stage_ = s;
-  stage_start_ = now();
   still_since_ = -1.0;
   stall_since_ = -1.0;
   if (s == Stage::wait || s == Stage::ready) releaseStiffness();
@@ -164,16 +152,16 @@ void SurfacePlace::onEnter(Stage s) {
     // SurfaceReach through SurfaceTest's approach posture (close to the body), so that the object does
     // not pass under the shelf's edge (ours).
     via_ = planned_ && surface_->approach_valid;
-    if (planned_) trajectory_.start(measuredArm(*m_.bridge, m_.side), via_ ? surface_->approach_posture : goal_, now(), params_.max_speed, params_.min_duration);
+    if (planned_) trajectory_.start(measuredArm(m_.arm.bridge, m_.arm.side), via_ ? surface_->approach_posture : goal_, now(), params_.max_speed, params_.min_duration);
   }
   if (s == Stage::control) {
-    lower_start_q_ = measuredArm(*m_.bridge, m_.side).cwiseMax(arm_.lowerLimits()).cwiseMin(arm_.upperLimits());
+    lower_start_q_ = measuredArm(m_.arm.bridge, m_.arm.side).cwiseMax(arm_.lowerLimits()).cwiseMin(arm_.upperLimits());
     lower_.start(lower_start_q_);
     lower_start_x_ = arm_.handPose(lower_start_q_).translation();
     last_hand_z_ = lower_start_x_.z();
   }
   if (s == Stage::success) {
-    hold_q_ = measuredArm(*m_.bridge, m_.side);
+    hold_q_ = measuredArm(m_.arm.bridge, m_.arm.side);
     withdrawing_ = false;
   }
 }
@@ -189,12 +177,12 @@ StageResult SurfacePlace::precondition() {
   // Compensatory (Fig. 7-9), once above the surface: "decrease the wrist stiffness, allowing the object
   // to self-align during contact" (StiffnessAdapt).
   const double wrist = above ? params_.wrist_stiffness : params_.reach_stiffness;
-  requestStiffness(params_.reach_stiffness, wrist);
+  stiffness_.request(params_.reach_stiffness, wrist);
   robot::ArmCommand c = control::makeArmCommand(trajectory_.at(t), params_.reach_stiffness, ArmVec::Zero());
   c.joints[4].stiffness = c.joints[5].stiffness = wrist;
   arm_cmd_.write(withinLimits(c, arm_));
-  const ArmVec q = measuredArm(*m_.bridge, m_.side);
-  const ArmVec qd = measuredArmRates(*m_.bridge, m_.side);
+  const ArmVec q = measuredArm(m_.arm.bridge, m_.arm.side);
+  const ArmVec qd = measuredArmRates(m_.arm.bridge, m_.arm.side);
   if (above && learning::handSpeed(arm_, q, qd) < params_.still_speed) {
     if (still_since_ < 0.0) still_since_ = t;
     if (t - still_since_ >= params_.still_time) return StageResult::done();
@@ -207,8 +195,8 @@ StageResult SurfacePlace::precondition() {
 
 StageResult SurfacePlace::control() {
   // "Use CompliantLower to lower the object on to the surface" (Kps = 0, τ_bias = Jᵀ[0,0,−f_z,0,0,0], §7.4).
-  requestStiffness(params_.lower_arm_stiffness, params_.wrist_stiffness);
-  const ArmVec q = measuredArm(*m_.bridge, m_.side);
+  stiffness_.request(params_.lower_arm_stiffness, params_.wrist_stiffness);
+  const ArmVec q = measuredArm(m_.arm.bridge, m_.arm.side);
   const control::CompliantLower::Result r = lower_.step(q);
   if (!r.ok() || r.phase == control::CompliantLower::Phase::no_surface) return StageResult::failed();
   // Ours (docs/surface.md): with the object's weight unmodelled, Kps = 0 everywhere lets the arm swing and
@@ -239,7 +227,7 @@ StageResult SurfacePlace::control() {
     stall_since_ = -1.0;
   }
   const ContactState& c = *contact_;
-  const bool felt = c.contact && c.since >= stage_start_ + params_.settle_time;
+  const bool felt = c.contact && c.since >= stageStart() + params_.settle_time;
   if (felt || (stall_since_ >= 0.0 && now() - stall_since_ >= params_.stall_time)) {
     contact_time_ = now();
     return StageResult::done();
@@ -251,9 +239,9 @@ StageResult SurfacePlace::control() {
 StageResult SurfacePlace::success() {
   // "When ContactDetect is signaled, release the grasp and relinquish control to RetractArm."
   const double t = now();
-  requestStiffness(params_.reach_stiffness, params_.reach_stiffness);
+  stiffness_.request(params_.reach_stiffness, params_.reach_stiffness);
   if (!withdrawing_) {
-    m_.bridge->arbitrator(robot::hand(m_.side)).adjust(m_.release->id(), params_.release_boost);
+    release_raise_.raise();
     arm_cmd_.write(withinLimits(control::makeArmCommand(hold_q_, params_.reach_stiffness, ArmVec::Zero()), arm_));
     const MotorStatus& r = *release_status_;
     if ((r.owns && r.phase == MotorPhase::arrived) || inStage() >= params_.release_time) {
@@ -271,7 +259,7 @@ StageResult SurfacePlace::success() {
     }
     return StageResult::running();
   }
-  m_.bridge->arbitrator(robot::hand(m_.side)).adjust(m_.release->id(), params_.release_boost);
+  release_raise_.raise();
   arm_cmd_.write(withinLimits(control::makeArmCommand(trajectory_.at(t), params_.reach_stiffness, ArmVec::Zero()), arm_));
   if (trajectory_.finished(t)) return StageResult::done();
   return StageResult::running();
@@ -279,7 +267,7 @@ StageResult SurfacePlace::success() {
 
 void SurfacePlace::onFinished(bool succeeded) {
   finished_ = true;
-  failed_in_ = succeeded ? Stage::wait : stage_;
+  failed_in_ = succeeded ? Stage::wait : stage();
   releaseStiffness();
 }
 

@@ -164,12 +164,6 @@ double HandGeometry::lowestPoint(const robot::JointVector& q) noexcept {
 
 // --- SurfaceTest ----------------------------------------------------------------------------------------
 
-void SurfaceModules::validate() const {
-  if (!bridge || !task || !stiffness.arbitrators[0] || !shelf || !seek || !contact) {
-    throw std::invalid_argument("SurfaceModules: bridge, task, stiffness, shelf, seek and contact must be given");
-  }
-}
-
 void SurfaceTestParams::validate() const {
   auto bad = [](const char* f, const char* why) { throw std::invalid_argument(std::string("SurfaceTestParams.") + f + ": " + why); };
   if (!(arm_priority > 1.0)) bad("arm_priority", "must exceed RetractArm's 1.0");
@@ -178,34 +172,35 @@ void SurfaceTestParams::validate() const {
   if (!(reach_timeout > 0.0) || !(lower_timeout > 0.0)) bad("timeouts", "must be > 0");
 }
 
-SurfaceTest::SurfaceTest(slate::Process& p, const SurfaceModules& modules, const body::RobotModel& model,
-                         const SurfaceTestParams& params)
-    : ManualSkill(p, "SurfaceTest." + std::string(body::sideName(modules.side)), params.skill),
+SurfaceTest::SurfaceTest(slate::Process& p, const SurfaceModules& modules, const SurfaceTestParams& params)
+    : ManualSkill(p, "SurfaceTest." + std::string(body::sideName(modules.arm.side)), params.skill),
       m_(modules),
       params_(params),
-      arm_(model, modules.side),
-      ik_(arm_),
-      postures_(kinematics::CanonicalPostures::loadDefault(ik_, model)),
+      arm_(modules.arm.kit.arm()),
+      ik_(modules.arm.kit.ik()),
+      postures_(modules.arm.kit.postures()),
       reach_(ik_, postures_, params.reach),
       lower_(arm_, params.lower),
-      hand_(model, modules.side) {
-  m_.validate();
+      hand_(modules.arm.kit.model(), modules.arm.side) {
   params_.validate();
-  needs(*m_.task, params_.task_priority);
-  needs(m_.bridge->arbitrator(robot::arm(m_.side)), params_.arm_priority);
-  arm_cmd_ = writes(m_.bridge->armWire(m_.side));
-  shelf_ = reads(*m_.shelf);
-  seek_ = reads(m_.seek->status());
-  contact_ = reads(m_.contact->output());
-  hold_ = writes(m_.seek->holdWire());
-  arm_stiffness_ = m_.stiffness.claim(*this, control::armGroup(m_.side), params_.stiffness_priority);
-  wrist_stiffness_ = m_.stiffness.claim(*this, control::wristGroup(m_.side), params_.stiffness_priority);
+  needs(m_.arm.task, params_.task_priority);
+  needs(m_.arm.bridge.arbitrator(robot::arm(m_.arm.side)), params_.arm_priority);
+  arm_cmd_ = writes(m_.arm.bridge.armWire(m_.arm.side));
+  shelf_ = reads(m_.shelf);
+  seek_ = reads(m_.seek.status());
+  contact_ = reads(m_.arm.contact.output());
+  hold_ = writes(m_.seek.holdWire());
+  stiffness_ = control::ArmStiffnessRequest(*this, m_.arm.stiffness_wires, m_.arm.side, params_.stiffness_priority);
+  if (params_.seek_boost > 0.0) {
+    seek_raise_ = raises(m_.arm.bridge.arbitrator(robot::Resource::head), m_.seek, params_.seek_boost,
+                         "Ready-Control: find and fixate the shelf edge");
+  }
   output_wire_ = &p.wire<SurfaceModel>(name() + ".Surface");
   output_ = writes(*output_wire_);
 }
 
 bool SurfaceTest::activated() {
-  const bool raised = m_.task->wasRaised(id());
+  const bool raised = m_.arm.task.wasRaised(id());
   if (!raised) finished_ = false;
   output_.write(model_);
   return raised && !finished_;
@@ -214,26 +209,18 @@ bool SurfaceTest::activated() {
 bool SurfaceTest::ready() {
   // "Wait until VisualSearch, ShelfDetect, and VisualFixate find and center a candidate shelf edge."
   // From Precondition on the head is held and the arm may occlude the stickers: readiness is kept.
-  if (stage_ == Stage::precondition || stage_ == Stage::detect || stage_ == Stage::control || stage_ == Stage::success) return true;
+  if (stage() == Stage::precondition || stage() == Stage::detect || stage() == Stage::control || stage() == Stage::success) return true;
   const ShelfSeekStatus& s = *seek_;
   return shelf_->present() && s.centred && s.mode == ShelfSeekMode::fixate && now() - s.centred_since >= params_.centred_time;
 }
 
 void SurfaceTest::seekReadiness() {
-  m_.bridge->arbitrator(robot::Resource::head).adjust(m_.seek->id(), params_.seek_boost);
+  seek_raise_.raise();
   hold_.write(false);
   releaseStiffness();
 }
 
-void SurfaceTest::requestStiffness(double kps) noexcept {
-  arm_stiffness_.write(kps);
-  wrist_stiffness_.write(kps);
-}
-
-void SurfaceTest::releaseStiffness() noexcept {
-  release(m_.stiffness.arbitrator(control::armGroup(m_.side)));
-  release(m_.stiffness.arbitrator(control::wristGroup(m_.side)));
-}
+void SurfaceTest::releaseStiffness() noexcept { stiffness_.release(); }
 
 bool SurfaceTest::contactSince(double t0) const noexcept {
   const ContactState& c = *contact_;
@@ -241,8 +228,6 @@ bool SurfaceTest::contactSince(double t0) const noexcept {
 }
 
 void SurfaceTest::onEnter(Stage s) {
-  stage_ = s;
-  stage_start_ = now();
   still_since_ = -1.0;
   stall_since_ = -1.0;
   if (s == Stage::wait || s == Stage::ready) {
@@ -255,14 +240,14 @@ void SurfaceTest::onEnter(Stage s) {
     model_.premature_contact = false;
     retracted_ = false;
     tracking_ = false;
-    const robot::RobotState& st = m_.bridge->state();
-    const Iso3 T_W_C = m_.seek->cameraPose(st);
+    const robot::RobotState& st = m_.arm.bridge.state();
+    const Iso3 T_W_C = m_.seek.cameraPose(st);
     target_S_ = seek_->target_W;
     model_.edge_mid_W = shelf_->edge_mid.value;
     model_.edge_dir_W = shelf_->edge_dir_W;
     T_W_C_ = T_W_C;
     ray_C_ = (T_W_C.inverse() * target_S_).normalized();
-    start_q_ = measuredArm(*m_.bridge, m_.side).cwiseMax(arm_.lowerLimits()).cwiseMin(arm_.upperLimits());
+    start_q_ = measuredArm(m_.arm.bridge, m_.arm.side).cwiseMax(arm_.lowerLimits()).cwiseMin(arm_.upperLimits());
     reach_.start(T_W_C_, start_q_, ray_C_);
     // Ours: the hand first comes in close to the body (approach_offset from the shoulder), so that the
     // joint move to [0, 0, z_start] does not sweep the fingers under the shelf (§7.4.1: "the arm can get
@@ -279,7 +264,7 @@ void SurfaceTest::onEnter(Stage s) {
         approach_q_ = sol.q;
         model_.approach_posture = sol.q;
         model_.approach_valid = true;
-        approach_.start(measuredArm(*m_.bridge, m_.side), sol.q, now(), 0.8, params_.approach_time);
+        approach_.start(measuredArm(m_.arm.bridge, m_.arm.side), sol.q, now(), 0.8, params_.approach_time);
         approaching_ = true;
         approach_valid_ = true;
       }
@@ -288,7 +273,7 @@ void SurfaceTest::onEnter(Stage s) {
   if (s == Stage::success) withdraw_step_ = 0;
   if (s == Stage::control) {
     // "the joint posture of the arm prior to CompliantLower is recorded" (§7.4).
-    model_.above_posture = measuredArm(*m_.bridge, m_.side);
+    model_.above_posture = measuredArm(m_.arm.bridge, m_.arm.side);
     model_.hand_above_W = arm_.handPose(model_.above_posture).translation();
     model_.reach_depth = reach_.depth();
     lower_.start(model_.above_posture);
@@ -298,16 +283,16 @@ void SurfaceTest::onEnter(Stage s) {
 
 StageResult SurfaceTest::precondition() {
   // CameraReach along the ray at low stiffness (§7.4).
-  m_.bridge->arbitrator(robot::Resource::head).adjust(m_.seek->id(), params_.seek_boost);
+  seek_raise_.raise();
   hold_.write(true);
-  const ArmVec q = measuredArm(*m_.bridge, m_.side);
+  const ArmVec q = measuredArm(m_.arm.bridge, m_.arm.side);
   if (approaching_) {
-    requestStiffness(params_.approach_stiffness);
+    stiffness_.request(params_.approach_stiffness);
     arm_cmd_.write(withinLimits(control::makeArmCommand(approach_.at(now()), params_.approach_stiffness, ArmVec::Zero()), arm_));
     if (approach_.finished(now())) {
       approaching_ = false;
       reach_.start(T_W_C_, start_q_, ray_C_);
-      stage_start_ = now();
+      restartStageClock();
     }
     return StageResult::running();
   }
@@ -317,7 +302,7 @@ StageResult SurfaceTest::precondition() {
     model_.outcome = SurfaceOutcome::unreachable;
     return StageResult::failed();
   }
-  requestStiffness(params_.reach.stiffness);
+  stiffness_.request(params_.reach.stiffness);
   arm_cmd_.write(withinLimits(r.command, arm_));
   const Vec3 hand = arm_.handPose(q).translation();
   // "If ContactDetect is signaled prior to reaching z_end, the arm posture is adjusted by retracting a
@@ -330,14 +315,14 @@ StageResult SurfaceTest::precondition() {
   if (!tracking_) reach_.start(T_W_C_, start_q_, ray_C_);
   if (!retracted_ && tracking_ && inStage() > params_.settle_time && r.phase == control::CameraReach::Phase::reaching) {
     const bool lag = lag_now > params_.contact_error;
-    if (contactSince(stage_start_) || lag) {
+    if (contactSince(stageStart()) || lag) {
       reach_.retract();
       retracted_ = true;
       model_.premature_contact = true;
     }
   }
   const bool moving_done = tracking_ && r.phase != control::CameraReach::Phase::reaching;
-  const ArmVec qd = measuredArmRates(*m_.bridge, m_.side);
+  const ArmVec qd = measuredArmRates(m_.arm.bridge, m_.arm.side);
   const bool still = learning::handSpeed(arm_, q, qd) < params_.still_speed;
   if (moving_done && still) {
     if (still_since_ < 0.0) still_since_ = now();
@@ -354,10 +339,10 @@ StageResult SurfaceTest::precondition() {
 
 StageResult SurfaceTest::control() {
   // CompliantLower: Kps = 0, τ_bias = Jᵀ[0, 0, −f_z, 0, 0, 0]ᵀ (Eq. 4.4, §7.4).
-  m_.bridge->arbitrator(robot::Resource::head).adjust(m_.seek->id(), params_.seek_boost);
+  seek_raise_.raise();
   hold_.write(true);
-  requestStiffness(0.0);
-  const ArmVec q = measuredArm(*m_.bridge, m_.side);
+  stiffness_.request(0.0);
+  const ArmVec q = measuredArm(m_.arm.bridge, m_.arm.side);
   const control::CompliantLower::Result r = lower_.step(q);
   if (!r.ok()) {
     model_.outcome = SurfaceOutcome::lost;
@@ -380,10 +365,10 @@ StageResult SurfaceTest::control() {
   } else {
     stall_since_ = -1.0;
   }
-  if (contactSince(stage_start_) || (stall_since_ >= 0.0 && now() - stall_since_ >= params_.stall_time)) {
+  if (contactSince(stageStart()) || (stall_since_ >= 0.0 && now() - stall_since_ >= params_.stall_time)) {
     model_.contact_posture = q;
     model_.hand_contact_W = r.hand;
-    model_.height = Stamped<double>{now(), Status::ok, hand_.lowestPoint(m_.bridge->state().angle)};
+    model_.height = Stamped<double>{now(), Status::ok, hand_.lowestPoint(m_.arm.bridge.state().angle)};
     model_.outcome = SurfaceOutcome::found;
     hold_cmd_ = control::makeArmCommand(q, params_.reach.stiffness, ArmVec::Zero());
     return StageResult::done();
@@ -402,16 +387,16 @@ StageResult SurfaceTest::success() {
   output_.write(model_);
   const double t = now();
   if (withdraw_step_ == 0) {
-    approach_.start(measuredArm(*m_.bridge, m_.side), model_.above_posture, t, 0.8, params_.withdraw_time);
+    approach_.start(measuredArm(m_.arm.bridge, m_.arm.side), model_.above_posture, t, 0.8, params_.withdraw_time);
     withdraw_step_ = 1;
   } else if (withdraw_step_ == 1 && approach_.finished(t)) {
     if (!approach_valid_) return StageResult::done();
-    approach_.start(measuredArm(*m_.bridge, m_.side), approach_q_, t, 0.8, params_.approach_time);
+    approach_.start(measuredArm(m_.arm.bridge, m_.arm.side), approach_q_, t, 0.8, params_.approach_time);
     withdraw_step_ = 2;
   } else if (withdraw_step_ == 2 && approach_.finished(t)) {
     return StageResult::done();
   }
-  requestStiffness(params_.approach_stiffness);
+  stiffness_.request(params_.approach_stiffness);
   arm_cmd_.write(withinLimits(control::makeArmCommand(approach_.at(t), params_.approach_stiffness, ArmVec::Zero()), arm_));
   return StageResult::running();
 }

@@ -73,8 +73,6 @@ Status Arbitrator::adjust(ModuleId m, double increment) noexcept {
   return Status::ok;
 }
 
-Status Arbitrator::adjust(const Module& m, double increment) noexcept { return adjust(m.id(), increment); }
-
 Status Arbitrator::request(ModuleId m) noexcept {
   const int c = candidateOf(m);
   if (c < 0) return Status::invalid_input;

@@ -91,6 +91,10 @@ std::string Process::dump() const {
     for (const Module::Priority& p : m->priorities()) {
       os << "  priority " << p.arbitrator->name() << " " << num(p.fixed) << "\n";
     }
+    for (const auto& r : m->raiseDeclarations()) {
+      os << "  raise " << moduleName(r->target) << " on " << r->arbitrator->name() << " performed " << r->performed
+         << "\n";
+    }
   }
   for (const auto& w : wires_) {
     std::ostringstream value;  // the value prints with the stream's default format
@@ -147,6 +151,11 @@ std::string Process::wiring() const {
     }
     for (const Module::Priority& p : m->priorities()) {
       os << "  priority " << num(p.fixed) << " on " << p.arbitrator->name() << "\n";
+    }
+    for (const auto& r : m->raiseDeclarations()) {
+      os << "  raises " << moduleName(r->target) << " by " << num(r->increment) << " on " << r->arbitrator->name();
+      if (!r->why.empty()) os << " (" << r->why << ")";
+      os << "\n";
     }
   }
   for (const auto& a : arbitrators_) {

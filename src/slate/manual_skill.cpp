@@ -33,8 +33,8 @@ ManualSkill::ManualSkill(Process& process, std::string name, ManualSkillParams p
                              std::string(toString(static_cast<Stage>(target))) + "; it must return to an earlier stage (or Failure)");
     }
   }
-  if (!std::isfinite(params_.active_boost)) {
-    throw DeclarationError("manual skill '" + this->name() + "': active_boost must be finite");
+  if (!std::isfinite(params_.active_boost) || params_.active_boost < 0.0) {
+    throw DeclarationError("manual skill '" + this->name() + "': active_boost must be finite and >= 0");
   }
   fsa_ = &addFsa("skill", params_.period_ms);
   for (std::size_t i = 0; i < kStageCount; ++i) {
@@ -51,6 +51,7 @@ void ManualSkill::needs(Arbitrator& resource, double fixed_priority) {
   competes(resource, fixed_priority);
   fsa_->needs(resource);
   resources_.push_back(&resource);
+  if (params_.active_boost > 0.0) active_raises_.push_back(raises(resource, *this, params_.active_boost, "active"));
 }
 
 bool ManualSkill::ownsResources() const noexcept {
@@ -61,10 +62,8 @@ bool ManualSkill::ownsResources() const noexcept {
 }
 
 void ManualSkill::requestAll() noexcept {
-  for (Arbitrator* a : resources_) {
-    a->request(id());
-    if (params_.active_boost != 0.0) a->adjust(id(), params_.active_boost);
-  }
+  for (Arbitrator* a : resources_) a->request(id());
+  for (const Raise& r : active_raises_) r.raise();
 }
 
 void ManualSkill::releaseAll() noexcept {
@@ -83,7 +82,10 @@ Fsa::StateId ManualSkill::finish(bool succeeded) {
 }
 
 Fsa::StateId ManualSkill::runStage(Stage s) {
-  if (fsa_->justEntered()) onEnter(s);
+  if (fsa_->justEntered()) {
+    stage_start_ = now();
+    onEnter(s);
+  }
   switch (s) {
     case Stage::wait:
       if (fsa_->justEntered()) releaseAll();

@@ -88,4 +88,37 @@ void Module::competes(Arbitrator& arbitrator, double fixed_priority) {
   priorities_.push_back(Priority{&arbitrator, fixed_priority});
 }
 
+Raise Module::raises(Arbitrator& arbitrator, const Module& target, double increment, std::string why) {
+  checkDeclaring("a raise");
+  if (&target.process() != process_) {
+    throw DeclarationError("module '" + name_ + "' declares a raise of '" + target.name() + "' of another process");
+  }
+  if (!std::isfinite(increment) || !(increment > 0.0)) {
+    throw DeclarationError("module '" + name_ + "': the raise of '" + target.name() + "' on arbitrator '" +
+                           arbitrator.name() + "' must be finite and positive");
+  }
+  if (!arbitrator.competes(target.id())) {
+    throw DeclarationError("module '" + name_ + "' declares a raise of '" + target.name() + "' on arbitrator '" +
+                           arbitrator.name() + "', but '" + target.name() +
+                           "' does not compete there (declare the target's priority first)");
+  }
+  auto d = std::make_unique<RaiseDeclaration>();
+  d->arbitrator = &arbitrator;
+  d->raiser = id_;
+  d->target = target.id();
+  d->increment = increment;
+  d->why = std::move(why);
+  raises_.push_back(std::move(d));
+  return Raise(&arbitrator, raises_.back().get());
+}
+
+Status Raise::raise() const noexcept { return decl_ ? raiseBy(decl_->increment) : Status::invalid_input; }
+
+Status Raise::raiseBy(double increment) const noexcept {
+  if (!decl_) return Status::invalid_input;
+  const Status s = arbitrator_->adjust(decl_->target, increment);
+  if (s == Status::ok) ++decl_->performed;
+  return s;
+}
+
 }  // namespace domo::slate

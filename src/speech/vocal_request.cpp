@@ -91,12 +91,14 @@ void VocalRequest::bind(Command command, slate::Arbitrator& arbitrator, const sl
     throw slate::DeclarationError("VocalRequest.bind: no such command");
   }
   const double inc = std::isnan(increment) ? params_.priority_increment : increment;
-  if (!std::isfinite(inc)) throw slate::DeclarationError("VocalRequest.bind: the increment must be finite");
+  if (!std::isfinite(inc) || !(inc > 0.0)) {
+    throw slate::DeclarationError("VocalRequest.bind: the increment must be finite and positive");
+  }
   if (!arbitrator.competes(module.id())) {
     throw slate::DeclarationError("VocalRequest.bind: module '" + module.name() + "' does not compete on arbitrator '" +
                                   arbitrator.name() + "'");
   }
-  targets_[index(command)].push_back(Target{&arbitrator, module.id(), inc});
+  targets_[index(command)].push_back(raises(arbitrator, module, inc, "\"" + std::string(speech::name(command)) + "\""));
 }
 
 std::size_t VocalRequest::bindDefaults() {
@@ -200,7 +202,7 @@ void VocalRequest::request() noexcept {
   // cycle while the command is requested (increments revert at the end of each cycle, §5.2.1).
   for (Command c : kCommands) {
     if (!monostables_[index(c)]->active()) continue;
-    for (const Target& t : targets_[index(c)]) t.arbitrator->adjust(t.module, t.increment);
+    for (const slate::Raise& r : targets_[index(c)]) r.raise();
   }
   if (!repeat_pending_) return;
   if (wrote_voice_ && owns(*voice_arbitrator_)) {

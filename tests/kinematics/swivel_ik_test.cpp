@@ -248,13 +248,15 @@ TEST(SwivelIK, RejectsAnArmWithoutASphericalShoulder) {
   const body::RobotModel m = modifiedDomo("right_shoulder_roll", R"(<origin xyz="0 0 -0.05" rpy="0 0 0"/>)");
   const body::ArmModel arm(m, body::Side::right);
   EXPECT_THROW(SwivelIK{arm}, std::invalid_argument);
-  EXPECT_NO_THROW(SwivelIK(body::ArmModel(m, body::Side::left)));
+  const body::ArmModel left(m, body::Side::left);
+  EXPECT_NO_THROW(SwivelIK{left});
 }
 
 TEST(SwivelIK, RejectsAHandFrameAwayFromTheWristCentre) {
   const body::RobotModel m =
       modifiedDomo("left_hand_frame", R"(<origin xyz="0 0 -0.08" rpy="3.141593 0 -1.570796"/>)");
-  EXPECT_THROW(SwivelIK(body::ArmModel(m, body::Side::left)), std::invalid_argument);
+  const body::ArmModel arm(m, body::Side::left);
+  EXPECT_THROW(SwivelIK{arm}, std::invalid_argument);
 }
 
 TEST(SwivelIK, SolveIsNoexceptAndDoesNotAllocate) {

@@ -25,6 +25,11 @@ const body::RobotModel& model() {
   return m;
 }
 
+const kinematics::BodyKit& kit() {
+  static const kinematics::BodyKit k(model());
+  return k;
+}
+
 /// The robot, a process, the skills and a scripted person whose face is at face_W.
 struct Rig {
   robot::KinematicRobot robot;
@@ -51,7 +56,7 @@ struct Rig {
     clock.attach(robot);
     process = std::make_unique<slate::Process>(clock);
     bridge = std::make_unique<robot::RobotBridge>(*process, robot);
-    s = CooperativeSkills::declare(*process, *bridge, model(), percepts, params);
+    s = CooperativeSkills::declare(*process, *bridge, kit(), percepts, params);
     take = &process->add<TaskRequest>("TakeRequest", *s.task, *s.assisted_grasp);
     give = &process->add<TaskRequest>("GiveRequest", *s.task, *s.assisted_give);
     process->start();

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <memory>
+#include <set>
 #include <string>
 
 #include "domo/core/data_path.hpp"
@@ -41,19 +42,21 @@ PersonDetectorParams detectorParams(const body::RobotModel& model) {
 class HoldAtStart final : public slate::Module {
  public:
   HoldAtStart(slate::Process& p, robot::RobotBridge& bridge, const PowerGrasp& grasp)
-      : Module(p, "HoldAtStart"), bridge_(bridge), grasp_(grasp.id()) {
+      : Module(p, "HoldAtStart"), bridge_(bridge),
+        grasp_(raises(bridge.arbitrator(robot::Resource::right_hand), grasp, 5.0, "hold the placed object")) {
     addThread("hold", 10, [this] {
-      if (now() < 1.0) bridge_.arbitrator(Resource::right_hand).adjust(grasp_, 5.0);
+      if (now() < 1.0) grasp_.raise();
     });
   }
 
  private:
   robot::RobotBridge& bridge_;
-  slate::ModuleId grasp_;
+  slate::Raise grasp_;  // PowerGrasp on the hand
 };
 
 struct SimRig {
   sim::SimRobot robot;
+  kinematics::BodyKit kit{robot.robotModel()};
   SteppedClock clock;
   std::unique_ptr<slate::Process> process;
   std::unique_ptr<robot::RobotBridge> bridge;
@@ -72,7 +75,7 @@ struct SimRig {
     clock.attach(robot);
     process = std::make_unique<slate::Process>(clock);
     bridge = std::make_unique<robot::RobotBridge>(*process, robot);
-    s = CooperativeSkills::declare(*process, *bridge, robot.robotModel(), percepts, params);
+    s = CooperativeSkills::declare(*process, *bridge, kit, percepts, params);
     take = &process->add<TaskRequest>("TakeRequest", *s.task, *s.assisted_grasp);
     give = &process->add<TaskRequest>("GiveRequest", *s.task, *s.assisted_give);
     if (holding) process->add<HoldAtStart>(*bridge, *s.power_grasp);
@@ -87,9 +90,21 @@ struct SimRig {
   bool runUntil(Pred pred, double max_seconds) {
     for (int i = 0; i < int(std::lround(max_seconds * 100)); ++i) {
       run(0.01);
+      recordRaises();
       if (pred()) return true;
     }
     return false;
+  }
+  /// Every (arbitrator, module) whose priority was raised in the last arbitration, as the arbitrators
+  /// saw it ("<arbitrator> <module>"): what the skills did at run time, independent of the declarations.
+  std::set<std::string> raised;
+  void recordRaises() {
+    for (const auto& a : process->arbitrators()) {
+      for (std::size_t i = 0; i < a->candidateCount(); ++i) {
+        const slate::ModuleId m = a->candidateModule(i);
+        if (a->wasRaised(m)) raised.insert(a->name() + " " + process->moduleName(m));
+      }
+    }
   }
   std::string owner(Resource r) const {
     const slate::ModuleId id = bridge->owner(r);
@@ -151,6 +166,30 @@ TEST(SimSkills, AssistedGraspTakesTheBottleThePersonHandsOver) {
   EXPECT_LT((rig.robot.objectPose("bottle").translation() - rig.robot.graspPoint(body::Side::right)).norm(), 0.05);
   EXPECT_EQ(rig.s.assisted_grasp->stage(), slate::Stage::ready);  // holding: not ready for another grasp
   EXPECT_EQ(rig.robot.instabilityCount(), 0u);
+}
+
+TEST(SimSkills, EveryRaiseOfASimulatedAssistedGraspIsDeclaredInTheWiring) {
+  // Fig. 8-8's graph as wiring() prints it must hold every priority raise the skills perform: the
+  // raises the arbitrators saw during a hand-over are compared with the declared ones.
+  SimRig rig("handover_short.json");
+  rig.take->set(true);
+  ASSERT_TRUE(rig.runUntil([&] { return rig.s.assisted_grasp->successes() > 0; }, 14.0));
+  const std::string wiring = rig.process->wiring();
+  std::set<std::string> declared;  // "<arbitrator> <target>" of every declared raise
+  for (std::size_t id = 0; id < rig.process->moduleCount(); ++id) {
+    const slate::Module& m = rig.process->module(static_cast<slate::ModuleId>(id));
+    for (const auto& r : m.raiseDeclarations()) {
+      const std::string target = rig.process->moduleName(r->target);
+      declared.insert(r->arbitrator->name() + " " + target);
+      EXPECT_NE(wiring.find("module " + m.name() + "\n"), std::string::npos);
+      EXPECT_NE(wiring.find("  raises " + target + " by "), std::string::npos) << target;
+    }
+  }
+  for (const std::string& r : rig.raised) EXPECT_EQ(declared.count(r), 1u) << "undeclared raise: " << r;
+  // The raises that make the hand-over (Fig. 8-8): the request, the offer, the grasp and the hold.
+  for (const char* r : {"RightArmTask AssistedGrasp.right", "RightArm PersonReach.right", "RightHand PowerGrasp.right"}) {
+    EXPECT_EQ(rig.raised.count(r), 1u) << "not performed: " << r;
+  }
 }
 
 TEST(SimSkills, AssistedGraspReCuesAndGivesUpWhenNobodyHandsAnything) {

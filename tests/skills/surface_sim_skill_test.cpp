@@ -35,11 +35,12 @@ std::string fmt(const Vec3& v) {
 class TipAndHold final : public slate::Module {
  public:
   TipAndHold(slate::Process& p, robot::RobotBridge& bridge, SurfacePlace& place, const PowerGrasp& grasp)
-      : Module(p, "TipAndHold"), bridge_(bridge), grasp_(grasp.id()) {
+      : Module(p, "TipAndHold"), bridge_(bridge),
+        grasp_(raises(bridge.arbitrator(robot::Resource::right_hand), grasp, 5.0, "hold the placed object")) {
     tip_ = writes(place.tipWire());
     addThread("feed", 10, [this] {
       if (tip_valid) tip_.write(ObjectTip{Stamped<Vec3>{now(), Status::ok, tip_H}});
-      if (hold) bridge_.arbitrator(robot::Resource::right_hand).adjust(grasp_, 5.0);
+      if (hold) grasp_.raise();
     });
   }
   bool tip_valid = false;
@@ -48,12 +49,13 @@ class TipAndHold final : public slate::Module {
 
  private:
   robot::RobotBridge& bridge_;
-  slate::ModuleId grasp_;
+  slate::Raise grasp_;  // PowerGrasp on the hand
   slate::Writer<ObjectTip> tip_;
 };
 
 struct SurfaceRig {
   sim::SimRobot robot;
+  kinematics::BodyKit kit{robot.robotModel()};
   SteppedClock clock;
   std::unique_ptr<slate::Process> process;
   std::unique_ptr<robot::RobotBridge> bridge;
@@ -72,7 +74,7 @@ struct SurfaceRig {
     clock.attach(robot);
     process = std::make_unique<slate::Process>(clock);
     bridge = std::make_unique<robot::RobotBridge>(*process, robot);
-    s = SurfaceSkills::declare(*process, *bridge, robot.robotModel(), percepts, params);
+    s = SurfaceSkills::declare(*process, *bridge, kit, percepts, params);
     test = &process->add<TaskRequest>("TestRequest", *s.task, *s.surface_test);
     place = &process->add<TaskRequest>("PlaceRequest", *s.task, *s.surface_place);
     feed = &process->add<TipAndHold>(*bridge, *s.surface_place, *s.power_grasp);
@@ -217,12 +219,13 @@ TEST(SurfaceSim, TheSurfaceSkillTicksDoNotAllocate) {
   sim::SimParams params = skills::test::shelfSimParams();
   params.render_eyes = false;
   sim::SimRobot robot(sc, params);
+  const kinematics::BodyKit kit(robot.robotModel());
   SteppedClock clock;
   clock.attach(robot);
   slate::Process process(clock);
   robot::RobotBridge bridge(process, robot);
   LatestValue<ShelfPercept> percepts;
-  SurfaceSkills s = SurfaceSkills::declare(process, bridge, robot.robotModel(), percepts);
+  SurfaceSkills s = SurfaceSkills::declare(process, bridge, kit, percepts);
   auto& request = process.add<TaskRequest>("TestRequest", *s.task, *s.surface_test);
   process.start();
   ShelfPercept truth;

@@ -34,12 +34,13 @@ struct Fixture {
     low->competes(*arb, low_priority);
     Writer<int> hw = high->writes(w);
     Writer<int> lw = low->writes(w);
+    const Raise boost = low->raises(*arb, *low, 1.0, "test boost");
     high->addThread("t", 10, [hw]() mutable { hw.write(2); });
-    low->addThread("t", 10, [this, lw]() mutable {
+    low->addThread("t", 10, [this, lw, boost]() mutable {
       lw.write(1);
       const auto k = static_cast<std::size_t>(p.cycle().index);
       if (k < low_boost.size() && low_boost[k] != 0.0) {
-        EXPECT_EQ(arb->adjust(*low, low_boost[k]), Status::ok);
+        EXPECT_EQ(boost.raiseBy(low_boost[k]), Status::ok);
       }
     });
   }
@@ -83,8 +84,9 @@ TEST(Arbitrator, IncrementsWithinACycleAddUp) {
   hi.competes(a, 2.0);
   lo.competes(a, 1.0);
   int boosts = 0;  // increments of 0.6 given to Low by two threads in the same cycle
-  hi.addThread("boost1", 10, [&] { if (boosts >= 1) a.adjust(lo, 0.6); });
-  hi.addThread("boost2", 10, [&] { if (boosts >= 2) a.adjust(lo, 0.6); });
+  const Raise raise_low = hi.raises(a, lo, 0.6);
+  hi.addThread("boost1", 10, [&] { if (boosts >= 1) raise_low.raise(); });
+  hi.addThread("boost2", 10, [&] { if (boosts >= 2) raise_low.raise(); });
   p.start();
   hi.request(a);
   lo.request(a);
@@ -228,14 +230,19 @@ TEST(Arbitrator, RejectsNonFiniteIncrementsAndStrangers) {
   auto& m = p.add<Open>("M");
   auto& stranger = p.add<Open>("Stranger");
   m.competes(a, 1.0);
+  const Raise raise_m = stranger.raises(a, m, 0.5);
+  // A stranger (no priority on the arbitrator) cannot even be declared as a raise's target.
+  EXPECT_THROW(m.raises(a, stranger, 1.0), DeclarationError);
+  const Raise unbound;
   p.start();
-  EXPECT_EQ(a.adjust(m, std::numeric_limits<double>::quiet_NaN()), Status::invalid_input);
-  EXPECT_EQ(a.adjust(m, std::numeric_limits<double>::infinity()), Status::invalid_input);
-  EXPECT_EQ(a.adjust(stranger, 1.0), Status::invalid_input);
+  EXPECT_EQ(raise_m.raiseBy(std::numeric_limits<double>::quiet_NaN()), Status::invalid_input);
+  EXPECT_EQ(raise_m.raiseBy(std::numeric_limits<double>::infinity()), Status::invalid_input);
+  EXPECT_EQ(unbound.raise(), Status::invalid_input);  // an empty handle reaches no arbitrator
   EXPECT_EQ(a.request(stranger.id()), Status::invalid_input);
-  EXPECT_EQ(a.rejectedAdjustments(), 3u);
-  EXPECT_EQ(a.adjust(m, 0.5), Status::ok);
+  EXPECT_EQ(a.rejectedAdjustments(), 2u);
+  EXPECT_EQ(raise_m.raise(), Status::ok);
   EXPECT_EQ(a.currentPriority(m.id()), 1.5);
+  EXPECT_EQ(raise_m.declaration().performed, 1u);  // rejected raises are not counted
   EXPECT_TRUE(std::isnan(a.fixedPriority(stranger.id())));
 }
 

@@ -43,10 +43,11 @@ class Actor : public Module {
         Arbitrator& arb, InPort<Sense>* port)
       : Module(p, std::move(name)), level_(reads(level)), cmd_(writes(cmd)), arb_(arb), port_(port) {
     competes(arb, priority);
+    boost_ = raises(arb, *this, 1.5, "busy");
     addThread("act", 20, [this] {
       const double l = *level_;
       cmd_.write({l, 2 * l, 3 * l});
-      if (l > 0.6) arb_.adjust(id(), 1.5);
+      if (l > 0.6) boost_.raise();
       if (port_) {
         Sense s;
         while (port_->receive(s)) received += s.level;
@@ -69,6 +70,7 @@ class Actor : public Module {
   Reader<double> level_;
   Writer<std::array<double, 3>> cmd_;
   Arbitrator& arb_;
+  Raise boost_;  // itself, when the level is high
   InPort<Sense>* port_;
 };
 

@@ -41,7 +41,8 @@ class CompliantLower {
   };
 
   /// Throws std::invalid_argument for a negative or non-finite force or descent.
-  explicit CompliantLower(const body::ArmModel& arm, const CompliantLowerParams& p = {}) : arm_(arm), p_(p) {
+  explicit CompliantLower(const body::ArmModel&&, const CompliantLowerParams& = {}) = delete;  // referenced, not copied
+  explicit CompliantLower(const body::ArmModel& arm, const CompliantLowerParams& p = {}) : arm_(&arm), p_(p) {
     if (!(p_.force >= 0.0) || !std::isfinite(p_.force) || !(p_.max_descent > 0.0) || !std::isfinite(p_.max_descent)) {
       throw std::invalid_argument("CompliantLowerParams: force must be finite and >= 0, max_descent finite and > 0");
     }
@@ -50,7 +51,7 @@ class CompliantLower {
   /// Records the start posture (its hand height is the reference for the descent).
   Status start(const ArmVec& q) noexcept {
     if (!q.allFinite()) return Status::invalid_input;
-    start_ = arm_.handPose(q).translation();
+    start_ = arm_->handPose(q).translation();
     phase_ = Phase::lowering;
     return Status::ok;
   }
@@ -62,7 +63,7 @@ class CompliantLower {
     if (!q.allFinite() || phase_ == Phase::idle) return r;
     Iso3 T_W_H;
     Mat6 J;
-    arm_.handPoseAndJacobian(q, T_W_H, J);
+    arm_->handPoseAndJacobian(q, T_W_H, J);
     Vec6 w;
     w << 0.0, 0.0, -p_.force, 0.0, 0.0, 0.0;
     const ArmVec tau = J.transpose() * w;  // τ_bias = Jᵀ[0,0,−f_z,0,0,0], §7.4
@@ -80,7 +81,7 @@ class CompliantLower {
   const CompliantLowerParams& params() const noexcept { return p_; }
 
  private:
-  body::ArmModel arm_;
+  const body::ArmModel* arm_;  // not owned: the shared arm model (e.g. a kinematics::ArmKit's)
   CompliantLowerParams p_;
   Vec3 start_ = Vec3::Zero();
   Phase phase_ = Phase::idle;

@@ -35,6 +35,28 @@ struct StiffnessWires {
   slate::Wire<double>& wire(JointGroup g) const noexcept { return *wires[static_cast<std::size_t>(g)]; }
 };
 
+/// One module's requests to StiffnessAdapt for one arm's arm and wrist groups (§7.1): declared in the
+/// module's constructor (competes on both groups' arbitrators, writes both wires); at run time it
+/// requests a Kps for each group or withdraws both. Never allocates after construction.
+class ArmStiffnessRequest {
+ public:
+  ArmStiffnessRequest() = default;
+  ArmStiffnessRequest(slate::Module& m, const StiffnessWires& wires, body::Side side, double fixed_priority);
+  void request(double arm_kps, double wrist_kps) noexcept {
+    arm_.write(arm_kps);
+    wrist_.write(wrist_kps);
+  }
+  void request(double kps) noexcept { request(kps, kps); }
+  /// Withdraw both requests (StiffnessAdapt then serves the next requester, or Kps 1).
+  void release() noexcept;
+
+ private:
+  slate::Module* module_ = nullptr;
+  slate::Arbitrator* arm_arbitrator_ = nullptr;
+  slate::Arbitrator* wrist_arbitrator_ = nullptr;
+  slate::Writer<double> arm_, wrist_;
+};
+
 class StiffnessAdapt final : public slate::Module {
  public:
   /// Declares the module "StiffnessAdapt", its thread (every period_ms) and its output wire

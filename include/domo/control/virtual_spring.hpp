@@ -85,7 +85,8 @@ struct TipPoseResult {
 class TipPose {
  public:
   /// Throws std::invalid_argument for a negative or non-finite gain.
-  explicit TipPose(const body::ArmModel& arm, const TipPoseParams& params = {}) : arm_(arm), p_(params) {
+  explicit TipPose(const body::ArmModel&&, const TipPoseParams& = {}) = delete;  // referenced, not copied
+  explicit TipPose(const body::ArmModel& arm, const TipPoseParams& params = {}) : arm_(&arm), p_(params) {
     if (!p_.tip_stiffness.allFinite() || !p_.palm_stiffness.allFinite() || (p_.tip_stiffness.array() < 0.0).any() ||
         (p_.palm_stiffness.array() < 0.0).any() || !(p_.sigma >= 0.0) || !std::isfinite(p_.sigma) ||
         !(p_.max_step > 0.0)) {
@@ -104,7 +105,7 @@ class TipPose {
     }
     Iso3 T_W_H;
     Mat6 J;
-    arm_.handPoseAndJacobian(q, T_W_H, J);
+    arm_->handPoseAndJacobian(q, T_W_H, J);
     const Iso3 T_H_W = T_W_H.inverse();
     const Vec3 tip_target_H = T_H_W * t.tip_target_W;
     const Vec3 palm_target_H = T_H_W * t.palm_target_W;
@@ -120,7 +121,7 @@ class TipPose {
       r.limited = true;
     }
     for (Eigen::Index i = 0; i < 6; ++i) {
-      const double next = std::clamp(q[i] + d[i], arm_.lowerLimits()[i], arm_.upperLimits()[i]);
+      const double next = std::clamp(q[i] + d[i], arm_->lowerLimits()[i], arm_->upperLimits()[i]);
       r.limited = r.limited || next != q[i] + d[i];
       r.q_next[i] = next;
     }
@@ -130,10 +131,10 @@ class TipPose {
   }
 
   const TipPoseParams& params() const noexcept { return p_; }
-  const body::ArmModel& arm() const noexcept { return arm_; }
+  const body::ArmModel& arm() const noexcept { return *arm_; }
 
  private:
-  body::ArmModel arm_;
+  const body::ArmModel* arm_;  // not owned: the shared arm model (e.g. a kinematics::ArmKit's)
   TipPoseParams p_;
 };
 

@@ -72,6 +72,8 @@ class SwivelIK {
   /// Throws std::invalid_argument naming the arm when its geometry is not a spherical shoulder, a
   /// revolute elbow perpendicular to both links and {H} at the wrist centre.
   explicit SwivelIK(const body::ArmModel& arm, const SwivelIkParams& params = {});
+  /// The arm model is referenced, not copied: it must outlive the solver (no temporaries).
+  explicit SwivelIK(const body::ArmModel&&, const SwivelIkParams& = {}) = delete;
 
   /// Joint angles that put the wrist centre ({H} origin) at x with swivel angle phi; the wrist
   /// joints are set to `wrist` (roll, pitch). Of the two shoulder solutions the one with fewer
@@ -95,7 +97,7 @@ class SwivelIK {
   /// Elbow and wrist positions of a posture (FK of the model).
   void elbowAndWrist(const ArmVec& q, Vec3& elbow, Vec3& wrist) const noexcept;
 
-  const body::ArmModel& arm() const noexcept { return arm_; }
+  const body::ArmModel& arm() const noexcept { return *arm_; }
   const SwivelIkParams& params() const noexcept { return params_; }
   const Vec3& shoulder() const noexcept { return s_; }
   double upperArmLength() const noexcept { return l1_; }
@@ -112,7 +114,7 @@ class SwivelIK {
  private:
   IkSolution solveImpl(const Vec3& x, double phi, const Vec2& wrist, const ArmVec* reference) const noexcept;
 
-  body::ArmModel arm_;
+  const body::ArmModel* arm_;  // not owned: the shared arm model (e.g. a kinematics::ArmKit's)
   SwivelIkParams params_;
   Vec3 s_ = Vec3::Zero();                 // shoulder centre ({W})
   std::array<Vec3, 4> w_{};               // shoulder pitch, roll, yaw and elbow axes at the zero posture ({W})

@@ -33,7 +33,8 @@ struct WristAimResult {
 
 class WristAim {
  public:
-  explicit WristAim(const body::ArmModel& arm) noexcept : arm_(arm) {}
+  explicit WristAim(const body::ArmModel& arm) noexcept : arm_(&arm) {}
+  explicit WristAim(const body::ArmModel&&) = delete;  // referenced: must outlive the aim
 
   /// Wrist angles that turn axis_H (a unit axis of {H}) onto direction_W, with q[0..3] the arm's
   /// proximal joints (q[4], q[5] ignored). Of the two solutions the one inside the limits and
@@ -51,13 +52,13 @@ class WristAim {
     q0[4] = 0.0;
     q0[5] = 0.0;
     body::ArmModel::Kinematics k;
-    arm_.forwardKinematics(q0, k);
+    arm_->forwardKinematics(q0, k);
     const Vec3 h0 = k.T_W_H.linear() * axis_H.normalized();  // the hand axis with the wrist at zero
     const Vec3& w1 = k.axes[4];
     const Vec3& w2 = k.axes[5];
     const TwoAxisSolution s = rotationAnglesAbout(w1, w2, h0, d);
-    const auto& lo = arm_.lowerLimits();
-    const auto& hi = arm_.upperLimits();
+    const auto& lo = arm_->lowerLimits();
+    const auto& hi = arm_->upperLimits();
     double best_cost = INFINITY;
     for (std::size_t b = 0; b < 2; ++b) {
       Vec2 a(fit(s.theta1[b], lo[4], hi[4]), fit(s.theta2[b], lo[5], hi[5]));
@@ -89,7 +90,7 @@ class WristAim {
     return r;
   }
 
-  const body::ArmModel& arm() const noexcept { return arm_; }
+  const body::ArmModel& arm() const noexcept { return *arm_; }
 
  private:
   static double fit(double q, double lo, double hi) noexcept {
@@ -98,7 +99,7 @@ class WristAim {
     return q;
   }
 
-  body::ArmModel arm_;
+  const body::ArmModel* arm_;  // not owned: the shared arm model (e.g. a kinematics::ArmKit's)
 };
 
 }  // namespace domo::kinematics

@@ -126,6 +126,7 @@ class ContactForceDetector {
  public:
   /// `arm` is copied. Throws std::invalid_argument for histograms without bins or bad params.
   ContactForceDetector(const body::ArmModel& arm, ContactForceModel model, const ContactForceParams& params = {});
+  ContactForceDetector(const body::ArmModel&&, ContactForceModel, const ContactForceParams& = {}) = delete;  // referenced
 
   /// One sample at time t (s): joint angles, rates and sensed SEA torques of the arm.
   ContactForceResult update(const ArmVec& q, const ArmVec& qd, const ArmVec& tau_sensed, double t) noexcept;
@@ -142,7 +143,7 @@ class ContactForceDetector {
   const ContactForceParams& params() const noexcept { return params_; }
 
  private:
-  body::ArmModel arm_;
+  const body::ArmModel* arm_;  // not owned: the shared arm model (e.g. a kinematics::ArmKit's)
   ContactForceModel model_;
   ContactForceParams params_;
   bool have_previous_ = false;
@@ -175,8 +176,10 @@ class ContactDetect {
  public:
   ContactDetect(const body::ArmModel& arm, ContactMotionDetector motion, ContactForceDetector force,
                 const ContactDetectParams& params = {});
-  /// The shipped models for one arm.
+  ContactDetect(const body::ArmModel&&, ContactMotionDetector, ContactForceDetector, const ContactDetectParams& = {}) = delete;
+  /// The shipped models for one arm (the arm model is referenced: it must outlive the detector).
   static ContactDetect loadDefault(const body::ArmModel& arm, const ContactDetectParams& params = {});
+  static ContactDetect loadDefault(const body::ArmModel&&, const ContactDetectParams& = {}) = delete;  // referenced
 
   /// One sample: arm state, sensed torques, the commanded arm stiffness Kps and the time (s).
   ContactResult update(const ArmVec& q, const ArmVec& qd, const ArmVec& tau_sensed, double kps, double t) noexcept;
@@ -189,7 +192,7 @@ class ContactDetect {
   const ContactDetectParams& params() const noexcept { return params_; }
 
  private:
-  body::ArmModel arm_;
+  const body::ArmModel* arm_;  // not owned: the shared arm model (e.g. a kinematics::ArmKit's)
   ContactMotionDetector motion_;
   ContactForceDetector force_;
   ContactDetectParams params_;

@@ -22,23 +22,15 @@
 
 #include "domo/attention/sensory_egosphere.hpp"
 #include "domo/body/arm_model.hpp"
-#include "domo/body/robot_model.hpp"
 #include "domo/control/stiffness_adapt.hpp"
-#include "domo/kinematics/canonical_postures.hpp"
-#include "domo/kinematics/swivel_ik.hpp"
+#include "domo/kinematics/arm_kit.hpp"
 #include "domo/robot/robot_bridge.hpp"
+#include "domo/skills/body_modules.hpp"
 #include "domo/skills/joint_trajectory.hpp"
 #include "domo/skills/percepts.hpp"
 #include "domo/slate/module.hpp"
 
 namespace domo::skills {
-
-/// What an arm primitive needs of the process: the bridge, the stiffness wires and StiffnessAdapt's output.
-struct ArmResources {
-  robot::RobotBridge* bridge = nullptr;
-  control::StiffnessWires stiffness_wires{};                  // the per-group arbitrators and wires (pointers, copied)
-  slate::Wire<control::JointStiffness>* stiffness = nullptr;  // StiffnessAdapt's "JointStiffness"
-};
 
 /// The measured angles and rates of one arm (arm order) in the bridge's latest state.
 inline ArmVec measuredArm(const robot::RobotBridge& b, body::Side side) noexcept {
@@ -61,18 +53,18 @@ struct RetractArmParams {
 
 class RetractArm final : public slate::Module {
  public:
-  RetractArm(slate::Process& p, const ArmResources& resources, body::Side side, const RetractArmParams& params = {});
+  RetractArm(slate::Process& p, const BodyModules& body, body::Side side, const RetractArmParams& params = {});
   slate::Wire<MotorStatus>& status() noexcept { return *status_wire_; }
   body::Side side() const noexcept { return side_; }
 
  private:
   void update() noexcept;
 
-  ArmResources res_;
+  robot::RobotBridge& bridge_;
   body::Side side_;
   RetractArmParams params_;
   slate::Writer<robot::ArmCommand> arm_;
-  slate::Writer<double> arm_stiffness_, wrist_stiffness_;
+  control::ArmStiffnessRequest stiffness_;
   slate::Reader<control::JointStiffness> granted_;
   slate::Wire<MotorStatus>* status_wire_ = nullptr;
   slate::Writer<MotorStatus> status_;
@@ -107,8 +99,8 @@ struct ReachOrientation {
 
 class PersonReach final : public slate::Module {
  public:
-  PersonReach(slate::Process& p, const ArmResources& resources, body::Side side, const body::RobotModel& model,
-              slate::Wire<PersonState>& person, const PersonReachParams& params = {},
+  PersonReach(slate::Process& p, const BodyModules& body, body::Side side, slate::Wire<PersonState>& person,
+              const PersonReachParams& params = {},
               slate::Wire<ReachOrientation>* orientation = nullptr);
   slate::Wire<MotorStatus>& status() noexcept { return *status_wire_; }
   /// The wrist target of the current reach ({W}) and the posture solved for it.
@@ -121,18 +113,16 @@ class PersonReach final : public slate::Module {
  private:
   void update() noexcept;
 
-  ArmResources res_;
+  robot::RobotBridge& bridge_;
   body::Side side_;
   PersonReachParams params_;
-  body::ArmModel arm_model_;
-  kinematics::SwivelIK ik_;
-  kinematics::CanonicalPostures postures_;
+  const kinematics::ArmKit& kit_;
   attention::EgoSphereFrame frame_;
   slate::Reader<PersonState> person_;
   slate::Reader<ReachOrientation> orientation_;
   bool has_orientation_ = false;
   slate::Writer<robot::ArmCommand> arm_;
-  slate::Writer<double> arm_stiffness_, wrist_stiffness_;
+  control::ArmStiffnessRequest stiffness_;
   slate::Reader<control::JointStiffness> granted_;
   slate::Wire<MotorStatus>* status_wire_ = nullptr;
   slate::Writer<MotorStatus> status_;

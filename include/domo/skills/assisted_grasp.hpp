@@ -38,6 +38,7 @@
 #include "domo/control/stiffness_adapt.hpp"
 #include "domo/robot/robot_bridge.hpp"
 #include "domo/skills/arm_modules.hpp"
+#include "domo/skills/arm_primitives.hpp"
 #include "domo/skills/detect_modules.hpp"
 #include "domo/skills/hand_modules.hpp"
 #include "domo/skills/percepts.hpp"
@@ -46,21 +47,12 @@
 
 namespace domo::skills {
 
-/// The modules a hand-over skill coordinates, for one arm.
+/// The modules a hand-over skill coordinates, for one arm (references: never missing).
 struct HandOverModules {
-  robot::RobotBridge* bridge = nullptr;
-  body::Side side = body::Side::right;
-  slate::Arbitrator* task = nullptr;                     // the arm's task arbitrator ("RightArmTask")
-  control::StiffnessWires stiffness{};                    // StiffnessAdapt's per-group arbitrators and wires
-  slate::Wire<PersonState>* person = nullptr;            // PersonDetect's output
-  PersonSeek* seek = nullptr;
-  ContactDetect* contact = nullptr;
-  GraspDetect* grasp = nullptr;
-  PersonReach* reach = nullptr;
-  PowerGrasp* power_grasp = nullptr;
-  GraspRelease* release = nullptr;
-
-  void validate() const;  ///< throws std::invalid_argument if something is missing
+  ArmPrimitives arm;                 // the arm's primitives and task arbitrator
+  slate::Wire<PersonState>& person;  // PersonDetect's output
+  PersonSeek& seek;
+  PersonReach& reach;
 };
 
 /// What started the Control stage.
@@ -99,7 +91,7 @@ class HandOverSkill : public slate::ManualSkill {
   double lastSuccessTime() const noexcept { return last_success_; }
   const HandOverModules& modules() const noexcept { return m_; }
   const HandOverSkillParams& params() const noexcept { return params_; }
-  body::Side side() const noexcept { return m_.side; }
+  body::Side side() const noexcept { return m_.arm.side; }
 
  protected:
   HandOverSkill(slate::Process& p, std::string name, const HandOverModules& modules, const HandOverSkillParams& params);
@@ -125,7 +117,6 @@ class HandOverSkill : public slate::ManualSkill {
   /// The Detect stage's ending, shared by both skills: contact since the offer, else the offer timeout,
   /// else a re-cue after detect_timeout (records last_trigger_).
   slate::StageResult awaitHandOver() noexcept;
-  double inStage() const noexcept { return now() - stage_start_; }
 
   HandOverModules m_;
   HandOverSkillParams params_;
@@ -133,12 +124,14 @@ class HandOverSkill : public slate::ManualSkill {
   slate::Reader<ContactState> contact_;
   slate::Reader<GraspPercept> grasp_;
   slate::Reader<MotorStatus> reach_status_, grasp_status_, release_status_;
-  slate::Writer<double> arm_stiffness_, wrist_stiffness_;
+  control::ArmStiffnessRequest stiffness_;
+  slate::Raise seek_raise_;     // PersonSeek on the head (readiness)
+  slate::Raise reach_raise_;    // PersonReach on the arm (the offer)
+  slate::Raise grasp_raise_;    // PowerGrasp on the hand
+  slate::Raise release_raise_;  // GraspRelease on the hand (AssistedGive)
   slate::Writer<std::uint32_t> tare_;
   slate::Reader<std::uint32_t> tare_now_;
   std::uint32_t requested_tare_ = 0;
-  slate::Stage stage_ = slate::Stage::wait;
-  double stage_start_ = 0.0;
   int cues_ = 0;
   std::uint64_t total_cues_ = 0;
   bool withdraw_pending_ = false;

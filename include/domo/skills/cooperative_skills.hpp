@@ -1,30 +1,30 @@
 #pragma once
 // The cooperative-manipulation skills of thesis chapter 8 wired on one Slate process for one arm:
-// the perception of the person (PersonDetect, with PersonSeek on the head), the learned detectors
-// (ContactDetect, GraspDetect), StiffnessAdapt, the arm and hand primitives (RetractArm,
-// PersonReach, PowerGrasp, GraspRelease) and the task skills AssistedGrasp and AssistedGive — the
-// module graph of Fig. 8-8 — plus TaskRequest, a module that requests a skill by raising its
-// priority (what VocalRequest or another task skill does).
+// the perception of the person (PersonDetect, with PersonSeek on the head), PersonReach and the task
+// skills AssistedGrasp and AssistedGive — the module graph of Fig. 8-8 — on the shared primitive
+// graph (arm_primitives.hpp: StiffnessAdapt, ContactDetect, GraspDetect, RetractArm, PowerGrasp,
+// GraspRelease), plus TaskRequest, a module that requests a skill by raising its priority (what
+// VocalRequest or another task skill does).
 //
+//   const kinematics::BodyKit kit(model);                     // outlives the process
 //   robot::RobotBridge bridge(process, robot);               // first: the resources
 //   skills::LatestValue<skills::PersonPercept> percepts;     // filled by a PerceptionRunner
-//   auto s = skills::CooperativeSkills::declare(process, bridge, model, percepts);
+//   auto s = skills::CooperativeSkills::declare(process, bridge, kit, percepts);
 //   auto& take = process.add<skills::TaskRequest>("TakeRequest", *s.task, *s.assisted_grasp);
 //   take.set(true);                                          // "Domo, take"
 //
-// Resources and fixed priorities (docs/skills.md has the table and the raises):
-//   <Side>Arm    RetractArm 1.0 (default), PersonReach 0.5 (+2 by a skill)
-//   <Side>Hand   GraspRelease 1.0 (default), PowerGrasp 0.5 (+1 while holding, +2 by a skill), GraspRelease +3 by AssistedGive
-//   Head         PersonSeek 1.0 (+1 while a skill seeks readiness)
-//   <Side>ArmTask  AssistedGrasp 1.0, AssistedGive 1.0 (requested by raises)
+// Every fixed priority and every raise is declared by the modules themselves (Module::competes,
+// Module::raises); Process::wiring() prints them and docs/skills.md's table is generated from it
+// (domo_wiring).
 #include <string>
 
-#include "domo/body/robot_model.hpp"
 #include "domo/control/stiffness_adapt.hpp"
+#include "domo/kinematics/arm_kit.hpp"
 #include "domo/learning/contact_detect.hpp"
 #include "domo/learning/grasp_detect.hpp"
 #include "domo/robot/robot_bridge.hpp"
 #include "domo/skills/arm_modules.hpp"
+#include "domo/skills/arm_primitives.hpp"
 #include "domo/skills/assisted_grasp.hpp"
 #include "domo/skills/detect_modules.hpp"
 #include "domo/skills/hand_modules.hpp"
@@ -36,21 +36,12 @@
 
 namespace domo::skills {
 
-/// t_SW_org: the midpoint between the eyes with the head straight ahead, from the body model (§6.3).
-Vec3 egoSphereOrigin(const body::RobotModel& model);
-
 struct CooperativeSkillsParams {
   body::Side side = body::Side::right;
   PersonDetectParams person_detect{};
   PersonSeekParams person_seek{};
-  RetractArmParams retract{};
+  ArmPrimitivesParams primitives{};
   PersonReachParams reach{};
-  PowerGraspModuleParams power_grasp{};
-  GraspReleaseModuleParams release{};
-  ContactDetectModuleParams contact{};
-  learning::ContactDetectParams contact_detector{};
-  GraspDetectModuleParams grasp{};
-  learning::GraspDetectParams grasp_detector{};
   HandOverSkillParams assisted_grasp{};
   HandOverSkillParams assisted_give = AssistedGive::giveDefaults();
   control::StiffnessParams stiffness{};
@@ -72,12 +63,16 @@ struct CooperativeSkills {
   AssistedGrasp* assisted_grasp = nullptr;
   AssistedGive* assisted_give = nullptr;
 
-  /// Declares all of it on `p` (the bridge must exist; the SES origins are set from `model`). The
-  /// learned models are the shipped ones (data/learning/). Throws on bad parameters or models.
-  static CooperativeSkills declare(slate::Process& p, robot::RobotBridge& bridge, const body::RobotModel& model,
+  /// Declares the chapter 8 modules on the primitives of one arm (the SES origins are set from the
+  /// kit's body model). Throws on bad parameters.
+  static CooperativeSkills declare(slate::Process& p, const BodyModules& body, const ArmPrimitives& arm,
                                    LatestValue<PersonPercept>& percepts, CooperativeSkillsParams params = {});
-  /// The same with given learned detectors.
-  static CooperativeSkills declare(slate::Process& p, robot::RobotBridge& bridge, const body::RobotModel& model,
+  /// All of it: the body modules, the primitives of params.side with the shipped learned models
+  /// (data/learning/), and the chapter 8 modules (the bridge must exist; `kit` outlives the process).
+  static CooperativeSkills declare(slate::Process& p, robot::RobotBridge& bridge, const kinematics::BodyKit& kit,
+                                   LatestValue<PersonPercept>& percepts, CooperativeSkillsParams params = {});
+  /// The same with given learned detectors (the contact detector built on kit.arm(params.side).arm()).
+  static CooperativeSkills declare(slate::Process& p, robot::RobotBridge& bridge, const kinematics::BodyKit& kit,
                                    LatestValue<PersonPercept>& percepts, learning::ContactDetect contact,
                                    learning::GraspDetect grasp, CooperativeSkillsParams params = {});
 };
@@ -93,9 +88,7 @@ class TaskRequest final : public slate::Module {
   bool active() const noexcept { return active_; }
 
  private:
-  slate::Arbitrator& task_;
-  slate::ModuleId skill_;
-  double increment_;
+  slate::Raise request_;  // the skill on its task arbitrator
   bool active_ = false;
 };
 

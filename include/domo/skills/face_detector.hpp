@@ -4,7 +4,7 @@
 // monochrome images at 30Hz"), with OpenCV's stock frontal-face cascade. Before detecting, the
 // grey image is stretched to the full 0-255 range (min-max normalisation): OpenCV's cascade skips
 // windows whose grey-level deviation is ≤ 10, so dark images lose every face
-// (../shared/notes/face-speech.md §A.3). detect() runs OpenCV, which allocates: call it outside
+// (docs/skills.md, PersonDetect). detect() runs OpenCV, which allocates: call it outside
 // the Slate tick (PersonDetector does).
 #include <memory>
 #include <string>
@@ -17,11 +17,11 @@
 namespace domo::skills {
 
 struct FaceDetectorParams {
-  std::string cascade_file = "/usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml";  // OpenCV's stock cascade (alt2: found more small faces at 160×120, notes §A.3)
-  double scale_factor = 1.05;   // cascade scale step (notes §A.3: 1.05 keeps small and rotated faces)
+  std::string cascade_file = "/usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml";  // OpenCV's stock cascade (alt2: found more small faces at 160×120, docs/skills.md)
+  double scale_factor = 1.05;   // cascade scale step (1.05 keeps small and rotated faces; docs/skills.md)
   int min_neighbors = 3;        // overlapping detections needed
   int min_size = 12;            // smallest face searched, pixels
-  bool normalize = true;        // min-max stretch of the grey image before detecting (notes §A.3)
+  bool normalize = true;        // min-max stretch of the grey image before detecting (docs/skills.md)
 };
 
 /// A detected face: the detector's square box.

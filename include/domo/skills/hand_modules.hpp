@@ -45,6 +45,7 @@ class PowerGrasp final : public slate::Module {
   PowerGraspModuleParams params_;
   slate::Reader<GraspPercept> grasp_;
   slate::Writer<robot::HandCommand> hand_;
+  slate::Raise hold_;  // itself on the hand while GraspDetect signals a grasp
   slate::Wire<MotorStatus>* status_wire_ = nullptr;
   slate::Writer<MotorStatus> status_;
   MotorStatus s_;

@@ -51,7 +51,7 @@ struct PersonDetectorParams {
   int detect_every = 1;               // run the face detector on every n-th image (1: every image, 30 Hz)
   FaceDetectorParams face{};
   attention::BlockTrackerParams tracker{};  // 4×4 block, 6×6 window, 60 frames (§8.1.2)
-  double face_width = 0.18;           // m: world width of the detector's box (ours: ≈ 1.05 × head width, notes §A.1)
+  double face_width = 0.18;           // m: world width of the detector's box (ours: ≈ 1.05 × head width, docs/skills.md)
   double min_face_prior = 0.35;       // p(x_S|face) below this: the detection is ignored (§8.1.2)
   int prior_window = 3;               // bins each side of a location over which p(x_S|face) is evaluated (ours)
   double min_face_weight = 30.0;      // the prior gates detections once the distribution holds this weight (ours)

@@ -14,7 +14,7 @@
 // saturation or value are left out (their hue is unstable) and score 0; p(k|skin) is the bin's
 // weight relative to the heaviest bin after a 3×3 Gaussian smoothing of the histogram (a single
 // skin tone otherwise fills one bin and half the skin pixels fall just outside it,
-// ../shared/notes/face-speech.md §B). Decay is exact: each contribution's weight falls linearly to
+// docs/skills.md "Skin"). Decay is exact: each contribution's weight falls linearly to
 // zero over 1/0.001 = 1000 steps. After the first image nothing allocates.
 #include <array>
 #include <cstdint>
@@ -28,9 +28,9 @@ struct SkinModelParams {
   int hue_bins = 16;                 // hue bins over [0, 180) (OpenCV's 8-bit hue) (§8.1.2)
   int saturation_bins = 16;          // saturation bins over [0, 256) (§8.1.2)
   double decay_per_step = 0.001;     // weight lost by each contribution per time step (§8.1.2)
-  int min_saturation = 40;           // pixels below this saturation are not skin (ours, notes §B)
-  int min_value = 30;                // pixels below this value are not skin (ours, notes §B)
-  double smoothing_sigma = 0.8;      // bins: Gaussian smoothing of the histogram before use (ours, notes §B); 0 = none
+  int min_saturation = 40;           // pixels below this saturation are not skin (ours, docs/skills.md)
+  int min_value = 30;                // pixels below this value are not skin (ours, docs/skills.md)
+  double smoothing_sigma = 0.8;      // bins: Gaussian smoothing of the histogram before use (ours, docs/skills.md); 0 = none
   double patch_x0 = 0.25, patch_x1 = 0.75;  // part of the face box learned from, as fractions of its width (ours)
   double patch_y0 = 0.30, patch_y1 = 0.85;  // ... and of its height (ours)
 

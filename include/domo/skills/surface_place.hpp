@@ -100,8 +100,8 @@ struct SurfacePlaceParams {
 
 class SurfacePlace final : public slate::ManualSkill {
  public:
-  SurfacePlace(slate::Process& p, const SurfaceModules& modules, const body::RobotModel& model,
-               slate::Wire<SurfaceModel>& surface, const SurfacePlaceParams& params = {});
+  SurfacePlace(slate::Process& p, const SurfaceModules& modules, slate::Wire<SurfaceModel>& surface,
+               const SurfacePlaceParams& params = {});
   slate::Wire<ObjectTip>& tipWire() noexcept { return *tip_wire_; }
   const PlacementDecision& decision() const noexcept { return decision_; }
   /// Angle between a and its goal direction at the SurfaceReach posture (rad).
@@ -125,15 +125,13 @@ class SurfacePlace final : public slate::ManualSkill {
 
  private:
   bool planReach() noexcept;
-  void requestStiffness(double arm, double wrist) noexcept;
   void releaseStiffness() noexcept;
-  double inStage() const noexcept { return now() - stage_start_; }
 
   SurfaceModules m_;
   SurfacePlaceParams params_;
-  body::ArmModel arm_;
-  kinematics::SwivelIK ik_;
-  kinematics::CanonicalPostures postures_;
+  const body::ArmModel& arm_;  // the kit's
+  const kinematics::SwivelIK& ik_;
+  const kinematics::CanonicalPostures& postures_;
   control::CompliantLower lower_;
   slate::Reader<SurfaceModel> surface_;
   slate::Reader<GraspPercept> grasp_;
@@ -142,14 +140,13 @@ class SurfacePlace final : public slate::ManualSkill {
   slate::Wire<ObjectTip>* tip_wire_ = nullptr;
   slate::Reader<MotorStatus> release_status_;
   slate::Writer<robot::ArmCommand> arm_cmd_;
-  slate::Writer<double> arm_stiffness_, wrist_stiffness_;
+  control::ArmStiffnessRequest stiffness_;
+  slate::Raise release_raise_;  // GraspRelease on the hand
   JointTrajectory trajectory_;
   PlacementDecision decision_;
   ArmVec goal_ = ArmVec::Zero();
   ArmVec hold_q_ = ArmVec::Zero();
   double alignment_error_ = 0.0;
-  slate::Stage stage_ = slate::Stage::wait;
-  double stage_start_ = 0.0;
   double still_since_ = -1.0;
   double stall_since_ = -1.0;
   double last_hand_z_ = 0.0;

@@ -1,21 +1,22 @@
 #pragma once
 // The surface skills of thesis §7.4-7.5 wired on one Slate process for one arm: ShelfDetect (over a
 // LatestValue filled by a ShelfPerceptionRunner outside the tick), ShelfSeek on the head (VisualSearch,
-// VisualFixate), StiffnessAdapt, ContactDetect, GraspDetect, RetractArm, PowerGrasp, GraspRelease and the
-// manual skills SurfaceTest (Fig. 7-6) and SurfacePlace (Fig. 7-9).
+// VisualFixate) and the manual skills SurfaceTest (Fig. 7-6) and SurfacePlace (Fig. 7-9), on the shared
+// primitive graph (arm_primitives.hpp: StiffnessAdapt, ContactDetect, GraspDetect, RetractArm, PowerGrasp,
+// GraspRelease).
 //
+//   const kinematics::BodyKit kit(model);                      // outlives the process
 //   robot::RobotBridge bridge(process, robot);
 //   skills::LatestValue<skills::ShelfPercept> shelf;          // filled by a ShelfPerceptionRunner
-//   auto s = skills::SurfaceSkills::declare(process, bridge, model, shelf);
+//   auto s = skills::SurfaceSkills::declare(process, bridge, kit, shelf);
 //   auto& test = process.add<skills::TaskRequest>("TestRequest", *s.task, *s.surface_test);
 //   test.set(true);
 //
-// Resources and fixed priorities: <Side>Arm RetractArm 1.0 (default), SurfaceTest / SurfacePlace 2.0
-// while active; <Side>Hand GraspRelease 1.0 (default), PowerGrasp 0.5 (+1 while holding), GraspRelease
-// +3 by SurfacePlace; Head ShelfSeek 0.5 (+1 by a skill seeking readiness); <Side>ArmTask the skills.
-#include "domo/body/robot_model.hpp"
+// The fixed priorities and raises are declared by the modules (Process::wiring() prints them).
 #include "domo/control/stiffness_adapt.hpp"
+#include "domo/kinematics/arm_kit.hpp"
 #include "domo/skills/arm_modules.hpp"
+#include "domo/skills/arm_primitives.hpp"
 #include "domo/skills/cooperative_skills.hpp"
 #include "domo/skills/detect_modules.hpp"
 #include "domo/skills/hand_modules.hpp"
@@ -30,13 +31,7 @@ struct SurfaceSkillsParams {
   body::Side side = body::Side::right;
   ShelfDetectModuleParams shelf_detect{};
   ShelfSeekParams shelf_seek{};
-  RetractArmParams retract{};
-  PowerGraspModuleParams power_grasp{};
-  GraspReleaseModuleParams release{};
-  ContactDetectModuleParams contact{};
-  learning::ContactDetectParams contact_detector{};
-  GraspDetectModuleParams grasp{};
-  learning::GraspDetectParams grasp_detector{};
+  ArmPrimitivesParams primitives{};
   SurfaceTestParams surface_test{};
   SurfacePlaceParams surface_place{};
   control::StiffnessParams stiffness{};
@@ -56,9 +51,12 @@ struct SurfaceSkills {
   SurfaceTest* surface_test = nullptr;
   SurfacePlace* surface_place = nullptr;
 
-  /// Declares all of it on `p` (the bridge must exist). Learned models: the shipped ones. Throws on bad
-  /// parameters or models.
-  static SurfaceSkills declare(slate::Process& p, robot::RobotBridge& bridge, const body::RobotModel& model,
+  /// Declares the surface modules on the primitives of one arm. Throws on bad parameters.
+  static SurfaceSkills declare(slate::Process& p, const BodyModules& body, const ArmPrimitives& arm,
+                               LatestValue<ShelfPercept>& shelf, SurfaceSkillsParams params = {});
+  /// All of it: the body modules, the primitives of params.side (the shipped learned models) and the
+  /// surface modules (the bridge must exist; `kit` outlives the process). Throws on bad parameters or models.
+  static SurfaceSkills declare(slate::Process& p, robot::RobotBridge& bridge, const kinematics::BodyKit& kit,
                                LatestValue<ShelfPercept>& shelf, SurfaceSkillsParams params = {});
 };
 

@@ -46,6 +46,7 @@
 #include "domo/kinematics/head_controller.hpp"
 #include "domo/kinematics/swivel_ik.hpp"
 #include "domo/robot/robot_bridge.hpp"
+#include "domo/skills/arm_primitives.hpp"
 #include "domo/skills/detect_modules.hpp"
 #include "domo/skills/hand_modules.hpp"
 #include "domo/skills/joint_trajectory.hpp"
@@ -141,19 +142,11 @@ struct SurfaceModel {
   std::uint32_t trials = 0;                  // tests run
 };
 
-/// The modules SurfaceTest and SurfacePlace coordinate, for one arm.
+/// The modules SurfaceTest and SurfacePlace coordinate, for one arm (references: never missing).
 struct SurfaceModules {
-  robot::RobotBridge* bridge = nullptr;
-  body::Side side = body::Side::right;
-  slate::Arbitrator* task = nullptr;                 // "<Side>ArmTask"
-  control::StiffnessWires stiffness{};
-  slate::Wire<ShelfState>* shelf = nullptr;          // ShelfDetect's output
-  ShelfSeek* seek = nullptr;
-  ContactDetect* contact = nullptr;
-  GraspDetect* grasp = nullptr;
-  GraspRelease* release = nullptr;                   // GraspRelease (SurfacePlace)
-
-  void validate() const;  ///< throws std::invalid_argument if something is missing
+  ArmPrimitives arm;               // the arm's primitives and task arbitrator
+  slate::Wire<ShelfState>& shelf;  // ShelfDetect's output
+  ShelfSeek& seek;
 };
 
 struct SurfaceTestParams {
@@ -198,8 +191,7 @@ class HandGeometry {
 
 class SurfaceTest final : public slate::ManualSkill {
  public:
-  SurfaceTest(slate::Process& p, const SurfaceModules& modules, const body::RobotModel& model,
-              const SurfaceTestParams& params = {});
+  SurfaceTest(slate::Process& p, const SurfaceModules& modules, const SurfaceTestParams& params = {});
   slate::Wire<SurfaceModel>& output() noexcept { return *output_wire_; }
   const SurfaceModel& model() const noexcept { return model_; }
   const SurfaceTestParams& params() const noexcept { return params_; }
@@ -222,16 +214,14 @@ class SurfaceTest final : public slate::ManualSkill {
   void onFinished(bool succeeded) override;
 
  private:
-  void requestStiffness(double kps) noexcept;
   void releaseStiffness() noexcept;
   bool contactSince(double t0) const noexcept;
-  double inStage() const noexcept { return now() - stage_start_; }
 
   SurfaceModules m_;
   SurfaceTestParams params_;
-  body::ArmModel arm_;
-  kinematics::SwivelIK ik_;
-  kinematics::CanonicalPostures postures_;
+  const body::ArmModel& arm_;  // the kit's
+  const kinematics::SwivelIK& ik_;
+  const kinematics::CanonicalPostures& postures_;
   control::CameraReach reach_;
   control::CompliantLower lower_;
   HandGeometry hand_;
@@ -240,12 +230,11 @@ class SurfaceTest final : public slate::ManualSkill {
   slate::Reader<ContactState> contact_;
   slate::Writer<bool> hold_;
   slate::Writer<robot::ArmCommand> arm_cmd_;
-  slate::Writer<double> arm_stiffness_, wrist_stiffness_;
+  control::ArmStiffnessRequest stiffness_;
+  slate::Raise seek_raise_;  // ShelfSeek on the head
   slate::Wire<SurfaceModel>* output_wire_ = nullptr;
   slate::Writer<SurfaceModel> output_;
   SurfaceModel model_;
-  slate::Stage stage_ = slate::Stage::wait;
-  double stage_start_ = 0.0;
   double still_since_ = -1.0;
   double stall_since_ = -1.0;
   double last_hand_z_ = 0.0;

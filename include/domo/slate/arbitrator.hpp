@@ -1,7 +1,7 @@
 #pragma once
 // Arbitrator: resolves write conflicts on the wires it governs (thesis §5.2.1). Every module that
 // competes has a fixed priority, hard-coded in its definition (Module::competes). During a cycle
-// any thread may add dynamic increments to a module's priority (adjust); at the end of the cycle
+// any thread may add dynamic increments to a module's priority (a declared Raise, raise.hpp); at the end of the cycle
 // the requesting module with the highest priority is granted the wires, and all increments revert
 // to zero, so a module must keep sending adjustments to keep control. The hysteresis prevents rapid
 // switching: a module granted the wires keeps them for at least hysteresis_ms (§5.2.2: "AvoidLight
@@ -39,10 +39,6 @@ class Arbitrator {
 
   // --- run time (never allocates or throws) ---------------------------------------------------
 
-  /// Add `increment` to module m's priority for this cycle only. Rejects NaN/inf increments and
-  /// modules without a fixed priority on this arbitrator (Status::invalid_input; counted).
-  Status adjust(ModuleId m, double increment) noexcept;
-  Status adjust(const Module& m, double increment) noexcept;
   /// Compete for the wires from this cycle's arbitration on (writing a governed wire does this).
   Status request(ModuleId m) noexcept;
   /// Stop competing; if m owns the wires they pass to the next-highest requester at the end of
@@ -92,6 +88,7 @@ class Arbitrator {
  private:
   friend class Process;
   friend class Module;
+  friend class Raise;  // the only way to add an increment is a declared raise (raise.hpp)
 
   struct Candidate {
     ModuleId module = kNoModule;
@@ -103,6 +100,9 @@ class Arbitrator {
   };
 
   Arbitrator(std::string name, int hysteresis_ms, std::int64_t quantum_ns, std::uint16_t index);
+  /// Add `increment` to module m's priority for this cycle only (through a Raise). Rejects NaN/inf
+  /// increments and modules without a fixed priority on this arbitrator (Status::invalid_input; counted).
+  Status adjust(ModuleId m, double increment) noexcept;
 
   int candidateOf(ModuleId m) const noexcept {
     return m < candidate_of_module_.size() ? candidate_of_module_[m] : -1;

@@ -73,20 +73,19 @@ class MotorWriter : public Module {
  public:
   MotorWriter(Process& p, Vehicle& vehicle, Wire<Motors>& motors, Arbitrator& arb, const AvoidLight& avoid,
               const Params& params)
-      : Module(p, "MotorWriter"), vehicle_(vehicle), motors_(reads(motors)), arb_(arb), avoid_(avoid.id()),
-        params_(params) {
+      : Module(p, "MotorWriter"), vehicle_(vehicle), motors_(reads(motors)),
+        inhibit_(raises(arb, avoid, params.avoid_increment, "too much light")), params_(params) {
     addThread("output_thread", params.motor_period_ms, [this] { vehicle_.drive(*motors_); });
     addThread("inhibit_thread", params.inhibit_period_ms, [this] {
       const Light light = vehicle_.light();
-      if (light[0] + light[1] > params_.too_much_light) arb_.adjust(avoid_, params_.avoid_increment);
+      if (light[0] + light[1] > params_.too_much_light) inhibit_.raise();
     });
   }
 
  private:
   Vehicle& vehicle_;
   Reader<Motors> motors_;
-  Arbitrator& arb_;
-  ModuleId avoid_;
+  Raise inhibit_;  // AvoidLight on the motor arbitrator
   Params params_;
 };
 

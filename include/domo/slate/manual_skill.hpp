@@ -84,6 +84,14 @@ class ManualSkill : public Module {
   /// A resource the skill controls, with the skill's fixed priority on it.
   void needs(Arbitrator& resource, double fixed_priority);
 
+  // --- stage timing (nominal process time, s) ---------------------------------------------------
+  /// When the current stage was entered (or its clock last restarted).
+  double stageStart() const noexcept { return stage_start_; }
+  /// Time in the current stage.
+  double inStage() const noexcept { return now() - stage_start_; }
+  /// Restart the current stage's clock (e.g. a stage that begins a new attempt).
+  void restartStageClock() noexcept { stage_start_ = now(); }
+
   // --- the stages (called by the skill's FSA) ---------------------------------------------------
   /// Leave Wait when the skill is requested (e.g. by VocalRequest or a task skill); becoming false
   /// at any stage relinquishes the resources and returns to Wait.
@@ -97,7 +105,7 @@ class ManualSkill : public Module {
   virtual StageResult detect() { return StageResult::done(); }
   virtual StageResult control() = 0;
   virtual StageResult success() { return StageResult::done(); }
-  /// Called in the first update of every stage.
+  /// Called in the first update of every stage (after the stage clock restarted).
   virtual void onEnter(Stage /*stage*/) {}
   /// Called when the skill finishes (succeeded or failed), after the resources were released.
   virtual void onFinished(bool /*succeeded*/) {}
@@ -111,6 +119,8 @@ class ManualSkill : public Module {
   ManualSkillParams params_;
   Fsa* fsa_ = nullptr;
   std::vector<Arbitrator*> resources_;
+  std::vector<Raise> active_raises_;  // active_boost on each resource (declared when it is non-zero)
+  double stage_start_ = 0.0;
   std::uint64_t successes_ = 0;
   std::uint64_t failures_ = 0;
   std::uint64_t regressions_ = 0;

@@ -4,14 +4,17 @@
 // define multiple module instances acting on different robot limbs or perceptual streams" (thesis
 // §5.2.1). A libdomo module is a C++ class derived from Module and created with Process::add. Its
 // constructor declares, once, what inspection prints and start() checks: its threads and FSAs with
-// their periods, the wires it reads and writes, and its fixed priority on each arbitrator it competes
-// on (as BehaviorTree.CPP nodes declare their ports). See docs/slate.md for a worked example.
+// their periods, the wires it reads and writes, its fixed priority on each arbitrator it competes
+// on, and the other modules whose priority it may raise (raise.hpp), as BehaviorTree.CPP nodes
+// declare their ports. See docs/slate.md for a worked example.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "domo/slate/process.hpp"
+#include "domo/slate/raise.hpp"
 
 namespace domo::slate {
 
@@ -39,10 +42,12 @@ class Module {
   Reader<T> reads(Wire<T>& wire);
   /// The module's fixed priority on an arbitrator (finite; NaN or infinite throws).
   void competes(Arbitrator& arbitrator, double fixed_priority);
+  /// Declare that this module may raise `target`'s priority on `arbitrator` by `increment` (finite,
+  /// positive) and get the handle that does it. The target must already compete on the arbitrator
+  /// (a module raising itself: after its competes()); otherwise DeclarationError.
+  Raise raises(Arbitrator& arbitrator, const Module& target, double increment, std::string why = {});
 
   // --- run time -----------------------------------------------------------------------------------
-  /// Raise this module's priority on `arbitrator` for this cycle.
-  Status boost(Arbitrator& arbitrator, double increment) noexcept { return arbitrator.adjust(id_, increment); }
   Status request(Arbitrator& arbitrator) noexcept { return arbitrator.request(id_); }
   Status release(Arbitrator& arbitrator) noexcept { return arbitrator.release(id_); }
   bool owns(const Arbitrator& arbitrator) const noexcept { return arbitrator.owns(id_); }
@@ -60,6 +65,8 @@ class Module {
     double fixed;
   };
   const std::vector<Priority>& priorities() const noexcept { return priorities_; }
+  /// The raises this module declared, in declaration order (with their run-time counts).
+  const std::vector<std::unique_ptr<RaiseDeclaration>>& raiseDeclarations() const noexcept { return raises_; }
 
  protected:
   /// Only from a constructor run by Process::add (throws DeclarationError otherwise, or if the
@@ -82,6 +89,7 @@ class Module {
   std::vector<const WireBase*> reads_;
   std::vector<const WireBase*> writes_;
   std::vector<Priority> priorities_;
+  std::vector<std::unique_ptr<RaiseDeclaration>> raises_;
 };
 
 template <typename T>

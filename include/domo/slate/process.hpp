@@ -121,9 +121,15 @@ class Process {
   /// Text dump of the live state: scheduler timing, modules with their threads and FSAs (state and
   /// time in state), wires (owner and value), arbitrators (owner, priorities), monostables, ports.
   std::string dump() const;
-  /// The static wiring: per module its threads, FSAs, the wires it reads and writes and its fixed
-  /// priorities (like BehaviorTree.CPP port declarations).
+  /// The static wiring: per module its threads, FSAs, the wires it reads and writes, its fixed
+  /// priorities and the raises it may make (like BehaviorTree.CPP port declarations).
   std::string wiring() const;
+  /// The same graph in Graphviz dot: modules (boxes), arbitrators (hexagons), fixed priorities
+  /// (module → arbitrator), raises (raiser → target, dashed, "+increment on arbitrator") and, with
+  /// `wires`, single-writer wires (writer → reader).
+  std::string wiringDot(bool wires = true) const;
+  /// A Markdown table of every arbitrator's competitors: fixed priority and the declared raises.
+  std::string priorityTable() const;
   /// Problems in the wiring that are legal but suspicious (a wire nobody reads or nobody writes, an
   /// arbitrator with no wire, ...), one message each.
   std::vector<std::string> checkWiring() const;

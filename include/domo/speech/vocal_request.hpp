@@ -132,11 +132,6 @@ class VocalRequest final : public slate::Module {
   const Stamped<Recognition>& lastRecognition() const noexcept { return last_recognition_; }
 
  private:
-  struct Target {
-    slate::Arbitrator* arbitrator;
-    slate::ModuleId module;
-    double increment;
-  };
   struct TextQueue;
 
   void listen() noexcept;
@@ -156,7 +151,7 @@ class VocalRequest final : public slate::Module {
   slate::Writer<robot::Utterance> voice_;
   slate::Arbitrator* voice_arbitrator_ = nullptr;
   std::array<slate::Monostable*, kCommandCount> monostables_{};
-  std::array<std::vector<Target>, kCommandCount> targets_{};
+  std::array<std::vector<slate::Raise>, kCommandCount> targets_{};  // the raises each command makes
   robot::AudioChunk chunk_{};
   VocalCommand last_{};
   Stamped<Recognition> last_recognition_{};

@@ -42,7 +42,7 @@ set(DOMO_INSTALL_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/domo")
 set(DOMO_LAYERS
   core        # Eigen aliases, SE3, force-moment transform, histograms, clocks, random numbers
   body        # RobotModel from data/domo.urdf with urdfdom; kinematics, gravity, FCL collision
-  actuation   # SEA model and joint control, Eq. 4.1-4.4
+  actuation   # SEA model and joint control, §4.2-4.3
   safety      # HIC analysis and the safety monitor, §4.6.1
   slate       # the behavior architecture, §5.2
   vision      # camera model, motion model, InterestRegions, detectors

@@ -1,4 +1,4 @@
-// Loading and validating data/domo.urdf with urdfdom (thesis ch. 4, Fig. 4-1; SPEC §1).
+// Loading and validating data/domo.urdf with urdfdom (thesis ch. 4, Fig. 4-1; docs/body-model.md).
 #include "domo/body/robot_model.hpp"
 
 #include <console_bridge/console.h>

@@ -146,7 +146,7 @@ SwivelIK::SwivelIK(const body::ArmModel& arm, const SwivelIkParams& params) : ar
 
   // φ reference directions: u hangs along gravity; the only singular direction points across the
   // body (toward the other shoulder), where no target can be; φ grows as the elbow swings outward.
-  down_ = Vec3(0.0, 0.0, -1.0);  // {W} is gravity aligned, z up (DESIGN.md, data/domo.urdf)
+  down_ = Vec3(0.0, 0.0, -1.0);  // {W} is gravity aligned, z up (docs/body-model.md "Frames")
   const double outward = s_.y() >= 0.0 ? 1.0 : -1.0;  // the arm's side of the body ({W} y is left)
   singular_ = Vec3(0.0, -outward, 0.0);
   const Vec3 n_fwd = Vec3::UnitX();

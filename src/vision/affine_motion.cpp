@@ -520,6 +520,7 @@ bool AffineMotionModel::fitBackground(bool warm) {
       result_.message = "too few edges fit the background";
       return false;
     }
+    // Eq. 6.1 (§6.1.1): the 2×3 affine background motion A, fitted here.
     // Step 4 (§6.1.1): normal equations of Σ rᵢᵀ Cᵢ⁻¹ rᵢ, r = y − Â [x̂, ŷ, 1]ᵀ.
     double Suu[6] = {0}, Suv[6] = {0}, Svv[6] = {0};  // Σ w · (p pᵀ) upper triangle, p = (x, y, 1)
     double bu[3] = {0}, bv[3] = {0};

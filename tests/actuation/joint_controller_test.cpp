@@ -1,4 +1,4 @@
-// The 29-joint DSP-layer controller: parameters, Eq. 4.2 + 4.4 per joint, safe states for bad
+// The 29-joint DSP-layer controller: parameters, Eq. 4.4 and Eq. 4.2 per joint, safe states for bad
 // input, and no allocation in step().
 #include "domo/actuation/joint_controller.hpp"
 

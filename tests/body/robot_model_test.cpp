@@ -1,4 +1,4 @@
-// Loading data/domo.urdf: the 29 joints, chains, masses and frames (thesis ch. 4, SPEC §1).
+// Loading data/domo.urdf: the 29 joints, chains, masses and frames (thesis ch. 4, docs/body-model.md).
 #include "domo/body/robot_model.hpp"
 
 #include <gtest/gtest.h>

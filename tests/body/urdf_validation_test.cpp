@@ -1,5 +1,5 @@
 // Every malformed fixture in tests/data/urdf/ is rejected with a ModelError whose message names
-// the file, the element and the problem (DESIGN.md principle 6).
+// the file, the element and the problem (docs/contributing.md).
 #include <gtest/gtest.h>
 
 #include <fstream>

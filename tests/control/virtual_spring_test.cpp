@@ -1,4 +1,6 @@
-// Virtual springs and TipPose (thesis §9.2.1, Eq. 9.6-9.10) on the arms of data/domo.urdf.
+// Virtual springs and TipPose (thesis §9.2.1) on the arms of data/domo.urdf: the spring wrench of
+// Eq. 9.8 (and Eq. 9.9, the same function on the palm), its re-expression in {W} of Eq. 9.10, and
+// the Jacobian-transpose step Δθ = σ Jᵀ f^W. M(R, t) of Eq. 9.6 and P(t) of Eq. 9.7: tests/core.
 #include "domo/control/virtual_spring.hpp"
 
 #include <gtest/gtest.h>

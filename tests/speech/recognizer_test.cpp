@@ -27,7 +27,7 @@ namespace {
 const char* const kVoices[] = {"en-us", "en-us+m3"};
 constexpr double kMicrophoneSnrDb = 30.0;  // the simulator's default microphone noise floor
 
-// The non-addressed sentences of ../shared/notes/face-speech.md C.4.
+// The twelve non-addressed sentences of the recogniser set-up (docs/speech.md "Set-up").
 const char* const kNotAddressed[] = {"take the cup",       "give me the ball", "hold this for me",
                                      "stop it",            "help me please",   "put it on the shelf",
                                      "hello robot",        "what time is it",  "tomorrow",
@@ -110,7 +110,8 @@ TEST_F(Recognizer, SpeechNotAddressedToDomoIsRejected) {
         EXPECT_EQ(r.status, Status::no_estimate);
         EXPECT_NE(r.value.rejection, Rejection::no_speech) << kNotAddressed[i];  // it is speech
       }
-      // The two sentences the closed grammar accepted in the notes (C.3) are always rejected here.
+      // Two sentences built from command words are always rejected here; a closed grammar forces such
+      // sentences onto a command (docs/speech.md "Set-up").
       if (std::string(kNotAddressed[i]) == "take the cup" || std::string(kNotAddressed[i]) == "put it on the shelf") {
         EXPECT_FALSE(r.ok()) << voice << ": " << kNotAddressed[i];
       }

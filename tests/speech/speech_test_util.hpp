@@ -12,7 +12,7 @@
 
 namespace domo::speech::testutil {
 
-/// RMS of the voiced part of a signal (samples with |x| > 200), as the notes measured SNR.
+/// RMS of the voiced part of a signal (samples with |x| > 200), as docs/speech.md "Set-up" measures SNR.
 inline double voicedRms(const std::vector<std::int16_t>& a) {
   double e = 0.0;
   std::size_t k = 0;

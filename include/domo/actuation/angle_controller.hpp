@@ -36,7 +36,8 @@ struct AngleGains {
 constexpr double boundedAngleTorque(const AngleGains& g, double kps, double angle_error,
                                     double error_integral, double velocity,
                                     double gravity_torque, double bias_torque) noexcept {
-  // Eq. 4.4, thesis §4.3.2 (plus the optional damping −Kps Kpd θ̇); + G is the thesis's − G_thesis.
+  // Eq. 4.4 (§4.3.2): Kps (Kpp B(Kbp, Ep) + Kpi B(Kbi, ∫Ep)) + G + τ_bias; + G is the thesis's − G_thesis.
+  // Eq. 4.3 (§4.3.2): its damping term, as −Kps Kpd θ̇ on the measured velocity (Kpd = 0: Eq. 4.4 exactly).
   return kps * (g.kpp * bound(g.kbp, angle_error) + g.kpi * bound(g.kbi, error_integral) -
                 g.kpd * velocity) +
          gravity_torque + bias_torque;

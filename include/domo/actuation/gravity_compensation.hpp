@@ -7,9 +7,10 @@
 // G > 0 about the axis that lifts it. The controller commands τ_desired = τg_desired + G(Θ), so the
 // actuators supply G and the net torque on the joint is the requested τg_desired.
 //
-// The thesis writes τ_desired = τg_desired − G(Θ) (§4.3.2, Eq. 4.3-4.4) with its G the torque
-// gravity exerts on the links, i.e. G_thesis = −G: the same physics, the opposite sign. A caller
-// whose model gives the torque gravity exerts converts with gravityFromExertedTorque().
+// The thesis writes τ_desired = τg_desired − G(Θ) (§4.3.2; the same − G(Θ) ends Eq. 4.3 and
+// Eq. 4.4) with its G the torque gravity exerts on the links, i.e. G_thesis = −G: the same physics,
+// the opposite sign. A caller whose model gives the torque gravity exerts converts with
+// gravityFromExertedTorque().
 namespace domo::actuation {
 
 /// τ_desired = τg_desired + G(Θ) (§4.3.2; the thesis's τg_desired − G_thesis(Θ)), per joint.

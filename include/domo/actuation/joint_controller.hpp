@@ -1,7 +1,8 @@
 #pragma once
-// The DSP-layer joint controller for all 29 joints (thesis §5.1 "DSP Layer", §4.3.2 Eq. 4.2-4.4).
+// The DSP-layer joint controller for all 29 joints (thesis §5.1 "DSP Layer", §4.3.2): the force
+// loop of Eq. 4.2 inside the joint-angle controller of Eq. 4.4.
 //
-// This is the seam between the DSP layer and the sensorimotor layer (DESIGN.md "Robot interface"):
+// This is the seam between the DSP layer and the sensorimotor layer (docs/robot-interface.md):
 // every 1 ms it takes, per joint, a command {desired angle, stiffness Kps ∈ [0, 1], bias torque,
 // mode}, the measured state {angle, velocity, SEA spring torque} and G(Θ), and produces the desired
 // joint torque of Eq. 4.4 and, for the 22 SEA joints, the motor command of the force loop of

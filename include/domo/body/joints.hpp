@@ -1,5 +1,5 @@
 #pragma once
-// Domo's 29 joints (thesis Fig. 4-1, §4.3-4.5; SPEC §1): two 6-DOF arms, two 4-DOF hands and a
+// Domo's 29 joints (thesis Fig. 4-1, §4.3-4.5; docs/body-model.md): two 6-DOF arms, two 4-DOF hands and a
 // 9-DOF head. The order below is the index order of every joint vector in libdomo (robot state,
 // commands, the URDF model's actuated joints). The names are the joint names in data/domo.urdf.
 #include <array>

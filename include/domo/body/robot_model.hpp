@@ -1,6 +1,6 @@
 #pragma once
 // RobotModel: the immutable kinematic and inertial description of Domo, loaded from
-// data/domo.urdf (thesis ch. 4, Fig. 4-1; SPEC §1 "Domo model"). Mutable quantities (joint
+// data/domo.urdf (thesis ch. 4, Fig. 4-1; docs/body-model.md). Mutable quantities (joint
 // positions, link poses, workspaces) live in RobotData (kinematics.hpp); algorithms are free
 // functions over (const RobotModel&, RobotData&, inputs), as in Pinocchio.
 //

@@ -1,9 +1,9 @@
 #pragma once
-// Virtual springs and TipPose (thesis §9.2.1, Fig. 9-8, Eq. 9.6-9.10). A spring from a point p of
+// Virtual springs and TipPose (thesis §9.2.1, Fig. 9-8). A spring from a point p of
 // the hand (in {H}) to a target creates a virtual wrench at the {H} origin through the force-moment
 // transform M(R, t) of Eq. 9.6 (core/se3.hpp, with P(t) of Eq. 9.7):
 //
-//   f^H = K M(I, p) [(x_d − p), 0, 0, 0]ᵀ                 (Eq. 9.8 for the tip x̂_t, 9.9 for the palm p_t)
+//   f^H = K M(I, p) [(x_d − p), 0, 0, 0]ᵀ                 (Eq. 9.8 for the tip x̂_t, Eq. 9.9 for the palm p_t)
 //   f^W = M(W_R_H, 0) (f_t^H + f_p^H)                      (Eq. 9.10)
 //   Δθ  = σ Jᵀ f^W                                          (§9.2.1, Jacobian-transpose on joint angles)
 //
@@ -25,15 +25,17 @@
 
 namespace domo::control {
 
-/// Eq. 9.8 / 9.9: the wrench [f; m] at the {H} origin, in {H}, of a spring of diagonal gain K
-/// (6 values: force N/m, then moment N/m) pulling the hand point p_H toward target_H.
+/// The wrench [f; m] at the {H} origin, in {H}, of a spring of diagonal gain K (6 values: force
+/// N/m, then moment N/m) pulling the hand point p_H toward target_H:
+/// Eq. 9.8 (§9.2.1) with the tip x̂_t as p_H,
+/// Eq. 9.9 (§9.2.1) with the palm p_t as p_H.
 inline Vec6 springWrench(const Vec6& K, const Vec3& point_H, const Vec3& target_H) noexcept {
   Vec6 f;
   f << target_H - point_H, Vec3::Zero();
   return K.asDiagonal() * (forceMomentTransform(Mat3::Identity(), point_H) * f);
 }
 
-/// Eq. 9.10: a wrench at the {H} origin expressed in {H}, re-expressed in {W} (same point).
+/// Eq. 9.10 (§9.2.1): a wrench at the {H} origin expressed in {H}, re-expressed in {W} (same point).
 inline Vec6 handWrenchInWorld(const Mat3& R_W_H, const Vec6& f_H) noexcept {
   return forceMomentTransform(R_W_H, Vec3::Zero()) * f_H;
 }
@@ -110,9 +112,9 @@ class TipPose {
     const Vec3 palm_target_H = T_H_W * t.palm_target_W;
     r.tip_error = (tip_target_H - t.tip_H).norm();
     r.palm_error = (palm_target_H - t.palm_H).norm();
-    r.tip_wrench_H = springWrench(p_.tip_stiffness, t.tip_H, tip_target_H);      // Eq. 9.8
-    r.palm_wrench_H = springWrench(p_.palm_stiffness, t.palm_H, palm_target_H);  // Eq. 9.9
-    r.wrench_W = handWrenchInWorld(T_W_H.linear(), r.tip_wrench_H + r.palm_wrench_H);  // Eq. 9.10
+    r.tip_wrench_H = springWrench(p_.tip_stiffness, t.tip_H, tip_target_H);      // Eq. 9.8 (§9.2.1)
+    r.palm_wrench_H = springWrench(p_.palm_stiffness, t.palm_H, palm_target_H);  // Eq. 9.9 (§9.2.1)
+    r.wrench_W = handWrenchInWorld(T_W_H.linear(), r.tip_wrench_H + r.palm_wrench_H);  // Eq. 9.10 (§9.2.1)
     ArmVec d = jacobianTransposeStep(J, r.wrench_W, p_.sigma);  // Δθ = σ Jᵀ f^W
     const double m = d.cwiseAbs().maxCoeff();
     if (m > p_.max_step) {

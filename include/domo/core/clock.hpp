@@ -1,5 +1,5 @@
 #pragma once
-// Time for a Slate process (DESIGN.md "The seams", docs/robot-interface.md "The time model"). One
+// Time for a Slate process (docs/architecture.md "Time", docs/robot-interface.md "The time model"). One
 // clock drives a process. On hardware it is the wall clock: the scheduler sleeps to keep its
 // 10 ms quantum. In simulation it is a SteppedClock: "sleeping" until the next quantum advances
 // simulated time, and every Steppable attached to the clock (the simulated robot) is stepped over

@@ -1,6 +1,6 @@
 #pragma once
 // Seeded random numbers. Every random choice in libdomo takes an Rng constructed from a seed, so
-// the same seed gives the same run (DESIGN.md principle 8).
+// the same seed gives the same run (docs/architecture.md "Conventions").
 #include <cstdint>
 #include <random>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Perception results are values with a stamp and a status, never sentinel numbers (DESIGN.md).
+// Perception results are values with a stamp and a status, never sentinel numbers (docs/contributing.md).
 #include <optional>
 #include <string_view>
 

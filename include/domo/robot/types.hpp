@@ -101,7 +101,7 @@ CommandCheck checkCommand(const RobotCommand& cmd, const CommandLimits& limits) 
 
 // --- resources ---------------------------------------------------------------------------------
 
-/// What Slate arbitrates (DESIGN.md "Slate"): "two modules can never command one arm in one cycle".
+/// What Slate arbitrates: two modules can never command one arm in one cycle (docs/robot-interface.md).
 enum class Resource : std::uint8_t { right_arm, left_arm, right_hand, left_hand, head, voice };
 inline constexpr std::size_t kResourceCount = 6;
 inline constexpr std::array<Resource, kResourceCount> kResources = {

@@ -9,8 +9,8 @@
 //   2. domo <phone> <phone> ...        — addressed, but not a command (not_in_vocabulary);
 //   3. <phone> <phone> ...             — anything else (not_addressed).
 // Each garbage phone costs a fixed probability, so a sentence that does not fit a phrase is
-// explained more cheaply by the phone loop than by a forced command (../shared/notes/face-speech.md
-// C.3: a plain closed grammar accepts most non-addressed sentences; the garbage branch rejects them).
+// explained more cheaply by the phone loop than by a forced command (docs/speech.md "Set-up": a
+// plain closed grammar accepts most non-addressed sentences; the garbage branch rejects them).
 // Before decoding, an energy endpointer (voice_activity.hpp) finds the speech — none means
 // no_speech — and deterministic dither is added (the front end fails on digital silence).
 //

@@ -1,8 +1,9 @@
 #pragma once
 // Kinematic predictions of image motion for the visual motion model (thesis §6.1.2): A_ego from
-// the camera's rotation between two frames (Eq. 6.2-6.3) and A_hand from the projected motion of a
-// point on the hand. Both are 2×3 affine maps of Eq. 6.1 taking a pixel of image I1 to image I2,
-// in the pixel coordinates k' of §4.1.1 (origin at the upper-left pixel).
+// the camera's rotation between two frames (Eq. 6.3, the rotation-only, weak-perspective form of
+// Eq. 6.2) and A_hand from the projected motion of a point on the hand. Both are 2×3 affine maps
+// of Eq. 6.1 taking a pixel of image I1 to image I2, in the pixel coordinates k' of §4.1.1 (origin
+// at the upper-left pixel).
 #include <optional>
 
 #include "domo/core/types.hpp"
@@ -10,7 +11,7 @@
 
 namespace domo::vision {
 
-/// Applies a 2×3 affine map (Eq. 6.1) to a pixel.
+/// Applies a 2×3 affine map to a pixel: Eq. 6.1 (§6.1.1).
 inline Vec2 applyAffine(const Mat23& A, const Vec2& p) noexcept {
   return A.leftCols<2>() * p + A.col(2);
 }
@@ -53,7 +54,7 @@ inline double affineEndpointError(const Mat23& A, const Mat23& B, int width, int
 /// coordinates of the camera with intrinsics cam.
 inline Mat23 egoMotionPrediction(const Iso3& T_C2_C1, const CameraIntrinsics& cam) noexcept {
   const Mat3 R = T_C2_C1.linear();
-  Mat23 A;  // Eq. 6.3, relative to the principal point
+  Mat23 A;  // Eq. 6.3 (§6.1.2), relative to the principal point
   A << R(0, 0), R(0, 1), cam.f * R(0, 2),
        R(1, 0), R(1, 1), cam.f * R(1, 2);
   return centredToPixel(A, cam.uc, cam.vc);
@@ -62,6 +63,7 @@ inline Mat23 egoMotionPrediction(const Iso3& T_C2_C1, const CameraIntrinsics& ca
 /// A_ego from the camera poses in the world at the capture of I1 and I2 (§6.1.2: C2_T_C1 =
 /// C2_T_W W_T_C1; identity when the head did not move).
 inline Mat23 egoMotionPrediction(const Iso3& T_W_C1, const Iso3& T_W_C2, const CameraIntrinsics& cam) noexcept {
+  // Eq. 6.2 (§6.1.2): the camera motion C2_T_C1 it applies to a stationary point; Eq. 6.3 keeps its rotation.
   return egoMotionPrediction(Iso3(T_W_C2.inverse() * T_W_C1), cam);
 }
 

@@ -28,7 +28,7 @@ namespace domo::speech {
 namespace {
 
 // The 39 context-independent phones of the CMU dictionary (and of the en-us acoustic model): one
-// pseudo-word each for the garbage loop (notes C.3).
+// pseudo-word each for the garbage loop (docs/speech.md "The grammar").
 constexpr std::array<const char*, 39> kPhones = {"AA", "AE", "AH", "AO", "AW", "AY", "B",  "CH", "D",  "DH",
                                                  "EH", "ER", "EY", "F",  "G",  "HH", "IH", "IY", "JH", "K",
                                                  "L",  "M",  "N",  "NG", "OW", "OY", "P",  "R",  "S",  "SH",

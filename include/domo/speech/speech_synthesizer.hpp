@@ -19,7 +19,7 @@ namespace domo::speech {
 
 struct SynthesizerParams {
   std::string voice = "en-us";  // espeak-ng voice name, optionally with a variant ("en-us+m3", "en-us+f3")
-  int rate_wpm = 140;           // speaking rate, words per minute (espeak-ng 80-450; 140: docs/speech.md "Set-up")
+  int rate_wpm = 140;           // speaking rate, words per minute (espeak-ng 80-450; 140: docs/speech.md)
   int pitch = 50;               // base pitch, 0-100 (espeak-ng's scale, 50 normal)
   int pitch_range = 50;         // pitch range, 0-100 (0 monotone, 50 normal)
   int volume = 100;             // amplitude, 0-200 (espeak-ng's scale, 100 normal)

@@ -39,6 +39,7 @@ std::string Process::wiringDot(bool wires) const {
     if (m) os << "  " << moduleNode(*m) << " [shape=box, style=rounded, label=" << quoted(m->name()) << "];\n";
   }
   for (const auto& a : arbitrators_) {
+    if (a->candidateCount() == 0) continue;  // declared but unused (e.g. the other arm's resources)
     os << "  " << arbitratorNode(*a) << " [shape=hexagon, style=filled, fillcolor=\"#eeeeee\", label="
        << quoted(a->name()) << "];\n";
   }

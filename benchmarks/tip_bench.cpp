@@ -1,6 +1,7 @@
-// Tip estimation benchmarks (thesis §9.1.3, §9.4): the Eq. 9.5 maximum-likelihood estimate with
-// Ceres (TinySolver, analytic Newton model) against Nelder-Mead (NLopt, the thesis's method) on the
-// same 300 detections, the obvious Ceres Problem as a peer, and the task prior of §9.4.
+// Tip estimation benchmarks (thesis §9.1.3, §9.4): the Eq. 9.5 maximum-likelihood estimate of
+// TipEstimator refined with Ceres (TinySolver, analytic Newton model) against Nelder-Mead (NLopt, the
+// thesis's method) on the same 300 detections, the obvious Ceres Problem as a peer, and the task prior
+// of §9.4.
 #include <benchmark/benchmark.h>
 #include <ceres/ceres.h>
 
@@ -9,6 +10,7 @@
 
 #include "domo/tip/task_prior.hpp"
 #include "domo/tip/tip_estimator.hpp"
+#include "domo/tip/tip_objective.hpp"
 #include "domo/tip/synthetic_wrist.hpp"
 
 namespace {
@@ -36,10 +38,15 @@ const Data& data() {
   return d;
 }
 
-template <typename Estimator>
-void runEstimate(benchmark::State& state) {
+TipEstimatorParams refinedWith(TipRefiner refiner) {
+  TipEstimatorParams p;
+  p.refiner = refiner;
+  return p;
+}
+
+void runEstimate(benchmark::State& state, TipRefiner refiner) {
   const Data& d = data();
-  Estimator est(d.rig.camera().intrinsics());
+  TipEstimator est(d.rig.camera().intrinsics(), refinedWith(refiner));
   Stamped<TipEstimate> r;
   for (auto _ : state) {
     r = est.estimate(d.obs);
@@ -53,15 +60,14 @@ void runEstimate(benchmark::State& state) {
 }
 
 // The full estimate: start points, refinement, determinacy check.
-void BM_TipMleCeres(benchmark::State& state) { runEstimate<TipEstimator>(state); }
-void BM_TipMleNelderMead(benchmark::State& state) { runEstimate<NelderMeadTipEstimator>(state); }
+void BM_TipMleCeres(benchmark::State& state) { runEstimate(state, TipRefiner::ceres_lm); }
+void BM_TipMleNelderMead(benchmark::State& state) { runEstimate(state, TipRefiner::nelder_mead); }
 BENCHMARK(BM_TipMleCeres)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TipMleNelderMead)->Unit(benchmark::kMicrosecond);
 
-template <typename Estimator>
-void runRefine(benchmark::State& state) {
+void runRefine(benchmark::State& state, TipRefiner refiner) {
   const Data& d = data();
-  Estimator est(d.rig.camera().intrinsics());
+  TipEstimator est(d.rig.camera().intrinsics(), refinedWith(refiner));
   Stamped<TipEstimate> r;
   for (auto _ : state) {
     r = est.refineFrom(d.obs, d.start);
@@ -73,8 +79,8 @@ void runRefine(benchmark::State& state) {
 }
 
 // The local refinement alone from the same start point.
-void BM_TipRefineCeres(benchmark::State& state) { runRefine<TipEstimator>(state); }
-void BM_TipRefineNelderMead(benchmark::State& state) { runRefine<NelderMeadTipEstimator>(state); }
+void BM_TipRefineCeres(benchmark::State& state) { runRefine(state, TipRefiner::ceres_lm); }
+void BM_TipRefineNelderMead(benchmark::State& state) { runRefine(state, TipRefiner::nelder_mead); }
 BENCHMARK(BM_TipRefineCeres)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TipRefineNelderMead)->Unit(benchmark::kMicrosecond);
 
@@ -149,7 +155,10 @@ BENCHMARK(BM_TipRefineCeresProblemPeer)->Unit(benchmark::kMicrosecond);
 void BM_TipObjective300(benchmark::State& state) {
   const Data& d = data();
   TipObjective obj(d.rig.camera().intrinsics(), {}, {});
-  obj.setObservations(d.obs);
+  if (obj.setObservations(d.obs) != Status::ok) {
+    state.SkipWithError("the detections did not load");
+    return;
+  }
   Vec3 x = d.tip;
   for (auto _ : state) {
     x.x() += 1e-9;

@@ -63,6 +63,13 @@ double microseconds(F&& f, int repeats) {
   return 1e6 * static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC / repeats;
 }
 
+// The estimator refined with Nelder-Mead (the thesis's method), compared with the default Ceres one.
+TipEstimatorParams nelderMeadParams() {
+  TipEstimatorParams p;
+  p.refiner = TipRefiner::nelder_mead;
+  return p;
+}
+
 // ------------------------------------------------------------------------------------------------
 // §9.1.4
 
@@ -97,7 +104,7 @@ ToolResult runTool(const Tool& tool, int index, const WristRig& rig, const Wrist
     motion_exact.push_back({motion.back().pixel, e.T_C_H_model});
   }
   TipEstimator lm(rig.camera().intrinsics());
-  NelderMeadTipEstimator nm(rig.camera().intrinsics());
+  TipEstimator nm(rig.camera().intrinsics(), nelderMeadParams());
   const auto a = lm.estimate(motion);
   const auto b = lm.estimate(labelled);
   const auto c = nm.estimate(motion);
@@ -442,7 +449,7 @@ int main(int argc, char** argv) {
     for (const auto& s : rig.ramp(300, rng)) bench.push_back(detectTip(rig, s, tools[7].tip, {}, rng));
   }
   TipEstimator lm(rig.camera().intrinsics());
-  NelderMeadTipEstimator nm(rig.camera().intrinsics());
+  TipEstimator nm(rig.camera().intrinsics(), nelderMeadParams());
   const double lm300 = microseconds([&] { lm.estimate(bench); }, 1000);
   const double nm300 = microseconds([&] { nm.estimate(bench); }, 200);
 

@@ -1,4 +1,5 @@
-// The tip estimators of Eq. 9.2-9.5 (thesis §9.1.3-9.1.4) on synthetic data with ground truth.
+// The tip estimator of Eq. 9.5 (thesis §9.1.3-9.1.4), with either refiner, on synthetic data with
+// ground truth.
 #include "domo/tip/tip_estimator.hpp"
 
 #include <gtest/gtest.h>
@@ -12,6 +13,18 @@ namespace {
 
 using synthetic::CalibrationError;
 using synthetic::WristRig;
+
+TipEstimatorParams nelderMead() {
+  TipEstimatorParams p;
+  p.refiner = TipRefiner::nelder_mead;
+  return p;
+}
+
+TEST(TipEstimator, RefinesWithCeresByDefault) {
+  EXPECT_EQ(TipEstimatorParams{}.refiner, TipRefiner::ceres_lm);
+  EXPECT_EQ(TipEstimator().params().refiner, TipRefiner::ceres_lm);
+  EXPECT_EQ(TipEstimator({}, nelderMead()).params().refiner, TipRefiner::nelder_mead);
+}
 
 TEST(TipEstimator, RecoversEveryToolTipWithoutCalibrationError) {
   const WristRig rig({}, CalibrationError::none());
@@ -32,7 +45,7 @@ TEST(TipEstimator, RecoversEveryToolTipWithoutCalibrationError) {
 TEST(TipEstimator, CeresAndNelderMeadAgreeOnTheOptimum) {
   const WristRig rig;  // with the default calibration error
   TipEstimator lm(rig.camera().intrinsics());
-  NelderMeadTipEstimator nm(rig.camera().intrinsics());
+  TipEstimator nm(rig.camera().intrinsics(), nelderMead());
   int seed = 0;
   for (const auto& tool : synthetic::thesisTools()) {
     const auto obs = test::wristDetections(rig, tool.tip, 300, 200 + seed++);
@@ -101,7 +114,7 @@ TEST(TipEstimator, FewerThanTwoDistinctViewsAreIndeterminate) {
   for (int i = 0; i < 50; ++i) one_view.push_back(synthetic::detectTip(rig, samples[10], tip, {5.0, 0.0}, rng));
   TipEstimator est(rig.camera().intrinsics());
   EXPECT_EQ(est.estimate(one_view).status, Status::indeterminate);
-  NelderMeadTipEstimator nm(rig.camera().intrinsics());
+  TipEstimator nm(rig.camera().intrinsics(), nelderMead());
   EXPECT_EQ(nm.estimate(one_view).status, Status::indeterminate);
   EXPECT_EQ(est.estimate({one_view[0]}).status, Status::no_estimate);
   EXPECT_EQ(est.estimate({}).status, Status::no_estimate);
@@ -145,9 +158,9 @@ TEST(TipEstimator, RejectsNonFiniteInput) {
   TipEstimatorParams bad;
   bad.refinements = 0;
   EXPECT_THROW(TipEstimator(rig.camera().intrinsics(), bad), std::invalid_argument);
-  bad = {};
+  bad = nelderMead();
   bad.likelihood.m = 1.5;
-  EXPECT_THROW(NelderMeadTipEstimator(rig.camera().intrinsics(), bad), std::invalid_argument);
+  EXPECT_THROW(TipEstimator(rig.camera().intrinsics(), bad), std::invalid_argument);
 }
 
 TEST(TipEstimator, ThePriorKeepsTheEstimateOutOfTheBodyAndWithinHalfAMetre) {

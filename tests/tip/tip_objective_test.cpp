@@ -3,9 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <limits>
 #include <vector>
 
-#include "domo/tip/tip_estimator.hpp"
+#include "domo/tip/tip_objective.hpp"
 #include "test_data.hpp"
 
 namespace domo::tip {
@@ -21,7 +22,7 @@ struct Fixture {
     return p;
   }();
   TipObjective objective{rig.camera().intrinsics(), {}, prior};
-  Fixture() { objective.setObservations(obs); }
+  Fixture() { EXPECT_EQ(objective.setObservations(obs), Status::ok); }
 };
 
 double direct(const Fixture& f, const Vec3& x) {
@@ -132,7 +133,13 @@ TEST(TipObjective, RejectsNonFiniteObservations) {
   Fixture f;
   auto bad = f.obs;
   bad[7].pixel.x() = std::nan("");
-  EXPECT_THROW(f.objective.setObservations(bad), std::invalid_argument);
+  EXPECT_EQ(f.objective.setObservations(bad), Status::invalid_input);
+  EXPECT_EQ(f.objective.size(), 0);  // nothing half-loaded
+  bad = f.obs;
+  bad[9].T_C_H.translation().z() = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(f.objective.setObservations(bad), Status::invalid_input);
+  EXPECT_EQ(f.objective.setObservations(f.obs), Status::ok);
+  EXPECT_EQ(f.objective.size(), 120);
 }
 
 }  // namespace

@@ -39,12 +39,17 @@ struct PositionPriorParams {
   }
 };
 
-/// Distance from x to the segment a–b.
-inline double distanceToSegment(const Vec3& x, const Vec3& a, const Vec3& b) noexcept {
+/// x minus its closest point on the segment a–b.
+inline Vec3 offsetFromSegment(const Vec3& x, const Vec3& a, const Vec3& b) noexcept {
   const Vec3 ab = b - a;
   const double len2 = ab.squaredNorm();
   const double s = len2 > 0.0 ? std::clamp((x - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (x - (a + s * ab)).norm();
+  return x - (a + s * ab);
+}
+
+/// Distance from x to the segment a–b.
+inline double distanceToSegment(const Vec3& x, const Vec3& a, const Vec3& b) noexcept {
+  return offsetFromSegment(x, a, b).norm();
 }
 
 /// How far x lies outside the support of p(x_t), summed in quadrature over the violated
@@ -63,6 +68,8 @@ inline double supportViolation(const PositionPriorParams& p, const Vec3& x) noex
 /// log p(x_t) of Eq. 9.5 up to its normalising constant: 0 in the support, −½ (violation/softness)²
 /// outside it.
 inline double logPositionPrior(const PositionPriorParams& p, const Vec3& x) noexcept {
+  // Eq. 9.5 (§9.1.3)
+  // The prior p(x_t): uniform in the support, approximately zero outside it.
   const double v = supportViolation(p, x) / p.softness;
   return -0.5 * v * v;
 }

@@ -1,10 +1,10 @@
 #pragma once
-// Maximum-likelihood estimate of the tool tip in the hand frame, thesis §9.1.3, Eq. 9.2-9.5:
+// Maximum-likelihood estimate of the tool tip in the hand frame, thesis §9.1.3, Eq. 9.5:
 //   x̂_t = argmax_x  log p(x) + Σ_i log p(d_i | x, c_i),
-// with p(d | x, c) the mixture of Eq. 9.1 (tip_likelihood.hpp) and p(x) the support prior of
-// Eq. 9.5 (position_prior.hpp).
+// with p(d | x, c) the mixture of Eq. 9.1 (tip_likelihood.hpp) and p(x) the support prior
+// (position_prior.hpp); the objective itself is TipObjective (tip_objective.hpp).
 //
-// Both estimators share one protocol (docs/tip.md):
+// The search protocol (docs/tip.md):
 //   1. reject non-finite input (invalid_input) and data with fewer than two distinct views — the
 //      camera focal point, seen from {H}, must move by at least min_baseline (indeterminate);
 //   2. start points: the task prior x_q when one is given (§9.5.2), plus candidates triangulated from
@@ -15,14 +15,14 @@
 //   4. report indeterminate when the tip is not determined by the data (§9.1.4: e.g. rotations only
 //      in the image plane leave the depth free): the Cramér-Rao standard deviation of x̂_t along its
 //      worst direction, from the Fisher information of the probable detections, exceeds max_stddev.
-// TipEstimator refines with Ceres (ceres::TinySolver, Levenberg-Marquardt whose model is the
-// analytic Hessian of the negative log-posterior, i.e. damped Newton steps, accepted on its exact
-// value);
-// NelderMeadTipEstimator refines with NLopt's LN_NELDERMEAD, the thesis's own method.
-// Neither header exposes Ceres or NLopt.
+// The local refinement of step 3 is chosen in the params (TipRefiner): Ceres (ceres::TinySolver,
+// Levenberg-Marquardt whose model is the analytic Hessian of the negative log-posterior, i.e. damped
+// Newton steps, accepted on its exact value) or NLopt's LN_NELDERMEAD, the thesis's own method. The
+// header exposes neither Ceres nor NLopt.
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "domo/core/status.hpp"
@@ -32,6 +32,20 @@
 #include "domo/vision/pinhole_camera.hpp"
 
 namespace domo::tip {
+
+/// The local optimiser that refines each start point (step 3 of the protocol).
+enum class TipRefiner {
+  ceres_lm,     // ceres::TinySolver Levenberg-Marquardt on the analytic Newton model (ours; the default)
+  nelder_mead,  // NLopt LN_NELDERMEAD, as the thesis did with SciPy (§9.1.3)
+};
+
+inline std::string_view toString(TipRefiner r) noexcept {
+  switch (r) {
+    case TipRefiner::ceres_lm: return "ceres_lm";
+    case TipRefiner::nelder_mead: return "nelder_mead";
+  }
+  return "unknown";
+}
 
 struct TipEstimatorParams {
   TipLikelihoodParams likelihood;   // Eq. 9.1 (σ_t = 5 px, σ_f = 150 px, m = 0.5)
@@ -49,12 +63,13 @@ struct TipEstimatorParams {
   std::uint64_t seed = 0x7a11;            // seeds the pair sampling (same data → same estimate)
 
   // Refinement.
-  int max_iterations = 100;               // Levenberg-Marquardt iterations per start
-  double max_step = 0.02;                 // m, longest undamped Newton step Levenberg-Marquardt tries
-  int max_evaluations = 2000;             // Nelder-Mead objective evaluations per start
-  double nelder_mead_step = 0.01;         // m, initial simplex size of Nelder-Mead
-  double nelder_mead_xtol = 1e-4;         // m, Nelder-Mead stops when a step moves x less than this (SciPy's xtol)
-  double nelder_mead_ftol = 1e-4;         // nats, ... or changes Eq. 9.5 by less than this (SciPy's ftol)
+  TipRefiner refiner = TipRefiner::ceres_lm;  // the local optimiser of each start point
+  int max_iterations = 100;               // ceres_lm: Levenberg-Marquardt iterations per start
+  double max_step = 0.02;                 // m, ceres_lm: longest undamped Newton step tried
+  int max_evaluations = 2000;             // nelder_mead: objective evaluations per start
+  double nelder_mead_step = 0.01;         // m, nelder_mead: initial simplex size
+  double nelder_mead_xtol = 1e-4;         // m, nelder_mead: stop when a step moves x less than this (SciPy's xtol)
+  double nelder_mead_ftol = 1e-4;         // nats, nelder_mead: ... or changes Eq. 9.5 by less than this (SciPy's ftol)
 
   // Determinacy (§9.1.4).
   double min_baseline = 0.01;             // m, the focal point in {H} must move at least this much
@@ -76,70 +91,15 @@ struct TipEstimate {
   int inliers = 0;                    // detections with tip probability > 0.5 at x̂_t
   int starts = 0;                     // start points refined
   int evaluations = 0;                // Eq. 9.5 evaluations on all detections (refinement; for
-                                      // Ceres each accepted one is followed by a derivative pass)
+                                      // ceres_lm each accepted one is followed by a derivative pass)
   int ranking_evaluations = 0;        // start points scored (rankingCost on the sample)
   int iterations = 0;                 // optimiser iterations summed over the starts
   bool from_prior = false;            // the winning start was the task prior x_q
 };
 
-/// Fast evaluation of Eq. 9.5 over a fixed set of detections (the detections are copied once into
-/// a flat layout). Used by both estimators; exposed for tests and benchmarks. Not thread-safe: cost()
-/// keeps per-detection scratch that derivatives() reuses.
-class TipObjective {
- public:
-  TipObjective(const vision::CameraIntrinsics& camera, const TipLikelihoodParams& likelihood,
-               const PositionPriorParams& prior);
-  ~TipObjective();
-  TipObjective(TipObjective&&) noexcept;
-  TipObjective& operator=(TipObjective&&) noexcept;
-
-  /// Replaces the detections. Throws std::invalid_argument if one is not finite.
-  void setObservations(const std::vector<TipObservation>& observations);
-  int size() const noexcept;
-
-  /// log p(x) + Σ_i log p(d_i | x, c_i) (Eq. 9.5).
-  double logPosterior(const Vec3& x_H) const noexcept;
-  /// Eq. 9.5 over `count` evenly spaced detections only.
-  double logPosteriorSample(const Vec3& x_H, int count) const noexcept;
-  /// The score that ranks start points: over `count` evenly spaced detections, the sum of the
-  /// truncated quadratic min(u_i, h_far,i) (u_i = ‖T_c(x) − d_i‖²/2σ_t², h_far,i the cost of a
-  /// false detection) — the MSAC approximation of −Eq. 9.5 without its exp and log. Lower is better.
-  double rankingCost(const Vec3& x_H, int count) const noexcept;
-  /// Σ_i log max_d p(d | x, c_i): logPosterior(x) = this − cost(x).
-  double logLikelihoodBound() const noexcept;
-
-  /// The square-root form used by Levenberg-Marquardt: residuals r (2 per detection, then one per
-  /// prior constraint) with ½‖r‖² = −logPosterior(x) + Σ_i log max_d p(d | x, c_i), and optionally
-  /// their Jacobian dr/dx (column-major, residualCount() × 3).
-  int residualCount() const noexcept;
-  void residuals(const Vec3& x_H, double* r, double* jacobian) const noexcept;
-
-  /// Cost c = −logPosterior(x) + Σ_i log max_d p(d | x, c_i) (≥ 0 up to the prior), its analytic
-  /// gradient and Hessian (the second derivatives of Eq. 9.1 through the pinhole projection; the
-  /// prior's Gauss-Newton term). The Hessian can be indefinite away from the optimum.
-  struct Derivatives {
-    double cost = 0.0;
-    Vec3 gradient = Vec3::Zero();
-    Mat3 hessian = Mat3::Zero();
-    Mat3 fisher = Mat3::Zero();   // Σ_i w_i E_iᵀE_i / σ_t² (see fisherInformation)
-    Mat3 scoring = Mat3::Zero();  // fisher + the prior's Gauss-Newton term: a positive
-                                  // semi-definite model of the Hessian (Fisher scoring)
-    int inliers = 0;              // detections with tip probability w_i > 0.5
-  };
-  Derivatives derivatives(const Vec3& x_H) const noexcept;
-  /// The cost alone; a following derivatives() call at the same x reuses this evaluation.
-  double cost(const Vec3& x_H) const noexcept;
-
-  /// Fisher information Σ_i w_i E_iᵀE_i / σ_t² with w_i the tip probability of d_i and E_i = ∂T_c(x)/∂x.
-  Mat3 fisherInformation(const Vec3& x_H, int* inliers) const noexcept;
-
- private:
-  struct Data;
-  std::unique_ptr<Data> d_;
-};
-
 class TipEstimator {
  public:
+  /// Throws std::invalid_argument for bad parameters (TipEstimatorParams::validate) or camera.
   explicit TipEstimator(const vision::CameraIntrinsics& camera = {}, const TipEstimatorParams& p = {});
   ~TipEstimator();
   TipEstimator(TipEstimator&&) noexcept;
@@ -156,29 +116,6 @@ class TipEstimator {
 
   /// Only the local refinement of Eq. 9.5 from x0 (no start-point search), with the same checks and
   /// status as estimate(): for a warm start, e.g. the previous x̂_t after a few new detections.
-  Stamped<TipEstimate> refineFrom(const std::vector<TipObservation>& observations, const Vec3& x0,
-                                  double stamp = 0.0);
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
-
-/// The same estimate refined with the Nelder-Mead simplex (NLopt LN_NELDERMEAD), as the thesis did
-/// with SciPy (§9.1.3).
-class NelderMeadTipEstimator {
- public:
-  explicit NelderMeadTipEstimator(const vision::CameraIntrinsics& camera = {}, const TipEstimatorParams& p = {});
-  ~NelderMeadTipEstimator();
-  NelderMeadTipEstimator(NelderMeadTipEstimator&&) noexcept;
-  NelderMeadTipEstimator& operator=(NelderMeadTipEstimator&&) noexcept;
-
-  const TipEstimatorParams& params() const noexcept;
-
-  /// As TipEstimator::estimate.
-  Stamped<TipEstimate> estimate(const std::vector<TipObservation>& observations,
-                                const std::optional<Vec3>& x_q = std::nullopt, double stamp = 0.0);
-  /// As TipEstimator::refineFrom.
   Stamped<TipEstimate> refineFrom(const std::vector<TipObservation>& observations, const Vec3& x0,
                                   double stamp = 0.0);
 

@@ -15,6 +15,7 @@ constexpr double kMinDepth = 1e-6;    // m, points nearer the focal plane projec
 constexpr double kCapCost = 1e6;      // nats, cost of an impossible detection (m = 0, behind camera)
 constexpr double kSmallU = 1e-4;      // below this u the residual scale uses its Taylor series
 constexpr double kMinWeight = 1e-12;  // tip probability below which a detection adds no derivative terms
+constexpr double kBehind = -1.0;      // the u of a detection whose camera has x behind it (u >= 0 otherwise)
 
 using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
 
@@ -73,6 +74,12 @@ struct DetectionTerm {
   double h = 0.0;         // cost h = log max_d p − log p(d_i | x, c_i) ≥ 0
   double w = 0.0;         // posterior probability that d_i is a detection of the tip
 };
+
+// What derivatives() needs of a detection's term, kept by cost().
+struct CachedTerm {
+  ImageError e;    // meaningful when w >= kMinWeight
+  double w = 0.0;  // posterior tip probability
+};
 }  // namespace
 
 // Per detection, with e = T_c(x) − d and u = ‖e‖² / (2σ_t²), Eq. 9.1 reads
@@ -93,8 +100,9 @@ struct TipObjective::Data {
   // The terms of the last cost() evaluation, read by derivatives() at the same x: two passes keep the
   // accumulators out of the loop that calls exp and log.
   mutable Vec3 cache_x = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
-  mutable std::vector<DetectionTerm> cache;
+  mutable std::vector<CachedTerm> cache;
   mutable double cache_cost = 0.0;    // Σ h_i at cache_x
+  mutable std::vector<double> scratch_u;  // u of every detection, between the two passes
 
   int n() const noexcept { return static_cast<int>(det.size()); }
 
@@ -139,12 +147,31 @@ struct TipObjective::Data {
     return 0.5 * v * v;
   }
 
+  // u of every detection at x into `u` (kBehind where x is behind the camera), and their image
+  // errors into `errors` when given. The first of two passes: without calls to exp and log in the
+  // loop, the latencies of the projections overlap.
+  void projectAll(const Vec3& x, double* u, CachedTerm* errors) const noexcept {
+    const int count = n();
+    for (int i = 0; i < count; ++i) {
+      const std::optional<ImageError> e = imageError(det[i], f, x);
+      u[i] = e ? uOf(*e) : kBehind;
+      if (errors && e) errors[i].e = *e;
+    }
+  }
+
   // Eq. 9.2 (§9.1.3)
   // The detections are independent: the log-likelihood of all of them is the sum over i. With the
   // prior: Σ h_i + prior cost = −(Eq. 9.5) + sum_log_max.
   double totalCost(const Vec3& x) const noexcept {
+    double* u = scratch_u.data();
+    projectAll(x, u, nullptr);
     double c = 0.0;
-    for (const FlatDetection& k : det) c += term(k, x).h;
+    const int count = n();
+    for (int i = 0; i < count; ++i) {
+      double h = det[i].h_far, w = 0.0;
+      if (u[i] != kBehind) costAt(det[i], u[i], h, w);
+      c += h;
+    }
     return c + priorCost(x);
   }
 
@@ -176,15 +203,12 @@ TipObjective& TipObjective::operator=(TipObjective&&) noexcept = default;
 
 Status TipObjective::setObservations(const std::vector<TipObservation>& obs) {
   Data& D = *d_;
-  D.clear();
-  for (const TipObservation& o : obs) {
-    if (!o.pixel.allFinite() || !o.T_C_H.linear().allFinite() || !o.T_C_H.translation().allFinite()) {
-      return Status::invalid_input;
-    }
-  }
   const int n = static_cast<int>(obs.size());
+  D.cache_x.setConstant(std::numeric_limits<double>::quiet_NaN());
+  D.sum_log_max = 0.0;
   D.det.resize(n);
   D.cache.resize(n);
+  D.scratch_u.resize(n);
   D.log_b.resize(n);
   D.w0.resize(n);
   D.omw0.resize(n);
@@ -197,6 +221,10 @@ Status TipObjective::setObservations(const std::vector<TipObservation>& obs) {
   Eigen::Map<Eigen::ArrayXd> lb(D.log_b.data(), n);
   for (int i = 0; i < n; ++i) {
     const TipObservation& o = obs[i];
+    if (!o.pixel.allFinite() || !o.T_C_H.linear().allFinite() || !o.T_C_H.translation().allFinite()) {
+      D.clear();
+      return Status::invalid_input;
+    }
     FlatDetection& k = D.det[i];
     k.R = o.T_C_H.linear();
     k.t = o.T_C_H.translation();
@@ -356,12 +384,16 @@ void TipObjective::residuals(const Vec3& x, double* r, double* J) const noexcept
 double TipObjective::cost(const Vec3& x) const noexcept {
   const Data& D = *d_;
   const int n = D.n();
+  // Eq. 9.2 (§9.1.3)
+  // The sum of Data::totalCost, keeping each detection's image error and w for derivatives().
+  double* u = D.scratch_u.data();
+  D.projectAll(x, u, D.cache.data());
   double c = 0.0;
-  // Eq. 9.2 as in Data::totalCost, keeping each detection's term for derivatives().
   for (int i = 0; i < n; ++i) {
-    const DetectionTerm k = D.term(D.det[i], x);
-    c += k.h;
-    D.cache[i] = k;
+    double h = D.det[i].h_far, w = 0.0;
+    if (u[i] != kBehind) D.costAt(D.det[i], u[i], h, w);
+    c += h;
+    D.cache[i].w = w;
   }
   D.cache_x = x;
   D.cache_cost = c;
@@ -378,7 +410,7 @@ TipObjective::Derivatives TipObjective::derivatives(const Vec3& x) const noexcep
   Vec3 g = Vec3::Zero();
   const int n = D.n();
   for (int i = 0; i < n; ++i) {
-    const DetectionTerm& k = D.cache[i];
+    const CachedTerm& k = D.cache[i];
     const double w = k.w;
     if (w < kMinWeight) continue;  // detections this improbable add nothing measurable
     if (w > 0.5) ++out.inliers;

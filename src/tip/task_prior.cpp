@@ -1,4 +1,5 @@
-// The task-specific prior p(x_t | q), thesis §9.4.1-9.4.2, Eq. 9.11-9.12.
+// The task-specific prior p(x_t | q), thesis §9.4.1-9.4.2: the histogram binning of Eq. 9.11 and the
+// density of Eq. 9.12, each cited where it is implemented.
 #include "domo/tip/task_prior.hpp"
 
 #include <algorithm>
@@ -13,17 +14,45 @@
 
 namespace domo::tip {
 
+namespace {
+
+// What is wrong with p ("TaskPriorParams: ..."), empty when nothing is.
+std::string problemOf(const TaskPriorParams& p) {
+  const std::string what = [&]() -> std::string {
+    if (!(p.k_ray > 0.0) || !std::isfinite(p.k_ray)) return "k_ray must be > 0";
+    if (!(p.min_wrist_rotation >= 0.0) || !std::isfinite(p.min_wrist_rotation)) {
+      return "min_wrist_rotation must be >= 0";
+    }
+    if (p.k_b < 1 || p.k_b > 1024) return "k_b must be in [1, 1024]";
+    if (!(p.k_d > 0.0) || !std::isfinite(p.k_d)) return "k_d must be > 0";
+    if (!(p.min_radius >= 0.0) || !(p.max_radius > p.min_radius) || !std::isfinite(p.max_radius)) {
+      return "need 0 <= min_radius < max_radius";
+    }
+    if (p.kmeans_iterations < 1) return "kmeans_iterations must be >= 1";
+    if (!(p.kmeans_separation >= 0.0) || !std::isfinite(p.kmeans_separation)) return "kmeans_separation must be >= 0";
+    return {};
+  }();
+  return what.empty() ? what : "TaskPriorParams: " + what;
+}
+
+bool validCategory(const std::string& c) {
+  if (c.empty()) return false;
+  return std::all_of(c.begin(), c.end(), [](char ch) {
+    return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '-';
+  });
+}
+
+// What is wrong with a category name, empty when nothing is.
+std::string categoryProblem(const std::string& c) {
+  if (validCategory(c)) return {};
+  return "TaskPrior: category '" + c + "' must be non-empty and use only letters, digits, '_' and '-'";
+}
+
+}  // namespace
+
 void TaskPriorParams::validate() const {
-  auto fail = [](const std::string& what) { throw std::invalid_argument("TaskPriorParams: " + what); };
-  if (!(k_ray > 0.0) || !std::isfinite(k_ray)) fail("k_ray must be > 0");
-  if (!(min_wrist_rotation >= 0.0) || !std::isfinite(min_wrist_rotation)) fail("min_wrist_rotation must be >= 0");
-  if (k_b < 1 || k_b > 1024) fail("k_b must be in [1, 1024]");
-  if (!(k_d > 0.0) || !std::isfinite(k_d)) fail("k_d must be > 0");
-  if (!(min_radius >= 0.0) || !(max_radius > min_radius) || !std::isfinite(max_radius)) {
-    fail("need 0 <= min_radius < max_radius");
-  }
-  if (kmeans_iterations < 1) fail("kmeans_iterations must be >= 1");
-  if (!(kmeans_separation >= 0.0) || !std::isfinite(kmeans_separation)) fail("kmeans_separation must be >= 0");
+  const std::string problem = problemOf(*this);
+  if (!problem.empty()) throw std::invalid_argument(problem);
 }
 
 std::vector<Vec3> collectRayPairCandidates(const vision::CameraIntrinsics& camera,
@@ -71,13 +100,6 @@ std::vector<Vec3> collectRayPairCandidates(const vision::CameraIntrinsics& camer
 
 namespace {
 
-bool validCategory(const std::string& c) {
-  if (c.empty()) return false;
-  return std::all_of(c.begin(), c.end(), [](char ch) {
-    return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '-';
-  });
-}
-
 // Lloyd's 2-means from the given centres, each point weighted. Returns the label of every point.
 std::vector<int> twoMeans(const std::vector<Vec3>& X, const std::vector<double>& weight, int iterations,
                           Vec3 centre[2]) {
@@ -106,20 +128,21 @@ std::vector<int> twoMeans(const std::vector<Vec3>& X, const std::vector<double>&
 }  // namespace
 
 TaskPrior::TaskPrior(std::string category, const TaskPriorParams& p) : category_(std::move(category)), p_(p) {
-  if (!validCategory(category_)) {
-    throw std::invalid_argument("TaskPrior: category '" + category_ +
-                                "' must be non-empty and use only letters, digits, '_' and '-'");
-  }
+  const std::string problem = categoryProblem(category_);
+  if (!problem.empty()) throw std::invalid_argument(problem);
   p_.validate();
 }
 
 double TaskPrior::weight(const Vec3& x) const noexcept {
+  // Eq. 9.12 (§9.4.1)
+  // w(x): 1 for 50 mm < ‖x‖ < 500 mm, 0 otherwise.
   const double r = x.norm();
   return r > p_.min_radius && r < p_.max_radius ? 1.0 : 0.0;
 }
 
 std::optional<TaskPrior::BinIndex> TaskPrior::binOf(const Vec3& x) const noexcept {
-  // Eq. 9.11: bins of side k_d / k_b over the cube [−k_d/2, k_d/2)³ centred on the hand.
+  // Eq. 9.11 (§9.4.1)
+  // b_p: bins of side k_d / k_b over the cube [−k_d/2, k_d/2)³ centred on the hand.
   const double h = p_.k_d / p_.k_b;
   BinIndex b{};
   for (int a = 0; a < 3; ++a) {
@@ -175,6 +198,8 @@ void TaskPrior::updateArgmax() {
 }
 
 double TaskPrior::probability(const Vec3& x) const noexcept {
+  // Eq. 9.12 (§9.4.1)
+  // p(x_t | q) ≈ Σ_x w(x) b_p(x, x_t) / Σ_x w(x): the weight of x_t's bin over the total.
   const auto b = binOf(x);
   if (!b || !(total_ > 0.0)) return 0.0;
   const std::uint32_t key = linear(*b);
@@ -261,7 +286,7 @@ TaskPrior TaskPrior::fromCandidates(std::string category, const std::vector<Vec3
   } else {
     cl.kept = valid;
   }
-  prior.accumulate(cl.kept);  // Eq. 9.12 with w(x) = 1 on every kept candidate
+  prior.accumulate(cl.kept);  // the sums of Eq. 9.12, w(x) = 1 on every kept candidate
   if (clusters) *clusters = std::move(cl);
   return prior;
 }
@@ -362,12 +387,10 @@ TaskPrior TaskPrior::load(const std::string& path) {
   }
   { auto ss = next("kmeans_iterations"); ss >> p.kmeans_iterations; expectEnd(ss, "kmeans_iterations"); }
   { auto ss = next("kmeans_separation"); ss >> p.kmeans_separation; expectEnd(ss, "kmeans_separation"); }
-  std::optional<TaskPrior> prior;
-  try {
-    prior.emplace(category, p);
-  } catch (const std::invalid_argument& e) {
-    fail(e.what());
-  }
+  // Checked here so that the error names the file and the line.
+  if (const std::string problem = categoryProblem(category); !problem.empty()) fail(problem);
+  if (const std::string problem = problemOf(p); !problem.empty()) fail(problem);
+  TaskPrior prior(category, p);
   {
     // x_q is recomputed from the bins; the stored value is only checked for form.
     auto ss = next("x_q");
@@ -402,13 +425,13 @@ TaskPrior TaskPrior::load(const std::string& path) {
       if (b[a] < 0 || b[a] >= p.k_b) fail("bin index out of range [0, " + std::to_string(p.k_b) + ")");
     }
     if (!(w > 0.0) || !std::isfinite(w)) fail("bin weight must be > 0");
-    const std::uint32_t key = prior->linear(b);
-    if (!prior->bins_.empty() && prior->bins_.back().first >= key) fail("bins not in increasing order");
-    prior->bins_.push_back({key, w});
-    prior->total_ += w;
+    const std::uint32_t key = prior.linear(b);
+    if (!prior.bins_.empty() && prior.bins_.back().first >= key) fail("bins not in increasing order");
+    prior.bins_.push_back({key, w});
+    prior.total_ += w;
   }
-  prior->updateArgmax();
-  return *prior;
+  prior.updateArgmax();
+  return prior;
 }
 
 void TaskPriorLibrary::add(TaskPrior prior) {

@@ -140,7 +140,8 @@ struct TipEstimator::Impl {
     // closestPointsBetweenRays does not need.
     auto rayOf = [&](int i) {
       const Vec2& px = obs[i].pixel;
-      return Ray{origins_[i], obs[i].T_C_H.linear().transpose() * Vec3((px.x() - k.uc) / k.f, (px.y() - k.vc) / k.f, 1.0)};
+      const Vec3 in_camera((px.x() - k.uc) / k.f, (px.y() - k.vc) / k.f, 1.0);
+      return Ray{origins_[i], obs[i].T_C_H.linear().transpose() * in_camera};
     };
     Rng rng(p_.seed);
     int scored = 0;

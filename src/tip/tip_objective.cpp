@@ -1,9 +1,10 @@
-// The tip objective of thesis §9.1.3 (Eq. 9.1-9.5 as cited below): its value, square-root
-// least-squares form, derivatives and Fisher information. See docs/tip.md.
+// The tip objective of thesis §9.1.3 (each equation cited where it is implemented): its value, its
+// square-root least-squares form, its derivatives and Fisher information. See docs/tip.md.
 #include "domo/tip/tip_objective.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <optional>
 
@@ -142,6 +143,8 @@ struct TipObjective::Data {
     return out;
   }
 
+  // Eq. 9.5 (§9.1.3)
+  // −log p(x), the prior's term (position_prior.hpp).
   double priorCost(const Vec3& x) const noexcept {
     const double v = supportViolation(prior, x) / prior.softness;
     return 0.5 * v * v;
@@ -208,16 +211,14 @@ Status TipObjective::setObservations(const std::vector<TipObservation>& obs) {
   D.sum_log_max = 0.0;
   D.det.resize(n);
   D.cache.resize(n);
-  D.scratch_u.resize(n);
-  D.log_b.resize(n);
-  D.w0.resize(n);
-  D.omw0.resize(n);
-  D.log_max.resize(n);
-  D.h_far.resize(n);
-  D.u_far.resize(n);
+  for (std::vector<double>* column : {&D.scratch_u, &D.log_b, &D.w0, &D.omw0, &D.log_max, &D.h_far, &D.u_far}) {
+    column->resize(n);
+  }
   const double log_m = D.lp.m > 0.0 ? std::log(D.lp.m) : -kInf;
   const double log_norm_f = -std::log(2.0 * M_PI * D.lp.sigma_f * D.lp.sigma_f);
   const double inv_2sf2 = 1.0 / (2.0 * D.lp.sigma_f * D.lp.sigma_f);
+  // Eq. 9.1 (§9.1.3)
+  // Per detection the constants of the mixture: b = m N(0, σ_f² I)(d), w0 = a/(a + b), log(a + b).
   Eigen::Map<Eigen::ArrayXd> lb(D.log_b.data(), n);
   for (int i = 0; i < n; ++i) {
     const TipObservation& o = obs[i];

@@ -86,6 +86,8 @@ class LevenbergMarquardtRefiner final : public LocalRefiner {
     solver_.options.gradient_tolerance = 1e-2;
   }
 
+  // Eq. 9.5 (§9.1.3)
+  // A local maximum of the log-posterior: the minimum of objective.cost, −(Eq. 9.5) + a constant.
   Result refine(const TipObjective& objective, Vec3& x, TipObjective::Derivatives& at_x) override {
     const Vec3 nan = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
     Vec3 derivatives_x = nan, last_x = nan;
@@ -115,6 +117,8 @@ struct NmContext {
   int evaluations;
 };
 
+// Eq. 9.5 (§9.1.3)
+// −(log p(x) + Σ_i log p(d_i | x, c_i)), minimised by the simplex as the thesis did.
 double nmObjective(unsigned, const double* x, double*, void* data) {
   auto* ctx = static_cast<NmContext*>(data);
   ++ctx->evaluations;

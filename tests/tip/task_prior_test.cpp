@@ -1,4 +1,4 @@
-// The task-specific prior p(x_t | q) of thesis §9.4 (Eq. 9.11-9.12).
+// The task-specific prior p(x_t | q) of thesis §9.4 (Eq. 9.11 and Eq. 9.12).
 #include "domo/tip/task_prior.hpp"
 
 #include <gtest/gtest.h>

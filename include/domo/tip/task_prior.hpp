@@ -1,5 +1,5 @@
 #pragma once
-// The task-specific prior p(x_t | q), thesis §9.4 (Fig. 9-12, Eq. 9.11-9.12):
+// The task-specific prior p(x_t | q), thesis §9.4 (Fig. 9-12, Eq. 9.11 and Eq. 9.12):
 //   - every pair of tip detections of an object gives two rays in {H}; their closest points
 //     x_α1, x_α2 (least squares, valid only on the rays) give a candidate x_m = (x_α1 + x_α2)/2 when
 //     the rays pass within k_ray = 10 mm and the wrist turned at least 15° between the two views;

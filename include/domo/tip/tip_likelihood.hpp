@@ -85,6 +85,7 @@ class TipLikelihood {
 
   /// log p(d | x, c), Eq. 9.1 (units: log px⁻²). −∞ only if m = 0 and x is behind the camera.
   double logLikelihood(const Vec2& pixel, const Vec3& x_H, const Iso3& T_C_H) const noexcept {
+    // Eq. 9.1 (§9.1.3)
     return logSumExp(logTipTerm(pixel, x_H, T_C_H), logFalseTerm(pixel));
   }
   double logLikelihood(const TipObservation& o, const Vec3& x_H) const noexcept {

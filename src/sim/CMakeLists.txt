@@ -10,7 +10,15 @@ if(DOMO_WITH_SIM)
       robot_script.cpp
       scenario.cpp
       scene_builder.cpp
+      sim_eyes.cpp
+      sim_logger.cpp
+      sim_microphone.cpp
+      sim_person.cpp
+      sim_physics.cpp
       sim_robot.cpp
+      sim_speaker.cpp
+      sim_truth.cpp
+      sim_world_script.cpp
       speech_synth.cpp
       world.cpp
     NO_UMBRELLA

@@ -87,15 +87,7 @@ PersonModel::PersonModel(World& world, const Scenario& scenario, std::uint64_t s
     T_P_O.translation() = Vec3(0.02 + 0.5 * o.spec.diameter, 0.0, 0.0);
     T_P_O.linear() = Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitY()).toRotationMatrix();
     const Iso3 T = T_W_P * T_P_O;
-    mjtNum* q = world_.d()->qpos + o.qpos;
-    const Quat qq(T.rotation());
-    q[0] = T.translation().x();
-    q[1] = T.translation().y();
-    q[2] = T.translation().z();
-    q[3] = qq.w();
-    q[4] = qq.x();
-    q[5] = qq.y();
-    q[6] = qq.z();
+    writePose(T, world_.d()->qpos + o.qpos);
     mj_kinematics(world_.m(), world_.d());
     grip(h, static_cast<int>(i));
   }

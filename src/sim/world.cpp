@@ -180,6 +180,12 @@ const ObjectIds* World::object(const std::string& name) const noexcept {
   return nullptr;
 }
 
+const ObjectIds& World::objectNamed(const std::string& name) const {
+  const ObjectIds* o = object(name);
+  if (!o) throw std::out_of_range("domo::sim: no object named '" + name + "'");
+  return *o;
+}
+
 bool World::isHandGeom(int side, int g) const noexcept {
   if (g < 0 || g >= m()->ngeom || side < 0 || side > 1) return false;
   return hand_geom_[static_cast<std::size_t>(g)][static_cast<std::size_t>(side)];
@@ -205,14 +211,7 @@ void World::activateWeld(int eq) noexcept {
   mjtNum* data = m()->eq_data + mjNEQDATA * eq;
   // Layout in 2.2.2: [0..2] anchor, [3..5] relpose position, [6..9] relpose quaternion (notes §2).
   data[0] = data[1] = data[2] = 0.0;
-  const Quat q(rel.rotation());
-  data[3] = rel.translation().x();
-  data[4] = rel.translation().y();
-  data[5] = rel.translation().z();
-  data[6] = q.w();
-  data[7] = q.x();
-  data[8] = q.y();
-  data[9] = q.z();
+  writePose(rel, data + 3);
   m()->eq_active[eq] = 1;
 }
 

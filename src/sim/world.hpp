@@ -26,6 +26,19 @@ void installMujocoHandlers();
 std::size_t mujocoWarningCount() noexcept;
 std::string lastMujocoWarning();
 
+/// Writes a pose as MuJoCo stores it (a freejoint's qpos, a weld's relative pose): the position,
+/// then the unit quaternion w x y z — 7 numbers.
+inline void writePose(const Iso3& T, mjtNum* out) noexcept {
+  const Quat q(T.rotation());
+  out[0] = T.translation().x();
+  out[1] = T.translation().y();
+  out[2] = T.translation().z();
+  out[3] = q.w();
+  out[4] = q.x();
+  out[5] = q.y();
+  out[6] = q.z();
+}
+
 struct ModelDeleter {
   void operator()(mjModel* m) const noexcept { mj_deleteModel(m); }
 };
@@ -65,6 +78,8 @@ class World {
 
   const std::vector<ObjectIds>& objects() const noexcept { return objects_; }
   const ObjectIds* object(const std::string& name) const noexcept;
+  /// The same, throwing std::out_of_range naming it for an unknown object.
+  const ObjectIds& objectNamed(const std::string& name) const;
   int personBody(const std::string& name) const noexcept { return bodyOrMinus1(name); }
   int mocapOf(int body) const noexcept { return body >= 0 ? m()->body_mocapid[body] : -1; }
   int palmBody(int side) const noexcept { return palm_body_[static_cast<std::size_t>(side)]; }

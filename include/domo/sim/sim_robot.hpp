@@ -12,6 +12,10 @@
 // Above the DSP seam a caller writes per-joint commands {angle, Kps, τ_bias, mode} and reads the
 // joint state, camera frames (with T_W_C at capture), the gyro and the microphone.
 //
+// Inside, one step is a pipeline of stages, each owning its state (docs/sim.md "Pipeline"): world
+// scripting (forces, the shelf, the person), physics + DSP, the sensors (microphone, eyes); the JSON
+// state log is written on demand.
+//
 // Time: step() advances 1 ms; advance(t, dt) (domo::Steppable) advances dt in 1 ms steps, so a
 // SteppedClock can drive the robot from a Slate scheduler, deterministically and faster than real
 // time. step() does not allocate (proved in tests/sim with AllocationCounter).
@@ -77,7 +81,7 @@ class SimRobot final : public robot::Robot, public Steppable {
   /// The commands the DSPs hold (the last accepted command of every joint).
   const actuation::JointArray<actuation::JointCommand>& commands() const noexcept;
 
-  // ---- state out ----
+  // ---- state out: what the DSPs and the sensors measure ----
   std::int64_t timeNs() const noexcept;
   double time() const noexcept;
   /// What the DSPs measure: angle, velocity and spring torque per joint (joints.hpp order).
@@ -97,7 +101,8 @@ class SimRobot final : public robot::Robot, public Steppable {
   std::size_t instabilityCount() const noexcept;
 
   // ---- stepping ----
-  /// One physical + DSP tick (1 ms at the default rate). Renders the eyes when a frame is due.
+  /// One tick of the pipeline (1 ms at the default rate; docs/sim.md "Pipeline"): world
+  /// scripting, physics + DSP, then the sensors (the eyes render when a frame is due).
   void step() noexcept;
   /// Steppable: advance from t_ns by dt_ns in whole physics steps (the time model of a Slate process).
   void advance(std::int64_t t_ns, std::int64_t dt_ns) noexcept override;
@@ -105,7 +110,7 @@ class SimRobot final : public robot::Robot, public Steppable {
   void run(double seconds) noexcept;
   double dt() const noexcept;
 
-  // ---- cameras ----
+  // ---- the eyes ----
   vision::CameraIntrinsics eyeIntrinsics() const;
   /// The latest frame of an eye (index −1 before the first one). Copies the image; the
   /// robot::Robot interface's grabFrame() reuses the caller's buffer instead.
@@ -116,42 +121,6 @@ class SimRobot final : public robot::Robot, public Steppable {
   CameraFrame renderEye(Eye eye);
   /// Renders the external viewpoint camera (BGR, external_width × external_height).
   cv::Mat renderExternal();
-  /// The eye camera pose {C} in {W} now.
-  Iso3 cameraPose(Eye eye) const noexcept;
-
-  // ---- the world ----
-  const Scenario& scenario() const noexcept;
-  const SimParams& params() const noexcept;
-  const body::RobotModel& robotModel() const noexcept;
-  /// Pose in {W} of a robot link, an object or any other MuJoCo body; throws std::out_of_range.
-  Iso3 bodyPose(const std::string& name) const;
-  Iso3 objectPose(const std::string& object) const;
-  /// Linear velocity [m/s] of an object's frame origin.
-  Vec3 objectVelocity(const std::string& object) const;
-  /// Moves an object (and zeroes its velocity).
-  void setObjectPose(const std::string& object, const Iso3& T_W_O);
-  /// Point of interest of an object in {W}: a tool's tip, a container's opening, a bottle's top.
-  Vec3 objectFeaturePoint(const std::string& object) const;
-  /// Robot hand frame {H} of one side in {W} (x out of the palm, z toward the fingers).
-  Iso3 handPose(body::Side side) const noexcept;
-  /// Where the axis of a cylinder of `radius` [m] held in a power grasp passes: in front of the
-  /// palm between thumb and fingers (from the URDF's finger geometry), in {W}. The cylinder's axis
-  /// runs along the palm's width (x of the palm link).
-  Vec3 graspPoint(body::Side side, double radius = 0.03) const noexcept;
-  /// True when the object touches the palm or a finger of that hand on at least `min_links`
-  /// distinct links.
-  bool objectInHand(const std::string& object, body::Side side, int min_links = 2) const;
-  /// Test fixture: welds an object to the palm at its current relative pose, or releases it.
-  void fixObjectToPalm(const std::string& object, body::Side side, bool fixed);
-  /// Applies an external force [N] at a point [m, {W}] of a body until cleared (pushing a link).
-  void applyExternalForce(const std::string& body, const Vec3& force_W, const Vec3& point_W);
-  void clearExternalForces();
-  /// Moves the shelf's leading edge to `position` linearly over `duration` seconds.
-  void moveShelf(const Vec3& position, double duration);
-  /// The two fiducial sticker centres on the shelf's leading edge, in {W}.
-  std::array<Vec3, 2> fiducialPositions() const;
-  /// Sets the initial posture (qpos, motors relaxed onto gravity) — setup time.
-  void setPosture(const actuation::JointArray<double>& angles);
 
   // ---- the person and speech ----
   SimPerson& person() noexcept;
@@ -165,13 +134,56 @@ class SimRobot final : public robot::Robot, public Steppable {
   /// True when spoken audio is synthesised into the microphone.
   bool speechAudioEnabled() const noexcept;
 
+  // ---- world scripting: setup, test fixtures and scenario events, between steps ----
+  /// Sets the initial posture (qpos, motors relaxed onto gravity) — setup time.
+  void setPosture(const actuation::JointArray<double>& angles);
+  /// Moves an object (and zeroes its velocity).
+  void setObjectPose(const std::string& object, const Iso3& T_W_O);
+  /// Test fixture: welds an object to the palm at its current relative pose, or releases it.
+  void fixObjectToPalm(const std::string& object, body::Side side, bool fixed);
+  /// Applies an external force [N] at a point [m, {W}] of a body until cleared (pushing a link).
+  void applyExternalForce(const std::string& body, const Vec3& force_W, const Vec3& point_W);
+  void clearExternalForces();
+  /// Moves the shelf's leading edge to `position` linearly over `duration` seconds.
+  void moveShelf(const Vec3& position, double duration);
+
+  // ---- configuration ----
+  const Scenario& scenario() const noexcept;
+  const SimParams& params() const noexcept;
+  const body::RobotModel& robotModel() const noexcept;
+
   // ---- logging ----
   /// One JSON object (one line) with the time, joint and motor states, object poses and the
   /// person's state.
   std::string stateJson() const;
-  /// The generated MuJoCo model (MJCF), for inspection.
-  const std::string& mjcf() const noexcept;
 
+  // ---- Truth, for scoring runs and test fixtures only ----
+  // What the simulator knows and a robot would have to perceive: skills see the world only
+  // through robot::Robot (joint state, camera frames, audio); these score a run or set up a test.
+  /// Pose in {W} of a robot link, an object or any other MuJoCo body; throws std::out_of_range.
+  Iso3 bodyPose(const std::string& name) const;
+  Iso3 objectPose(const std::string& object) const;
+  /// Linear velocity [m/s] of an object's frame origin.
+  Vec3 objectVelocity(const std::string& object) const;
+  /// Point of interest of an object in {W}: a tool's tip, a container's opening, a bottle's top.
+  Vec3 objectFeaturePoint(const std::string& object) const;
+  /// Robot hand frame {H} of one side in {W} (x out of the palm, z toward the fingers).
+  Iso3 handPose(body::Side side) const noexcept;
+  /// Where the axis of a cylinder of `radius` [m] held in a power grasp passes: in front of the
+  /// palm between thumb and fingers (from the URDF's finger geometry), in {W}. The cylinder's axis
+  /// runs along the palm's width (x of the palm link).
+  Vec3 graspPoint(body::Side side, double radius = 0.03) const noexcept;
+  /// True when the object touches the palm or a finger of that hand on at least `min_links`
+  /// distinct links.
+  bool objectInHand(const std::string& object, body::Side side, int min_links = 2) const;
+  /// The two fiducial sticker centres on the shelf's leading edge, in {W}.
+  std::array<Vec3, 2> fiducialPositions() const;
+  /// The eye camera pose {C} in {W} now.
+  Iso3 cameraPose(Eye eye) const noexcept;
+
+  // The compiled MuJoCo model, for tests and inspection.
+  /// The generated MuJoCo model (MJCF).
+  const std::string& mjcf() const noexcept;
   /// A joint of the compiled MuJoCo model at the current state (tests compare it with the URDF).
   struct ModelJoint {
     Vec3 axis_W = Vec3::Zero();    // joint axis in {W}
@@ -187,6 +199,7 @@ class SimRobot final : public robot::Robot, public Steppable {
   /// Number of MuJoCo warnings issued in this process so far (0 in a healthy run).
   static std::size_t mujocoWarnings() noexcept;
 
+  /// The stages of the simulation (src/sim/sim_robot_impl.hpp).
   struct Impl;
 
  protected:

@@ -5,6 +5,7 @@ if(DOMO_WITH_SIM)
     SOURCES
       face_drawing.cpp
       object_geometry.cpp
+      person_actions.cpp
       person_model.cpp
       renderer.cpp
       robot_script.cpp

@@ -17,16 +17,7 @@ void WorldScript::moveBodies(double t) noexcept {
   mjModel* m = world_.m();
   mjData* d = world_.d();
   mju_zero(d->xfrc_applied, 6 * m->nbody);
-  for (const ExternalForce& f : forces_) {
-    if (f.body < 0) continue;
-    mjtNum* x = d->xfrc_applied + 6 * f.body;
-    const Vec3 com(d->xipos[3 * f.body], d->xipos[3 * f.body + 1], d->xipos[3 * f.body + 2]);
-    const Vec3 tq = (f.point - com).cross(f.force);
-    for (int i = 0; i < 3; ++i) {
-      x[i] += f.force[i];
-      x[3 + i] += tq[i];
-    }
-  }
+  for (const ExternalForce& f : forces_) world_.addForce(f.body, f.force, f.point);
   updateShelf(t);
 }
 

@@ -180,6 +180,17 @@ const ObjectIds* World::object(const std::string& name) const noexcept {
   return nullptr;
 }
 
+void World::addForce(int body, const Vec3& f, const Vec3& p) noexcept {
+  if (body < 0) return;
+  mjtNum* x = d()->xfrc_applied + 6 * body;
+  const Vec3 com(d()->xipos[3 * body], d()->xipos[3 * body + 1], d()->xipos[3 * body + 2]);
+  const Vec3 tq = (p - com).cross(f);
+  for (int i = 0; i < 3; ++i) {
+    x[i] += f[i];
+    x[3 + i] += tq[i];
+  }
+}
+
 const ObjectIds& World::objectNamed(const std::string& name) const {
   const ObjectIds* o = object(name);
   if (!o) throw std::out_of_range("domo::sim: no object named '" + name + "'");

@@ -96,6 +96,9 @@ class World {
 
   /// Pose of a body in {W} (the MuJoCo world frame is {W}).
   Iso3 bodyPose(int body) const noexcept;
+  /// Applies force f [N] at point p [m, {W}] of a body through xfrc_applied (added to what is
+  /// there); nothing for body < 0.
+  void addForce(int body, const Vec3& f, const Vec3& p) noexcept;
   /// Writes the current relative pose body1→body2 into a weld and activates it (no snap, notes §2).
   void activateWeld(int eq) noexcept;
   void deactivateWeld(int eq) noexcept;

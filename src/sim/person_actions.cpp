@@ -1,0 +1,361 @@
+// The person's behaviours (PersonSpec::script, SimPerson::enqueue): one step of the running
+// action, at the physics rate (docs/sim.md "The person"). No allocation.
+#include <algorithm>
+#include <cmath>
+
+#include "domo/body/joints.hpp"
+#include "object_geometry.hpp"
+#include "person_model.hpp"
+#include "person_motion.hpp"
+
+namespace domo::sim::detail {
+
+void PersonModel::stepAction(double t, double dt,
+                             const actuation::JointArray<actuation::JointMeasurement>& joints) noexcept {
+  (void)dt;
+  const PersonAction& a = actions_[current_];
+  const int h = handIndex(a.hand);
+  const std::size_t hi = static_cast<std::size_t>(h);
+  const double ta = t - action_start_;
+  const double tp = t - phase_start_;
+  auto toPhase = [&](Phase p) {
+    phase_ = p;
+    phase_start_ = t;
+    from_pos_[hi] = hand_pos_[hi];
+    from_quat_[hi] = hand_quat_[hi];
+  };
+  auto moveHand = [&](double duration) {
+    const double s = minimumJerk(duration > 0 ? tp / duration : 1.0);
+    setHandTarget(h, from_pos_[hi] + s * (to_pos_[hi] - from_pos_[hi]), slerp(from_quat_[hi], to_quat_[hi], s));
+    return tp >= duration;
+  };
+  auto retractTarget = [&]() {
+    restPose(h, to_pos_[hi], to_quat_[hi]);
+    if (held_[hi] >= 0) {
+      // Keep a held object in front of the body at waist height.
+      to_pos_[hi] = shoulder(h) + 0.3 * forward_ + Vec3(0, 0, -0.3);
+      to_quat_[hi] = from_quat_[hi];
+    }
+  };
+  const ObjectIds* obj =
+      target_object_ >= 0 ? &world_.objects()[static_cast<std::size_t>(target_object_)] : nullptr;
+
+  switch (a.type) {
+    case PersonAction::Type::wait:
+      if (ta >= a.duration) finishAction(t, true);
+      return;
+    case PersonAction::Type::say: {
+      // Speaking takes about 0.35 s per word.
+      int words = 1;
+      for (char c : a.text) words += c == ' ';
+      if (ta >= 0.35 * words) finishAction(t, true);
+      return;
+    }
+    case PersonAction::Type::move_to: {
+      const double s = minimumJerk(a.duration > 0 ? ta / a.duration : 1.0);
+      feet_ = move_from_ + s * (move_to_ - move_from_);
+      heading_offset_ = yaw_from_ + s * (yaw_to_ - yaw_from_);
+      placeBody(t);
+      if (ta >= a.duration) finishAction(t, true);
+      return;
+    }
+    case PersonAction::Type::wander: {
+      // Legs at 0.5 m/s to random points of the area, with pauses of 0.5-1.5 s.
+      if (t >= wander_next_) {
+        move_from_ = feet_;
+        const Vec3 lo = a.area_min, hi2 = a.area_max;
+        move_to_ = Vec3(rng_.uniform(std::min(lo.x(), hi2.x()), std::max(lo.x(), hi2.x()) + 1e-9),
+                        rng_.uniform(std::min(lo.y(), hi2.y()), std::max(lo.y(), hi2.y()) + 1e-9), floor_z_);
+        const double leg = (move_to_ - move_from_).norm() / 0.5 + 0.3;
+        yaw_from_ = t;  // leg start time
+        yaw_to_ = leg;  // leg duration
+        wander_next_ = t + leg + rng_.uniform(0.5, 1.5);
+      }
+      const double s = minimumJerk(yaw_to_ > 0 ? (t - yaw_from_) / yaw_to_ : 1.0);
+      feet_ = move_from_ + s * (move_to_ - move_from_);
+      placeBody(t);
+      if (ta >= a.duration) {
+        heading_offset_ = spec_.yaw;
+        finishAction(t, true);
+      }
+      return;
+    }
+    case PersonAction::Type::wave: {
+      const Vec3 left(-forward_.y(), forward_.x(), 0.0);
+      const Vec3 outward = h == 0 ? -left : left;
+      const Vec3 raised = shoulder(h) + Vec3(0, 0, 0.3) + 0.12 * outward + 0.12 * forward_;
+      Mat3 R;
+      R.col(2) = Vec3::UnitZ();  // fingers up
+      R.col(0) = forward_;       // palm toward the robot
+      R.col(1) = R.col(2).cross(R.col(0));
+      const Quat up(R);
+      if (phase_ == Phase::start) {
+        to_pos_[hi] = raised;
+        to_quat_[hi] = up;
+        if (moveHand(0.6)) toPhase(Phase::present);
+      } else if (phase_ == Phase::present) {
+        const double w = 2.0 * M_PI * a.frequency * tp;
+        const double swing = std::sin(w);
+        const Quat tilt(Eigen::AngleAxisd(0.35 * swing, forward_));
+        setHandTarget(h, raised + 0.1 * swing * outward, tilt * up);
+        if (tp >= a.duration) {
+          toPhase(Phase::retract);
+          restPose(h, to_pos_[hi], to_quat_[hi]);
+        }
+      } else {
+        if (moveHand(0.6)) finishAction(t, true);
+      }
+      return;
+    }
+    case PersonAction::Type::present: {
+      if (phase_ == Phase::start) {
+        to_pos_[hi] = a.position;
+        to_quat_[hi] = from_quat_[hi];
+        if (moveHand(1.0)) toPhase(Phase::present);
+      } else if (tp >= a.duration) {
+        finishAction(t, true);
+      }
+      return;
+    }
+    case PersonAction::Type::retract: {
+      if (phase_ == Phase::start) {
+        retractTarget();
+        phase_ = Phase::retract;
+      }
+      if (moveHand(a.duration)) finishAction(t, true);
+      return;
+    }
+    case PersonAction::Type::pick_up:
+    case PersonAction::Type::take_away: {
+      if (!obj) {
+        finishAction(t, false);
+        return;
+      }
+      if (phase_ == Phase::start) {
+        // Reach the object from the person's side: palm 3 cm short of the object's centre.
+        const Vec3 po = world_.bodyPose(obj->body).translation();
+        const Vec3 dir = (shoulder(h) - po).normalized();
+        to_pos_[hi] = po + 0.03 * dir;
+        Mat3 R;
+        R.col(0) = -dir;  // palm toward the object
+        R.col(2) = (Vec3::UnitZ() - Vec3::UnitZ().dot(R.col(0)) * R.col(0)).normalized();
+        R.col(1) = R.col(2).cross(R.col(0));
+        to_quat_[hi] = Quat(R);
+        if (moveHand(kApproachTime)) {
+          grip(h, target_object_);
+          toPhase(Phase::retract);
+          if (a.type == PersonAction::Type::pick_up) {
+            to_pos_[hi] = shoulder(h) + 0.3 * forward_ + Vec3(0, 0, -0.3);
+            to_quat_[hi] = hand_quat_[hi];
+          } else {
+            retractTarget();
+          }
+        }
+      } else if (moveHand(kRetractTime)) {
+        finishAction(t, true);
+      }
+      return;
+    }
+    case PersonAction::Type::hand_over: {
+      if (phase_ == Phase::start) {
+        if (!obj || held_[hi] != target_object_) {
+          finishAction(t, false);  // nothing to hand over
+          return;
+        }
+        // Hold it out in front while waiting for the robot's hand.
+        to_pos_[hi] = shoulder(h) + 0.3 * forward_ + Vec3(0, 0, -0.25);
+        to_quat_[hi] = from_quat_[hi];
+        moveHand(0.8);
+        if (tp >= 0.8 && robotHandReady(target_side_, t, joints)) {
+          // Target: the object's axis along the palm's width (palm-link x), centred at the grasp
+          // point, then rotated by the person's orientation error (§8.3.1).
+          const int palm = world_.palmBody(target_side_);
+          const Iso3 T_W_palm = world_.bodyPose(palm);
+          double r = 0.5 * obj->spec.diameter;
+          Vec3 axis = T_W_palm.rotation() * Vec3::UnitX();
+          const Iso3 T_W_O = world_.bodyPose(obj->body);
+          const Vec3 z_now = T_W_O.rotation() * Vec3::UnitZ();
+          if (axis.dot(z_now) < 0) axis = -axis;
+          Quat align = Quat::FromTwoVectors(z_now, axis) * Quat(T_W_O.rotation());
+          const bool boxy = obj->spec.kind == ObjectKind::box || obj->spec.kind == ObjectKind::cracker_box;
+          if (boxy) {
+            // A box is laid flat on the palm: turn it about its long axis (the smallest turn) so that a
+            // face lies against the palm, and seat it by that face's half-extent, not a diameter.
+            const Vec3 normal = T_W_palm.rotation() * Vec3::UnitY();
+            const Mat3 Ra = align.toRotationMatrix();
+            const double angle_x = std::atan2(Ra.col(0).cross(normal).dot(axis), Ra.col(0).dot(normal));
+            const double quarter = M_PI / 2.0;
+            const double k = std::round(angle_x / quarter);
+            const double turn = angle_x - k * quarter;  // in [−45°, 45°]
+            align = Quat(Eigen::AngleAxisd(turn, axis)) * align;
+            r = 0.5 * ((static_cast<long>(k) % 2 == 0) ? obj->spec.size.x() : obj->spec.size.y());
+          }
+          const Vec3 grasp = T_W_palm * world_.graspPointInPalm(target_side_, r);
+          // Error: angle ~ N(0, σ) about a random axis perpendicular to the object's axis.
+          Vec3 perp = rng_.unitVector();
+          perp -= perp.dot(axis) * axis;
+          if (perp.norm() < 1e-6) perp = axis.unitOrthogonal();
+          perp.normalize();
+          const double err = rng_.normal(0.0, a.orientation_error_deg * M_PI / 180.0);
+          last_error_ = std::abs(err);
+          error_rotation_ = Quat(Eigen::AngleAxisd(err, perp));
+          target_pose_ = Iso3::Identity();
+          target_pose_.linear() = (error_rotation_ * align).toRotationMatrix();
+          target_pose_.translation() = grasp;
+          // Pre-pose: 12 cm out along the palm normal.
+          Iso3 pre = target_pose_;
+          pre.translation() += 0.12 * (T_W_palm.rotation() * Vec3::UnitY());
+          toPhase(Phase::approach);
+          handForObjectPose(h, pre, to_pos_[hi], to_quat_[hi]);
+        } else if (ta > a.timeout) {
+          toPhase(Phase::retract);
+          retractTarget();
+        }
+      } else if (phase_ == Phase::approach) {
+        if (moveHand(kApproachTime)) {
+          toPhase(Phase::present);
+          handForObjectPose(h, target_pose_, to_pos_[hi], to_quat_[hi]);
+        }
+      } else if (phase_ == Phase::present) {
+        moveHand(kInsertTime);
+        if (tp > kInsertTime && robotGrasping(target_side_, target_object_, joints)) {
+          if (still_since_ < 0) still_since_ = t;
+          if (t - still_since_ >= kGraspHoldTime) {
+            releaseGrip(h);
+            toPhase(Phase::release);
+          }
+        } else {
+          still_since_ = -1.0;
+        }
+        if (phase_ == Phase::present && ta > a.timeout) {
+          toPhase(Phase::retract);
+          retractTarget();
+        }
+      } else if (phase_ == Phase::release) {
+        // Let go, then pull the hand back 10 cm toward the body before retracting.
+        to_pos_[hi] = from_pos_[hi] + 0.1 * (shoulder(h) - from_pos_[hi]).normalized();
+        to_quat_[hi] = from_quat_[hi];
+        if (tp > 0.3 && moveHand(0.7)) {
+          toPhase(Phase::done);
+          retractTarget();
+        }
+      } else if (phase_ == Phase::done) {
+        if (moveHand(kRetractTime)) finishAction(t, true);
+      } else if (phase_ == Phase::retract) {
+        if (moveHand(kRetractTime)) finishAction(t, false);
+      }
+      return;
+    }
+    case PersonAction::Type::take_back: {
+      if (!obj) {
+        finishAction(t, false);
+        return;
+      }
+      if (phase_ == Phase::start) {
+        const bool offered = robotGrasping(target_side_, target_object_, joints);
+        Vec3 w;
+        const int palm = world_.palmBody(target_side_);
+        const bool still = bodyLinearVelocity(world_, palm, &w).norm() < kStillSpeed && w.norm() < kStillAngular;
+        const Vec3 pp = world_.bodyPose(palm).translation();
+        const bool extended = pp.x() > 0.2;
+        if (offered && still && extended) {
+          if (still_since_ < 0) still_since_ = t;
+        } else {
+          still_since_ = -1.0;
+        }
+        if (still_since_ >= 0 && t - still_since_ >= kStillTime) {
+          const Vec3 po = world_.bodyPose(obj->body) * objectFeaturePoint(obj->spec);
+          const Vec3 dir = (shoulder(h) - po).normalized();
+          to_pos_[hi] = po + 0.03 * dir;
+          Mat3 R;
+          R.col(0) = -dir;
+          R.col(2) = (Vec3::UnitZ() - Vec3::UnitZ().dot(R.col(0)) * R.col(0)).normalized();
+          R.col(1) = R.col(2).cross(R.col(0));
+          to_quat_[hi] = Quat(R);
+          toPhase(Phase::approach);
+        } else if (ta > a.timeout) {
+          finishAction(t, false);
+        }
+      } else if (phase_ == Phase::approach) {
+        if (moveHand(kApproachTime)) {
+          grip(h, target_object_);
+          toPhase(Phase::wait_robot);
+        }
+      } else if (phase_ == Phase::wait_robot) {
+        if (fingersOpen(target_side_, joints)) {
+          toPhase(Phase::done);
+          retractTarget();
+        } else if (ta > a.timeout) {
+          releaseGrip(h);
+          toPhase(Phase::retract);
+          retractTarget();
+        }
+      } else if (phase_ == Phase::done) {
+        if (moveHand(kRetractTime)) finishAction(t, true);
+      } else if (phase_ == Phase::retract) {
+        if (moveHand(kRetractTime)) finishAction(t, false);
+      }
+      return;
+    }
+    case PersonAction::Type::push_arm:
+    case PersonAction::Type::grab_arm:
+    case PersonAction::Type::pull_object: {
+      const bool pull = a.type == PersonAction::Type::pull_object;
+      int body_id = -1;
+      if (pull) {
+        if (!obj) {
+          finishAction(t, false);
+          return;
+        }
+        body_id = obj->body;
+      } else {
+        body_id = a.type == PersonAction::Type::push_arm ? world_.forearmBody(target_side_)
+                                                         : world_.palmBody(target_side_);
+      }
+      if (body_id < 0) {
+        finishAction(t, false);
+        return;
+      }
+      const Iso3 T_W_B = world_.bodyPose(body_id);
+      if (phase_ == Phase::start) {
+        // The contact point: forearm middle, wrist (palm origin) or the object's centre.
+        anchor_local_ = a.type == PersonAction::Type::push_arm ? Vec3(0, 0, -0.135) : Vec3::Zero();
+        const Vec3 p = T_W_B * anchor_local_;
+        const Vec3 dir = (shoulder(h) - p).normalized();
+        to_pos_[hi] = p + 0.05 * dir;
+        to_quat_[hi] = from_quat_[hi];
+        if (moveHand(0.8)) {
+          toPhase(Phase::present);
+          anchor_ = T_W_B * anchor_local_;
+        }
+      } else if (phase_ == Phase::present) {
+        const Vec3 p = T_W_B * anchor_local_;
+        const Vec3 to_person = Vec3(feet_.x() - p.x(), feet_.y() - p.y(), 0.0).normalized();
+        const double ramp = std::min(1.0, tp / 0.2) * std::min(1.0, std::max(0.0, (a.duration - tp) / 0.2));
+        Vec3 f = Vec3::Zero();
+        if (a.type == PersonAction::Type::push_arm) {
+          f = -a.force * ramp * to_person;  // push away from the person
+        } else if (pull) {
+          f = a.force * ramp * to_person;  // pull toward the person
+        } else {
+          // Grab: hold the wrist where it was grabbed (spring-damper).
+          const Vec3 v = bodyLinearVelocity(world_, body_id);
+          f = a.stiffness * (anchor_ - p) - 2.0 * std::sqrt(a.stiffness) * v;
+        }
+        if (f.norm() > kMaxForce) f *= kMaxForce / f.norm();
+        world_.addForce(body_id, f, p);
+        force_body_ = body_id;
+        setHandTarget(h, p + 0.05 * (shoulder(h) - p).normalized(), hand_quat_[hi]);
+        if (tp >= a.duration) {
+          toPhase(Phase::retract);
+          retractTarget();
+        }
+      } else if (moveHand(kRetractTime)) {
+        finishAction(t, true);
+      }
+      return;
+    }
+  }
+}
+
+}  // namespace domo::sim::detail

@@ -57,6 +57,10 @@ set(DOMO_LAYERS
   sim         # MuJoCo Domo, domo::sim
 )
 add_subdirectory(src)
+# What the example programs share with each other and with the tests (examples/support/CMakeLists.txt).
+if(DOMO_BUILD_EXAMPLES OR DOMO_BUILD_TESTS)
+  add_subdirectory(examples/support)
+endif()
 
 if(DOMO_BUILD_TESTS)
   enable_testing()
@@ -69,4 +73,5 @@ if(DOMO_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
 
+include(DomoFormat)
 include(DomoPackaging)

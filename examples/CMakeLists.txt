@@ -1,9 +1,10 @@
-# Each examples/<name>.cpp is a thin program domo_<name> (installed). examples/consumer/ is a
-# separate project that uses the installed package (built by tests/install).
+# Each examples/<name>.cpp is a thin program domo_<name> (installed). What they share lives in
+# examples/support/ (added from the top-level CMakeLists.txt, since the tests use it too).
+# examples/consumer/ is a separate project that uses the installed package (built by tests/install).
 file(GLOB example_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-set(example_libs domo::domo)
+set(example_libs domo::domo domo_examples_support domo_examples_scenes)
 if(TARGET domo_sim)
-  list(APPEND example_libs domo::sim)
+  list(APPEND example_libs domo::sim domo_examples_rigs)
 endif()
 foreach(src IN LISTS example_sources)
   get_filename_component(stem ${src} NAME_WE)

@@ -19,17 +19,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "domo/core/data_path.hpp"
 #include "domo/robot/robot_bridge.hpp"
@@ -37,9 +36,12 @@
 #include "domo/skills/cooperative_skills.hpp"
 #include "domo/skills/perception_runner.hpp"
 #include "domo/slate/process.hpp"
+#include "support/cli.hpp"
+#include "support/images.hpp"
+#include "support/output.hpp"
+#include "support/text.hpp"
 
 using namespace domo;
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -48,28 +50,14 @@ struct Options {
   std::string scenario;
   std::optional<std::uint64_t> seed;
   double duration = -1.0;
-  int width = 320, height = 240;
+  examples::EyeSize size;
   bool video = true;
   double request_at = 1.0;
 };
 
-void usage() {
-  std::cerr << "usage: domo_assisted_grasp --out DIR [--seed N] [--scenario FILE] [--duration S] "
-               "[--size 320x240|160x120] [--no-video] [--request-at S]\n";
-}
-
 std::string ownerName(const slate::Process& p, const robot::RobotBridge& b, robot::Resource r) {
   const slate::ModuleId id = b.owner(r);
   return id == slate::kNoModule ? "none" : p.moduleName(id);
-}
-
-std::string json(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
-  }
-  return o + "\"";
 }
 
 /// The right eye with what PersonDetect found (face box, hands, waving) and the stage.
@@ -88,24 +76,8 @@ cv::Mat annotate(const cv::Mat& eye, const skills::PersonPercept& p, double scal
   }
   char buf[128];
   std::snprintf(buf, sizeof buf, "%.2f s  %s%s", t, stage.c_str(), p.waving ? "  waving" : "");
-  cv::putText(img, buf, cv::Point(4, img.rows - 6), cv::FONT_HERSHEY_SIMPLEX, 0.35 * scale, cv::Scalar(0, 0, 0), 2);
-  cv::putText(img, buf, cv::Point(4, img.rows - 6), cv::FONT_HERSHEY_SIMPLEX, 0.35 * scale, cv::Scalar(255, 255, 255), 1);
+  examples::outlinedText(img, buf, cv::Point(4, img.rows - 6), 0.35 * scale, 2, cv::LINE_8);
   return img;
-}
-
-cv::Mat composite(const cv::Mat& external, const cv::Mat& right, const cv::Mat& left, const std::string& caption) {
-  cv::Mat out = external.clone();
-  const int w = out.cols / 3, h = w * right.rows / right.cols;
-  cv::Mat r, l;
-  cv::resize(right, r, cv::Size(w, h));
-  cv::resize(left, l, cv::Size(w, h));
-  l.copyTo(out(cv::Rect(8, 8, w, h)));
-  r.copyTo(out(cv::Rect(16 + w, 8, w, h)));
-  cv::rectangle(out, cv::Rect(8, 8, w, h), cv::Scalar(255, 255, 255), 1);
-  cv::rectangle(out, cv::Rect(16 + w, 8, w, h), cv::Scalar(255, 255, 255), 1);
-  cv::putText(out, caption, cv::Point(10, out.rows - 12), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
-  cv::putText(out, caption, cv::Point(10, out.rows - 12), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
-  return out;
 }
 
 struct Event {
@@ -115,56 +87,38 @@ struct Event {
 
 }  // namespace
 
+int run(const Options& opt);
+
 int main(int argc, char** argv) {
   Options opt;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--out") opt.out = next();
-      else if (a == "--scenario") opt.scenario = next();
-      else if (a == "--seed") opt.seed = std::stoull(next());
-      else if (a == "--duration") opt.duration = std::stod(next());
-      else if (a == "--request-at") opt.request_at = std::stod(next());
-      else if (a == "--no-video") opt.video = false;
-      else if (a == "--size") {
-        const std::string s = next();
-        if (s == "320x240") opt.width = 320, opt.height = 240;
-        else if (s == "160x120") opt.width = 160, opt.height = 120;
-        else throw std::invalid_argument("--size must be 320x240 or 160x120");
-      } else if (a == "--help" || a == "-h") {
-        usage();
-        return 0;
-      } else {
-        throw std::invalid_argument("unknown option " + a);
-      }
-    }
-    if (opt.out.empty()) throw std::invalid_argument("--out DIR is required");
-  } catch (const std::exception& e) {
-    std::cerr << "domo_assisted_grasp: " << e.what() << "\n";
-    usage();
-    return 2;
-  }
+  CLI::App app{"AssistedGrasp (thesis §8.2) end to end on the simulated Domo: the person hands over a bottle.",
+               "domo_assisted_grasp"};
+  app.add_option("--out", opt.out, "output folder (log, trace, pictures, video, report)")->required();
+  examples::addOptionalSeed(app, opt.seed, "seed of the person and the perception (default: the scenario's)");
+  app.add_option("--scenario", opt.scenario, "scenario file (default: data/sim/scenarios/handover.json)");
+  app.add_option("--duration", opt.duration, "simulated seconds (default: the scenario's)")
+      ->check(examples::positive());
+  examples::addEyeSize(app, opt.size);
+  app.add_flag("!--no-video", opt.video, "write no assisted_grasp.mp4");
+  app.add_option("--request-at", opt.request_at,
+                 "request AssistedGrasp at this time if nothing was said, s (negative: only when asked)")
+      ->capture_default_str();
+  if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
+  return examples::reportErrors("domo_assisted_grasp", [&] { return run(opt); });
+}
 
+int run(const Options& opt) {
   const auto wall0 = std::chrono::steady_clock::now();
-  sim::Scenario scenario;
-  try {
-    scenario = sim::loadScenario(opt.scenario.empty() ? dataPath("sim/scenarios/handover.json") : opt.scenario);
-  } catch (const std::exception& e) {
-    std::cerr << "domo_assisted_grasp: " << e.what() << "\n";
-    return 1;
-  }
+  sim::Scenario scenario =
+      sim::loadScenario(opt.scenario.empty() ? dataPath("sim/scenarios/handover.json") : opt.scenario);
   scenario.robot.script.clear();  // the skills drive the robot
   if (opt.seed) scenario.seed = *opt.seed;
   const double duration = opt.duration > 0.0 ? opt.duration : scenario.duration;
-  fs::create_directories(opt.out);
+  const examples::OutputDir out(opt.out);
 
   sim::SimParams sp;
-  sp.image_width = opt.width;
-  sp.image_height = opt.height;
+  sp.image_width = opt.size.width;
+  sp.image_height = opt.size.height;
   sim::SimRobot robot(scenario, sp);
   SteppedClock clock;
   clock.attach(robot);
@@ -181,29 +135,28 @@ int main(int argc, char** argv) {
   dp.seed = scenario.seed;
   skills::PersonDetector detector(dp);
   skills::PerceptionRunner perception(robot, detector, percepts);
-  std::ofstream trace(fs::path(opt.out) / "trace.jsonl");
+  std::ofstream trace = out.open("trace.jsonl");
   process.setTraceSink(&trace);
   process.start();
 
-  std::ofstream log(fs::path(opt.out) / "log.jsonl");
-  cv::VideoWriter video;
+  std::ofstream log = out.open("log.jsonl");
+  examples::Mp4Writer video;
   if (opt.video) {
-    video.open((fs::path(opt.out) / "assisted_grasp.mp4").string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 15.0,
-               cv::Size(sp.external_width, sp.external_height));
-    if (!video.isOpened()) std::cerr << "domo_assisted_grasp: cannot open the video writer; no video\n";
+    video.open(out.file("assisted_grasp.mp4"), 15.0, cv::Size(sp.external_width, sp.external_height),
+               "domo_assisted_grasp");
   }
-  const double scale = double(opt.width) / dp.width;
+  const double scale = double(opt.size.width) / dp.width;
   std::vector<Event> events;
   std::vector<std::string> pngs;
   auto snapshot = [&](const std::string& tag) {
     const std::string name = "right_eye_" + tag + ".png";
-    cv::imwrite((fs::path(opt.out) / name).string(),
-                annotate(robot.latestFrame(robot::Eye::right).image, detector.last(), scale,
-                         std::string(slate::toString(s.assisted_grasp->stage())), process.now()));
+    examples::writeImage(out.file(name),
+                         annotate(robot.latestFrame(robot::Eye::right).image, detector.last(), scale,
+                                  std::string(slate::toString(s.assisted_grasp->stage())), process.now()));
     pngs.push_back(name);
     if (tag != "face") {
       const std::string ext = "external_" + tag + ".png";
-      cv::imwrite((fs::path(opt.out) / ext).string(), robot.renderExternal());
+      examples::writeImage(out.file(ext), robot.renderExternal());
       pngs.push_back(ext);
     }
   };
@@ -276,8 +229,9 @@ int main(int argc, char** argv) {
       const skills::ContactState& c = s.contact->output().value();
       std::ostringstream l;
       l.precision(4);
-      l << "{\"t\": " << t << ", \"stage\": " << json(std::string(slate::toString(stage))) << ", \"arm\": " << json(arm)
-        << ", \"hand\": " << json(hand) << ", \"head\": " << json(ownerName(process, bridge, robot::Resource::head))
+      l << "{\"t\": " << t << ", \"stage\": " << examples::jsonString(std::string(slate::toString(stage)))
+        << ", \"arm\": " << examples::jsonString(arm) << ", \"hand\": " << examples::jsonString(hand)
+        << ", \"head\": " << examples::jsonString(ownerName(process, bridge, robot::Resource::head))
         << ", \"seek\": " << int(s.person_seek->mode()) << ", \"face\": " << (person.face.ok() ? "true" : "false");
       if (person.face.ok()) {
         l << ", \"face_S\": [" << person.face.value.theta << ", " << person.face.value.phi << ", " << person.face.value.r << "]";
@@ -285,19 +239,20 @@ int main(int argc, char** argv) {
       l << ", \"waving\": " << (person.waving.ok() ? "true" : "false") << ", \"contact\": " << (c.contact ? "true" : "false")
         << ", \"hand_speed\": " << c.hand_speed << ", \"grasped\": " << (g.grasped ? "true" : "false")
         << ", \"aperture\": " << g.aperture << ", \"cues\": " << s.assisted_grasp->totalCues()
-        << ", \"person\": " << json(robot.person().currentAction())
-        << ", \"person_holding\": " << json(robot.person().holding(0))
+        << ", \"person\": " << examples::jsonString(robot.person().currentAction())
+        << ", \"person_holding\": " << examples::jsonString(robot.person().holding(0))
         << ", \"bottle_in_hand\": " << (scenario.findObject("bottle") && robot.objectInHand("bottle", body::Side::right) ? "true" : "false")
         << "}";
       log << l.str() << "\n";
     }
-    if (video.isOpened() && i % 7 == 0) {  // about 15 frames per simulated second
+    if (video.isOpen() && i % 7 == 0) {  // about 15 frames per simulated second
       const cv::Mat right = annotate(robot.latestFrame(robot::Eye::right).image, detector.last(), scale,
                                      std::string(slate::toString(stage)), t);
       char cap[200];
       std::snprintf(cap, sizeof cap, "t = %5.2f s  AssistedGrasp: %s  arm: %s  person: %s", t,
                     std::string(slate::toString(stage)).c_str(), arm.c_str(), robot.person().currentAction().c_str());
-      video.write(composite(robot.renderExternal(), right, robot.latestFrame(robot::Eye::left).image, cap));
+      video.write(
+          examples::eyesInset(robot.renderExternal(), right, robot.latestFrame(robot::Eye::left).image, 3, cap));
     }
     if (i % 100 == 0) std::fprintf(stderr, "\r%5.1f / %.1f s  %s      ", t, duration, std::string(slate::toString(stage)).c_str());
   }
@@ -308,12 +263,12 @@ int main(int argc, char** argv) {
 
   const bool holding = scenario.findObject("bottle") && robot.objectInHand("bottle", body::Side::right);
   const bool success = s.assisted_grasp->successes() > 0 && holding;
-  std::ofstream md(fs::path(opt.out) / "report.md");
+  std::ofstream md = out.open("report.md");
   md << "# AssistedGrasp on the simulated Domo\n\n"
      << "`domo_assisted_grasp` (examples/assisted_grasp.cpp), scenario `" << scenario.source << "` (" << scenario.name
      << "), seed " << scenario.seed << ", " << duration << " s simulated in " << std::round(wall * 10) / 10
-     << " s of wall time (" << std::round(duration / wall * 100) / 100 << "x real time), eye images " << opt.width << "x"
-     << opt.height << ".\n\n"
+     << " s of wall time (" << std::round(duration / wall * 100) / 100 << "x real time), eye images "
+     << opt.size.width << "x" << opt.size.height << ".\n\n"
      << "**Result: " << (success ? "success" : "no success") << "** — the bottle is " << (holding ? "" : "not ")
      << "in Domo's right hand at the end; AssistedGrasp succeeded " << s.assisted_grasp->successes() << " time(s), failed "
      << s.assisted_grasp->failures() << " time(s) and cued the person " << s.assisted_grasp->totalCues() << " more time(s).\n\n"
@@ -348,7 +303,7 @@ int main(int argc, char** argv) {
   for (const std::string& p : pngs) md << "![" << p << "](" << p << ")\n";
   md << "\nGreen box: a face detected by the Viola-Jones detector; orange: followed by the block tracker; magenta: "
         "hands (skin-coloured moving interest regions).\n\nFiles: `log.jsonl` (every 100 ms), `trace.jsonl` (Slate's "
-        "trace)" << (video.isOpened() ? ", `assisted_grasp.mp4` (external view, both eyes inset)" : "") << ".\n";
+        "trace)" << (video.isOpen() ? ", `assisted_grasp.mp4` (external view, both eyes inset)" : "") << ".\n";
   std::printf("%s: %s (bottle %sin hand), %zu events, %.1f s wall for %.1f s simulated\n", opt.out.c_str(),
               success ? "success" : "no success", holding ? "" : "not ", events.size(), wall, duration);
   return success ? 0 : 3;

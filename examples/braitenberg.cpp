@@ -8,11 +8,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
 
 #include "domo/core/clock.hpp"
 #include "domo/slate/braitenberg.hpp"
+#include "support/cli.hpp"
 
 namespace {
 
@@ -69,11 +69,11 @@ class PlanarVehicle final : public domo::slate::braitenberg::Vehicle, public dom
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double seconds = argc > 1 ? std::atof(argv[1]) : 20.0;
-  if (!(seconds > 0.0)) {
-    std::cerr << "usage: domo_braitenberg [seconds > 0]\n";
-    return 2;
-  }
+  double seconds = 20.0;
+  CLI::App app{"Braitenberg's vehicles 2a and 2b (thesis §5.2.2) on Slate: a simulated vehicle near a lamp.",
+               "domo_braitenberg"};
+  app.add_option("seconds", seconds, "simulated seconds")->check(domo::examples::positive())->capture_default_str();
+  if (const auto code = domo::examples::parseCommandLine(app, argc, argv)) return *code;
   domo::SteppedClock clock;  // simulated time: deterministic, faster than real time
   PlanarVehicle vehicle;
   clock.attach(vehicle);     // each 10 ms quantum steps the vehicle

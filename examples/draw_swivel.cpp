@@ -11,11 +11,9 @@
 // usage: domo_draw_swivel [--out FILE]   (default: kinematics_swivel.png)
 #include <cmath>
 #include <cstdio>
-#include <iostream>
 #include <string>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "domo/body/arm_model.hpp"
@@ -24,6 +22,8 @@
 #include "domo/core/data_path.hpp"
 #include "domo/kinematics/canonical_postures.hpp"
 #include "domo/kinematics/swivel_ik.hpp"
+#include "support/cli.hpp"
+#include "support/images.hpp"
 
 using namespace domo;
 
@@ -93,101 +93,104 @@ void drawArm(cv::Mat& img, const View& v, const Vec3& s, const Vec3& e, const Ve
 
 }  // namespace
 
+int drawSwivel(const std::string& out);
+
 int main(int argc, char** argv) {
-  try {
-    std::string out = "kinematics_swivel.png";
-    for (int i = 1; i + 1 < argc; ++i) {
-      if (std::string(argv[i]) == "--out") out = argv[i + 1];
-    }
-    const body::RobotModel model = body::RobotModel::loadDefault();
-    const body::ArmModel right(model, body::Side::right), left(model, body::Side::left);
-    const kinematics::SwivelIK ik_r(right), ik_l(left);
-    const kinematics::CanonicalPostures can_r = kinematics::CanonicalPostures::loadDefault(ik_r, model);
-    const kinematics::CanonicalPostures can_l = kinematics::CanonicalPostures::loadDefault(ik_l, model);
+  std::string out = "kinematics_swivel.png";
+  CLI::App app{"Draws the swivel circle of the right arm (thesis Fig. 4-7) and the canonical postures of both arms "
+               "(§4.3.3) to a PNG.",
+               "domo_draw_swivel"};
+  app.add_option("--out", out, "the picture to write")->capture_default_str();
+  if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
+  return examples::reportErrors("domo_draw_swivel", [&] { return drawSwivel(out); });
+}
 
-    cv::Mat img(620, 1240, CV_8UC3, cv::Scalar(255, 255, 255));
+int drawSwivel(const std::string& out) {
+  const body::RobotModel model = body::RobotModel::loadDefault();
+  const body::ArmModel right(model, body::Side::right), left(model, body::Side::left);
+  const kinematics::SwivelIK ik_r(right), ik_l(left);
+  const kinematics::CanonicalPostures can_r = kinematics::CanonicalPostures::loadDefault(ik_r, model);
+  const kinematics::CanonicalPostures can_l = kinematics::CanonicalPostures::loadDefault(ik_l, model);
 
-    // --- left panel: the swivel circle of one target --------------------------------------------
-    const View v3(Vec3(1.0, -0.9, 0.55), 700.0, cv::Point2d(300, 330), Vec3(0.15, -0.2, 0.25));
-    drawBody(img, v3, model, false, cv::Scalar(215, 215, 215));
-    const Vec3 s = ik_r.shoulder();
-    const Vec3 x = s + Vec3(0.38, -0.05, -0.16);
-    const kinematics::SwivelCircle c = ik_r.circle(x);
-    std::vector<cv::Point> ring;
-    for (int k = 0; k <= 120; ++k) ring.push_back(v3(c.elbow(2 * M_PI * k / 120.0)));
-    cv::polylines(img, ring, false, cv::Scalar(200, 120, 30), 2, cv::LINE_AA);
-    for (int k = 0; k < 8; ++k) {
-      const double phi = -M_PI + 2 * M_PI * k / 8.0;
-      const kinematics::IkSolution sol = ik_r.solve(x, phi);
-      drawArm(img, v3, s, sol.elbow, x, sol.ok() ? cv::Scalar(190, 190, 190) : cv::Scalar(200, 200, 240), 1);
-    }
-    const kinematics::CanonicalMatch m = can_r.nearest(x);
-    const kinematics::IkSolution best = ik_r.solve(x, m.phi);
-    drawArm(img, v3, s, best.elbow, x, cv::Scalar(40, 40, 200), 4);
-    // c, u, v
-    cv::circle(img, v3(c.centre), 3, cv::Scalar(200, 120, 30), cv::FILLED, cv::LINE_AA);
-    cv::line(img, v3(s), v3(x), cv::Scalar(200, 120, 30), 1, cv::LINE_AA);
-    cv::arrowedLine(img, v3(c.centre), v3(c.centre + 0.09 * c.u), cv::Scalar(0, 140, 0), 2, cv::LINE_AA, 0, 0.2);
-    cv::arrowedLine(img, v3(c.centre), v3(c.centre + 0.09 * c.v), cv::Scalar(140, 0, 140), 2, cv::LINE_AA, 0, 0.2);
-    label(img, "u", v3(c.centre + 0.1 * c.u) + cv::Point(4, 4), 0.6, cv::Scalar(0, 140, 0));
-    label(img, "v", v3(c.centre + 0.1 * c.v) + cv::Point(4, 4), 0.6, cv::Scalar(140, 0, 140));
-    label(img, "c", v3(c.centre) + cv::Point(-16, -6), 0.6);
-    cv::circle(img, v3(s), 5, cv::Scalar(20, 20, 20), cv::FILLED, cv::LINE_AA);
-    label(img, "s", v3(s) + cv::Point(-18, -8), 0.6);
-    cv::circle(img, v3(x), 6, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
-    label(img, "x", v3(x) + cv::Point(8, 16), 0.6);
-    label(img, "e(phi)", v3(best.elbow) + cv::Point(8, -8), 0.55, cv::Scalar(40, 40, 200));
-    label(img, "Swivel circle of the right arm (thesis Fig. 4-7)", cv::Point(20, 30), 0.65);
-    label(img, "e(phi) = c + r (cos phi u + sin phi v)", cv::Point(20, 55), 0.45);
-    label(img, "thin: phi every 45 deg (grey within the joint limits, pink outside)", cv::Point(20, 100), 0.45);
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "bold: canonical phi = %.0f deg (nearest canonical hand %.0f mm away)",
-                  m.phi * 180.0 / M_PI, m.distance * 1000.0);
-    label(img, buf, cv::Point(20, 78), 0.45, cv::Scalar(40, 40, 200));
-    std::snprintf(buf, sizeof buf, "l1 = %.0f mm, l2 = %.0f mm, r = %.0f mm (from data/domo.urdf)",
-                  ik_r.upperArmLength() * 1000.0, ik_r.forearmLength() * 1000.0, c.radius * 1000.0);
-    label(img, buf, cv::Point(20, 600), 0.45);
+  cv::Mat img(620, 1240, CV_8UC3, cv::Scalar(255, 255, 255));
 
-    // --- right panel: canonical postures, front view -----------------------------------------------
-    const int x0 = 640;
-    cv::line(img, cv::Point(x0, 20), cv::Point(x0, 600), cv::Scalar(220, 220, 220), 1);
-    const View vf(Vec3(1.0, 0.0, 0.0), 330.0, cv::Point2d(x0 + 300, 300), Vec3(0.0, 0.0, 0.4));
-    drawBody(img, vf, model, true, cv::Scalar(150, 150, 150));
-    for (body::Side side : {body::Side::right, body::Side::left}) {
-      const kinematics::SwivelIK& ik = side == body::Side::right ? ik_r : ik_l;
-      for (const auto& q : kinematics::readPostureFile(dataPath(kinematics::CanonicalPostures::samplesFile(side)), side)) {
-        cv::circle(img, vf(ik.arm().handPose(q).translation()), 1, cv::Scalar(205, 205, 205), cv::FILLED);
-      }
-    }
-    for (const kinematics::CanonicalPostures* can : {&can_r, &can_l}) {
-      for (const kinematics::CanonicalPosture& p : can->postures()) {
-        if (p.usable()) {
-          cv::circle(img, vf(p.hand), 4, phiColour(p.phi), cv::FILLED, cv::LINE_AA);
-        } else {
-          cv::drawMarker(img, vf(p.hand), cv::Scalar(0, 0, 0), cv::MARKER_TILTED_CROSS, 8, 1);
-        }
-      }
-    }
-    label(img, "Canonical postures, k = 100 per arm (thesis 4.3.3)", cv::Point(x0 + 20, 30), 0.65);
-    label(img, "hands seen from the front, coloured by swivel angle;", cv::Point(x0 + 20, 55), 0.45);
-    label(img, "grey: the ~4000 recorded samples per arm; x: not usable", cv::Point(x0 + 20, 78), 0.45);
-    label(img, "robot's right", cv::Point(x0 + 30, 585), 0.45);
-    label(img, "robot's left", cv::Point(x0 + 480, 585), 0.45);
-    // colour bar
-    for (int k = 0; k < 200; ++k) {
-      const double phi = -M_PI + 2 * M_PI * k / 199.0;
-      cv::line(img, cv::Point(x0 + 200 + k, 540), cv::Point(x0 + 200 + k, 555), phiColour(phi), 1);
-    }
-    label(img, "-180", cv::Point(x0 + 180, 575), 0.4);
-    label(img, "0", cv::Point(x0 + 296, 575), 0.4);
-    label(img, "180 deg", cv::Point(x0 + 385, 575), 0.4);
-    label(img, "phi", cv::Point(x0 + 160, 553), 0.45);
-
-    if (!cv::imwrite(out, img)) throw std::runtime_error("cannot write " + out);
-    std::printf("wrote %s\n", out.c_str());
-    return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "domo_draw_swivel: " << e.what() << "\n";
-    return 1;
+  // --- left panel: the swivel circle of one target --------------------------------------------
+  const View v3(Vec3(1.0, -0.9, 0.55), 700.0, cv::Point2d(300, 330), Vec3(0.15, -0.2, 0.25));
+  drawBody(img, v3, model, false, cv::Scalar(215, 215, 215));
+  const Vec3 s = ik_r.shoulder();
+  const Vec3 x = s + Vec3(0.38, -0.05, -0.16);
+  const kinematics::SwivelCircle c = ik_r.circle(x);
+  std::vector<cv::Point> ring;
+  for (int k = 0; k <= 120; ++k) ring.push_back(v3(c.elbow(2 * M_PI * k / 120.0)));
+  cv::polylines(img, ring, false, cv::Scalar(200, 120, 30), 2, cv::LINE_AA);
+  for (int k = 0; k < 8; ++k) {
+    const double phi = -M_PI + 2 * M_PI * k / 8.0;
+    const kinematics::IkSolution sol = ik_r.solve(x, phi);
+    drawArm(img, v3, s, sol.elbow, x, sol.ok() ? cv::Scalar(190, 190, 190) : cv::Scalar(200, 200, 240), 1);
   }
+  const kinematics::CanonicalMatch m = can_r.nearest(x);
+  const kinematics::IkSolution best = ik_r.solve(x, m.phi);
+  drawArm(img, v3, s, best.elbow, x, cv::Scalar(40, 40, 200), 4);
+  // c, u, v
+  cv::circle(img, v3(c.centre), 3, cv::Scalar(200, 120, 30), cv::FILLED, cv::LINE_AA);
+  cv::line(img, v3(s), v3(x), cv::Scalar(200, 120, 30), 1, cv::LINE_AA);
+  cv::arrowedLine(img, v3(c.centre), v3(c.centre + 0.09 * c.u), cv::Scalar(0, 140, 0), 2, cv::LINE_AA, 0, 0.2);
+  cv::arrowedLine(img, v3(c.centre), v3(c.centre + 0.09 * c.v), cv::Scalar(140, 0, 140), 2, cv::LINE_AA, 0, 0.2);
+  label(img, "u", v3(c.centre + 0.1 * c.u) + cv::Point(4, 4), 0.6, cv::Scalar(0, 140, 0));
+  label(img, "v", v3(c.centre + 0.1 * c.v) + cv::Point(4, 4), 0.6, cv::Scalar(140, 0, 140));
+  label(img, "c", v3(c.centre) + cv::Point(-16, -6), 0.6);
+  cv::circle(img, v3(s), 5, cv::Scalar(20, 20, 20), cv::FILLED, cv::LINE_AA);
+  label(img, "s", v3(s) + cv::Point(-18, -8), 0.6);
+  cv::circle(img, v3(x), 6, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+  label(img, "x", v3(x) + cv::Point(8, 16), 0.6);
+  label(img, "e(phi)", v3(best.elbow) + cv::Point(8, -8), 0.55, cv::Scalar(40, 40, 200));
+  label(img, "Swivel circle of the right arm (thesis Fig. 4-7)", cv::Point(20, 30), 0.65);
+  label(img, "e(phi) = c + r (cos phi u + sin phi v)", cv::Point(20, 55), 0.45);
+  label(img, "thin: phi every 45 deg (grey within the joint limits, pink outside)", cv::Point(20, 100), 0.45);
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "bold: canonical phi = %.0f deg (nearest canonical hand %.0f mm away)",
+                m.phi * 180.0 / M_PI, m.distance * 1000.0);
+  label(img, buf, cv::Point(20, 78), 0.45, cv::Scalar(40, 40, 200));
+  std::snprintf(buf, sizeof buf, "l1 = %.0f mm, l2 = %.0f mm, r = %.0f mm (from data/domo.urdf)",
+                ik_r.upperArmLength() * 1000.0, ik_r.forearmLength() * 1000.0, c.radius * 1000.0);
+  label(img, buf, cv::Point(20, 600), 0.45);
+
+  // --- right panel: canonical postures, front view -----------------------------------------------
+  const int x0 = 640;
+  cv::line(img, cv::Point(x0, 20), cv::Point(x0, 600), cv::Scalar(220, 220, 220), 1);
+  const View vf(Vec3(1.0, 0.0, 0.0), 330.0, cv::Point2d(x0 + 300, 300), Vec3(0.0, 0.0, 0.4));
+  drawBody(img, vf, model, true, cv::Scalar(150, 150, 150));
+  for (body::Side side : {body::Side::right, body::Side::left}) {
+    const kinematics::SwivelIK& ik = side == body::Side::right ? ik_r : ik_l;
+    for (const auto& q : kinematics::readPostureFile(dataPath(kinematics::CanonicalPostures::samplesFile(side)), side)) {
+      cv::circle(img, vf(ik.arm().handPose(q).translation()), 1, cv::Scalar(205, 205, 205), cv::FILLED);
+    }
+  }
+  for (const kinematics::CanonicalPostures* can : {&can_r, &can_l}) {
+    for (const kinematics::CanonicalPosture& p : can->postures()) {
+      if (p.usable()) {
+        cv::circle(img, vf(p.hand), 4, phiColour(p.phi), cv::FILLED, cv::LINE_AA);
+      } else {
+        cv::drawMarker(img, vf(p.hand), cv::Scalar(0, 0, 0), cv::MARKER_TILTED_CROSS, 8, 1);
+      }
+    }
+  }
+  label(img, "Canonical postures, k = 100 per arm (thesis 4.3.3)", cv::Point(x0 + 20, 30), 0.65);
+  label(img, "hands seen from the front, coloured by swivel angle;", cv::Point(x0 + 20, 55), 0.45);
+  label(img, "grey: the ~4000 recorded samples per arm; x: not usable", cv::Point(x0 + 20, 78), 0.45);
+  label(img, "robot's right", cv::Point(x0 + 30, 585), 0.45);
+  label(img, "robot's left", cv::Point(x0 + 480, 585), 0.45);
+  // colour bar
+  for (int k = 0; k < 200; ++k) {
+    const double phi = -M_PI + 2 * M_PI * k / 199.0;
+    cv::line(img, cv::Point(x0 + 200 + k, 540), cv::Point(x0 + 200 + k, 555), phiColour(phi), 1);
+  }
+  label(img, "-180", cv::Point(x0 + 180, 575), 0.4);
+  label(img, "0", cv::Point(x0 + 296, 575), 0.4);
+  label(img, "180 deg", cv::Point(x0 + 385, 575), 0.4);
+  label(img, "phi", cv::Point(x0 + 160, 553), 0.45);
+
+  examples::writeImage(out, img);
+  std::printf("wrote %s\n", out.c_str());
+  return 0;
 }

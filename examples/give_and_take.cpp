@@ -35,7 +35,6 @@
 #include <string>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "domo/robot/robot_bridge.hpp"
@@ -43,9 +42,11 @@
 #include "domo/skills/cooperative_skills.hpp"
 #include "domo/skills/perception_runner.hpp"
 #include "domo/slate/process.hpp"
+#include "support/cli.hpp"
+#include "support/images.hpp"
+#include "support/output.hpp"
 
 using namespace domo;
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -211,7 +212,7 @@ std::vector<Trial> runSubject(int subject, bool over_table, double pause) {
   return out;
 }
 
-void drawFigure(const std::vector<std::vector<Trial>>& subjects, const std::string& path) {
+void drawFigure(const std::vector<std::vector<Trial>>& subjects, const std::filesystem::path& path) {
   const int W = 900, H = 420;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
   const cv::Rect left(60, 30, 480, 330), right(620, 30, 250, 330);
@@ -257,35 +258,32 @@ void drawFigure(const std::vector<std::vector<Trial>>& subjects, const std::stri
   cv::putText(img, "trials taken back (of 6)", cv::Point(right.x, 20), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
   cv::putText(img, "subject (red: released over the table, black: over the floor)", cv::Point(left.x, H - 15),
               cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
-  cv::imwrite(path, img);
+  examples::writeImage(path, img);
 }
 
 }  // namespace
+
+int runExperiment(int subjects, double pause, const std::string& report_dir);
 
 int main(int argc, char** argv) {
   int subjects = 10;
   double pause = 1.0;
   std::string report = DOMO_SOURCE_DATA_DIR "/../docs/experiments";
-  const char* usage = "usage: domo_give_and_take [--subjects N (1-40)] [--pause S (0-30)] [--report DIR]\n";
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    try {
-      if (a == "--subjects" && i + 1 < argc) subjects = std::stoi(argv[++i]);
-      else if (a == "--pause" && i + 1 < argc) pause = std::stod(argv[++i]);
-      else if (a == "--report" && i + 1 < argc) report = argv[++i];
-      else {
-        std::cerr << usage;
-        return 2;
-      }
-    } catch (const std::exception&) {
-      std::cerr << "domo_give_and_take: " << a << ": not a number: " << argv[i] << "\n" << usage;
-      return 2;
-    }
-  }
-  if (subjects < 1 || subjects > 40 || !(pause >= 0.0 && pause <= 30.0)) {
-    std::cerr << "domo_give_and_take: --subjects or --pause out of range\n" << usage;
-    return 2;
-  }
+  CLI::App app{"The Give and Take experiment of thesis §8.3.1 on the simulated Domo: writes give_and_take.md and "
+               "give_and_take.png into the report folder.",
+               "domo_give_and_take"};
+  app.add_option("--subjects", subjects, "simulated subjects")
+      ->check(examples::wholeWithin(1, 40))
+      ->capture_default_str();
+  app.add_option("--pause", pause, "AssistedGive's pause before the release, s")
+      ->check(examples::within(0.0, 30.0))
+      ->capture_default_str();
+  app.add_option("--report", report, "report folder")->capture_default_str();
+  if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
+  return examples::reportErrors("domo_give_and_take", [&] { return runExperiment(subjects, pause, report); });
+}
+
+int runExperiment(int subjects, double pause, const std::string& report_dir) {
   const auto wall0 = std::chrono::steady_clock::now();
   std::vector<std::vector<Trial>> all;
   for (int k = 1; k <= subjects; ++k) all.push_back(runSubject(k, k <= (subjects + 1) / 2, pause));
@@ -295,9 +293,9 @@ int main(int argc, char** argv) {
   slow.push_back(runSubject(subjects, false, 3.0));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
-  fs::create_directories(report);
-  drawFigure(all, (fs::path(report) / "give_and_take.png").string());
-  std::ofstream md(fs::path(report) / "give_and_take.md");
+  const examples::OutputDir report(report_dir);
+  drawFigure(all, report.file("give_and_take.png"));
+  std::ofstream md = report.open("give_and_take.md");
   md << "# The Give and Take experiment on the simulated Domo (thesis §8.3.1, Fig. 8-10 - 8-12)\n\n"
      << "Written by `domo_give_and_take --subjects " << subjects << " --pause " << pause
      << "` (examples/give_and_take.cpp) in " << int(wall) << " s. " << subjects

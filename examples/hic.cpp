@@ -19,13 +19,17 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "domo/safety/hic.hpp"
+#include "support/cli.hpp"
+#include "support/images.hpp"
+#include "support/output.hpp"
+#include "support/text.hpp"
 
 namespace {
 
+using domo::examples::fixed;
 using domo::safety::HicConfiguration;
 using domo::safety::HicParams;
 
@@ -42,12 +46,6 @@ struct Row {
   double hic_from_thesis_vmax;  // 100 / v_thesis^{5/2}: the HIC at 1 m/s the thesis's vmax implies
   double implied_mrob;   // Mrob that reproduces the thesis's HIC at 1 m/s
 };
-
-std::string fmt(double v, int precision) {
-  std::ostringstream os;
-  os << std::fixed << std::setprecision(precision) << v;
-  return os.str();
-}
 
 std::string pct(double ours, double thesis) {
   std::ostringstream os;
@@ -68,7 +66,7 @@ std::string describe(const HicParams& p) {
     os << "Mrob = " << p.robot_mass_override << " kg (given)";
   } else {
     os << "Mlink = " << p.link_mass << " kg, Ks = "
-       << (std::isinf(p.drive_stiffness) ? std::string("∞ (stiff drive)") : fmt(p.drive_stiffness / 1e3, 0) + " kN/m");
+       << (std::isinf(p.drive_stiffness) ? std::string("∞ (stiff drive)") : fixed(p.drive_stiffness / 1e3, 0) + " kN/m");
   }
   return os.str();
 }
@@ -158,7 +156,7 @@ cv::Mat drawPlot(const std::vector<Row>& rows) {
   for (int i = 0; i <= 8; ++i) {
     const int xx = P.x(0.25 * i);
     cv::line(img, {xx, y0}, {xx, y0 + 6}, black, 1);
-    const std::string lbl = fmt(0.25 * i, 2);
+    const std::string lbl = fixed(0.25 * i, 2);
     const cv::Size s = textSize(lbl, 0.5);
     text(img, lbl, {xx - s.width / 2, y0 + 24}, 0.5, black);
   }
@@ -193,7 +191,7 @@ cv::Mat drawPlot(const std::vector<Row>& rows) {
 
   // Legend (bottom right, inside the axes, where the curves are above the box).
   std::vector<std::string> entries;
-  for (const Row& r : rows) entries.push_back(std::string(r.config->name) + "  (Mrob " + fmt(r.mrob, 2) + " kg)");
+  for (const Row& r : rows) entries.push_back(std::string(r.config->name) + "  (Mrob " + fixed(r.mrob, 2) + " kg)");
   entries.push_back("vmax at HIC 100: ours (filled), thesis (hollow)");
   int text_w = 0;
   for (const std::string& e : entries) text_w = std::max(text_w, textSize(e, 0.5).width);
@@ -215,35 +213,23 @@ cv::Mat drawPlot(const std::vector<Row>& rows) {
 
 // ---------------------------------------------------------------------------------------------
 
-int usage(const char* argv0, int code) {
-  std::cerr << "usage: " << argv0 << " [--out DIR]\n"
-            << "  Regenerates the HIC table and curves of thesis Fig. 4-13 (section 4.6.1).\n"
-            << "  Writes DIR/hic.md, DIR/hic.png and DIR/hic.log (default DIR: out/hic).\n";
-  return code;
-}
-
 }  // namespace
 
+int writeAnalysis(const std::filesystem::path& out_dir);
+
 int main(int argc, char** argv) {
-  std::filesystem::path out_dir = "out/hic";
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--out" && i + 1 < argc) {
-      out_dir = argv[++i];
-    } else if (a == "--help" || a == "-h") {
-      return usage(argv[0], 0);
-    } else {
-      std::cerr << "domo_hic: unknown or incomplete argument '" << a << "'\n";
-      return usage(argv[0], 2);
-    }
-  }
+  std::string out_dir = "out/hic";
+  CLI::App app{"Regenerates the HIC table and curves of thesis Fig. 4-13 (section 4.6.1): writes DIR/hic.md, "
+               "DIR/hic.png and DIR/hic.log.",
+               "domo_hic"};
+  app.add_option("--out", out_dir, "output folder DIR")->capture_default_str();
+  if (const auto code = domo::examples::parseCommandLine(app, argc, argv)) return *code;
+  return domo::examples::reportErrors("domo_hic", [&] { return writeAnalysis(out_dir); });
+}
+
+int writeAnalysis(const std::filesystem::path& out_dir) {
   const auto t_start = std::chrono::steady_clock::now();
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) {
-    std::cerr << "domo_hic: cannot create " << out_dir << ": " << ec.message() << "\n";
-    return 1;
-  }
+  const domo::examples::OutputDir out(out_dir);
 
   const auto configs = domo::safety::fig413Configurations();
   const HicParams& domo_params = configs[0].params;
@@ -269,26 +255,26 @@ int main(int argc, char** argv) {
      << "Formula (§4.6.1, after Bicchi and Tonietti 2004):\n\n"
      << "    HIC  = 2 (2/π)^{3/2} (Kcov/Moper)^{3/4} (Mrob/(Mrob+Moper))^{7/4} v^{5/2}\n"
      << "    Mrob = Mlink + Ks/(Ks+γ) Mrot\n\n"
-     << "Parameters (Fig. 4-13 caption): Ks = " << fmt(domo_params.drive_stiffness / 1e3, 0)
-     << " kN/m, γ = " << fmt(domo_params.joint_stiffness / 1e3, 0) << " kN/m, Kcov = "
-     << fmt(domo_params.covering_stiffness / 1e3, 0) << " kN/m, Moper = " << domo_params.operator_mass
+     << "Parameters (Fig. 4-13 caption): Ks = " << fixed(domo_params.drive_stiffness / 1e3, 0)
+     << " kN/m, γ = " << fixed(domo_params.joint_stiffness / 1e3, 0) << " kN/m, Kcov = "
+     << fixed(domo_params.covering_stiffness / 1e3, 0) << " kN/m, Moper = " << domo_params.operator_mass
      << " kg, Mrotor = " << domo_params.rotor_mass << " kg; Mlink = 2.8 kg (Domo, cable drive) or "
      << "4.6 kg (non-cable-drive); Puma 560 Mrob ≈ 25 kg (Zinn et al. 2004).\n\n"
      << "Interpretation of **non-SEA**: a stiff drivetrain, Ks → ∞, so Ks/(Ks+γ) = 1 and the whole rotor "
      << "mass adds to the link (Mrob = Mlink + Mrot). This reading reproduces the thesis's non-SEA "
      << "HIC values to within 0.2 %; the alternative reading Ks = γ (a drivetrain as stiff as the "
      << "joint) would give Mrob = Mlink + Mrot/2 and HIC "
-     << fmt(domo::safety::headInjuryCriterion(8.8, 25e3, 4.0, 1.0), 0) << " for Domo, far from 469.\n\n";
+     << fixed(domo::safety::headInjuryCriterion(8.8, 25e3, 4.0, 1.0), 0) << " for Domo, far from 469.\n\n";
 
   md << "## The table of Fig. 4-13, thesis beside ours\n\n"
      << "| configuration | drivetrain | Mrob (kg) | HIC at 1 m/s: thesis | ours | difference | "
         "vmax for HIC 100 (m/s): thesis | ours | difference |\n"
      << "|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const Row& r : rows) {
-    md << "| " << r.config->name << " | " << describe(r.config->params) << " | " << fmt(r.mrob, 3) << " | "
-       << fmt(r.config->thesis_hic_at_1ms, 0) << " | " << fmt(r.hic_1ms, 1) << " | "
-       << pct(r.hic_1ms, r.config->thesis_hic_at_1ms) << " | " << fmt(r.config->thesis_vmax_hic100, 2)
-       << " | " << fmt(r.vmax, 3) << " | " << pct(r.vmax, r.config->thesis_vmax_hic100) << " |\n";
+    md << "| " << r.config->name << " | " << describe(r.config->params) << " | " << fixed(r.mrob, 3) << " | "
+       << fixed(r.config->thesis_hic_at_1ms, 0) << " | " << fixed(r.hic_1ms, 1) << " | "
+       << pct(r.hic_1ms, r.config->thesis_hic_at_1ms) << " | " << fixed(r.config->thesis_vmax_hic100, 2)
+       << " | " << fixed(r.vmax, 3) << " | " << pct(r.vmax, r.config->thesis_vmax_hic100) << " |\n";
   }
 
   // Which of the table's ten numbers follow from the formula and the caption's parameters. vmax is
@@ -305,58 +291,58 @@ int main(int argc, char** argv) {
     findings << "- **" << c.name << "**. ";
     if (hic_ok) {
       ++follow;
-      findings << "HIC " << fmt(c.thesis_hic_at_1ms, 0) << " follows from the formula (ours "
-               << fmt(r.hic_1ms, 1) << ", " << pct(r.hic_1ms, c.thesis_hic_at_1ms) << "). ";
+      findings << "HIC " << fixed(c.thesis_hic_at_1ms, 0) << " follows from the formula (ours "
+               << fixed(r.hic_1ms, 1) << ", " << pct(r.hic_1ms, c.thesis_hic_at_1ms) << "). ";
     } else {
       ++not_follow;
       failing.push_back("HIC of \"" + std::string(c.name) + "\"");
-      findings << "HIC " << fmt(c.thesis_hic_at_1ms, 0) << " does **not** follow: the formula gives "
-               << fmt(r.hic_1ms, 1) << ", " << pct(r.hic_1ms, c.thesis_hic_at_1ms)
+      findings << "HIC " << fixed(c.thesis_hic_at_1ms, 0) << " does **not** follow: the formula gives "
+               << fixed(r.hic_1ms, 1) << ", " << pct(r.hic_1ms, c.thesis_hic_at_1ms)
                << " against the thesis. *What would reproduce the thesis's figure (not used):* Mrob = "
-               << fmt(r.implied_mrob, 3) << " kg instead of " << fmt(r.mrob, 3) << " kg";
+               << fixed(r.implied_mrob, 3) << " kg instead of " << fixed(r.mrob, 3) << " kg";
       if (c.params.robot_mass_override <= 0.0 && !std::isinf(c.params.drive_stiffness)) {
         const double ks = domo::safety::driveStiffnessForMass(r.implied_mrob, c.params.link_mass,
                                                               c.params.rotor_mass, c.params.joint_stiffness);
         if (std::isfinite(ks)) {
-          findings << ", i.e. Ks = " << fmt(ks / 1e3, 1) << " kN/m instead of "
-                   << fmt(c.params.drive_stiffness / 1e3, 0) << " kN/m";
+          findings << ", i.e. Ks = " << fixed(ks / 1e3, 1) << " kN/m instead of "
+                   << fixed(c.params.drive_stiffness / 1e3, 0) << " kN/m";
         } else {
           const double coupled =
               domo::safety::rotorCoupling(c.params.drive_stiffness, c.params.joint_stiffness) * c.params.rotor_mass;
           findings << ". That is below Mlink = " << c.params.link_mass
                    << " kg, so no drivetrain stiffness gives it (even Ks = 0, Mrob = Mlink, gives HIC "
-                   << fmt(domo::safety::headInjuryCriterion(c.params.link_mass, c.params.covering_stiffness,
+                   << fixed(domo::safety::headInjuryCriterion(c.params.link_mass, c.params.covering_stiffness,
                                                             c.params.operator_mass, 1.0), 1)
-                   << "); with Ks = " << fmt(c.params.drive_stiffness / 1e3, 0) << " kN/m it needs Mlink = "
-                   << fmt(r.implied_mrob - coupled, 3) << " kg instead of " << c.params.link_mass << " kg";
+                   << "); with Ks = " << fixed(c.params.drive_stiffness / 1e3, 0) << " kN/m it needs Mlink = "
+                   << fixed(r.implied_mrob - coupled, 3) << " kg instead of " << c.params.link_mass << " kg";
         }
       }
       findings << ". ";
     }
     if (!v_ours.empty()) {
       ++follow;
-      findings << "vmax " << fmt(c.thesis_vmax_hic100, 2) << " m/s follows: ours is " << fmt(r.vmax, 4)
+      findings << "vmax " << fixed(c.thesis_vmax_hic100, 2) << " m/s follows: ours is " << fixed(r.vmax, 4)
                << " m/s, " << v_ours << " to two decimals.";
     } else {
       ++not_follow;
       failing.push_back("vmax of \"" + std::string(c.name) + "\"");
-      findings << "vmax " << fmt(c.thesis_vmax_hic100, 2) << " m/s does **not** follow from the formula: ours is "
-               << fmt(r.vmax, 4) << " m/s (" << pct(r.vmax, c.thesis_vmax_hic100) << " against the thesis)";
+      findings << "vmax " << fixed(c.thesis_vmax_hic100, 2) << " m/s does **not** follow from the formula: ours is "
+               << fixed(r.vmax, 4) << " m/s (" << pct(r.vmax, c.thesis_vmax_hic100) << " against the thesis)";
       if (!v_self.empty()) {
-        findings << "; it does follow from the thesis's own HIC " << fmt(c.thesis_hic_at_1ms, 0)
-                 << " ((100/" << fmt(c.thesis_hic_at_1ms, 0) << ")^{2/5} = " << fmt(r.vmax_from_thesis_hic, 4)
+        findings << "; it does follow from the thesis's own HIC " << fixed(c.thesis_hic_at_1ms, 0)
+                 << " ((100/" << fixed(c.thesis_hic_at_1ms, 0) << ")^{2/5} = " << fixed(r.vmax_from_thesis_hic, 4)
                  << " m/s, " << v_self << "), so it inherits that error.";
       } else {
         const double m = domo::safety::robotMassForHic(c.params.covering_stiffness, c.params.operator_mass, 1.0,
                                                        r.hic_from_thesis_vmax);
-        findings << "; nor does it follow from the thesis's own HIC " << fmt(c.thesis_hic_at_1ms, 0) << " ((100/"
-                 << fmt(c.thesis_hic_at_1ms, 0) << ")^{2/5} = " << fmt(r.vmax_from_thesis_hic, 4)
-                 << " m/s). *What would reproduce it (not used):* HIC " << fmt(r.hic_from_thesis_vmax, 1)
-                 << " at 1 m/s, i.e. Mrob = " << fmt(m, 3) << " kg";
+        findings << "; nor does it follow from the thesis's own HIC " << fixed(c.thesis_hic_at_1ms, 0) << " ((100/"
+                 << fixed(c.thesis_hic_at_1ms, 0) << ")^{2/5} = " << fixed(r.vmax_from_thesis_hic, 4)
+                 << " m/s). *What would reproduce it (not used):* HIC " << fixed(r.hic_from_thesis_vmax, 1)
+                 << " at 1 m/s, i.e. Mrob = " << fixed(m, 3) << " kg";
         if (c.params.robot_mass_override <= 0.0 && !std::isinf(c.params.drive_stiffness)) {
           const double ks = domo::safety::driveStiffnessForMass(m, c.params.link_mass, c.params.rotor_mass,
                                                                 c.params.joint_stiffness);
-          if (std::isfinite(ks)) findings << " (Ks = " << fmt(ks / 1e3, 1) << " kN/m)";
+          if (std::isfinite(ks)) findings << " (Ks = " << fixed(ks / 1e3, 1) << " kN/m)";
         }
         findings << ".";
       }
@@ -365,14 +351,14 @@ int main(int argc, char** argv) {
   }
   md << "\n## Findings: which thesis numbers follow from its formula and parameters\n\n"
      << follow << " of the table's " << (follow + not_follow) << " numbers follow from the §4.6.1 formula "
-     << "with the caption's parameters (HIC within " << fmt(100 * kRelTolerance, 0)
+     << "with the caption's parameters (HIC within " << fixed(100 * kRelTolerance, 0)
      << " %; vmax equal to ours rounded or truncated to the table's two decimals — the table "
      << "truncates). " << not_follow << " do not:";
   for (std::size_t i = 0; i < failing.size(); ++i) md << (i ? ";" : "") << " " << failing[i];
   md << ". Our numbers are the formula's; none is fitted to the thesis.\n\n" << findings.str();
   const double hic_at_084 = domo::safety::headInjuryCriterion(domo_params, 0.84);
-  md << "\nThe thesis's DSP speed limit for Domo, 0.84 m/s, gives HIC " << fmt(hic_at_084, 1)
-     << " by the formula with the caption's parameters; HIC 100 needs " << fmt(rows[0].vmax, 3)
+  md << "\nThe thesis's DSP speed limit for Domo, 0.84 m/s, gives HIC " << fixed(hic_at_084, 1)
+     << " by the formula with the caption's parameters; HIC 100 needs " << fixed(rows[0].vmax, 3)
      << " m/s. `domo::safety::SafetyMonitorParams` keeps the thesis's 0.84 m/s as its default and "
      << "offers `fromHicTarget()` for the computed limit (docs/safety.md).\n\n";
   md << "## HIC versus hand speed\n\n![HIC versus hand speed for the five configurations](hic.png)\n\n"
@@ -381,34 +367,30 @@ int main(int argc, char** argv) {
      << "thesis's. The HIC axis is logarithmic so that both reference lines are legible.\n";
 
   // ---- the plot ----
-  const cv::Mat img = drawPlot(rows);
-  const std::filesystem::path png = out_dir / "hic.png";
-  if (!cv::imwrite(png.string(), img)) {
-    std::cerr << "domo_hic: cannot write " << png << "\n";
-    return 1;
-  }
-  const std::filesystem::path md_path = out_dir / "hic.md";
-  std::ofstream(md_path) << md.str();
+  const std::filesystem::path png = out.file("hic.png");
+  domo::examples::writeImage(png, drawPlot(rows));
+  const std::filesystem::path md_path = out.file("hic.md");
+  out.writeText("hic.md", md.str());
 
   // ---- the log ----
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
   log << "domo_hic: HIC analysis of thesis section 4.6.1, Fig. 4-13\n";
   log << "HIC scale 2(2/pi)^1.5 (Kcov/Moper)^0.75 = "
-      << fmt(domo::safety::hicScale(domo_params.covering_stiffness, domo_params.operator_mass), 3) << "\n";
+      << fixed(domo::safety::hicScale(domo_params.covering_stiffness, domo_params.operator_mass), 3) << "\n";
   for (const Row& r : rows) {
-    log << std::left << std::setw(34) << r.config->name << " Mrob " << fmt(r.mrob, 3) << " kg  HIC(1 m/s) "
-        << fmt(r.hic_1ms, 2) << " (thesis " << fmt(r.config->thesis_hic_at_1ms, 0) << ", "
-        << pct(r.hic_1ms, r.config->thesis_hic_at_1ms) << ")  vmax(HIC 100) " << fmt(r.vmax, 4)
-        << " m/s (thesis " << fmt(r.config->thesis_vmax_hic100, 2) << ")\n";
+    log << std::left << std::setw(34) << r.config->name << " Mrob " << fixed(r.mrob, 3) << " kg  HIC(1 m/s) "
+        << fixed(r.hic_1ms, 2) << " (thesis " << fixed(r.config->thesis_hic_at_1ms, 0) << ", "
+        << pct(r.hic_1ms, r.config->thesis_hic_at_1ms) << ")  vmax(HIC 100) " << fixed(r.vmax, 4)
+        << " m/s (thesis " << fixed(r.config->thesis_vmax_hic100, 2) << ")\n";
   }
-  log << "HIC at the thesis's 0.84 m/s DSP limit: " << fmt(hic_at_084, 2) << "\n";
+  log << "HIC at the thesis's 0.84 m/s DSP limit: " << fixed(hic_at_084, 2) << "\n";
   log << "thesis numbers following from the formula and parameters: " << follow << " of " << (follow + not_follow)
       << "; not following:";
   for (const std::string& f : failing) log << " [" << f << "]";
   log << "\n";
-  log << "wrote " << md_path.string() << ", " << png.string() << " in " << fmt(ms, 1) << " ms\n";
-  std::ofstream(out_dir / "hic.log") << log.str();
+  log << "wrote " << md_path.string() << ", " << png.string() << " in " << fixed(ms, 1) << " ms\n";
+  out.writeText("hic.log", log.str());
   std::cout << log.str();
   return 0;
 }

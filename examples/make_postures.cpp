@@ -21,7 +21,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -33,6 +32,8 @@
 #include "domo/core/random.hpp"
 #include "domo/kinematics/canonical_postures.hpp"
 #include "domo/kinematics/swivel_ik.hpp"
+#include "support/cli.hpp"
+#include "support/output.hpp"
 
 using namespace domo;
 using kinematics::ArmVec;
@@ -107,71 +108,76 @@ Recording record(const body::RobotModel& model, const body::ArmModel& arm, const
   return rec;
 }
 
-std::string argValue(int argc, char** argv, const std::string& name, const std::string& fallback) {
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (argv[i] == name) return argv[i + 1];
-  }
-  return fallback;
-}
-
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "--help" || a == "-h") {
-        std::cout << "usage: domo_make_postures [--seed N] [--samples N] [--k N] [--out DIR]\n";
-        return 0;
-      }
-    }
-    const std::uint64_t seed = std::stoull(argValue(argc, argv, "--seed", "2007"));
-    RecordingParams rp;
-    rp.samples = std::stoul(argValue(argc, argv, "--samples", "4000"));
-    kinematics::PostureClusteringParams kp;
-    kp.k = std::stoi(argValue(argc, argv, "--k", "100"));
-    const std::string out = argValue(argc, argv, "--out", dataDirectory() + "/postures");
+int makePostures(std::uint64_t seed, const RecordingParams& rp, kinematics::PostureClusteringParams kp,
+                 const std::string& out);
 
-    const body::RobotModel model = body::RobotModel::loadDefault();
-    Rng rng(seed);
-    for (body::Side side : {body::Side::right, body::Side::left}) {
-      const body::ArmModel arm(model, side);
-      const kinematics::SwivelIK ik(arm);
-      Rng arm_rng(rng.fork());
-      const Recording rec = record(model, arm, rp, arm_rng);
-      const std::string name(body::sideName(side));
-      const std::string provenance = "made by domo_make_postures --seed " + std::to_string(seed) +
-                                     " (examples/make_postures.cpp; procedure in docs/kinematics.md)";
-      const std::string samples_path = out + "/" + name + "_arm_samples.csv";
-      kinematics::writePostureFile(
-          samples_path, side, rec.samples,
-          {"libdomo: " + std::to_string(rec.samples.size()) + " natural postures of the " + name +
-               " arm of data/domo.urdf (thesis §4.3.3), joint angles in rad",
-           provenance,
-           "guided random walk at 10 Hz; " + std::to_string(rec.rejected_collision) +
-               " steps refused for body contact, " + std::to_string(rec.rejected_workspace) +
-               " for leaving the workspace"},
-          6);
-      // cluster what the file holds, so the canonical set follows from the shipped samples alone
-      kp.seed = seed;
-      const std::vector<ArmVec> centres = kinematics::clusterPostures(kinematics::readPostureFile(samples_path, side), kp);
-      const kinematics::CanonicalPostures table(ik, model, centres);
-      kinematics::writePostureFile(out + "/" + name + "_arm_canonical.csv", side, centres,
-                                   {"libdomo: the k = " + std::to_string(kp.k) + " canonical postures of the " + name +
-                                        " arm (k-means over " + name + "_arm_samples.csv with seed " +
-                                        std::to_string(seed) + ", dimensions 4, thesis §4.3.3), joint angles in rad",
-                                    provenance});
-      double mean_phi = 0.0;
-      for (const auto& c : table.postures()) mean_phi += c.phi / static_cast<double>(table.size());
-      std::printf("%s arm: %zu samples (%zu refused for contact, %zu for workspace); %zu canonical postures, "
-                  "%zu usable (collision-free, within limits); mean swivel %.1f deg\n",
-                  name.c_str(), rec.samples.size(), rec.rejected_collision, rec.rejected_workspace, table.size(),
-                  table.usableCount(), mean_phi * 180.0 / M_PI);
-    }
-    std::printf("wrote %s/{right,left}_arm_{samples,canonical}.csv\n", out.c_str());
-    return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "domo_make_postures: " << e.what() << "\n";
-    return 1;
+int main(int argc, char** argv) {
+  std::uint64_t seed = 2007;
+  RecordingParams rp;
+  kinematics::PostureClusteringParams kp;
+  kp.k = 100;
+  std::string out = dataDirectory() + "/postures";
+  CLI::App app{"Records natural arm postures for each arm and clusters them into the canonical postures of thesis "
+               "§4.3.3: writes OUT/<side>_arm_samples.csv and OUT/<side>_arm_canonical.csv.",
+               "domo_make_postures"};
+  app.add_option("--seed", seed, "seed of the recording and the clustering")->capture_default_str();
+  app.add_option("--samples", rp.samples, "postures recorded per arm")
+      ->check(examples::wholeWithin(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--k", kp.k, "canonical postures per arm (k-means k)")
+      ->check(examples::wholeWithin(1, 100000))
+      ->capture_default_str();
+  app.add_option("--out", out, "output folder")->capture_default_str();
+  if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
+  if (static_cast<std::size_t>(kp.k) > rp.samples) {
+    std::cerr << "domo_make_postures: --k " << kp.k << " is more than the " << rp.samples << " samples\n";
+    return 2;
   }
+  return examples::reportErrors("domo_make_postures", [&] { return makePostures(seed, rp, kp, out); });
+}
+
+int makePostures(std::uint64_t seed, const RecordingParams& rp, kinematics::PostureClusteringParams kp,
+                 const std::string& out) {
+  examples::createFolder(out);
+
+  const body::RobotModel model = body::RobotModel::loadDefault();
+  Rng rng(seed);
+  for (body::Side side : {body::Side::right, body::Side::left}) {
+    const body::ArmModel arm(model, side);
+    const kinematics::SwivelIK ik(arm);
+    Rng arm_rng(rng.fork());
+    const Recording rec = record(model, arm, rp, arm_rng);
+    const std::string name(body::sideName(side));
+    const std::string provenance = "made by domo_make_postures --seed " + std::to_string(seed) +
+                                   " (examples/make_postures.cpp; procedure in docs/kinematics.md)";
+    const std::string samples_path = out + "/" + name + "_arm_samples.csv";
+    kinematics::writePostureFile(
+        samples_path, side, rec.samples,
+        {"libdomo: " + std::to_string(rec.samples.size()) + " natural postures of the " + name +
+             " arm of data/domo.urdf (thesis §4.3.3), joint angles in rad",
+         provenance,
+         "guided random walk at 10 Hz; " + std::to_string(rec.rejected_collision) +
+             " steps refused for body contact, " + std::to_string(rec.rejected_workspace) +
+             " for leaving the workspace"},
+        6);
+    // cluster what the file holds, so the canonical set follows from the shipped samples alone
+    kp.seed = seed;
+    const std::vector<ArmVec> centres = kinematics::clusterPostures(kinematics::readPostureFile(samples_path, side), kp);
+    const kinematics::CanonicalPostures table(ik, model, centres);
+    kinematics::writePostureFile(out + "/" + name + "_arm_canonical.csv", side, centres,
+                                 {"libdomo: the k = " + std::to_string(kp.k) + " canonical postures of the " + name +
+                                      " arm (k-means over " + name + "_arm_samples.csv with seed " +
+                                      std::to_string(seed) + ", dimensions 4, thesis §4.3.3), joint angles in rad",
+                                  provenance});
+    double mean_phi = 0.0;
+    for (const auto& c : table.postures()) mean_phi += c.phi / static_cast<double>(table.size());
+    std::printf("%s arm: %zu samples (%zu refused for contact, %zu for workspace); %zu canonical postures, "
+                "%zu usable (collision-free, within limits); mean swivel %.1f deg\n",
+                name.c_str(), rec.samples.size(), rec.rejected_collision, rec.rejected_workspace, table.size(),
+                table.usableCount(), mean_phi * 180.0 / M_PI);
+  }
+  std::printf("wrote %s/{right,left}_arm_{samples,canonical}.csv\n", out.c_str());
+  return 0;
 }

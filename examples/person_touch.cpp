@@ -7,21 +7,21 @@
 //
 //   domo_person_touch [seconds=12]
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
 #include <string>
 
 #include "domo/core/clock.hpp"
 #include "domo/robot/kinematic_robot.hpp"
 #include "domo/robot/person_touch_demo.hpp"
+#include "support/cli.hpp"
 
 int main(int argc, char** argv) {
   using namespace domo;
-  const double seconds = argc > 1 ? std::atof(argv[1]) : 12.0;
-  if (!(seconds > 0.0)) {
-    std::cerr << "usage: domo_person_touch [seconds > 0]\n";
-    return 2;
-  }
+  double seconds = 12.0;
+  CLI::App app{"PersonTouch (thesis §5.3.1) on the KinematicRobot test double with scripted perception.",
+               "domo_person_touch"};
+  app.add_option("seconds", seconds, "simulated seconds")->check(examples::positive())->capture_default_str();
+  if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
   SteppedClock clock;
   robot::KinematicRobot kinematic;  // a test double: commands tracked perfectly, sensors scripted
   clock.attach(kinematic);          // each 10 ms quantum advances the robot

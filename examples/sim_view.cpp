@@ -14,23 +14,22 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <sstream>
+#include <optional>
 #include <string>
 #include <vector>
-
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "domo/core/data_path.hpp"
 #include "domo/sim/robot_script.hpp"
 #include "domo/sim/sim_robot.hpp"
+#include "support/cli.hpp"
+#include "support/images.hpp"
+#include "support/output.hpp"
+#include "support/text.hpp"
 
-namespace fs = std::filesystem;
 using namespace domo;
 
 namespace {
@@ -39,7 +38,7 @@ struct Options {
   std::string scenario;
   std::string out = "out/sim_view";
   double duration = -1.0;
-  int width = 320, height = 240;
+  examples::EyeSize size;
   int png_every = 10;       // write every n-th eye frame as PNG (3 Hz; the MP4 has every other frame)
   double video_fps = 15.0;  // MP4 frame rate (frames are taken from the 30 Hz eye stream)
   bool video = true, png = true, speech = false, quiet = false;
@@ -47,59 +46,9 @@ struct Options {
   std::vector<double> stills_at = {1.0, 4.5, 6.0, 9.0};
 };
 
-[[noreturn]] void usage(const std::string& error) {
-  std::cerr << "domo_sim_view: " << error << "\n"
-            << "usage: domo_sim_view [scenario.json] --out DIR [--duration S] [--size 320x240|160x120]\n"
-            << "                     [--png-every N] [--video-fps F] [--no-video] [--no-png] [--speech] [--quiet]\n"
-            << "                     [--stills DIR] [--stills-at T1,T2,...]\n";
-  std::exit(2);
-}
-
-Options parse(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + " needs a value");
-      return argv[++i];
-    };
-    try {
-      if (a == "--out") o.out = value();
-      else if (a == "--duration") o.duration = std::stod(value());
-      else if (a == "--size") {
-        const std::string v = value();
-        if (v == "320x240") { o.width = 320; o.height = 240; }
-        else if (v == "160x120") { o.width = 160; o.height = 120; }
-        else usage("--size must be 320x240 or 160x120");
-      }
-      else if (a == "--png-every") o.png_every = std::max(1, std::stoi(value()));
-      else if (a == "--video-fps") o.video_fps = std::stod(value());
-      else if (a == "--no-video") o.video = false;
-      else if (a == "--no-png") o.png = false;
-      else if (a == "--speech") o.speech = true;
-      else if (a == "--quiet") o.quiet = true;
-      else if (a == "--stills") o.stills = value();
-      else if (a == "--stills-at") {
-        o.stills_at.clear();
-        std::stringstream ss(value());
-        std::string item;
-        while (std::getline(ss, item, ',')) o.stills_at.push_back(std::stod(item));
-      }
-      else if (a == "-h" || a == "--help") usage("help");
-      else if (!a.empty() && a[0] == '-') usage("unknown option " + a);
-      else if (o.scenario.empty()) o.scenario = a;
-      else usage("more than one scenario given");
-    } catch (const std::invalid_argument&) {
-      usage("bad number for " + a);
-    }
-  }
-  if (!(o.video_fps > 0.0 && o.video_fps <= 30.0)) usage("--video-fps must be in (0, 30]");
-  return o;
-}
-
 /// 16-bit mono PCM WAV.
 void writeWav(const std::string& path, const std::vector<std::int16_t>& samples, int rate) {
-  std::ofstream f(path, std::ios::binary);
+  std::ofstream f = examples::openForWriting(path);
   auto u32 = [&](std::uint32_t v) { f.write(reinterpret_cast<const char*>(&v), 4); };
   auto u16 = [&](std::uint16_t v) { f.write(reinterpret_cast<const char*>(&v), 2); };
   const std::uint32_t bytes = static_cast<std::uint32_t>(samples.size() * 2);
@@ -118,63 +67,73 @@ void writeWav(const std::string& path, const std::vector<std::int16_t>& samples,
   f.write(reinterpret_cast<const char*>(samples.data()), static_cast<std::streamsize>(bytes));
 }
 
-cv::Mat composite(const cv::Mat& external, const cv::Mat& right, const cv::Mat& left, double t, const std::string& what) {
-  cv::Mat out = external.clone();
-  const int w = out.cols / 4, h = w * right.rows / right.cols;
-  cv::Mat r, l;
-  cv::resize(right, r, cv::Size(w, h));
-  cv::resize(left, l, cv::Size(w, h));
-  // Left eye on the left, right eye on the right (as the robot sees them).
-  l.copyTo(out(cv::Rect(8, 8, w, h)));
-  r.copyTo(out(cv::Rect(16 + w, 8, w, h)));
-  cv::rectangle(out, cv::Rect(8, 8, w, h), cv::Scalar(255, 255, 255), 1);
-  cv::rectangle(out, cv::Rect(16 + w, 8, w, h), cv::Scalar(255, 255, 255), 1);
+std::string caption(double t, const std::string& what) {
   char buf[160];
   std::snprintf(buf, sizeof(buf), "t = %5.2f s   person: %s", t, what.c_str());
-  cv::putText(out, buf, cv::Point(10, out.rows - 12), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
-  cv::putText(out, buf, cv::Point(10, out.rows - 12), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1,
-              cv::LINE_AA);
-  return out;
+  return buf;
 }
 
 }  // namespace
 
+int run(const Options& opt);
+
 int main(int argc, char** argv) {
-  const Options opt = parse(argc, argv);
-  sim::Scenario scenario;
-  try {
-    scenario = sim::loadScenario(opt.scenario.empty() ? dataPath("sim/scenarios/handover.json") : opt.scenario);
-  } catch (const std::exception& e) {
-    std::cerr << "domo_sim_view: " << e.what() << "\n";
-    return 1;
-  }
+  Options opt;
+  CLI::App app{"Runs a scenario on the simulated Domo with its robot script and writes what happened.",
+               "domo_sim_view"};
+  app.add_option("scenario", opt.scenario, "scenario file (default: data/sim/scenarios/handover.json)");
+  app.add_option("--out", opt.out, "output folder")->capture_default_str();
+  app.add_option("--duration", opt.duration, "simulated seconds (default: the scenario's)")
+      ->check(examples::positive());
+  examples::addEyeSize(app, opt.size);
+  app.add_option("--png-every", opt.png_every, "write every N-th eye frame as PNG")
+      ->check(examples::wholeWithin(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--video-fps", opt.video_fps, "MP4 frame rate, in (0, 30]")
+      ->check(examples::positiveUpTo(30.0))
+      ->capture_default_str();
+  app.add_flag("!--no-video", opt.video, "write no run.mp4");
+  app.add_flag("!--no-png", opt.png, "write no PNG frames");
+  app.add_flag("--speech", opt.speech, "synthesise what the person says into the microphone (microphone.wav)");
+  app.add_flag("--quiet", opt.quiet, "no progress line");
+  app.add_option("--stills", opt.stills, "folder for the stills sim_<scenario>_{external,right,left}_t<T>.png");
+  app.add_option("--stills-at", opt.stills_at, "times of the stills, s")
+      ->delimiter(',')
+      ->check(examples::nonNegative())
+      ->capture_default_str();
+  if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
+  return examples::reportErrors("domo_sim_view", [&] { return run(opt); });
+}
+
+int run(const Options& opt) {
+  const sim::Scenario scenario =
+      sim::loadScenario(opt.scenario.empty() ? dataPath("sim/scenarios/handover.json") : opt.scenario);
   const double duration = opt.duration > 0 ? opt.duration : scenario.duration;
 
   sim::SimParams params;
-  params.image_width = opt.width;
-  params.image_height = opt.height;
+  params.image_width = opt.size.width;
+  params.image_height = opt.size.height;
   params.speech_audio = opt.speech;
-  fs::create_directories(opt.out);
-  if (opt.png) {
-    for (const char* d : {"right", "left", "external"}) fs::create_directories(fs::path(opt.out) / d);
+  const examples::OutputDir out(opt.out);
+  if (opt.png) {  // the frames of this run only
+    for (const char* d : {"right", "left", "external"}) out.subdir(d, ".png");
   }
-  if (!opt.stills.empty()) fs::create_directories(opt.stills);
+  const std::optional<examples::OutputDir> stills =
+      opt.stills.empty() ? std::nullopt : std::optional<examples::OutputDir>(std::in_place, opt.stills);
   std::size_t next_still = 0;
 
   sim::SimRobot robot(scenario, params);
   sim::RobotScript script(robot, scenario.robot.script);
-  std::ofstream log(fs::path(opt.out) / "log.jsonl");
-  cv::VideoWriter video;
-  const fs::path video_path = fs::path(opt.out) / "run.mp4";
+  std::ofstream log = out.open("log.jsonl");
+  examples::Mp4Writer video;
+  const std::filesystem::path video_path = out.file("run.mp4");
   if (opt.video) {
-    video.open(video_path.string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), opt.video_fps,
-               cv::Size(params.external_width, params.external_height));
-    if (!video.isOpened()) std::cerr << "domo_sim_view: cannot open " << video_path << " for writing; no video\n";
+    video.open(video_path, opt.video_fps, cv::Size(params.external_width, params.external_height), "domo_sim_view");
   }
 
   const auto wall0 = std::chrono::steady_clock::now();
   std::int64_t last_frame = -1;
-  int png_count = 0, video_frames = 0, log_lines = 0;
+  int png_count = 0, log_lines = 0;
   double next_log = 0.0, next_video = 0.0, next_progress = 1.0;
   const int steps_per_quantum = static_cast<int>(std::lround(0.01 / robot.dt()));
   std::vector<std::int16_t> mic(16000);
@@ -198,7 +157,7 @@ int main(int argc, char** argv) {
     if (frame != last_frame && frame >= 0) {
       last_frame = frame;
       const bool want_png = opt.png && frame % opt.png_every == 0;
-      const bool want_video = opt.video && video.isOpened() && t + 1e-9 >= next_video;
+      const bool want_video = opt.video && video.isOpen() && t + 1e-9 >= next_video;
       if (want_png || want_video) {
         const sim::CameraFrame right = robot.latestFrame(sim::Eye::right);
         const sim::CameraFrame left = robot.latestFrame(sim::Eye::left);
@@ -206,25 +165,25 @@ int main(int argc, char** argv) {
         if (want_png) {
           char name[32];
           std::snprintf(name, sizeof(name), "%05lld.png", static_cast<long long>(frame));
-          cv::imwrite((fs::path(opt.out) / "right" / name).string(), right.image);
-          cv::imwrite((fs::path(opt.out) / "left" / name).string(), left.image);
-          cv::imwrite((fs::path(opt.out) / "external" / name).string(), external);
+          examples::writeImage(out.file("right") / name, right.image);
+          examples::writeImage(out.file("left") / name, left.image);
+          examples::writeImage(out.file("external") / name, external);
           png_count += 3;
         }
         if (want_video) {
-          video.write(composite(external, right.image, left.image, t, robot.person().currentAction()));
-          ++video_frames;
+          const std::string what = caption(t, robot.person().currentAction());
+          video.write(examples::eyesInset(external, right.image, left.image, 4, what));
           next_video += 1.0 / opt.video_fps;
         }
       }
     }
-    while (!opt.stills.empty() && next_still < opt.stills_at.size() && t + 1e-9 >= opt.stills_at[next_still]) {
+    while (stills && next_still < opt.stills_at.size() && t + 1e-9 >= opt.stills_at[next_still]) {
       char tag[32];
       std::snprintf(tag, sizeof(tag), "t%g", opt.stills_at[next_still]);
-      const std::string stem = (fs::path(opt.stills) / ("sim_" + scenario.name + "_")).string();
-      cv::imwrite(stem + "external_" + tag + ".png", robot.renderExternal());
-      cv::imwrite(stem + "right_" + tag + ".png", robot.latestFrame(sim::Eye::right).image);
-      cv::imwrite(stem + "left_" + tag + ".png", robot.latestFrame(sim::Eye::left).image);
+      const std::string stem = "sim_" + scenario.name + "_";
+      examples::writeImage(stills->file(stem + "external_" + tag + ".png"), robot.renderExternal());
+      examples::writeImage(stills->file(stem + "right_" + tag + ".png"), robot.latestFrame(sim::Eye::right).image);
+      examples::writeImage(stills->file(stem + "left_" + tag + ".png"), robot.latestFrame(sim::Eye::left).image);
       ++next_still;
     }
     if (!opt.quiet && t + 1e-9 >= next_progress) {
@@ -238,11 +197,12 @@ int main(int argc, char** argv) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (!opt.quiet) std::fprintf(stderr, "\n");
 
-  if (opt.speech && !recording.empty()) writeWav((fs::path(opt.out) / "microphone.wav").string(), recording, 16000);
+  if (opt.speech && !recording.empty()) writeWav(out.file("microphone.wav").string(), recording, 16000);
 
   // Summary: what each object ended up doing.
-  std::ofstream summary(fs::path(opt.out) / "summary.json");
-  summary << "{\n  \"scenario\": \"" << scenario.name << "\",\n  \"simulated_seconds\": " << robot.time()
+  std::ofstream summary = out.open("summary.json");
+  summary << "{\n  \"scenario\": " << examples::jsonString(scenario.name)
+          << ",\n  \"simulated_seconds\": " << robot.time()
           << ",\n  \"wall_seconds\": " << wall << ",\n  \"real_time_factor\": " << robot.time() / wall
           << ",\n  \"person_actions_finished\": " << robot.person().finishedCount()
           << ",\n  \"person_actions_failed\": " << robot.person().failedCount()
@@ -250,18 +210,19 @@ int main(int argc, char** argv) {
   bool first = true;
   for (const sim::ObjectSpec& o : scenario.objects) {
     if (robot.objectInHand(o.name, body::Side::right)) {
-      summary << (first ? "" : ", ") << "\"" << o.name << "\"";
+      summary << (first ? "" : ", ") << examples::jsonString(o.name);
       first = false;
     }
   }
   summary << "],\n  \"utterances\": [";
   for (std::size_t i = 0; i < heard.size(); ++i) {
-    summary << (i ? ", " : "") << "{\"t\": " << heard[i].time << ", \"text\": \"" << heard[i].text << "\"}";
+    summary << (i ? ", " : "") << "{\"t\": " << heard[i].time << ", \"text\": " << examples::jsonString(heard[i].text)
+            << "}";
   }
   summary << "],\n  \"microphone_samples\": " << mic_samples << ",\n  \"png_files\": " << png_count
-          << ",\n  \"video_frames\": " << video_frames << ",\n  \"log_lines\": " << log_lines << "\n}\n";
+          << ",\n  \"video_frames\": " << video.frames() << ",\n  \"log_lines\": " << log_lines << "\n}\n";
   std::cout << "domo_sim_view: " << scenario.name << ": " << robot.time() << " s simulated in " << wall << " s ("
-            << robot.time() / wall << "x real time); wrote " << png_count << " PNGs, " << video_frames
+            << robot.time() / wall << "x real time); wrote " << png_count << " PNGs, " << video.frames()
             << " video frames (" << video_path.string() << "), " << log_lines << " log lines to " << opt.out << "\n";
   return 0;
 }

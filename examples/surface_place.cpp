@@ -8,14 +8,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "domo/core/data_path.hpp"
@@ -23,37 +21,16 @@
 #include "domo/sim/sim_robot.hpp"
 #include "domo/skills/surface_skills.hpp"
 #include "domo/slate/process.hpp"
+#include "support/cli.hpp"
+#include "support/grasp_setup.hpp"
+#include "support/images.hpp"
+#include "support/output.hpp"
+#include "support/tip_and_hold.hpp"
 
 using namespace domo;
 using namespace domo::skills;
 
 namespace {
-
-/// Feeds SurfacePlace the object's tip (TipEstimate's role in the full system) and raises PowerGrasp while `hold`.
-class TipAndHold final : public slate::Module {
- public:
-  TipAndHold(slate::Process& p, robot::RobotBridge& bridge, SurfacePlace& place, const PowerGrasp& grasp)
-      : Module(p, "TipAndHold"), bridge_(bridge), grasp_(grasp.id()) {
-    tip_ = writes(place.tipWire());
-    addThread("feed", 10, [this] {
-      if (tip_valid) tip_.write(ObjectTip{Stamped<Vec3>{now(), Status::ok, tip_H}});
-      if (hold) bridge_.arbitrator(robot::Resource::right_hand).adjust(grasp_, 5.0);
-    });
-  }
-  bool tip_valid = false;
-  bool hold = false;
-  Vec3 tip_H = Vec3::Zero();
-
- private:
-  robot::RobotBridge& bridge_;
-  slate::ModuleId grasp_;
-  slate::Writer<ObjectTip> tip_;
-};
-
-int usage() {
-  std::cerr << "usage: domo_surface_place --out DIR [--scenario FILE] [--size 320x240|160x120]\n";
-  return 2;
-}
 
 std::string fmt3(const Vec3& v) {
   char b[96];
@@ -65,29 +42,16 @@ std::string fmt3(const Vec3& v) {
 
 int main(int argc, char** argv) {
   std::string out, scenario_file = dataPath("skills/scenarios/surface_place.json");
-  int width = 160, height = 120;  // the tests' size; see docs/surface.md for 320×240
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--out" && i + 1 < argc) {
-      out = argv[++i];
-    } else if (a == "--scenario" && i + 1 < argc) {
-      scenario_file = argv[++i];
-    } else if (a == "--size" && i + 1 < argc) {
-      const std::string s = argv[++i];
-      if (s == "320x240") {
-        width = 320, height = 240;
-      } else if (s == "160x120") {
-        width = 160, height = 120;
-      } else {
-        return usage();
-      }
-    } else {
-      return usage();
-    }
-  }
-  if (out.empty()) return usage();
+  examples::EyeSize size{160, 120};  // the tests' size; see docs/surface.md for 320×240
+  CLI::App app{"SurfaceTest then SurfacePlace (thesis §7.4-7.5) on the simulated Domo: a bottle onto the shelf.",
+               "domo_surface_place"};
+  app.add_option("--out", out, "output folder (report.md and pictures)")->required();
+  app.add_option("--scenario", scenario_file, "scenario file with a shelf and a \"bottle\"")->capture_default_str();
+  examples::addEyeSize(app, size);
+  if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
+  const int width = size.width, height = size.height;
   try {
-    std::filesystem::create_directories(out);
+    const examples::OutputDir dir(out);
     const sim::Scenario scenario = sim::loadScenario(scenario_file);
     if (!scenario.shelf.enabled || !scenario.findObject("bottle")) {
       std::cerr << scenario_file << ": the scenario needs a shelf and an object named \"bottle\"\n";
@@ -106,7 +70,7 @@ int main(int argc, char** argv) {
     SurfaceSkills s = SurfaceSkills::declare(process, bridge, robot.robotModel(), percepts);
     auto& test = process.add<TaskRequest>("TestRequest", *s.task, *s.surface_test);
     auto& place = process.add<TaskRequest>("PlaceRequest", *s.task, *s.surface_place);
-    auto& feed = process.add<TipAndHold>(bridge, *s.surface_place, *s.power_grasp);
+    auto& feed = process.add<examples::TipAndHold>(bridge, *s.surface_place, *s.power_grasp);
     ShelfDetector detector;
     ShelfPerceptionRunner runner(robot, detector, percepts);
     process.start();
@@ -128,7 +92,7 @@ int main(int argc, char** argv) {
           for (const Vec2& p : runner.last().pixel) cv::circle(img, cv::Point2d(p.x(), p.y()), 6, cv::Scalar(0, 0, 255), 1);
           cv::line(img, cv::Point2d(runner.last().pixel[0].x(), runner.last().pixel[0].y()),
                    cv::Point2d(runner.last().pixel[1].x(), runner.last().pixel[1].y()), cv::Scalar(0, 0, 255), 1);
-          cv::imwrite(out + "/right_eye_shelf.png", img);
+          examples::writeImage(dir.file("right_eye_shelf.png"), img);
           shelf_png = true;
           event("ShelfDetect: both fiducials in the right eye");
         }
@@ -146,7 +110,7 @@ int main(int argc, char** argv) {
     runUntil([&] { return s.surface_test->stage() == slate::Stage::control; }, 20.0);
     event("SurfaceTest: CompliantLower");
     runUntil([&] { return s.surface_test->stage() != slate::Stage::control; }, 10.0);
-    cv::imwrite(out + "/external_surface_test.png", robot.renderExternal());
+    examples::writeImage(dir.file("external_surface_test.png"), robot.renderExternal());
     runUntil(finishedTest, 10.0);
     const SurfaceModel surface = s.surface_test->model();
     event(std::string("SurfaceTest finished: ") + toString(surface.outcome));
@@ -162,11 +126,8 @@ int main(int argc, char** argv) {
     bool placed = false;
     if (ok) {
       runUntil([&] { return s.retract->status().value().phase == MotorPhase::arrived; }, 6.0);
-      const Iso3 palm = robot.bodyPose("right_palm");
-      Iso3 T = Iso3::Identity();
-      T.linear() = palm.rotation() * Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX()).toRotationMatrix();
-      T.translation() = robot.graspPoint(body::Side::right, 0.5 * scenario.findObject("bottle")->diameter);
-      robot.setObjectPose("bottle", T);
+      const double radius = 0.5 * scenario.findObject("bottle")->diameter;
+      robot.setObjectPose("bottle", examples::acrossPalm(robot, body::Side::right, radius));
       robot.fixObjectToPalm("bottle", body::Side::right, true);
       feed.hold = true;
       runUntil([] { return false; }, 1.0);
@@ -183,7 +144,7 @@ int main(int argc, char** argv) {
       event("SurfacePlace: above the shelf, lowering");
       runUntil([&] { return s.surface_place->stage() == slate::Stage::success; }, 8.0);
       event("SurfacePlace: contact, releasing");
-      cv::imwrite(out + "/external_contact.png", robot.renderExternal());
+      examples::writeImage(dir.file("external_contact.png"), robot.renderExternal());
       runUntil([&] { return s.surface_place->successes() + s.surface_place->failures() > 0; }, 8.0);
       placed = s.surface_place->successes() > 0;
       event(placed ? "SurfacePlace succeeded; RetractArm" : "SurfacePlace failed");
@@ -194,15 +155,15 @@ int main(int argc, char** argv) {
       bottle = B.translation();
       tilt = std::acos(std::clamp(B.linear().col(2).z(), -1.0, 1.0));
       hand_distance = (robot.handPose(body::Side::right).translation() - bottle).norm();
-      cv::imwrite(out + "/external_placed.png", robot.renderExternal());
-      cv::imwrite(out + "/right_eye_placed.png", robot.renderEye(robot::Eye::right).image);
+      examples::writeImage(dir.file("external_placed.png"), robot.renderExternal());
+      examples::writeImage(dir.file("right_eye_placed.png"), robot.renderEye(robot::Eye::right).image);
     }
     const Vec3 e = scenario.shelf.position;
     const bool on_board = bottle.x() > e.x() && bottle.x() < e.x() + scenario.shelf.depth &&
                           std::abs(bottle.y() - e.y()) < 0.5 * scenario.shelf.width;
     const bool success = ok && placed && tilt < 20.0 * M_PI / 180.0 && on_board && !robot.objectInHand("bottle", body::Side::right, 1);
 
-    std::ofstream md(out + "/report.md");
+    std::ofstream md = dir.open("report.md");
     md << "# SurfaceTest and SurfacePlace on the simulated Domo\n\n"
        << "Scenario `" << scenario_file << "`, eyes " << width << "×" << height << ", " << process.now() << " s simulated.\n\n"
        << "| | |\n|---|---|\n"

@@ -15,14 +15,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
 #include <numeric>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "domo/tip/ray_geometry.hpp"
@@ -30,12 +27,17 @@
 #include "domo/tip/tip_estimator.hpp"
 #include "domo/tip/tip_size.hpp"
 #include "domo/tip/synthetic_wrist.hpp"
+#include "support/cli.hpp"
+#include "support/images.hpp"
+#include "support/output.hpp"
+#include "support/text.hpp"
 
 namespace {
 
 using namespace domo;
 using namespace domo::tip;
 using namespace domo::tip::synthetic;
+using domo::examples::fixed;
 
 constexpr std::uint64_t kSeed = 2007;
 
@@ -47,13 +49,8 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
 }
-std::string fmt(double v, int digits = 1) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
-}
 std::string vec(const Vec3& v) {  // in mm
-  return "(" + fmt(1e3 * v.x(), 0) + ", " + fmt(1e3 * v.y(), 0) + ", " + fmt(1e3 * v.z(), 0) + ")";
+  return "(" + fixed(1e3 * v.x(), 0) + ", " + fixed(1e3 * v.y(), 0) + ", " + fixed(1e3 * v.z(), 0) + ")";
 }
 // CPU time per call, µs (steadier than the wall clock on a shared machine).
 template <typename F>
@@ -181,7 +178,7 @@ void drawRays(const std::string& path, const WristRig& rig, const ToolResult& r)
     cv::putText(roi, r.tool.name + ": estimate (blue), true tip (green ring), {H} axes", cv::Point(12, H - 14),
                 cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(200, 200, 200), 1, cv::LINE_AA);
   }
-  cv::imwrite(path, img);
+  examples::writeImage(path, img);
 }
 
 // A grouped bar chart (Fig. 9-5, Fig. 9-10 style).
@@ -200,7 +197,7 @@ void drawBars(const std::string& path, const std::string& title, const std::vect
   for (int t = 0; t <= 5; ++t) {
     const int yy = static_cast<int>(H - bottom - plot_h * t / 5.0);
     cv::line(img, cv::Point(left, yy), cv::Point(W - 20, yy), cv::Scalar(225, 225, 225), 1);
-    cv::putText(img, fmt(vmax * t / 5.0, 0), cv::Point(10, yy + 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::putText(img, fixed(vmax * t / 5.0, 0), cv::Point(10, yy + 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   }
   for (std::size_t g = 0; g < labels.size(); ++g) {
     for (std::size_t s = 0; s < series.size(); ++s) {
@@ -221,7 +218,7 @@ void drawBars(const std::string& path, const std::string& title, const std::vect
     cv::rectangle(img, cv::Point(x0, y0), cv::Point(x0 + 14, y0 + 12), colours[s % 3], cv::FILLED);
     cv::putText(img, legend[s], cv::Point(x0 + 20, y0 + 11), cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   }
-  cv::imwrite(path, img);
+  examples::writeImage(path, img);
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -350,15 +347,27 @@ void drawPriors(const std::string& path, const std::vector<TaskCategory>& cats, 
                   cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     }
   }
-  cv::imwrite(path, img);
+  examples::writeImage(path, img);
 }
 
 }  // namespace
 
+int runExperiments(const std::filesystem::path& out_dir);
+
 int main(int argc, char** argv) {
+  std::string out = (std::filesystem::path(DOMO_SOURCE_DATA_DIR) / ".." / "docs" / "experiments").string();
+  CLI::App app{"The tip estimation experiments of thesis chapter 9 on synthetic data with ground truth: writes "
+               "OUT_DIR/tip_estimation.md and OUT_DIR/tip_*.png.",
+               "domo_tip_experiment"};
+  app.add_option("out_dir", out, "output folder (default: docs/experiments of the source tree)");
+  if (const auto code = domo::examples::parseCommandLine(app, argc, argv)) return *code;
+  return domo::examples::reportErrors("domo_tip_experiment", [&] { return runExperiments(out); });
+}
+
+int runExperiments(const std::filesystem::path& out_dir) {
   namespace fs = std::filesystem;
-  const fs::path out = argc > 1 ? fs::path(argv[1]) : fs::path(DOMO_SOURCE_DATA_DIR) / ".." / "docs" / "experiments";
-  fs::create_directories(out);
+  const domo::examples::OutputDir dir(out_dir);
+  const fs::path& out = dir.path();
   const WristRig rig;                                    // the default calibration error
   const WristRig exact({}, CalibrationError::none());    // the same rig, modelled exactly
   const CalibrationError& ce = rig.calibrationError();
@@ -447,17 +456,17 @@ int main(int argc, char** argv) {
   const double nm300 = microseconds([&] { nm.estimate(bench); }, 200);
 
   // The report --------------------------------------------------------------------------------
-  std::ofstream md(out / "tip_estimation.md");
+  std::ofstream md = dir.open("tip_estimation.md");
   md << "# Tip estimation experiments (thesis chapter 9)\n\n"
      << "Written by `domo_tip_experiment` (examples/tip_experiment.cpp); do not edit by hand. Synthetic data\n"
      << "with ground truth from `domo/tip/synthetic_wrist.hpp` (seed " << kSeed << "), described in docs/tip.md.\n\n"
-     << "**Rig.** A 320×240 head camera (f = " << fmt(rig.camera().intrinsics().f) << " px) watches the hand "
-     << fmt(rig.params().wrist_in_camera.norm(), 2) << " m away; the wrist roll and pitch are ramped smoothly to random\n"
+     << "**Rig.** A 320×240 head camera (f = " << fixed(rig.camera().intrinsics().f) << " px) watches the hand "
+     << fixed(rig.params().wrist_in_camera.norm(), 2) << " m away; the wrist roll and pitch are ramped smoothly to random\n"
      << "targets within ±60° (0.3-0.9 s per ramp) and sampled at 30 Hz. {H} has its origin at the palm centre, 9 cm\n"
      << "distal of the wrist centre.\n\n"
      << "**Calibration error.** The estimator sees the kinematic model, not the true chain: the camera pose is off by\n"
-     << fmt(ce.camera_rotation * 180 / M_PI) << "° (axis " << "(0.6, −0.8, 0)) and " << fmt(1e3 * ce.camera_translation.norm()) << " mm, and the wrist roll and pitch encoders by "
-     << fmt(ce.roll_offset * 180 / M_PI) << "° and " << fmt(ce.pitch_offset * 180 / M_PI) << "°.\n\n";
+     << fixed(ce.camera_rotation * 180 / M_PI) << "° (axis " << "(0.6, −0.8, 0)) and " << fixed(1e3 * ce.camera_translation.norm()) << " mm, and the wrist roll and pitch encoders by "
+     << fixed(ce.roll_offset * 180 / M_PI) << "° and " << fixed(ce.pitch_offset * 180 / M_PI) << "°.\n\n";
 
   md << "## §9.1.4 Tool tip estimation (Fig. 9-4, Fig. 9-5)\n\n"
      << "Per tool: 500 samples, 400 for training and 100 for testing, split at random. Training detections are\n"
@@ -470,22 +479,22 @@ int main(int argc, char** argv) {
      << "|---|---|---|---|---|---|---|---|---|\n";
   std::vector<double> all_motion, all_lab, all_mm, all_nocal;
   for (const auto& r : results) {
-    md << "| " << r.tool.name << " | " << vec(r.tool.tip) << " | " << fmt(r.motion_px) << " | " << fmt(r.labelled_px) << " | "
-       << fmt(r.raw_px, 0) << " | " << fmt(r.motion_mm) << " | " << fmt(r.nocal_mm) << " | " << fmt(r.worst_stddev_mm) << " | "
+    md << "| " << r.tool.name << " | " << vec(r.tool.tip) << " | " << fixed(r.motion_px) << " | " << fixed(r.labelled_px) << " | "
+       << fixed(r.raw_px, 0) << " | " << fixed(r.motion_mm) << " | " << fixed(r.nocal_mm) << " | " << fixed(r.worst_stddev_mm) << " | "
        << r.inliers << " / 400 |\n";
     all_motion.push_back(r.motion_px);
     all_lab.push_back(r.labelled_px);
     all_mm.push_back(r.motion_mm);
     all_nocal.push_back(r.nocal_mm);
   }
-  md << "| **mean** | | **" << fmt(mean(all_motion)) << "** | **" << fmt(mean(all_lab)) << "** | | **" << fmt(mean(all_mm))
-     << "** | **" << fmt(mean(all_nocal)) << "** | | |\n\n"
+  md << "| **mean** | | **" << fixed(mean(all_motion)) << "** | **" << fixed(mean(all_lab)) << "** | | **" << fixed(mean(all_mm))
+     << "** | **" << fixed(mean(all_nocal)) << "** | | |\n\n"
      << "![Mean prediction error per tool](tip_prediction_error.png)\n\n"
      << "As in Fig. 9-5, the motion-based estimate predicts the tip about as well as the hand-labelled baseline: the\n"
      << "false detections are absorbed by the mixture, and what remains is the calibration error. The 3D error\n"
-     << "under this calibration error is " << fmt(*std::min_element(all_mm.begin(), all_mm.end()), 0) << "-"
-     << fmt(*std::max_element(all_mm.begin(), all_mm.end()), 0) << " mm (the thesis reports 15-50 mm on Domo); with the exact\n"
-     << "model it is " << fmt(*std::min_element(all_nocal.begin(), all_nocal.end())) << "-" << fmt(*std::max_element(all_nocal.begin(), all_nocal.end()))
+     << "under this calibration error is " << fixed(*std::min_element(all_mm.begin(), all_mm.end()), 0) << "-"
+     << fixed(*std::max_element(all_mm.begin(), all_mm.end()), 0) << " mm (the thesis reports 15-50 mm on Domo); with the exact\n"
+     << "model it is " << fixed(*std::min_element(all_nocal.begin(), all_nocal.end())) << "-" << fixed(*std::max_element(all_nocal.begin(), all_nocal.end()))
      << " mm, within a few Cramér-Rao standard deviations.\n\n"
      << "![Detection rays in the hand frame](tip_rays.png)\n\n"
      << "Fig. 9-4 analogue for the " << results[2].tool.name << ": every other training detection drawn as its ray in {H}\n"
@@ -498,13 +507,13 @@ int main(int argc, char** argv) {
      << "|---|---|---|---|---|---|\n";
   std::vector<double> ratio;
   for (const auto& r : results) {
-    md << "| " << r.tool.name << " | " << fmt(r.lm_us, 0) << " | " << r.lm_evals << " | " << fmt(r.nm_us, 0) << " | " << r.nm_evals
-       << " | " << fmt(r.lm_nm_mm, 3) << " |\n";
+    md << "| " << r.tool.name << " | " << fixed(r.lm_us, 0) << " | " << r.lm_evals << " | " << fixed(r.nm_us, 0) << " | " << r.nm_evals
+       << " | " << fixed(r.lm_nm_mm, 3) << " |\n";
     ratio.push_back(r.nm_us / r.lm_us);
   }
-  md << "\nNelder-Mead / Ceres CPU time: median " << fmt(median(ratio)) << "× (a shared machine; `domo_bench_tip` measures\n"
-     << "it with repetitions). On the benchmark's 300 detections: Ceres " << fmt(lm300, 0) << " µs, Nelder-Mead "
-     << fmt(nm300, 0) << " µs of CPU time.\n\n";
+  md << "\nNelder-Mead / Ceres CPU time: median " << fixed(median(ratio)) << "× (a shared machine; `domo_bench_tip` measures\n"
+     << "it with repetitions). On the benchmark's 300 detections: Ceres " << fixed(lm300, 0) << " µs, Nelder-Mead "
+     << fixed(nm300, 0) << " µs of CPU time.\n\n";
 
   md << "## §9.3 Generalised tip and tip size (Fig. 9-10)\n\n"
      << "Per frame pair, InterestRegions' ten strongest regions are simulated — the tip's region (centre with 3 px\n"
@@ -515,9 +524,9 @@ int main(int argc, char** argv) {
      << "| object | true tip size (mm) | estimated (mm) | spread (mm) | probable / detections | hand-labelled (px) | InterestRegions (px) | fastest point (px) |\n"
      << "|---|---|---|---|---|---|---|---|\n";
   for (const auto& g : gen) {
-    md << "| " << g.name << " | " << fmt(1e3 * g.diameter_true) << " | " << fmt(1e3 * g.diameter_est) << " | " << fmt(1e3 * g.diameter_sd)
-       << " | " << g.probable << " / " << g.detections << " | " << fmt(g.labelled_px) << " | " << fmt(g.regions_px) << " | "
-       << fmt(g.motion_px) << " |\n";
+    md << "| " << g.name << " | " << fixed(1e3 * g.diameter_true) << " | " << fixed(1e3 * g.diameter_est) << " | " << fixed(1e3 * g.diameter_sd)
+       << " | " << g.probable << " / " << g.detections << " | " << fixed(g.labelled_px) << " | " << fixed(g.regions_px) << " | "
+       << fixed(g.motion_px) << " |\n";
   }
   md << "\n![Generalised tip](tip_generalised.png)\n\n";
 
@@ -534,8 +543,8 @@ int main(int argc, char** argv) {
     for (const auto& o : cats[c].objects) tips += (tips.empty() ? "" : ", ") + o.name + " " + vec(o.tip);
     const TaskPrior* back = reloaded.find(cats[c].name);
     md << "| " << cats[c].name << " | " << tips << " | " << (back && back->expectedTip() ? vec(*back->expectedTip()) : "none") << " | "
-       << ps[c].ok_drop << "/" << kTrials << " | " << fmt(1e3 * median(ps[c].e_drop), 0) << " | " << ps[c].ok_keep << "/" << kTrials << " | "
-       << fmt(1e3 * median(ps[c].e_keep), 0) << " | " << ps[c].ok_cal << "/" << kTrials << " | " << fmt(1e3 * median(ps[c].e_cal), 0) << " |\n";
+       << ps[c].ok_drop << "/" << kTrials << " | " << fixed(1e3 * median(ps[c].e_drop), 0) << " | " << ps[c].ok_keep << "/" << kTrials << " | "
+       << fixed(1e3 * median(ps[c].e_keep), 0) << " | " << ps[c].ok_cal << "/" << kTrials << " | " << fixed(1e3 * median(ps[c].e_cal), 0) << " |\n";
   }
   md << "\n![Task priors](tip_task_priors.png)\n\n"
      << "Fig. 9-14 analogue (trial 0): candidates x_m of the kept cluster (red) and of the dropped cluster nearest the\n"

@@ -25,7 +25,6 @@
 #include <string>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "domo/body/arm_model.hpp"
@@ -34,6 +33,10 @@
 #include "domo/kinematics/swivel_ik.hpp"
 #include "domo/learning/contact_detect.hpp"
 #include "domo/sim/sim_robot.hpp"
+#include "support/cli.hpp"
+#include "support/grasp_setup.hpp"
+#include "support/images.hpp"
+#include "support/output.hpp"
 
 using namespace domo;
 namespace fs = std::filesystem;
@@ -50,11 +53,7 @@ struct Options {
 
 constexpr body::Side kSide = body::Side::right;
 
-sim::SimRobot makeRobot() {
-  sim::SimParams p;
-  p.render_eyes = false;
-  return sim::SimRobot(sim::emptyScenario(), p);
-}
+sim::SimRobot makeRobot() { return sim::SimRobot(sim::emptyScenario(), examples::physicsOnlyParams()); }
 
 ArmVec armAngles(const sim::SimRobot& r) {
   ArmVec q;
@@ -254,7 +253,7 @@ void axes(cv::Mat& img, const cv::Rect& box, const std::string& label, double y0
   cv::putText(img, buf, cv::Point(box.x - 38, box.y + box.height), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
 }
 
-void drawFigure71(const RampTrace& tr, const learning::ContactMotionDetector& gv, const std::string& path) {
+void drawFigure71(const RampTrace& tr, const learning::ContactMotionDetector& gv, const fs::path& path) {
   const int W = 900, H = 620;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
   const double T = tr.t.back();
@@ -271,10 +270,10 @@ void drawFigure71(const RampTrace& tr, const learning::ContactMotionDetector& gv
   plotSeries(img, bot, tr.t, tr.kps, 0, T, 0.0, 1.0, cv::Scalar(0, 0, 0));
   cv::putText(img, "time (s), 0 - " + std::to_string(int(T)), cv::Point(W / 2 - 50, H - 20), cv::FONT_HERSHEY_SIMPLEX, 0.5,
               cv::Scalar(0, 0, 0));
-  cv::imwrite(path, img);
+  examples::writeImage(path, img);
 }
 
-void drawFigure74(const learning::ContactForceModel& m, const std::string& path) {
+void drawFigure74(const learning::ContactForceModel& m, const fs::path& path) {
   const int W = 900, H = 560;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
   const char* names[4] = {"shoulder pitch", "shoulder roll", "shoulder yaw", "elbow pitch"};
@@ -308,7 +307,7 @@ void drawFigure74(const learning::ContactForceModel& m, const std::string& path)
   }
   cv::putText(img, "error tau_dyn - tau_sense sampled at 10 Hz; green: the error threshold", cv::Point(60, H - 10),
               cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 60, 60));
-  cv::imwrite(path, img);
+  examples::writeImage(path, img);
 }
 
 double quantile(std::vector<double> v, double q) {
@@ -328,32 +327,25 @@ double overlap(const learning::ErrorHistogram& a, const learning::ErrorHistogram
 
 }  // namespace
 
+int train(const Options& opt);
+
 int main(int argc, char** argv) {
   Options opt;
-  std::string arg;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      arg = a;
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--seed") opt.seed = std::stoull(next());
-      else if (a == "--minutes") opt.minutes = std::stod(next());
-      else if (a == "--out") opt.out = next();
-      else if (a == "--report") opt.report = next();
-      else {
-        std::cerr << "usage: domo_train_contact [--seed N] [--minutes M] [--out DIR] [--report DIR]\n";
-        return 2;
-      }
-    }
-  } catch (const std::exception& e) {
-    std::cerr << "domo_train_contact: bad value for " << arg << " (" << e.what() << ")\n";
-    return 2;
-  }
-  fs::create_directories(opt.out);
-  fs::create_directories(opt.report);
+  CLI::App app{"Learns ContactDetect's models on the simulated arm (thesis §7.2, Fig. 7-1, Fig. 7-4).",
+               "domo_train_contact"};
+  app.add_option("--seed", opt.seed, "seed of the reaching targets, the pushes and the cross-validation")
+      ->capture_default_str();
+  app.add_option("--minutes", opt.minutes, "length of the ramp experiment and of each reaching run")
+      ->check(examples::positive())
+      ->capture_default_str();
+  app.add_option("--out", opt.out, "folder for the models and their samples")->capture_default_str();
+  app.add_option("--report", opt.report, "folder for contact_detect.md and its plots")->capture_default_str();
+  if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
+  return examples::reportErrors("domo_train_contact", [&] { return train(opt); });
+}
+
+int train(const Options& opt) {
+  const examples::OutputDir out(opt.out), report(opt.report);
   const body::RobotModel model = body::RobotModel::loadDefault();
   const Ik ik(model);
   Rng rng(opt.seed);
@@ -381,14 +373,14 @@ int main(int argc, char** argv) {
         << "3 s for " << opt.minutes << " min while Kps is ramped 1 -> 0; one (mean Kps, max hand speed) pair per 3 s "
         << "move. C = " << sel.params.C << ", gamma = " << sel.params.gamma << " by 5-fold cross-validation.";
   gv.provenance.description = gdesc.str();
-  gv.save((fs::path(opt.out) / "contact_gv.json").string());
+  gv.save(out.file("contact_gv.json").string());
   {
-    std::ofstream csv(fs::path(opt.out) / "contact_gv.samples.csv");
+    std::ofstream csv = out.open("contact_gv.samples.csv");
     csv << "# domo_train_contact --seed " << opt.seed << " --minutes " << opt.minutes << "\nkps,vmax\n";
     for (std::size_t i = 0; i < ramp.segment_kps.size(); ++i) csv << ramp.segment_kps[i] << ',' << ramp.segment_vmax[i] << "\n";
   }
   const learning::ContactMotionDetector motion(gv);
-  drawFigure71(ramp, motion, (fs::path(opt.report) / "contact_ramp.png").string());
+  drawFigure71(ramp, motion, report.file("contact_ramp.png"));
 
   // 2. Error histograms.
   const double reach_seconds = 60.0 * opt.minutes;
@@ -419,8 +411,8 @@ int main(int argc, char** argv) {
         << " pushes of 3-20 N on the forearm or hand; tau_dyn - tau_sense at 10 Hz; threshold = 1.5 x the 99th percentile of "
         << "|e| in free reaching; shoulder pitch and yaw signal (thesis §7.2.2).";
   fm.provenance.description = fdesc.str();
-  fm.save((fs::path(opt.out) / "contact_force.json").string());
-  drawFigure74(fm, (fs::path(opt.report) / "contact_histograms.png").string());
+  fm.save(out.file("contact_force.json").string());
+  drawFigure74(fm, report.file("contact_histograms.png"));
 
   // 3. Check on fresh runs with the learned model.
   Rng check_rng(opt.seed + 100);
@@ -428,7 +420,7 @@ int main(int argc, char** argv) {
   const ReachRun check_free = reaching(ik, check_rng, 60.0, false, &fm);
   const ReachRun check_contact = reaching(ik, check_rng, 60.0, true, &fm);
 
-  std::ofstream md(fs::path(opt.report) / "contact_detect.md");
+  std::ofstream md = report.open("contact_detect.md");
   md << "# ContactDetect on the simulated arm (thesis §7.2, Fig. 7-1, Fig. 7-4)\n\n"
      << "Written by `domo_train_contact --seed " << opt.seed << " --minutes " << opt.minutes
      << "` (examples/train_contact.cpp). Models: `data/learning/contact_gv.json`, `data/learning/contact_force.json`.\n\n"

@@ -25,14 +25,16 @@
 #include <string>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "domo/core/random.hpp"
 #include "domo/learning/grasp_aperture.hpp"
 #include "domo/learning/support_vector_regressor.hpp"
 #include "domo/sim/sim_robot.hpp"
-#include "domo/skills/hand_commands.hpp"
+#include "support/cli.hpp"
+#include "support/grasp_setup.hpp"
+#include "support/images.hpp"
+#include "support/output.hpp"
 
 using namespace domo;
 namespace fs = std::filesystem;
@@ -55,49 +57,16 @@ struct Sample {
 /// One force-controlled power grasp on a cylinder of the given diameter, pushed about for
 /// `disturb_seconds`; the hand's joints at 10 Hz while three hand links touch the object.
 std::vector<learning::HandVec> graspTrial(double diameter, Rng& rng, double disturb_seconds, bool* dropped) {
-  std::ostringstream js;
-  js << R"({"table": {"enabled": false}, "shelf": {"enabled": false}, "background": {"clutter": false},)"
-     << R"("objects": [{"name": "cylinder", "kind": "bottle", "diameter": )" << diameter
-     << R"(, "length": 0.2, "mass": 0.2, "position": [0.5, -0.3, 0.3]}]})";
-  const sim::Scenario scenario = sim::parseScenario(js.str(), "grasp_aperture_trial");
-  sim::SimParams params;
-  params.render_eyes = false;
-  sim::SimRobot robot(scenario, params);
-
   // A random arm posture around the hand-over posture: gravity acts on the object from other sides.
-  actuation::JointArray<double> q{};
-  q[0] = 0.9 + rng.uniform(-0.2, 0.2);
-  q[1] = 0.15 + rng.uniform(-0.1, 0.15);
-  q[2] = rng.uniform(-0.3, 0.3);
-  q[3] = 0.9 + rng.uniform(-0.2, 0.2);
-  q[4] = rng.uniform(-0.5, 0.5);
-  q[5] = rng.uniform(-0.3, 0.3);
-  robot.setPosture(q);
-  actuation::JointArray<actuation::JointCommand> c{};
-  for (std::size_t j = 0; j < body::kJointCount; ++j) c[j] = {q[j], 0.8, 0.0, actuation::JointMode::angle};
-
+  examples::CylinderGrasp trial(diameter, "grasp_aperture_trial", rng);
+  sim::SimRobot& robot = trial.robot;
   // The cylinder across the palm at the grasp point, shifted along its axis and tilted a little.
-  const Iso3 palm = robot.bodyPose(std::string(body::sideName(body::Side::right)) + "_palm");
-  Iso3 T = Iso3::Identity();
-  const Mat3 axis_to_palm_x = Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX()).toRotationMatrix();
   const Mat3 tilt = (Eigen::AngleAxisd(rng.uniform(-0.08, 0.08), Vec3::UnitY()) *
                      Eigen::AngleAxisd(rng.uniform(-0.08, 0.08), Vec3::UnitZ())).toRotationMatrix();
-  T.linear() = palm.rotation() * tilt * axis_to_palm_x;
-  T.translation() = robot.graspPoint(body::Side::right, 0.5 * diameter) +
-                    palm.rotation() * Vec3(rng.uniform(-0.015, 0.015), 0.0, 0.0);
-  robot.setObjectPose("cylinder", T);
-  robot.fixObjectToPalm("cylinder", body::Side::right, true);
-  const robot::HandCommand grasp = skills::powerGraspCommand();
-  for (std::size_t k = 0; k < body::kHandDof; ++k) c[body::handBegin(body::Side::right) + k] = grasp.joints[k];
-  for (int i = 0; i < 100; ++i) {
-    robot.setCommands(c);
-    robot.run(0.01);
-  }
-  robot.fixObjectToPalm("cylinder", body::Side::right, false);
-  for (int i = 0; i < 50; ++i) {
-    robot.setCommands(c);
-    robot.run(0.01);
-  }
+  trial.hold(tilt, rng.uniform(-0.015, 0.015));
+  trial.run(1.0);
+  trial.release();
+  trial.run(0.5);
   std::vector<learning::HandVec> out;
   *dropped = false;
   const int steps = static_cast<int>(std::lround(disturb_seconds * 100));
@@ -108,8 +77,7 @@ std::vector<learning::HandVec> graspTrial(double diameter, Rng& rng, double dist
       const Iso3 O = robot.objectPose("cylinder");
       robot.applyExternalForce("cylinder", f, O * Vec3(0.0, 0.0, rng.uniform(-0.05, 0.05)));
     }
-    robot.setCommands(c);
-    robot.run(0.01);
+    trial.step();
     if (!robot.objectInHand("cylinder", body::Side::right, 1)) {
       // Dropped: the last samples were taken while it slipped out, not in a stable grasp.
       *dropped = true;
@@ -131,7 +99,7 @@ struct HeldOut {
   std::size_t n;
 };
 
-void drawReport(const std::vector<HeldOut>& train, const std::vector<HeldOut>& test, const std::string& path) {
+void drawReport(const std::vector<HeldOut>& train, const std::vector<HeldOut>& test, const fs::path& path) {
   const int W = 640, H = 480, L = 70, R = 20, Tp = 30, B = 60;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
   auto px = [&](double d_mm) { return L + (d_mm - 15.0) / 70.0 * (W - L - R); };
@@ -161,7 +129,7 @@ void drawReport(const std::vector<HeldOut>& train, const std::vector<HeldOut>& t
   cv::putText(img, "g_a (mm)", cv::Point(8, Tp - 10), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0));
   cv::putText(img, "blue: training cylinders   red: held-out cylinders   pink: +/-10 mm", cv::Point(L + 10, Tp + 20),
               cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 60, 60));
-  cv::imwrite(path, img);
+  examples::writeImage(path, img);
 }
 
 HeldOut summarise(const learning::GraspAperture& ga, double d, const std::vector<learning::HandVec>& samples) {
@@ -180,30 +148,24 @@ HeldOut summarise(const learning::GraspAperture& ga, double d, const std::vector
 
 }  // namespace
 
+int train(const Options& opt);
+
 int main(int argc, char** argv) {
   Options opt;
-  std::string arg;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      arg = a;
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--seed") opt.seed = std::stoull(next());
-      else if (a == "--trials") opt.trials = std::stoi(next());
-      else if (a == "--model") opt.model = next();
-      else if (a == "--report") opt.report = next();
-      else {
-        std::cerr << "usage: domo_train_grasp_aperture [--seed N] [--trials N] [--model FILE] [--report DIR]\n";
-        return 2;
-      }
-    }
-  } catch (const std::exception& e) {
-    std::cerr << "domo_train_grasp_aperture: bad value for " << arg << " (" << e.what() << ")\n";
-    return 2;
-  }
+  CLI::App app{"Learns GraspAperture's g_a(Θ) on the simulated hand (thesis §7.3, Fig. 7-5).",
+               "domo_train_grasp_aperture"};
+  app.add_option("--seed", opt.seed, "seed of the trials and the cross-validation")->capture_default_str();
+  app.add_option("--trials", opt.trials, "power grasps on each training cylinder")
+      ->check(examples::wholeWithin(1, 1000))
+      ->capture_default_str();
+  app.add_option("--model", opt.model, "the model file to write (its samples go beside it)")->capture_default_str();
+  app.add_option("--report", opt.report, "folder for grasp_aperture.md and grasp_aperture.png")
+      ->capture_default_str();
+  if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
+  return examples::reportErrors("domo_train_grasp_aperture", [&] { return train(opt); });
+}
+
+int train(const Options& opt) {
   Rng rng(opt.seed);
   const std::vector<double> train_d = {0.025, 0.0375, 0.05, 0.0625, 0.075};  // five cylinders, 25-75 mm (§7.3)
   const std::vector<double> test_d = {0.030, 0.045, 0.055, 0.070};           // held out
@@ -242,10 +204,11 @@ int main(int argc, char** argv) {
        << "touch the object (thesis §7.3). C = " << sel.params.C << ", gamma = " << sel.params.gamma
        << " by 5-fold cross-validation (RMSE " << sel.validation_rmse * 1000 << " mm).";
   g.provenance.description = desc.str();
-  fs::create_directories(fs::path(opt.model).parent_path());
+  const fs::path model_dir = fs::path(opt.model).parent_path();
+  if (!model_dir.empty()) examples::createFolder(model_dir);
   g.save(opt.model);
   {
-    std::ofstream csv(fs::path(opt.model).replace_extension(".samples.csv"));
+    std::ofstream csv = examples::openForWriting(fs::path(opt.model).replace_extension(".samples.csv"));
     csv << "# domo_train_grasp_aperture --seed " << opt.seed << " --trials " << opt.trials << "\n";
     csv << "trial,right_finger0,right_finger1,right_finger2,right_spread,diameter\n";
     for (const Sample& s : samples) {
@@ -266,9 +229,9 @@ int main(int argc, char** argv) {
     test_sum.push_back(summarise(ga, d, all));
   }
 
-  fs::create_directories(opt.report);
-  drawReport(train_sum, test_sum, (fs::path(opt.report) / "grasp_aperture.png").string());
-  std::ofstream md(fs::path(opt.report) / "grasp_aperture.md");
+  const examples::OutputDir report(opt.report);
+  drawReport(train_sum, test_sum, report.file("grasp_aperture.png"));
+  std::ofstream md = report.open("grasp_aperture.md");
   md << "# GraspAperture: g_a(Θ) on the simulated hand (thesis §7.3, Fig. 7-5)\n\n"
      << "Written by `domo_train_grasp_aperture --seed " << opt.seed << " --trials " << opt.trials
      << "` (examples/train_grasp_aperture.cpp); the model is `data/learning/grasp_aperture.json`.\n\n"

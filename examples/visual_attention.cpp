@@ -16,12 +16,15 @@
 #include <string>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "domo/vision/affine_motion.hpp"
 #include "domo/vision/interest_regions.hpp"
 #include "domo/vision/synthetic_scene.hpp"
+#include "support/cli.hpp"
+#include "support/hand_scene.hpp"
+#include "support/images.hpp"
+#include "support/output.hpp"
 
 using namespace domo;
 using namespace domo::vision;
@@ -70,33 +73,11 @@ cv::Mat framePanel(const cv::Mat& frame, const MotionEstimate* e, const std::vec
   return colour;
 }
 
-void label(cv::Mat& img, const std::string& text) {
-  cv::putText(img, text, cv::Point(6, 16), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
-  cv::putText(img, text, cv::Point(6, 16), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
-}
-
-cv::Mat grid(const std::vector<std::vector<cv::Mat>>& rows) {
-  std::vector<cv::Mat> stacked;
-  for (const auto& r : rows) {
-    cv::Mat row;
-    cv::hconcat(r, row);
-    stacked.push_back(row);
-  }
-  cv::Mat out;
-  cv::vconcat(stacked, out);
-  return out;
-}
+void label(cv::Mat& img, const std::string& text) { examples::outlinedText(img, text, cv::Point(6, 16), 0.45); }
 
 void save(const std::filesystem::path& dir, const std::string& name, const cv::Mat& img) {
-  const std::string path = (dir / name).string();
-  if (!cv::imwrite(path, img)) throw std::runtime_error("cannot write " + path);
-  std::printf("wrote %s\n", path.c_str());
-}
-
-Mat23 translation(double du, double dv) {
-  Mat23 A = identityAffine();
-  A.col(2) = Vec2(du, dv);
-  return A;
+  examples::writeImage(dir / name, img);
+  std::printf("wrote %s\n", (dir / name).string().c_str());
 }
 
 // Fig. 6-2: the camera pans 15 px per frame to follow a person.
@@ -125,7 +106,7 @@ void egoPrediction(const std::filesystem::path& dir) {
   label(top[1], "no prediction: A and top region");
   label(bottom[0], "with A_ego: weighted edges");
   label(bottom[1], "with A_ego: A and top region");
-  save(dir, "vision_ego_prediction.png", grid({top, bottom}));
+  save(dir, "vision_ego_prediction.png", examples::tile({top, bottom}));
 }
 
 // Fig. 6-4: InterestRegions on motion-weighted and on unweighted edges.
@@ -163,22 +144,17 @@ void interestRegions(const std::filesystem::path& dir) {
   label(top[1], "top 3 regions, motion weights");
   label(bottom[0], "unweighted edges (w = 1)");
   label(bottom[1], "top 3 regions, w = 1");
-  save(dir, "vision_interest_regions.png", grid({top, bottom}));
+  save(dir, "vision_interest_regions.png", examples::tile({top, bottom}));
 }
 
 // §6.1.2: the hand moves right, another object moves left; A_hand selects the hand.
 void handPrediction(const std::filesystem::path& dir) {
-  synthetic::MovingDisc hand, other;
-  hand.centre = Vec2(48, 62);
-  other.centre = Vec2(112, 58);
-  hand.radius = other.radius = 14;
-  hand.motion = translation(4, 1);
-  other.motion = translation(-4, 2);
-  const auto pair = synthetic::makeAffinePair(cv::Size(160, 120), identityAffine(), {hand, other}, 1.5, 31);
+  const examples::HandScene scene = examples::handScene();
+  const synthetic::AffinePair& pair = scene.pair;
   const CameraIntrinsics cam = CameraIntrinsics{}.scaled(0.5);
   const PinholeCamera camera(cam);
-  const auto A_hand = handMotionPrediction(camera.backproject(hand.centre, 0.6),
-                                           camera.backproject(hand.centre + Vec2(4, 1), 0.6), cam);
+  const auto A_hand = handMotionPrediction(camera.backproject(scene.hand.centre, 0.6),
+                                           camera.backproject(scene.hand_next, 0.6), cam);
   AffineMotionModel model;
   InterestRegions ir;
   const MotionEstimate plain = model.estimate(pair.prev, pair.next);
@@ -191,7 +167,7 @@ void handPrediction(const std::filesystem::path& dir) {
   label(top[1], "no prediction: salient edges");
   label(bottom[0], "A_hand: M_hand = max(0, k - M)");
   label(bottom[1], "A_hand: salient edges");
-  save(dir, "vision_hand_prediction.png", grid({top, bottom}));
+  save(dir, "vision_hand_prediction.png", examples::tile({top, bottom}));
 }
 
 // Circles over clutter: InterestRegions (green) and the drawn circles (red).
@@ -207,26 +183,23 @@ void circles(const std::filesystem::path& dir) {
     label(panel, "top 10 regions (green), drawn circles (red)");
     row.push_back(panel);
   }
-  save(dir, "vision_circles.png", grid({row}));
+  save(dir, "vision_circles.png", examples::tile({row}));
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc > 2 || (argc == 2 && argv[1][0] == '-')) {
-    std::fprintf(stderr, "usage: domo_visual_attention [output directory, default docs/images]\n");
-    return 2;
-  }
-  try {
-    const std::filesystem::path dir = argc > 1 ? argv[1] : "docs/images";
-    std::filesystem::create_directories(dir);
-    egoPrediction(dir);
-    interestRegions(dir);
-    handPrediction(dir);
-    circles(dir);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "domo_visual_attention: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+  std::string dir = "docs/images";
+  CLI::App app{"The visual attention pictures of docs/vision.md (thesis Fig. 6-2, Fig. 6-4) from synthetic sequences.",
+               "domo_visual_attention"};
+  app.add_option("dir", dir, "output folder")->capture_default_str();
+  if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
+  return examples::reportErrors("domo_visual_attention", [&] {
+    const examples::OutputDir out(dir);
+    egoPrediction(out.path());
+    interestRegions(out.path());
+    handPrediction(out.path());
+    circles(out.path());
+    return 0;
+  });
 }

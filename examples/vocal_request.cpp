@@ -8,7 +8,6 @@
 // --text sends the same sentences through the text channel instead of the microphone.
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <random>
 #include <string>
 #include <vector>
@@ -18,6 +17,7 @@
 #include "domo/slate/slate.hpp"
 #include "domo/speech/speech_synthesizer.hpp"
 #include "domo/speech/vocal_request.hpp"
+#include "support/cli.hpp"
 
 namespace {
 
@@ -62,21 +62,17 @@ int main(int argc, char** argv) {
   std::string voice = "en-us";
   double snr_db = 30.0;
   int rate = 140;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--text") {
-      text = true;
-    } else if (a == "--voice" && i + 1 < argc) {
-      voice = argv[++i];
-    } else if (a == "--snr" && i + 1 < argc) {
-      snr_db = std::atof(argv[++i]);
-    } else if (a == "--rate" && i + 1 < argc) {
-      rate = std::atoi(argv[++i]);
-    } else {
-      std::fprintf(stderr, "usage: %s [--text] [--voice en-us] [--snr 30] [--rate 140]\n", argv[0]);
-      return 2;
-    }
-  }
+  CLI::App app{"VocalRequest (thesis §8.1.4) in a HelpWithChores-like session on the KinematicRobot test double.",
+               "domo_vocal_request"};
+  app.add_flag("--text", text, "send the sentences through the text channel instead of the microphone");
+  app.add_option("--voice", voice, "espeak-ng voice of the person")->capture_default_str();
+  app.add_option("--snr", snr_db, "voice over the microphone's noise floor, dB")
+      ->check(examples::within(-20.0, 120.0))
+      ->capture_default_str();
+  app.add_option("--rate", rate, "speaking rate, words per minute")
+      ->check(examples::wholeWithin(80, 450))
+      ->capture_default_str();
+  if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
   const double seconds = 29.0;
 
   // The microphone recording: a noise floor snr_db below the voice, and the script.

@@ -22,6 +22,10 @@ PACKAGES=(
   libpocketsphinx-dev libsphinxbase-dev pocketsphinx-en-us libespeak-ng-dev espeak-ng-data
   # tests and benchmarks (KDL is a benchmark-only peer)
   googletest libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
+  # the example programs' command lines
+  libcli11-dev
+  # the code style check (CTest test `format`, -DDOMO_CHECK_FORMAT=ON)
+  clang-format
 )
 
 SUDO=""

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <sstream>
 
 #include "domo/body/arm_model.hpp"
 #include "domo/core/data_path.hpp"
@@ -14,7 +13,7 @@
 #include "domo/learning/contact_detect.hpp"
 #include "domo/learning/grasp_detect.hpp"
 #include "domo/sim/sim_robot.hpp"
-#include "domo/skills/hand_commands.hpp"
+#include "support/grasp_setup.hpp"
 
 using namespace domo;
 using learning::ArmVec;
@@ -23,12 +22,6 @@ using learning::HandVec;
 namespace {
 
 constexpr body::Side kRight = body::Side::right;
-
-sim::SimParams physicsOnly() {
-  sim::SimParams p;
-  p.render_eyes = false;
-  return p;
-}
 
 ArmVec arm(const sim::SimRobot& r, int field) {
   ArmVec v;
@@ -49,48 +42,10 @@ HandVec hand(const sim::SimRobot& r, int field) {
   return v;
 }
 
-/// A new world with a cylinder of `diameter` held in a force-controlled power grasp of the right
-/// hand (a fixture holds it while the fingers close), the arm at a seeded random posture.
-struct GraspRig {
-  sim::SimRobot robot;
-  actuation::JointArray<actuation::JointCommand> c{};
-
-  static sim::Scenario scenario(double diameter) {
-    std::ostringstream js;
-    js << R"({"table": {"enabled": false}, "shelf": {"enabled": false}, "background": {"clutter": false},)"
-       << R"("objects": [{"name": "cylinder", "kind": "bottle", "diameter": )" << diameter
-       << R"(, "length": 0.2, "mass": 0.2, "position": [0.5, -0.3, 0.3]}]})";
-    return sim::parseScenario(js.str(), "shipped_models_test");
-  }
-
-  GraspRig(double diameter, Rng& rng, bool with_object = true) : robot(scenario(diameter), physicsOnly()) {
-    actuation::JointArray<double> q{};
-    q[0] = 0.9 + rng.uniform(-0.2, 0.2);
-    q[1] = 0.15 + rng.uniform(-0.1, 0.15);
-    q[2] = rng.uniform(-0.3, 0.3);
-    q[3] = 0.9 + rng.uniform(-0.2, 0.2);
-    q[4] = rng.uniform(-0.5, 0.5);
-    q[5] = rng.uniform(-0.3, 0.3);
-    robot.setPosture(q);
-    for (std::size_t j = 0; j < body::kJointCount; ++j) c[j] = {q[j], 0.8, 0.0, actuation::JointMode::angle};
-    if (with_object) {
-      const Iso3 palm = robot.bodyPose("right_palm");
-      Iso3 T = Iso3::Identity();
-      T.linear() = palm.rotation() * Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX()).toRotationMatrix();
-      T.translation() = robot.graspPoint(kRight, 0.5 * diameter);
-      robot.setObjectPose("cylinder", T);
-      robot.fixObjectToPalm("cylinder", kRight, true);
-    }
-    const robot::HandCommand g = skills::powerGraspCommand();
-    for (std::size_t k = 0; k < body::kHandDof; ++k) c[body::handBegin(kRight) + k] = g.joints[k];
-  }
-  void run(double seconds) {
-    for (int i = 0; i < int(std::lround(seconds * 100)); ++i) {
-      robot.setCommands(c);
-      robot.run(0.01);
-    }
-  }
-};
+// The grasp rigs below are the trials domo_train_grasp_aperture learns from (examples::CylinderGrasp):
+// a cylinder held in a force-controlled power grasp of the right hand (a fixture holds it while the
+// fingers close), the arm at a seeded random posture.
+constexpr const char* kRigScenario = "shipped_models_test";
 
 }  // namespace
 
@@ -98,7 +53,8 @@ TEST(ShippedModels, GraspApertureIsWithinTenMillimetresOnHeldOutCylinders) {
   const learning::GraspAperture ga = learning::GraspAperture::loadDefault();
   Rng rng(424242);  // not the training seed
   for (double d : {0.033, 0.066}) {  // neither is a training cylinder (25, 37.5, 50, 62.5, 75 mm)
-    GraspRig rig(d, rng);
+    examples::CylinderGrasp rig(d, kRigScenario, rng);
+    rig.hold();
     rig.run(1.0);
     rig.robot.fixObjectToPalm("cylinder", kRight, false);
     rig.run(0.5);
@@ -129,7 +85,8 @@ TEST(ShippedModels, GraspDetectSignalsAHeldCylinderAndNotAnEmptyHand) {
   learning::GraspDetect detect = learning::GraspDetect::loadDefault();
   Rng rng(7);
   {
-    GraspRig rig(0.06, rng);
+    examples::CylinderGrasp rig(0.06, kRigScenario, rng);
+    rig.hold();
     rig.run(1.0);
     rig.robot.fixObjectToPalm("cylinder", kRight, false);
     Stamped<learning::GraspState> s;
@@ -144,7 +101,7 @@ TEST(ShippedModels, GraspDetectSignalsAHeldCylinderAndNotAnEmptyHand) {
   }
   detect.reset();
   {
-    GraspRig rig(0.06, rng, false);  // the same grasp closing on nothing
+    examples::CylinderGrasp rig(0.06, kRigScenario, rng);  // the same grasp closing on nothing
     Stamped<learning::GraspState> s;
     int signalled = 0;
     for (int i = 0; i < 150; ++i) {
@@ -161,7 +118,7 @@ TEST(ShippedModels, MaxHandSpeedOfNewRampMovesIsNearTheLearnedBound) {
   const learning::ContactMotionDetector gv = learning::ContactMotionDetector::loadDefault();
   const body::RobotModel& model = body::RobotModel::loadDefault();
   const body::ArmModel armModel(model, kRight);
-  sim::SimRobot r(sim::emptyScenario(), physicsOnly());
+  sim::SimRobot r(sim::emptyScenario(), examples::physicsOnlyParams());
   // Two postures ~0.5 m apart at the hand (the ramp experiment's targets, from the swivel IK).
   ArmVec qa, qb;
   qa << 0.419, 0.726, 0.238, 1.071, 0.0, 0.0;
@@ -192,7 +149,7 @@ TEST(ShippedModels, ForceDetectorIsQuietWhileReachingFreelyAndFeelsAPush) {
   const body::ArmModel armModel(model, kRight);
   learning::ContactForceDetector detect(armModel, learning::ContactForceModel::load(
                                                       dataPath(learning::ContactForceModel::defaultFile())));
-  sim::SimRobot r(sim::emptyScenario(), physicsOnly());
+  sim::SimRobot r(sim::emptyScenario(), examples::physicsOnlyParams());
   ArmVec targets[3];
   targets[0] << 0.6, 0.2, 0.1, 1.0, 0.2, 0.0;
   targets[1] << 1.0, 0.4, -0.2, 0.7, -0.3, 0.2;

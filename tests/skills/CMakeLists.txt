@@ -7,7 +7,7 @@ domo_add_test(NAME skills LABEL skills
 if(TARGET domo_sim)
   domo_add_test(NAME skills_sim LABEL skills
     SOURCES sim_skills_test.cpp
-    LIBS domo::skills domo::sim
+    LIBS domo::skills domo::sim domo_examples_rigs
     TIMEOUT 300)
 endif()
 if(TARGET domo_sim)
@@ -19,6 +19,6 @@ endif()
 if(TARGET domo_sim)
   domo_add_test(NAME surface_skills_sim LABEL skills
     SOURCES surface_sim_skill_test.cpp
-    LIBS domo::skills domo::sim ${OpenCV_LIBS}
+    LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
     TIMEOUT 300)
 endif()

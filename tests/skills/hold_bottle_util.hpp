@@ -9,6 +9,7 @@
 #include "domo/sim/sim_robot.hpp"
 #include "domo/skills/arm_modules.hpp"
 #include "domo/skills/hand_commands.hpp"
+#include "support/grasp_setup.hpp"
 
 namespace domo::skills::test {
 
@@ -17,11 +18,7 @@ inline void placeBottleInRightHand(sim::SimRobot& robot, const std::string& obje
   const ArmVec rest = RetractArmParams{}.posture;
   for (int i = 0; i < 6; ++i) q[std::size_t(i)] = rest[i];
   robot.setPosture(q);
-  const Iso3 palm = robot.bodyPose("right_palm");
-  Iso3 T = Iso3::Identity();
-  T.linear() = palm.rotation() * Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX()).toRotationMatrix();
-  T.translation() = robot.graspPoint(body::Side::right, radius);
-  robot.setObjectPose(object, T);
+  robot.setObjectPose(object, examples::acrossPalm(robot, body::Side::right, radius));
   robot.fixObjectToPalm(object, body::Side::right, true);
   actuation::JointArray<actuation::JointCommand> c{};
   for (std::size_t j = 0; j < body::kJointCount; ++j) c[j] = {q[j], 0.8, 0.0, actuation::JointMode::angle};

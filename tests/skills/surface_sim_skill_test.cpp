@@ -13,6 +13,7 @@
 #include "allocation_counter.hpp"
 #include "surface_test_util.hpp"
 #include "hold_bottle_util.hpp"
+#include "support/tip_and_hold.hpp"
 
 using namespace domo;
 using namespace domo::skills;
@@ -31,27 +32,6 @@ std::string fmt(const Vec3& v) {
   return b;
 }
 
-/// Feeds SurfacePlace the object's tip (TipEstimate's role) and raises PowerGrasp while `hold` is set.
-class TipAndHold final : public slate::Module {
- public:
-  TipAndHold(slate::Process& p, robot::RobotBridge& bridge, SurfacePlace& place, const PowerGrasp& grasp)
-      : Module(p, "TipAndHold"), bridge_(bridge), grasp_(grasp.id()) {
-    tip_ = writes(place.tipWire());
-    addThread("feed", 10, [this] {
-      if (tip_valid) tip_.write(ObjectTip{Stamped<Vec3>{now(), Status::ok, tip_H}});
-      if (hold) bridge_.arbitrator(robot::Resource::right_hand).adjust(grasp_, 5.0);
-    });
-  }
-  bool tip_valid = false;
-  bool hold = false;
-  Vec3 tip_H = Vec3::Zero();
-
- private:
-  robot::RobotBridge& bridge_;
-  slate::ModuleId grasp_;
-  slate::Writer<ObjectTip> tip_;
-};
-
 struct SurfaceRig {
   sim::SimRobot robot;
   SteppedClock clock;
@@ -61,7 +41,7 @@ struct SurfaceRig {
   SurfaceSkills s;
   TaskRequest* test = nullptr;
   TaskRequest* place = nullptr;
-  TipAndHold* feed = nullptr;
+  examples::TipAndHold* feed = nullptr;
   ShelfDetector detector;
   ShelfPerceptionRunner runner;
 
@@ -75,7 +55,7 @@ struct SurfaceRig {
     s = SurfaceSkills::declare(*process, *bridge, robot.robotModel(), percepts, params);
     test = &process->add<TaskRequest>("TestRequest", *s.task, *s.surface_test);
     place = &process->add<TaskRequest>("PlaceRequest", *s.task, *s.surface_place);
-    feed = &process->add<TipAndHold>(*bridge, *s.surface_place, *s.power_grasp);
+    feed = &process->add<examples::TipAndHold>(*bridge, *s.surface_place, *s.power_grasp);
     process->start();
   }
 

@@ -10,6 +10,7 @@
 
 #include "allocation_counter.hpp"
 #include "domo/vision/synthetic_scene.hpp"
+#include "support/hand_scene.hpp"
 #include "vision_test_util.hpp"
 
 namespace domo::vision {
@@ -137,19 +138,13 @@ TEST(AffineMotionModel, EgoMotionPredictionKeepsTheEstimateDuringAFastPan) {
 // §6.1.2: with A_hand the windows follow the hand and the weights are inverted, so the hand is
 // selected over another object moving in the scene.
 TEST(AffineMotionModel, HandPredictionSelectsTheHandOverAnotherMovingObject) {
-  const cv::Size size(160, 120);
   CameraIntrinsics cam = CameraIntrinsics{}.scaled(0.5);
   const PinholeCamera camera(cam);
-  syn::MovingDisc hand, other;
-  hand.centre = Vec2(48, 62);
-  other.centre = Vec2(112, 58);
-  hand.radius = other.radius = 14;
-  hand.motion = translation(4.0, 1.0);
-  other.motion = translation(-4.0, 2.0);
-  const syn::AffinePair pair = syn::makeAffinePair(size, identityAffine(), {hand, other}, 1.5, 31);
+  const examples::HandScene scene = examples::handScene();  // the scene of docs/images/vision_hand_prediction.png
+  const syn::AffinePair& pair = scene.pair;
   // The kinematic model's hand point, 0.6 m away, moving with the hand in the image.
-  const Vec3 p_C1 = camera.backproject(hand.centre, 0.6);
-  const Vec3 p_C2 = camera.backproject(hand.centre + Vec2(4.0, 1.0), 0.6);
+  const Vec3 p_C1 = camera.backproject(scene.hand.centre, 0.6);
+  const Vec3 p_C2 = camera.backproject(scene.hand_next, 0.6);
   const auto A_hand = handMotionPrediction(p_C1, p_C2, cam);
   ASSERT_TRUE(A_hand.has_value());
   const cv::Mat hand_mask = test::objectRegionInPrev(pair.disc_prev[0], pair.disc_next[0], Mat3::Identity());

@@ -1,0 +1,15 @@
+#include "support/tip_and_hold.hpp"
+
+namespace domo::examples {
+
+TipAndHold::TipAndHold(slate::Process& p, robot::RobotBridge& bridge, skills::SurfacePlace& place,
+                       const skills::PowerGrasp& grasp)
+    : Module(p, "TipAndHold"), bridge_(bridge), grasp_(grasp.id()) {
+  tip_ = writes(place.tipWire());
+  addThread("feed", 10, [this] {
+    if (tip_valid) tip_.write(skills::ObjectTip{Stamped<Vec3>{now(), Status::ok, tip_H}});
+    if (hold) bridge_.arbitrator(robot::Resource::right_hand).adjust(grasp_, 5.0);
+  });
+}
+
+}  // namespace domo::examples

@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Records natural arm postures for each arm and clusters them into the canonical postures of thesis "
                "§4.3.3: writes OUT/<side>_arm_samples.csv and OUT/<side>_arm_canonical.csv.",
                "domo_make_postures"};
-  app.add_option("--seed", seed, "seed of the recording and the clustering")->capture_default_str();
+  examples::addSeed(app, seed, "seed of the recording and the clustering");
   app.add_option("--samples", rp.samples, "postures recorded per arm")
       ->check(examples::wholeWithin(1, 1000000))
       ->capture_default_str();

@@ -333,8 +333,7 @@ int main(int argc, char** argv) {
   Options opt;
   CLI::App app{"Learns ContactDetect's models on the simulated arm (thesis §7.2, Fig. 7-1, Fig. 7-4).",
                "domo_train_contact"};
-  app.add_option("--seed", opt.seed, "seed of the reaching targets, the pushes and the cross-validation")
-      ->capture_default_str();
+  examples::addSeed(app, opt.seed, "seed of the reaching targets, the pushes and the cross-validation");
   app.add_option("--minutes", opt.minutes, "length of the ramp experiment and of each reaching run")
       ->check(examples::positive())
       ->capture_default_str();

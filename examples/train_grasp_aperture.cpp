@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
   Options opt;
   CLI::App app{"Learns GraspAperture's g_a(Θ) on the simulated hand (thesis §7.3, Fig. 7-5).",
                "domo_train_grasp_aperture"};
-  app.add_option("--seed", opt.seed, "seed of the trials and the cross-validation")->capture_default_str();
+  examples::addSeed(app, opt.seed, "seed of the trials and the cross-validation");
   app.add_option("--trials", opt.trials, "power grasps on each training cylinder")
       ->check(examples::wholeWithin(1, 1000))
       ->capture_default_str();

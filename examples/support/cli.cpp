@@ -42,6 +42,16 @@ CLI::Validator numberCheck(const std::string& brief, const std::string& what, bo
       brief);
 }
 
+/// A seed: digits only (a minus sign would wrap around to a huge number).
+CLI::Validator seedCheck() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+        return digits ? "" : text + ": must be a whole number of at least 0";
+      },
+      ">= 0");
+}
+
 }  // namespace
 
 std::optional<int> parseCommandLine(CLI::App& app, int argc, const char* const* argv) {
@@ -104,9 +114,13 @@ CLI::Option* addEyeSize(CLI::App& app, EyeSize& size) {
       ->default_str(sizeName(size));
 }
 
+CLI::Option* addSeed(CLI::App& app, std::uint64_t& seed, const std::string& description) {
+  return app.add_option("--seed", seed, description)->check(seedCheck())->capture_default_str();
+}
+
 CLI::Option* addOptionalSeed(CLI::App& app, std::optional<std::uint64_t>& seed, const std::string& description) {
-  return app.add_option_function<std::uint64_t>(
-      "--seed", [&seed](std::uint64_t s) { seed = s; }, description);
+  return app.add_option_function<std::uint64_t>("--seed", [&seed](std::uint64_t s) { seed = s; }, description)
+      ->check(seedCheck());
 }
 
 }  // namespace domo::examples

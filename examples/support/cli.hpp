@@ -43,7 +43,9 @@ struct EyeSize {
 /// Adds --size WxH to `app`, one of 320x240 and 160x120; the default is what `size` holds.
 CLI::Option* addEyeSize(CLI::App& app, EyeSize& size);
 
-/// Adds --seed N to `app`; `seed` is set only when it is given.
+/// Adds --seed N to `app`, a whole number from 0 to 2^64 - 1; the default is what `seed` holds.
+CLI::Option* addSeed(CLI::App& app, std::uint64_t& seed, const std::string& description);
+/// Adds --seed N to `app` as addSeed() does; `seed` is set only when it is given.
 CLI::Option* addOptionalSeed(CLI::App& app, std::optional<std::uint64_t>& seed, const std::string& description);
 
 }  // namespace domo::examples

@@ -98,8 +98,8 @@ struct TipObjective::Data {
   double sum_log_max = 0.0;   // Σ_i log_max
   // Contiguous columns for the vectorised part of setObservations (load-time scratch).
   std::vector<double> log_b, w0, omw0, log_max, h_far, u_far;
-  // The terms of the last cost() evaluation, read by derivatives() at the same x: two passes keep the
-  // accumulators out of the loop that calls exp and log.
+  // The image errors and tip probabilities of the last cost() evaluation, read by derivatives() at the
+  // same x: a pass of its own keeps the derivative accumulators out of the loop that calls exp and log.
   mutable Vec3 cache_x = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   mutable std::vector<CachedTerm> cache;
   mutable double cache_cost = 0.0;    // Σ h_i at cache_x
@@ -112,9 +112,9 @@ struct TipObjective::Data {
   // Eq. 9.1 (§9.1.3)
   // Cost h(u) and tip probability w(u) of a detection: with E = e^{−u} and t = (1 − w0) + w0 E,
   // h = −log t and w = w0 E / t (one exp, one log). h is accurate to ~1e-16 absolute, which is what
-  // sums and the derivatives (which use w only) need.
+  // sums and the derivatives (which use w only) need. u = kBehind: only the false-detection term.
   void costAt(const FlatDetection& k, double u, double& h, double& w) const noexcept {
-    if (u > k.u_far) {
+    if (u > k.u_far || u == kBehind) {
       h = k.h_far;
       w = 0.0;
       return;
@@ -133,13 +133,11 @@ struct TipObjective::Data {
   DetectionTerm term(const FlatDetection& k, const Vec3& x) const noexcept {
     DetectionTerm out;
     const std::optional<ImageError> e = imageError(k, f, x);
-    if (!e) {  // behind the camera: only the false-detection term
-      out.h = k.h_far;
-      return out;
+    if (e) {
+      out.e = *e;
+      out.in_front = true;
     }
-    out.e = *e;
-    out.in_front = true;
-    costAt(k, uOf(*e), out.h, out.w);
+    costAt(k, e ? uOf(*e) : kBehind, out.h, out.w);
     return out;
   }
 
@@ -171,8 +169,8 @@ struct TipObjective::Data {
     double c = 0.0;
     const int count = n();
     for (int i = 0; i < count; ++i) {
-      double h = det[i].h_far, w = 0.0;
-      if (u[i] != kBehind) costAt(det[i], u[i], h, w);
+      double h, w;
+      costAt(det[i], u[i], h, w);
       c += h;
     }
     return c + priorCost(x);
@@ -391,8 +389,8 @@ double TipObjective::cost(const Vec3& x) const noexcept {
   D.projectAll(x, u, D.cache.data());
   double c = 0.0;
   for (int i = 0; i < n; ++i) {
-    double h = D.det[i].h_far, w = 0.0;
-    if (u[i] != kBehind) D.costAt(D.det[i], u[i], h, w);
+    double h, w;
+    D.costAt(D.det[i], u[i], h, w);
     c += h;
     D.cache[i].w = w;
   }

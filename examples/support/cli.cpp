@@ -86,9 +86,8 @@ CLI::Validator nonNegative() {
 }
 
 CLI::Validator within(double lo, double hi) {
-  return numberCheck("in [" + number(lo) + ", " + number(hi) + "]",
-                     "a number from " + number(lo) + " to " + number(hi), false,
-                     [lo, hi](double v) { return v >= lo && v <= hi; });
+  return numberCheck("in [" + number(lo) + ", " + number(hi) + "]", "a number from " + number(lo) + " to " + number(hi),
+                     false, [lo, hi](double v) { return v >= lo && v <= hi; });
 }
 
 CLI::Validator wholeWithin(long long lo, long long hi) {
@@ -107,7 +106,9 @@ CLI::Option* addEyeSize(CLI::App& app, EyeSize& size) {
   return app
       .add_option_function<std::string>(
           "--size",
-          [&size](const std::string& s) { size = s == "160x120" ? EyeSize{160, 120} : EyeSize{320, 240}; },
+          [&size](const std::string& s) {
+            size = s == "160x120" ? EyeSize{160, 120} : EyeSize{320, 240};
+          },
           "size of the eye images")
       ->check(CLI::IsMember({"320x240", "160x120"}))
       ->type_name("WxH")
@@ -119,7 +120,9 @@ CLI::Option* addSeed(CLI::App& app, std::uint64_t& seed, const std::string& desc
 }
 
 CLI::Option* addOptionalSeed(CLI::App& app, std::optional<std::uint64_t>& seed, const std::string& description) {
-  return app.add_option_function<std::uint64_t>("--seed", [&seed](std::uint64_t s) { seed = s; }, description)
+  return app
+      .add_option_function<std::uint64_t>(
+          "--seed", [&seed](std::uint64_t s) { seed = s; }, description)
       ->check(seedCheck());
 }
 

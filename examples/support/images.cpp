@@ -7,8 +7,7 @@
 
 namespace domo::examples {
 
-void outlinedText(cv::Mat& img, const std::string& text, cv::Point origin, double scale, int outline,
-                  int line_type) {
+void outlinedText(cv::Mat& img, const std::string& text, cv::Point origin, double scale, int outline, int line_type) {
   cv::putText(img, text, origin, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), outline, line_type);
   cv::putText(img, text, origin, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(255, 255, 255), 1, line_type);
 }

@@ -16,8 +16,8 @@ class TipAndHold final : public slate::Module {
   TipAndHold(slate::Process& p, robot::RobotBridge& bridge, skills::SurfacePlace& place,
              const skills::PowerGrasp& grasp);
 
-  bool tip_valid = false;    // send tip_H to SurfacePlace
-  bool hold = false;         // raise PowerGrasp on the right hand
+  bool tip_valid = false;     // send tip_H to SurfacePlace
+  bool hold = false;          // raise PowerGrasp on the right hand
   Vec3 tip_H = Vec3::Zero();  // the object's tip in the hand frame {H}, m
 
  private:

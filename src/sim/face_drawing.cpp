@@ -63,7 +63,7 @@ cv::Mat drawFace(const FaceDrawingParams& p, std::uint64_t seed) {
   const cv::Scalar skin = bgr(p.skin_rgb);
 
   cv::Mat img(size, CV_32FC3, hair);
-  // Hair cap (notes §A.1), then the skin ellipse.
+  // Hair cap, then the skin ellipse.
   cv::ellipse(img, P(100, 118), A(88, 110), 0, 0, 360, hair, cv::FILLED, cv::LINE_AA);
   cv::Mat skin_mask(size, CV_32F, cv::Scalar(0));
   cv::ellipse(skin_mask, P(100, 136), A(80, 100), 0, 0, 360, cv::Scalar(1), cv::FILLED, cv::LINE_AA);
@@ -76,7 +76,7 @@ cv::Mat drawFace(const FaceDrawingParams& p, std::uint64_t seed) {
     cv::merge(std::vector<cv::Mat>{skin_mask, skin_mask, skin_mask}, m3);
     img = img.mul(cv::Scalar::all(1.0) - m3) + skin_img.mul(m3);
   }
-  // Tone variation: low-frequency tint (notes §B: ±5 %) and rosy cheeks.
+  // Tone variation: low-frequency tint (±5 %) and rosy cheeks.
   tint(img, skin_mask, p.tint_variation, rng);
   {
     cv::Mat cheeks = softEllipse(size, P(58, 160), A(20, 14), 8 * sx) + softEllipse(size, P(142, 160), A(20, 14), 8 * sx);

@@ -37,6 +37,17 @@ void PersonModel::stepAction(double t, double dt,
       to_quat_[hi] = from_quat_[hi];
     }
   };
+  // The end of an action that moves the hand: done (succeeded) or retract (gave up), the hand to rest.
+  auto endWith = [&](Phase p) {
+    toPhase(p);
+    retractTarget();
+  };
+  auto finishRetracting = [&]() {  // in done or retract: move to rest, then finish; false in other phases
+    if (phase_ != Phase::done && phase_ != Phase::retract) return false;
+    const bool succeeded = phase_ == Phase::done;
+    if (moveHand(kRetractTime)) finishAction(t, succeeded);
+    return true;
+  };
   const ObjectIds* obj =
       target_object_ >= 0 ? &world_.objects()[static_cast<std::size_t>(target_object_)] : nullptr;
 
@@ -208,8 +219,7 @@ void PersonModel::stepAction(double t, double dt,
           toPhase(Phase::approach);
           handForObjectPose(h, pre, to_pos_[hi], to_quat_[hi]);
         } else if (ta > a.timeout) {
-          toPhase(Phase::retract);
-          retractTarget();
+          endWith(Phase::retract);
         }
       } else if (phase_ == Phase::approach) {
         if (moveHand(kApproachTime)) {
@@ -228,21 +238,17 @@ void PersonModel::stepAction(double t, double dt,
           still_since_ = -1.0;
         }
         if (phase_ == Phase::present && ta > a.timeout) {
-          toPhase(Phase::retract);
-          retractTarget();
+          endWith(Phase::retract);
         }
       } else if (phase_ == Phase::release) {
         // Let go, then pull the hand back 10 cm toward the body before retracting.
         to_pos_[hi] = from_pos_[hi] + 0.1 * (shoulder(h) - from_pos_[hi]).normalized();
         to_quat_[hi] = from_quat_[hi];
         if (tp > 0.3 && moveHand(0.7)) {
-          toPhase(Phase::done);
-          retractTarget();
+          endWith(Phase::done);
         }
-      } else if (phase_ == Phase::done) {
-        if (moveHand(kRetractTime)) finishAction(t, true);
-      } else if (phase_ == Phase::retract) {
-        if (moveHand(kRetractTime)) finishAction(t, false);
+      } else {
+        finishRetracting();
       }
       return;
     }
@@ -283,17 +289,13 @@ void PersonModel::stepAction(double t, double dt,
         }
       } else if (phase_ == Phase::wait_robot) {
         if (fingersOpen(target_side_, joints)) {
-          toPhase(Phase::done);
-          retractTarget();
+          endWith(Phase::done);
         } else if (ta > a.timeout) {
           releaseGrip(h);
-          toPhase(Phase::retract);
-          retractTarget();
+          endWith(Phase::retract);
         }
-      } else if (phase_ == Phase::done) {
-        if (moveHand(kRetractTime)) finishAction(t, true);
-      } else if (phase_ == Phase::retract) {
-        if (moveHand(kRetractTime)) finishAction(t, false);
+      } else {
+        finishRetracting();
       }
       return;
     }
@@ -347,8 +349,7 @@ void PersonModel::stepAction(double t, double dt,
         force_body_ = body_id;
         setHandTarget(h, p + 0.05 * (shoulder(h) - p).normalized(), hand_quat_[hi]);
         if (tp >= a.duration) {
-          toPhase(Phase::retract);
-          retractTarget();
+          endWith(Phase::retract);
         }
       } else if (moveHand(kRetractTime)) {
         finishAction(t, true);

@@ -1,5 +1,5 @@
 #pragma once
-// Offscreen rendering of MuJoCo cameras with OSMesa (no display; notes §4): one OSMesa context,
+// Offscreen rendering of MuJoCo cameras with OSMesa (no display; docs/sim.md, "Measured settings"): one OSMesa context,
 // one mjvScene and one mjrContext per renderer; cameras are rendered one after the other. Settings
 // for speed on llvmpipe: no shadows, no multisampling, low tessellation (set in the MJCF).
 #include <cstdint>

@@ -13,7 +13,7 @@
 namespace domo::sim::detail {
 
 /// A texture declared as a flat placeholder in the MJCF and filled with generated pixels after
-/// compilation (method C of the MuJoCo notes: overwrite tex_rgb before the render context exists).
+/// compilation (overwrite tex_rgb before the render context exists).
 struct TextureFill {
   enum class Kind { face, skin, clutter_wall, wood, floor };
   std::string name;

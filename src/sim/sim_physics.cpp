@@ -132,7 +132,7 @@ void Physics::computeGravity() noexcept {
 void Physics::step(double t) noexcept {
   mjModel* m = world_.m();
   mjData* d = world_.d();
-  // DSP layer (§5.1): safety monitor, then the joint controller of Eq. 4.2-4.4, on G(Θ).
+  // DSP layer (§5.1): safety monitor, then the joint controller (Eq. 4.4 with the force loop of Eq. 4.2), on G(Θ).
   computeGravity();  // forward kinematics of this tick's posture, then G(Θ)
   if (params_.run_safety_monitor && params_.hic_speed_limit && steps_ % 10 == 0) updateSpeedLimits();
   if (params_.run_safety_monitor) {

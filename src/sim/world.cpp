@@ -220,7 +220,7 @@ void World::activateWeld(int eq) noexcept {
   const Iso3 T1 = bodyPose(b1), T2 = bodyPose(b2);
   const Iso3 rel = T1.inverse() * T2;
   mjtNum* data = m()->eq_data + mjNEQDATA * eq;
-  // Layout in 2.2.2: [0..2] anchor, [3..5] relpose position, [6..9] relpose quaternion (notes §2).
+  // Layout in 2.2.2: [0..2] anchor, [3..5] relpose position, [6..9] relpose quaternion.
   data[0] = data[1] = data[2] = 0.0;
   writePose(rel, data + 3);
   m()->eq_active[eq] = 1;

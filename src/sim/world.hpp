@@ -99,7 +99,7 @@ class World {
   /// Applies force f [N] at point p [m, {W}] of a body through xfrc_applied (added to what is
   /// there); nothing for body < 0.
   void addForce(int body, const Vec3& f, const Vec3& p) noexcept;
-  /// Writes the current relative pose body1→body2 into a weld and activates it (no snap, notes §2).
+  /// Writes the current relative pose body1→body2 into a weld and activates it (no snap: docs/sim.md, "Measured settings").
   void activateWeld(int eq) noexcept;
   void deactivateWeld(int eq) noexcept;
   bool weldActive(int eq) const noexcept { return eq >= 0 && m()->eq_active[eq] != 0; }

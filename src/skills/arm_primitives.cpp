@@ -44,4 +44,15 @@ ArmPrimitives ArmPrimitives::declare(slate::Process& p, const BodyModules& body,
                        contact_module, grasp_module, retract,           power_grasp,          release};
 }
 
+void PrimitiveModules::pointAt(const BodyModules& body, const ArmPrimitives& arm) noexcept {
+  stiffness_wires = body.stiffness_wires;
+  stiffness_adapt = &body.stiffness_adapt;
+  task = &arm.task;
+  contact = &arm.contact;
+  grasp = &arm.grasp;
+  retract = &arm.retract;
+  power_grasp = &arm.power_grasp;
+  release = &arm.release;
+}
+
 }  // namespace domo::skills

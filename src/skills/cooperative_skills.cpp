@@ -15,14 +15,7 @@ CooperativeSkills CooperativeSkills::declare(slate::Process& p, const BodyModule
   const std::string S = arm.side == body::Side::right ? "Right" : "Left";
 
   CooperativeSkills s;
-  s.stiffness_wires = body.stiffness_wires;
-  s.stiffness_adapt = &body.stiffness_adapt;
-  s.task = &arm.task;
-  s.contact = &arm.contact;
-  s.grasp = &arm.grasp;
-  s.retract = &arm.retract;
-  s.power_grasp = &arm.power_grasp;
-  s.release = &arm.release;
+  s.pointAt(body, arm);
   s.reach_orientation = &p.wire<ReachOrientation>(S + "ReachOrientation");
   s.person_detect = &p.add<PersonDetect>(percepts, params.person_detect);
   s.person_seek = &p.add<PersonSeek>(body.bridge, s.person_detect->output(), body.kit.model(), params.person_seek);

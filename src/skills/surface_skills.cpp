@@ -9,14 +9,7 @@ SurfaceSkills SurfaceSkills::declare(slate::Process& p, const BodyModules& body,
                                      LatestValue<ShelfPercept>& shelf, SurfaceSkillsParams params) {
   params.shelf_seek.origin_W = egoSphereOrigin(body.kit.model());
   SurfaceSkills s;
-  s.stiffness_wires = body.stiffness_wires;
-  s.stiffness_adapt = &body.stiffness_adapt;
-  s.task = &arm.task;
-  s.contact = &arm.contact;
-  s.grasp = &arm.grasp;
-  s.retract = &arm.retract;
-  s.power_grasp = &arm.power_grasp;
-  s.release = &arm.release;
+  s.pointAt(body, arm);
   s.shelf_detect = &p.add<ShelfDetect>(shelf, params.shelf_detect);
   s.shelf_seek = &p.add<ShelfSeek>(body.bridge, s.shelf_detect->output(), body.kit.model(), params.shelf_seek);
   const SurfaceModules m{arm, s.shelf_detect->output(), *s.shelf_seek};

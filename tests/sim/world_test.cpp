@@ -130,7 +130,7 @@ TEST(SimPerson, SpeaksOnTheTextChannelAndIntoTheMicrophone) {
   ASSERT_GT(quiet_n, 3000u);       // 0.2 s at 16 kHz of the noise floor
   ASSERT_GT(loud_n, 15000u);       // 1 s with the utterance in it
   const double rms_quiet = std::sqrt(quiet / quiet_n), rms_loud = std::sqrt(loud / loud_n);
-  EXPECT_GT(rms_quiet, 10.0);      // dithered: never digital silence (notes §C.3)
+  EXPECT_GT(rms_quiet, 10.0);      // dithered: never digital silence (docs/sim.md, "Measured settings")
   EXPECT_GT(rms_loud, 5.0 * rms_quiet);
 }
 

@@ -1,8 +1,7 @@
 #pragma once
 // Procedural drawings for the simulated world (no photographs): the person's face, skin with tone
 // variation, and cluttered background textures. The face follows the drawing that OpenCV's stock
-// Haar cascades detect 98-100 % of the time at 20-40 px (../shared/notes/face-speech.md §A.1,
-// §A.5): what matters is a dark hair cap framing forehead and temples, soft dark eye sockets with a
+// Haar cascades detect 98-100 % of the time at 20-40 px (docs/sim.md, "Measured settings"): what matters is a dark hair cap framing forehead and temples, soft dark eye sockets with a
 // lighter nose bridge and cheeks between and below them, a mouth and nose shading.
 #include <cstdint>
 
@@ -13,11 +12,11 @@
 namespace domo::sim {
 
 struct FaceDrawingParams {
-  int width = 200;                           // [px] canvas width (the notes' 200×240 canvas)
+  int width = 200;                           // [px] canvas width (the measured 200×240 canvas)
   int height = 240;                          // [px]
-  Vec3 skin_rgb = Vec3(0.80, 0.59, 0.47);    // base skin colour, RGB in [0, 1] (notes: BGR 120,150,205)
+  Vec3 skin_rgb = Vec3(0.80, 0.59, 0.47);    // base skin colour, RGB in [0, 1] (BGR 120,150,205)
   Vec3 hair_rgb = Vec3(0.18, 0.13, 0.10);    // hair colour, also the canvas surround
-  double tint_variation = 0.05;              // [-] amplitude of the low-frequency skin tint (notes §B: ±5 %)
+  double tint_variation = 0.05;              // [-] amplitude of the low-frequency skin tint (±5 %)
   double blur_sigma = 2.5;                   // [px] final Gaussian blur
 };
 
@@ -25,7 +24,7 @@ struct FaceDrawingParams {
 cv::Mat drawFace(const FaceDrawingParams& params, std::uint64_t seed);
 
 /// A skin texture (BGR) with low-frequency tone variation, so a hue-saturation histogram learned
-/// from it spreads over several bins (notes §B).
+/// from it spreads over several bins (docs/sim.md, "Measured settings").
 cv::Mat drawSkin(const Vec3& skin_rgb, int width, int height, double variation, std::uint64_t seed);
 
 /// A cluttered background (BGR): a gradient with random rectangles, circles, lines, polygons and

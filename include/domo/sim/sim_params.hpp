@@ -1,6 +1,6 @@
 #pragma once
-// Parameters of the simulated Domo (docs/sim.md). Defaults are the settings measured in
-// ../shared/notes/mujoco-2.2.2.md: 1 kHz Euler physics, elliptic friction cones with impratio 10
+// Parameters of the simulated Domo (docs/sim.md). Defaults are the settings measured for it
+// (docs/sim.md, "Measured settings"): 1 kHz Euler physics, elliptic friction cones with impratio 10
 // and 10 no-slip iterations (what holds a power grasp without creep), 30 Hz eye cameras without
 // shadows or multisampling (what keeps the simulation faster than real time on a CPU).
 #include <cstdint>
@@ -29,12 +29,12 @@ struct JointDynamics {
   double knuckle_coupling = 0.004;  // [s] time constant of the rigid second-knuckle cable coupling
 };
 
-/// Contact model (notes §1: elliptic + impratio 10 + noslip 10 holds a grasp with < 0.05 mm creep).
+/// Contact model (elliptic + impratio 10 + noslip 10 holds a grasp with < 0.05 mm creep; docs/sim.md, "Measured settings").
 struct ContactParams {
   bool elliptic_cone = true;      // elliptic friction cones (false: pyramidal)
   double impratio = 10.0;         // [-] frictional-to-normal impedance ratio
   int noslip_iterations = 10;     // [-] no-slip solver iterations (0 disables)
-  bool multiccd = false;          // several contacts for convex pairs (45 % slower; notes §0)
+  bool multiccd = false;          // several contacts for convex pairs (45 % slower)
   double finger_friction = 1.0;   // [-] sliding friction of the rubber finger and palm pads
   double finger_solref_timeconst = 0.01;  // [s] contact time constant of the compliant finger/palm surfaces
   double finger_solimp_width = 0.004;     // [m] penetration over which the pad stiffens (compliant surface)
@@ -54,7 +54,7 @@ struct SimParams {
   // External viewpoint camera for videos (rendered on request; its pose is Scenario::external_view).
   int external_width = 640;          // [px]
   int external_height = 480;         // [px]
-  // Render settings (notes §4).
+  // Render settings (docs/sim.md, "Measured settings").
   bool shadows = false;              // shadow maps cost 12-20 ms per image on llvmpipe
   int msaa_samples = 0;              // offscreen multisampling (0: off)
   double image_noise_stddev = 2.0;   // [grey levels] Gaussian sensor noise added to eye images (seeded)

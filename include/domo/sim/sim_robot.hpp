@@ -7,7 +7,7 @@
 //    the MuJoCo joint (sea_physics); hand SEAs with the rigidly coupled second knuckle and the
 //    spring-loaded fingertip; compliant finger and palm surfaces; two eye cameras on the head
 //    chain rendered offscreen (OSMesa) at 30 Hz;
-//  * DSP layer — libdomo's actuation::JointController (Eq. 4.2-4.4) and safety::SafetyMonitor,
+//  * DSP layer — libdomo's actuation::JointController (Eq. 4.2, Eq. 4.4) and safety::SafetyMonitor,
 //    run at 1 kHz inside step(), exactly where Domo's DSPs ran them.
 // Above the DSP seam a caller writes per-joint commands {angle, Kps, τ_bias, mode} and reads the
 // joint state, camera frames (with T_W_C at capture), the gyro and the microphone.

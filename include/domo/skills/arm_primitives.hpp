@@ -65,4 +65,20 @@ struct ArmPrimitives {
   slate::Arbitrator& handArbitrator() const noexcept { return bridge.arbitrator(robot::hand(side)); }
 };
 
+/// The body modules and one arm's primitives as a skill graph's result struct holds them (assignable
+/// pointers; CooperativeSkills and SurfaceSkills derive from it).
+struct PrimitiveModules {
+  control::StiffnessWires stiffness_wires;
+  control::StiffnessAdapt* stiffness_adapt = nullptr;
+  slate::Arbitrator* task = nullptr;  // "<Side>ArmTask"
+  ContactDetect* contact = nullptr;
+  GraspDetect* grasp = nullptr;
+  RetractArm* retract = nullptr;
+  PowerGrasp* power_grasp = nullptr;
+  GraspRelease* release = nullptr;
+
+  /// Points every field at `body`'s and `arm`'s modules.
+  void pointAt(const BodyModules& body, const ArmPrimitives& arm) noexcept;
+};
+
 }  // namespace domo::skills

@@ -47,19 +47,11 @@ struct CooperativeSkillsParams {
   control::StiffnessParams stiffness{};
 };
 
-struct CooperativeSkills {
-  control::StiffnessWires stiffness_wires;
-  control::StiffnessAdapt* stiffness_adapt = nullptr;
-  slate::Arbitrator* task = nullptr;             // "<Side>ArmTask"
+struct CooperativeSkills : PrimitiveModules {
   slate::Wire<ReachOrientation>* reach_orientation = nullptr;  // PersonReach's wrist input ("<Side>ReachOrientation")
   PersonDetect* person_detect = nullptr;
   PersonSeek* person_seek = nullptr;
-  ContactDetect* contact = nullptr;
-  GraspDetect* grasp = nullptr;
-  RetractArm* retract = nullptr;
   PersonReach* reach = nullptr;
-  PowerGrasp* power_grasp = nullptr;
-  GraspRelease* release = nullptr;
   AssistedGrasp* assisted_grasp = nullptr;
   AssistedGive* assisted_give = nullptr;
 

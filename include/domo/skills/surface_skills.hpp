@@ -37,17 +37,9 @@ struct SurfaceSkillsParams {
   control::StiffnessParams stiffness{};
 };
 
-struct SurfaceSkills {
-  control::StiffnessWires stiffness_wires;
-  control::StiffnessAdapt* stiffness_adapt = nullptr;
-  slate::Arbitrator* task = nullptr;
+struct SurfaceSkills : PrimitiveModules {
   ShelfDetect* shelf_detect = nullptr;
   ShelfSeek* shelf_seek = nullptr;
-  ContactDetect* contact = nullptr;
-  GraspDetect* grasp = nullptr;
-  RetractArm* retract = nullptr;
-  PowerGrasp* power_grasp = nullptr;
-  GraspRelease* release = nullptr;
   SurfaceTest* surface_test = nullptr;
   SurfacePlace* surface_place = nullptr;
 

@@ -195,7 +195,8 @@ const KDL::Chain& kdlArm() {
         for (int k = 0; k < 3; ++k) err = std::max(err, std::abs(F.M(r, k) - T.linear()(r, k)));
       }
       for (int r = 0; r < 6; ++r) {
-        for (int k = 0; k < 6; ++k) err = std::max(err, std::abs(J(static_cast<unsigned>(r), static_cast<unsigned>(k)) - Jd(r, k)));
+        for (int k = 0; k < 6; ++k)
+          err = std::max(err, std::abs(J(static_cast<unsigned>(r), static_cast<unsigned>(k)) - Jd(r, k)));
       }
       if (err > 1e-12) {
         std::fprintf(stderr, "KDL and ArmModel disagree by %g: the comparison would not be of the same arm\n", err);

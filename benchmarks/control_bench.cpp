@@ -32,8 +32,10 @@ const kinematics::SwivelIK& ik(body::Side s) {
   return s == body::Side::right ? r : l;
 }
 const kinematics::CanonicalPostures& postures(body::Side s) {
-  static const kinematics::CanonicalPostures r = kinematics::CanonicalPostures::loadDefault(ik(body::Side::right), model());
-  static const kinematics::CanonicalPostures l = kinematics::CanonicalPostures::loadDefault(ik(body::Side::left), model());
+  static const kinematics::CanonicalPostures r =
+      kinematics::CanonicalPostures::loadDefault(ik(body::Side::right), model());
+  static const kinematics::CanonicalPostures l =
+      kinematics::CanonicalPostures::loadDefault(ik(body::Side::left), model());
   return s == body::Side::right ? r : l;
 }
 const ArmVec kPosture = (ArmVec() << 0.8, 0.3, 0.1, 1.2, 0.1, -0.2).finished();

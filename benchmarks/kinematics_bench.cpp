@@ -200,7 +200,8 @@ const KDL::Chain& kdlArm() {
       const KDL::Frame F = kdlFrame(ji.origin);
       if (ji.isMovable()) {
         const Vec3 a = ji.axis;
-        out.addSegment(KDL::Segment(ji.name, KDL::Joint(ji.name, F.p, F.M * KDL::Vector(a.x(), a.y(), a.z()), KDL::Joint::RotAxis), F));
+        out.addSegment(KDL::Segment(
+            ji.name, KDL::Joint(ji.name, F.p, F.M * KDL::Vector(a.x(), a.y(), a.z()), KDL::Joint::RotAxis), F));
       } else {
         out.addSegment(KDL::Segment(ji.name, KDL::Joint(KDL::Joint::None), F));
       }

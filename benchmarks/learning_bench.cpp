@@ -38,7 +38,8 @@ BENCHMARK(BM_GraspApertureEstimate);
 void BM_OpenCvSvmPredictPeer(benchmark::State& state) {
   // The same machine as BM_GraspApertureEstimate, predicted by cv::ml::SVM (trained on the model's
   // own support vectors: the evaluation cost is what is compared).
-  const learning::SupportVectorRegressor g = learning::SupportVectorRegressor::load(dataPath("learning/grasp_aperture.json"));
+  const learning::SupportVectorRegressor g =
+      learning::SupportVectorRegressor::load(dataPath("learning/grasp_aperture.json"));
   const int n = g.supportVectorCount();
   cv::Mat samples(n, 4, CV_32F), responses(n, 1, CV_32F);
   for (int i = 0; i < n; ++i) {

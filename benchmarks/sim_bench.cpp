@@ -62,7 +62,12 @@ void BM_PhysicsAndCameras(benchmark::State& state) {
   p.image_height = static_cast<int>(state.range(1));
   runSimulation(state, handoverScene(), p);
 }
-BENCHMARK(BM_PhysicsAndCameras)->Args({320, 240})->Args({160, 120})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_PhysicsAndCameras)
+    ->Args({320, 240})
+    ->Args({160, 120})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(3.0);
 
 void BM_RenderEyeFrame(benchmark::State& state) {
   SimParams p;

@@ -16,7 +16,7 @@ namespace {
 using namespace domo;
 using namespace domo::slate;
 
-constexpr int kModules = 25;      // 25 modules x 5 threads = 125 threads
+constexpr int kModules = 25;  // 25 modules x 5 threads = 125 threads
 constexpr int kThreadsPerModule = 5;
 constexpr int kArbitrators = 10;  // one arbitrated wire each, three competing modules
 constexpr int kPlainWires = 30;   // + 10 arbitrated = 40 wires
@@ -26,8 +26,9 @@ constexpr int kFsas = 35;
 // arbitrated one), some of them raising a priority, and one or two FSAs cycling through three states.
 class TaskModule : public Module {
  public:
-  TaskModule(Process& p, int index, std::vector<Wire<double>*>& plain, std::vector<Wire<std::array<double, 6>>*>& arbitrated,
-             std::vector<Arbitrator*>& arbs, int fsas, int period_ms)
+  TaskModule(Process& p, int index, std::vector<Wire<double>*>& plain,
+             std::vector<Wire<std::array<double, 6>>*>& arbitrated, std::vector<Arbitrator*>& arbs, int fsas,
+             int period_ms)
       : Module(p, "Task" + std::to_string(index)) {
     in_ = reads(*plain[static_cast<std::size_t>(index) % plain.size()]);
     if (index < static_cast<int>(plain.size())) out_ = writes(*plain[static_cast<std::size_t>(index)]);

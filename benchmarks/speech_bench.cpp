@@ -76,8 +76,8 @@ void BM_Recognize(benchmark::State& state) {
   state.SetLabel(text + " -> " + std::string(r.ok() ? name(r.value.command) : name(r.value.rejection)));
   const double seconds = static_cast<double>(audio.size()) / 16000.0;
   state.counters["audio_s"] = seconds;
-  state.counters["rtf"] = benchmark::Counter(seconds, benchmark::Counter::kIsIterationInvariantRate |
-                                                          benchmark::Counter::kInvert);
+  state.counters["rtf"] =
+      benchmark::Counter(seconds, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Recognize)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 

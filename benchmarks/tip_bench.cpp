@@ -92,8 +92,8 @@ struct Reprojection {
       : d(o.pixel), T(o.T_C_H), f(k.f), uc(k.uc), vc(k.vc), s(sigma) {}
   template <typename T_>
   bool operator()(const T_* x, T_* r) const {
-    const Eigen::Matrix<T_, 3, 1> p = T.linear().cast<T_>() * Eigen::Map<const Eigen::Matrix<T_, 3, 1>>(x) +
-                                      T.translation().cast<T_>();
+    const Eigen::Matrix<T_, 3, 1> p =
+        T.linear().cast<T_>() * Eigen::Map<const Eigen::Matrix<T_, 3, 1>>(x) + T.translation().cast<T_>();
     r[0] = (T_(f) * p[0] / p[2] + T_(uc) - T_(d.x())) / T_(s);
     r[1] = (T_(f) * p[1] / p[2] + T_(vc) - T_(d.y())) / T_(s);
     return true;
@@ -130,8 +130,8 @@ void BM_TipRefineCeresProblemPeer(benchmark::State& state) {
   ceres::Problem problem(po);
   for (const auto& o : d.obs) {
     const Vec2 c = o.pixel - Vec2(k.uc, k.vc);
-    const double log_b = std::log(lp.m) - c.squaredNorm() / (2 * lp.sigma_f * lp.sigma_f) -
-                         std::log(2 * M_PI * lp.sigma_f * lp.sigma_f);
+    const double log_b =
+        std::log(lp.m) - c.squaredNorm() / (2 * lp.sigma_f * lp.sigma_f) - std::log(2 * M_PI * lp.sigma_f * lp.sigma_f);
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Reprojection, 2, 3>(new Reprojection(o, k, lp.sigma_t)),
                              new MixtureLoss(1.0 / (1.0 + std::exp(log_b - log_a))), x);
   }

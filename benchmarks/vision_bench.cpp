@@ -214,7 +214,8 @@ void BM_PeerHoughCircles(benchmark::State& state) {
   const double k = state.range(0) / 160.0;
   std::vector<cv::Vec3f> circles;
   auto run = [&](const cv::Mat& img) {
-    cv::HoughCircles(img, circles, cv::HOUGH_GRADIENT, 1, 4 * k, 150, 12, int(std::lround(2 * k)), int(std::lround(30 * k)));
+    cv::HoughCircles(img, circles, cv::HOUGH_GRADIENT, 1, 4 * k, 150, 12, int(std::lround(2 * k)),
+                     int(std::lround(30 * k)));
   };
   std::size_t i = 0;
   for (auto _ : state) {

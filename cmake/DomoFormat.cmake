@@ -1,8 +1,8 @@
 # The CTest test `format` (label format): clang-format --dry-run -Werror, with the style of the
 # top-level .clang-format, over every *.hpp and *.cpp under include/, src/, tests/, examples/ and
 # benchmarks/. The files are found when the test runs (cmake/DomoCheckFormat.cmake), so new files
-# are checked without reconfiguring. Registered with -DDOMO_CHECK_FORMAT=ON.
-option(DOMO_CHECK_FORMAT "Register the CTest test 'format' (clang-format over the tree)" OFF)
+# are checked without reconfiguring. On by default (-DDOMO_CHECK_FORMAT=OFF leaves it out).
+option(DOMO_CHECK_FORMAT "Register the CTest test 'format' (clang-format over the tree)" ON)
 if(DOMO_CHECK_FORMAT AND DOMO_BUILD_TESTS)
   find_program(DOMO_CLANG_FORMAT NAMES clang-format clang-format-14)
   if(NOT DOMO_CLANG_FORMAT)

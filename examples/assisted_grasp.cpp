@@ -71,8 +71,8 @@ cv::Mat annotate(const cv::Mat& eye, const skills::PersonPercept& p, double scal
   }
   for (int i = 0; i < p.hand_count; ++i) {
     const auto& h = p.hands[std::size_t(i)];
-    cv::circle(img, cv::Point(int(h.pixel.x() * scale), int(h.pixel.y() * scale)), std::max(2, int(h.radius_px * scale)),
-               cv::Scalar(255, 0, 255), 1);
+    cv::circle(img, cv::Point(int(h.pixel.x() * scale), int(h.pixel.y() * scale)),
+               std::max(2, int(h.radius_px * scale)), cv::Scalar(255, 0, 255), 1);
   }
   char buf[128];
   std::snprintf(buf, sizeof buf, "%.2f s  %s%s", t, stage.c_str(), p.waving ? "  waving" : "");
@@ -165,7 +165,8 @@ int run(const Options& opt) {
   slate::Stage last_stage = s.assisted_grasp->stage();
   std::string last_arm, last_hand;
   bool requested = false, saw_face = false, snapped_grasp = false;
-  double first_face = -1.0, request_time = -1.0, reach_start = -1.0, offer_time = -1.0, grasp_time = -1.0, success_time = -1.0;
+  double first_face = -1.0, request_time = -1.0, reach_start = -1.0, offer_time = -1.0, grasp_time = -1.0,
+         success_time = -1.0;
   const int cycles = static_cast<int>(std::lround(duration * 100));
   for (int i = 0; i < cycles; ++i) {
     skills::runWithPerception(process, perception, 0.01);
@@ -204,8 +205,10 @@ int run(const Options& opt) {
       }
       if (stage == slate::Stage::control) {
         grasp_time = t;
-        events.push_back({t, std::string("  triggered by ") +
-                                 (s.assisted_grasp->lastTrigger() == skills::HandOverTrigger::contact ? "ContactDetect" : "the offer timeout")});
+        events.push_back(
+            {t, std::string("  triggered by ") + (s.assisted_grasp->lastTrigger() == skills::HandOverTrigger::contact
+                                                      ? "ContactDetect"
+                                                      : "the offer timeout")});
       }
       last_stage = stage;
     }
@@ -235,15 +238,16 @@ int run(const Options& opt) {
         << ", \"head\": " << examples::jsonString(ownerName(process, bridge, robot::Resource::head))
         << ", \"seek\": " << int(s.person_seek->mode()) << ", \"face\": " << (person.face.ok() ? "true" : "false");
       if (person.face.ok()) {
-        l << ", \"face_S\": [" << person.face.value.theta << ", " << person.face.value.phi << ", " << person.face.value.r << "]";
+        l << ", \"face_S\": [" << person.face.value.theta << ", " << person.face.value.phi << ", "
+          << person.face.value.r << "]";
       }
-      l << ", \"waving\": " << (person.waving.ok() ? "true" : "false") << ", \"contact\": " << (c.contact ? "true" : "false")
-        << ", \"hand_speed\": " << c.hand_speed << ", \"grasped\": " << (g.grasped ? "true" : "false")
-        << ", \"aperture\": " << g.aperture << ", \"cues\": " << s.assisted_grasp->totalCues()
+      l << ", \"waving\": " << (person.waving.ok() ? "true" : "false")
+        << ", \"contact\": " << (c.contact ? "true" : "false") << ", \"hand_speed\": " << c.hand_speed
+        << ", \"grasped\": " << (g.grasped ? "true" : "false") << ", \"aperture\": " << g.aperture
+        << ", \"cues\": " << s.assisted_grasp->totalCues()
         << ", \"person\": " << examples::jsonString(robot.person().currentAction())
-        << ", \"person_holding\": " << examples::jsonString(robot.person().holding(0))
-        << ", \"bottle_in_hand\": " << (scenario.findObject("bottle") && robot.objectInHand("bottle", body::Side::right) ? "true" : "false")
-        << "}";
+        << ", \"person_holding\": " << examples::jsonString(robot.person().holding(0)) << ", \"bottle_in_hand\": "
+        << (scenario.findObject("bottle") && robot.objectInHand("bottle", body::Side::right) ? "true" : "false") << "}";
       log << l.str() << "\n";
     }
     if (video.isOpen() && i % 7 == 0) {  // about 15 frames per simulated second
@@ -255,7 +259,8 @@ int run(const Options& opt) {
       video.write(
           examples::eyesInset(robot.renderExternal(), right, robot.latestFrame(robot::Eye::left).image, 3, cap));
     }
-    if (i % 100 == 0) std::fprintf(stderr, "\r%5.1f / %.1f s  %s      ", t, duration, std::string(slate::toString(stage)).c_str());
+    if (i % 100 == 0)
+      std::fprintf(stderr, "\r%5.1f / %.1f s  %s      ", t, duration, std::string(slate::toString(stage)).c_str());
   }
   std::fprintf(stderr, "\n");
   snapshot("end");
@@ -268,16 +273,19 @@ int run(const Options& opt) {
   md << "# AssistedGrasp on the simulated Domo\n\n"
      << "`domo_assisted_grasp` (examples/assisted_grasp.cpp), scenario `" << scenario.source << "` (" << scenario.name
      << "), seed " << scenario.seed << ", " << duration << " s simulated in " << std::round(wall * 10) / 10
-     << " s of wall time (" << std::round(duration / wall * 100) / 100 << "x real time), eye images "
-     << opt.size.width << "x" << opt.size.height << ".\n\n"
+     << " s of wall time (" << std::round(duration / wall * 100) / 100 << "x real time), eye images " << opt.size.width
+     << "x" << opt.size.height << ".\n\n"
      << "**Result: " << (success ? "success" : "no success") << "** — the bottle is " << (holding ? "" : "not ")
-     << "in Domo's right hand at the end; AssistedGrasp succeeded " << s.assisted_grasp->successes() << " time(s), failed "
-     << s.assisted_grasp->failures() << " time(s) and cued the person " << s.assisted_grasp->totalCues() << " more time(s).\n\n"
+     << "in Domo's right hand at the end; AssistedGrasp succeeded " << s.assisted_grasp->successes()
+     << " time(s), failed " << s.assisted_grasp->failures() << " time(s) and cued the person "
+     << s.assisted_grasp->totalCues() << " more time(s).\n\n"
      << "## Timings\n\n| what | time (s) |\n|---|---|\n";
   auto row = [&](const char* what, double t) {
     char buf[160];
-    if (t >= 0.0) std::snprintf(buf, sizeof buf, "| %s | %.2f |\n", what, t);
-    else std::snprintf(buf, sizeof buf, "| %s | — |\n", what);
+    if (t >= 0.0)
+      std::snprintf(buf, sizeof buf, "| %s | %.2f |\n", what, t);
+    else
+      std::snprintf(buf, sizeof buf, "| %s | — |\n", what);
     md << buf;
   };
   row("AssistedGrasp requested", request_time);
@@ -287,11 +295,12 @@ int run(const Options& opt) {
   row("grasp begins (Control)", grasp_time);
   row("grasp confirmed (GraspDetect), RetractArm takes the arm", success_time);
   if (grasp_time >= 0.0) {
-    md << "\nThe grasp was triggered by " << (s.assisted_grasp->lastTrigger() == skills::HandOverTrigger::contact
-                                                  ? "ContactDetect (the object was felt in the hand)."
-                                                  : "the offer timeout: the simulated person places the bottle in the "
-                                                    "open hand without pushing on it, so there was no contact to feel "
-                                                    "(docs/skills.md).")
+    md << "\nThe grasp was triggered by "
+       << (s.assisted_grasp->lastTrigger() == skills::HandOverTrigger::contact
+               ? "ContactDetect (the object was felt in the hand)."
+               : "the offer timeout: the simulated person places the bottle in the "
+                 "open hand without pushing on it, so there was no contact to feel "
+                 "(docs/skills.md).")
        << "\n";
   }
   md << "\n## What happened\n\n| t (s) | event |\n|---|---|\n";
@@ -304,7 +313,8 @@ int run(const Options& opt) {
   for (const std::string& p : pngs) md << "![" << p << "](" << p << ")\n";
   md << "\nGreen box: a face detected by the Viola-Jones detector; orange: followed by the block tracker; magenta: "
         "hands (skin-coloured moving interest regions).\n\nFiles: `log.jsonl` (every 100 ms), `trace.jsonl` (Slate's "
-        "trace)" << (video.isOpen() ? ", `assisted_grasp.mp4` (external view, both eyes inset)" : "") << ".\n";
+        "trace)"
+     << (video.isOpen() ? ", `assisted_grasp.mp4` (external view, both eyes inset)" : "") << ".\n";
   std::printf("%s: %s (bottle %sin hand), %zu events, %.1f s wall for %.1f s simulated\n", opt.out.c_str(),
               success ? "success" : "no success", holding ? "" : "not ", events.size(), wall, duration);
   return success ? 0 : 3;

@@ -44,13 +44,13 @@ class PlanarVehicle final : public domo::slate::braitenberg::Vehicle, public dom
   double heading() const { return heading_; }
 
  private:
-  static constexpr double kSensorAngle = 1.0;  // sensors face ±1 rad from the heading (left +), rad
-  static constexpr double kSensorOffset = 0.1; // sensor distance from the centre, m
-  static constexpr double kGain = 0.02;        // wheel speed per unit of light, m/s
-  static constexpr double kWheelBase = 0.2;    // m
-  static constexpr double kMaxSpeed = 0.3;     // top wheel speed, m/s
-  static constexpr double kLeftWheel = 1.1;    // the left wheel is 10 % stronger: no real vehicle is symmetric
-  static constexpr double kLamp = 200.0;       // light at the lamp; 200 / (1 + (d / 0.3 m)^2) at distance d
+  static constexpr double kSensorAngle = 1.0;   // sensors face ±1 rad from the heading (left +), rad
+  static constexpr double kSensorOffset = 0.1;  // sensor distance from the centre, m
+  static constexpr double kGain = 0.02;         // wheel speed per unit of light, m/s
+  static constexpr double kWheelBase = 0.2;     // m
+  static constexpr double kMaxSpeed = 0.3;      // top wheel speed, m/s
+  static constexpr double kLeftWheel = 1.1;     // the left wheel is 10 % stronger: no real vehicle is symmetric
+  static constexpr double kLamp = 200.0;        // light at the lamp; 200 / (1 + (d / 0.3 m)^2) at distance d
 
   // A directional photocell with a cardioid response: full along its axis, none from straight behind.
   double sense(double angle) const noexcept {
@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
   if (const auto code = domo::examples::parseCommandLine(app, argc, argv)) return *code;
   domo::SteppedClock clock;  // simulated time: deterministic, faster than real time
   PlanarVehicle vehicle;
-  clock.attach(vehicle);     // each 10 ms quantum steps the vehicle
+  clock.attach(vehicle);  // each 10 ms quantum steps the vehicle
   domo::slate::Process process(clock, domo::slate::ProcessParams{"braitenberg"});
   const auto program = domo::slate::braitenberg::Program::declare(process, vehicle);
   std::cout << program.arbitrator.name() << " wiring:\n" << process.wiring() << "\n";

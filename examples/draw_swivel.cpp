@@ -50,11 +50,13 @@ struct View {
 void drawBox(cv::Mat& img, const View& v, const Iso3& T, const Vec3& size, const cv::Scalar& colour) {
   std::vector<Vec3> c;
   for (int i = 0; i < 8; ++i) {
-    c.push_back(T * Vec3((i & 1 ? 0.5 : -0.5) * size.x(), (i & 2 ? 0.5 : -0.5) * size.y(), (i & 4 ? 0.5 : -0.5) * size.z()));
+    c.push_back(
+        T * Vec3((i & 1 ? 0.5 : -0.5) * size.x(), (i & 2 ? 0.5 : -0.5) * size.y(), (i & 4 ? 0.5 : -0.5) * size.z()));
   }
   for (int i = 0; i < 8; ++i) {
     for (int b = 1; b < 8; b <<= 1) {
-      if (!(i & b)) cv::line(img, v(c[static_cast<std::size_t>(i)]), v(c[static_cast<std::size_t>(i | b)]), colour, 1, cv::LINE_AA);
+      if (!(i & b))
+        cv::line(img, v(c[static_cast<std::size_t>(i)]), v(c[static_cast<std::size_t>(i | b)]), colour, 1, cv::LINE_AA);
     }
   }
 }
@@ -67,7 +69,8 @@ void drawBody(cv::Mat& img, const View& v, const body::RobotModel& model, bool w
     if (!model.hasLink(name) || (!with_head && std::string(name) == "head_link")) continue;
     const int l = model.linkIndex(name);
     for (const body::CollisionShape& s : model.link(l).collisions) {
-      if (s.type == body::CollisionShape::Type::box) drawBox(img, v, body::linkPose(data, l) * s.origin, s.size, colour);
+      if (s.type == body::CollisionShape::Type::box)
+        drawBox(img, v, body::linkPose(data, l) * s.origin, s.size, colour);
     }
   }
 }
@@ -81,7 +84,8 @@ cv::Scalar phiColour(double phi) {
   return cv::Scalar(c[0], c[1], c[2]);
 }
 
-void label(cv::Mat& img, const std::string& text, cv::Point p, double size = 0.5, const cv::Scalar& c = cv::Scalar(20, 20, 20)) {
+void label(cv::Mat& img, const std::string& text, cv::Point p, double size = 0.5,
+           const cv::Scalar& c = cv::Scalar(20, 20, 20)) {
   cv::putText(img, text, p, cv::FONT_HERSHEY_SIMPLEX, size, c, 1, cv::LINE_AA);
 }
 
@@ -97,9 +101,10 @@ int drawSwivel(const std::string& out);
 
 int main(int argc, char** argv) {
   std::string out = "kinematics_swivel.png";
-  CLI::App app{"Draws the swivel circle of the right arm (thesis Fig. 4-7) and the canonical postures of both arms "
-               "(§4.3.3) to a PNG.",
-               "domo_draw_swivel"};
+  CLI::App app{
+      "Draws the swivel circle of the right arm (thesis Fig. 4-7) and the canonical postures of both arms "
+      "(§4.3.3) to a PNG.",
+      "domo_draw_swivel"};
   app.add_option("--out", out, "the picture to write")->capture_default_str();
   if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
   return examples::reportErrors("domo_draw_swivel", [&] { return drawSwivel(out); });
@@ -162,7 +167,8 @@ int drawSwivel(const std::string& out) {
   drawBody(img, vf, model, true, cv::Scalar(150, 150, 150));
   for (body::Side side : {body::Side::right, body::Side::left}) {
     const kinematics::SwivelIK& ik = side == body::Side::right ? ik_r : ik_l;
-    for (const auto& q : kinematics::readPostureFile(dataPath(kinematics::CanonicalPostures::samplesFile(side)), side)) {
+    for (const auto& q :
+         kinematics::readPostureFile(dataPath(kinematics::CanonicalPostures::samplesFile(side)), side)) {
       cv::circle(img, vf(ik.arm().handPose(q).translation()), 1, cv::Scalar(205, 205, 205), cv::FILLED);
     }
   }

@@ -56,7 +56,8 @@ const double kWristDeg[6] = {0.0, -45.0, 90.0, 0.0, -45.0, 90.0};  // §8.3.1
 /// Writes the wrist angles PersonReach uses (the "external module" of §8.2).
 class Experimenter final : public slate::Module {
  public:
-  Experimenter(slate::Process& p, slate::Wire<skills::ReachOrientation>& wire) : Module(p, "Experimenter"), out_(writes(wire)) {
+  Experimenter(slate::Process& p, slate::Wire<skills::ReachOrientation>& wire)
+      : Module(p, "Experimenter"), out_(writes(wire)) {
     addThread("orientation", 10, [this] { out_.write(orientation_); });
   }
   void setWristRoll(double rad) noexcept { orientation_ = skills::ReachOrientation{true, Vec2(rad, 0.0)}; }
@@ -88,7 +89,7 @@ std::string scenarioJson(int subject, bool over_table) {
 
 double alignment(const sim::SimRobot& r) {
   const Vec3 grasp_axis = r.bodyPose("right_palm").rotation().col(0);  // the palm's width axis
-  const Vec3 box_axis = r.objectPose("box").rotation().col(2);          // b_W: the box's longest edge
+  const Vec3 box_axis = r.objectPose("box").rotation().col(2);         // b_W: the box's longest edge
   return std::acos(std::min(1.0, std::abs(grasp_axis.dot(box_axis)))) / kDeg;
 }
 
@@ -194,7 +195,8 @@ std::vector<Trial> runSubject(int subject, bool over_table, double pause) {
     bool dropped = false;
     for (int i = 0; i < 2500 && s.assisted_give->successes() == gave; ++i) {
       step();
-      if (s.assisted_give->stage() == slate::Stage::control && release_z > 1e8) release_z = robot.objectPose("box").translation().z();
+      if (s.assisted_give->stage() == slate::Stage::control && release_z > 1e8)
+        release_z = robot.objectPose("box").translation().z();
       if (release_z < 1e8 && robot.objectPose("box").translation().z() < release_z - 0.1) dropped = true;
     }
     give.set(false);
@@ -207,8 +209,9 @@ std::vector<Trial> runSubject(int subject, bool over_table, double pause) {
     out.push_back(tr);
     robot.person().clear();
     runFor(2.0);  // "The robot pauses ... and then initiates the next trial" (5 s in the thesis; shortened)
-    std::fprintf(stderr, "subject %d trial %d: wrist %+.0f deg, alignment %.1f deg, %s, %s\n", subject, k + 1, tr.wrist_deg,
-                 tr.alignment_deg, tr.grasped ? "grasped" : "no grasp", tr.taken_back ? "taken back" : "not taken back");
+    std::fprintf(stderr, "subject %d trial %d: wrist %+.0f deg, alignment %.1f deg, %s, %s\n", subject, k + 1,
+                 tr.wrist_deg, tr.alignment_deg, tr.grasped ? "grasped" : "no grasp",
+                 tr.taken_back ? "taken back" : "not taken back");
   }
   return out;
 }
@@ -221,9 +224,11 @@ void drawFigure(const std::vector<std::vector<Trial>>& subjects, const std::file
   cv::rectangle(img, right, cv::Scalar(0, 0, 0));
   const int n = int(subjects.size());
   auto ly = [&](double deg) { return left.y + left.height - int(deg / 60.0 * left.height); };
-  for (double d : {8.9}) cv::line(img, cv::Point(left.x, ly(d)), cv::Point(left.x + left.width, ly(d)), cv::Scalar(0, 0, 220), 1);
+  for (double d : {8.9})
+    cv::line(img, cv::Point(left.x, ly(d)), cv::Point(left.x + left.width, ly(d)), cv::Scalar(0, 0, 220), 1);
   for (int v = 0; v <= 60; v += 10) {
-    cv::putText(img, std::to_string(v), cv::Point(left.x - 28, ly(v) + 5), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
+    cv::putText(img, std::to_string(v), cv::Point(left.x - 28, ly(v) + 5), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                cv::Scalar(0, 0, 0));
   }
   for (int s = 0; s < n; ++s) {
     std::vector<double> e;
@@ -243,20 +248,24 @@ void drawFigure(const std::vector<std::vector<Trial>>& subjects, const std::file
       cv::circle(img, cv::Point(x, ly(m)), 4, c, cv::FILLED);
       for (double v : e) cv::circle(img, cv::Point(x + 8, ly(v)), 2, cv::Scalar(150, 150, 150), cv::FILLED);
     }
-    cv::putText(img, std::to_string(s + 1), cv::Point(x - 4, left.y + left.height + 16), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
+    cv::putText(img, std::to_string(s + 1), cv::Point(x - 4, left.y + left.height + 16), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                cv::Scalar(0, 0, 0));
     const int xr = right.x + int((s + 0.5) * right.width / std::max(1, n));
     const int h = int(taken / 6.0 * right.height);
     cv::rectangle(img, cv::Point(xr - 8, right.y + right.height - h), cv::Point(xr + 8, right.y + right.height),
                   s < n / 2 ? cv::Scalar(0, 0, 200) : cv::Scalar(0, 0, 0), cv::FILLED);
-    cv::putText(img, std::to_string(s + 1), cv::Point(xr - 4, right.y + right.height + 16), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
+    cv::putText(img, std::to_string(s + 1), cv::Point(xr - 4, right.y + right.height + 16), cv::FONT_HERSHEY_SIMPLEX,
+                0.4, cv::Scalar(0, 0, 0));
   }
   cv::putText(img, "grasp alignment error (deg), mean +/- sd per subject; red line: 8.9 deg", cv::Point(left.x, 20),
               cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
   for (int v = 0; v <= 6; v += 2) {
-    cv::putText(img, std::to_string(v), cv::Point(right.x - 16, right.y + right.height - int(v / 6.0 * right.height) + 5),
+    cv::putText(img, std::to_string(v),
+                cv::Point(right.x - 16, right.y + right.height - int(v / 6.0 * right.height) + 5),
                 cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
   }
-  cv::putText(img, "trials taken back (of 6)", cv::Point(right.x, 20), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
+  cv::putText(img, "trials taken back (of 6)", cv::Point(right.x, 20), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+              cv::Scalar(0, 0, 0));
   cv::putText(img, "subject (red: released over the table, black: over the floor)", cv::Point(left.x, H - 15),
               cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
   examples::writeImage(path, img);
@@ -270,9 +279,10 @@ int main(int argc, char** argv) {
   int subjects = 10;
   double pause = 1.0;
   std::string report = DOMO_SOURCE_DATA_DIR "/../docs/experiments";
-  CLI::App app{"The Give and Take experiment of thesis §8.3.1 on the simulated Domo: writes give_and_take.md and "
-               "give_and_take.png into the report folder.",
-               "domo_give_and_take"};
+  CLI::App app{
+      "The Give and Take experiment of thesis §8.3.1 on the simulated Domo: writes give_and_take.md and "
+      "give_and_take.png into the report folder.",
+      "domo_give_and_take"};
   app.add_option("--subjects", subjects, "simulated subjects")
       ->check(examples::wholeWithin(1, 40))
       ->capture_default_str();
@@ -306,19 +316,23 @@ int runExperiment(int subjects, double pause, const std::string& report_dir) {
      << "incentive). AssistedGrasp takes the box, AssistedGive offers it back, pauses " << pause
      << " s (\"says the word 'Done' and pauses for one second\") and releases it. The thesis sets the wrist so "
      << "that the power-grasp axis makes those angles with gravity; here they are PersonReach's wrist-roll inputs, and "
-     << "the angle the grasp axis actually made with gravity at the grasp is in the table (PersonReach also pitches the "
+     << "the angle the grasp axis actually made with gravity at the grasp is in the table (PersonReach also pitches "
+        "the "
      << "hand toward the person).\n\n"
      << "![results](give_and_take.png)\n\n"
-     << "| subject | trial | wrist (°) | grasp axis to gravity (°) | alignment error (°) | grasp trigger | re-cues | grasped | taken back |\n"
+     << "| subject | trial | wrist (°) | grasp axis to gravity (°) | alignment error (°) | grasp trigger | re-cues | "
+        "grasped | taken back |\n"
      << "|---|---|---|---|---|---|---|---|---|\n";
   std::vector<double> errors;
   int taken_table = 0, taken_floor = 0, trials_table = 0, trials_floor = 0, grasped = 0, total = 0;
   for (const auto& sub : all) {
     for (const Trial& t : sub) {
       char buf[256];
-      std::snprintf(buf, sizeof buf, "| %d | %d | %+.0f | %.0f | %s | %s | %d | %s | %s |\n", t.subject, t.trial, t.wrist_deg,
-                    t.axis_gravity_deg, t.alignment_deg >= 0 ? (std::to_string(std::lround(t.alignment_deg * 10) / 10.0).substr(0, 4)).c_str() : "—",
-                    t.trigger.empty() ? "—" : t.trigger.c_str(), t.cues, t.grasped ? "yes" : "no", t.taken_back ? "yes" : "no");
+      std::snprintf(
+          buf, sizeof buf, "| %d | %d | %+.0f | %.0f | %s | %s | %d | %s | %s |\n", t.subject, t.trial, t.wrist_deg,
+          t.axis_gravity_deg,
+          t.alignment_deg >= 0 ? (std::to_string(std::lround(t.alignment_deg * 10) / 10.0).substr(0, 4)).c_str() : "—",
+          t.trigger.empty() ? "—" : t.trigger.c_str(), t.cues, t.grasped ? "yes" : "no", t.taken_back ? "yes" : "no");
       md << buf;
       if (t.alignment_deg >= 0.0) errors.push_back(t.alignment_deg);
       ++total;
@@ -337,30 +351,37 @@ int runExperiment(int subjects, double pause, const std::string& report_dir) {
     }
   }
   char buf[1600];
-  std::snprintf(buf, sizeof buf,
-                "\n## Results beside the thesis's\n\n"
-                "| measure | thesis (10 people) | simulation |\n|---|---|---|\n"
-                "| mean grasp alignment error | \"near the average error achieved by the author\" (8.9° when deliberately "
-                "aligned; 0-60° uniform when the box is turned freely in the hand) | %.1f° over %zu grasps |\n"
-                "| grasps formed | every trial | %d of %d trials |\n"
-                "| take-back, released over the table | most trials (subjects 1-5) | %d of %d trials |\n"
-                "| take-back, released over the floor (incentive) | more than over the table: \"nearly all subjects took "
-                "the box back, particularly when the additional incentive was included\" | %d of %d trials |\n"
-                "| take-back with a 3 s pause (two subjects) | — | %d of %d trials |\n\n",
-                mean, errors.size(), grasped, total, taken_table, trials_table, taken_floor, trials_floor, slow_taken, slow_total);
+  std::snprintf(
+      buf, sizeof buf,
+      "\n## Results beside the thesis's\n\n"
+      "| measure | thesis (10 people) | simulation |\n|---|---|---|\n"
+      "| mean grasp alignment error | \"near the average error achieved by the author\" (8.9° when deliberately "
+      "aligned; 0-60° uniform when the box is turned freely in the hand) | %.1f° over %zu grasps |\n"
+      "| grasps formed | every trial | %d of %d trials |\n"
+      "| take-back, released over the table | most trials (subjects 1-5) | %d of %d trials |\n"
+      "| take-back, released over the floor (incentive) | more than over the table: \"nearly all subjects took "
+      "the box back, particularly when the additional incentive was included\" | %d of %d trials |\n"
+      "| take-back with a 3 s pause (two subjects) | — | %d of %d trials |\n\n",
+      mean, errors.size(), grasped, total, taken_table, trials_table, taken_floor, trials_floor, slow_taken,
+      slow_total);
   md << buf
      << "**Reading the numbers.** The alignment error measures how the box was presented to the hand, through "
-        "the whole pipeline (PersonReach's wrist rotation, the person's placement, the power grasp). The simulated person "
-        "aligns the box with the hand and then turns it by an error drawn from N(0, 9°) (docs/sim.md, modelled on this very "
-        "experiment), so the mean is expected near 9° · √(2/π) ≈ 7.2° plus what the hand's settling adds: the simulation "
+        "the whole pipeline (PersonReach's wrist rotation, the person's placement, the power grasp). The simulated "
+        "person "
+        "aligns the box with the hand and then turns it by an error drawn from N(0, 9°) (docs/sim.md, modelled on this "
+        "very "
+        "experiment), so the mean is expected near 9° · √(2/π) ≈ 7.2° plus what the hand's settling adds: the "
+        "simulation "
         "reproduces the thesis's finding by construction, whatever the wrist rotation, and cannot test whether people "
         "adapt. The take-back rate is decided here by timing, not by motivation: the scripted person grips an offered "
-        "object only once the hand has been still for 0.5 s and then needs about 1.2 s to reach it, so with the thesis's "
+        "object only once the hand has been still for 0.5 s and then needs about 1.2 s to reach it, so with the "
+        "thesis's "
         "one-second pause the release often comes first, over the table or over the floor alike; the 3 s row shows the "
         "same person taking the box when given the time. The incentive question is about people; a scripted person has "
-        "no incentive to model. Each failed hand-over is answered as the thesis's subjects answered a re-cue (the person "
+        "no incentive to model. Each failed hand-over is answered as the thesis's subjects answered a re-cue (the "
+        "person "
         "picks the box up if it fell and hands it over again); the re-cue column counts them.\n";
-  std::printf("mean alignment %.1f deg over %zu grasps; take-back table %d/%d floor %d/%d (3 s pause %d/%d); %.0f s\n", mean,
-              errors.size(), taken_table, trials_table, taken_floor, trials_floor, slow_taken, slow_total, wall);
+  std::printf("mean alignment %.1f deg over %zu grasps; take-back table %d/%d floor %d/%d (3 s pause %d/%d); %.0f s\n",
+              mean, errors.size(), taken_table, trials_table, taken_floor, trials_floor, slow_taken, slow_total, wall);
   return 0;
 }

@@ -33,18 +33,18 @@ using domo::examples::fixed;
 using domo::safety::HicConfiguration;
 using domo::safety::HicParams;
 
-constexpr double kTargetHic = 100.0;  // "generally safe for human contact" (§4.6.1)
-constexpr double kFatalHic = 1000.0;  // "potentially fatal" (§4.6.1)
+constexpr double kTargetHic = 100.0;    // "generally safe for human contact" (§4.6.1)
+constexpr double kFatalHic = 1000.0;    // "potentially fatal" (§4.6.1)
 constexpr double kRelTolerance = 0.01;  // a thesis HIC within 1 % of ours "follows from the formula"
 
 struct Row {
   const HicConfiguration* config;
-  double mrob;           // effective robot mass [kg]
-  double hic_1ms;        // ours at 1 m/s
-  double vmax;           // ours for HIC 100 [m/s]
+  double mrob;                  // effective robot mass [kg]
+  double hic_1ms;               // ours at 1 m/s
+  double vmax;                  // ours for HIC 100 [m/s]
   double vmax_from_thesis_hic;  // (100 / HIC_thesis)^{2/5}: what the thesis's own HIC implies
   double hic_from_thesis_vmax;  // 100 / v_thesis^{5/2}: the HIC at 1 m/s the thesis's vmax implies
-  double implied_mrob;   // Mrob that reproduces the thesis's HIC at 1 m/s
+  double implied_mrob;          // Mrob that reproduces the thesis's HIC at 1 m/s
 };
 
 std::string pct(double ours, double thesis) {
@@ -66,7 +66,8 @@ std::string describe(const HicParams& p) {
     os << "Mrob = " << p.robot_mass_override << " kg (given)";
   } else {
     os << "Mlink = " << p.link_mass << " kg, Ks = "
-       << (std::isinf(p.drive_stiffness) ? std::string("∞ (stiff drive)") : fixed(p.drive_stiffness / 1e3, 0) + " kN/m");
+       << (std::isinf(p.drive_stiffness) ? std::string("∞ (stiff drive)")
+                                         : fixed(p.drive_stiffness / 1e3, 0) + " kN/m");
   }
   return os.str();
 }
@@ -100,8 +101,7 @@ void dashedLine(cv::Mat& img, cv::Point a, cv::Point b, const cv::Scalar& color,
   }
 }
 
-void text(cv::Mat& img, const std::string& s, cv::Point org, double scale, const cv::Scalar& color,
-          int thickness = 1) {
+void text(cv::Mat& img, const std::string& s, cv::Point org, double scale, const cv::Scalar& color, int thickness = 1) {
   cv::putText(img, s, org, cv::FONT_HERSHEY_SIMPLEX, scale, color, thickness, cv::LINE_AA);
 }
 
@@ -134,9 +134,8 @@ cv::Mat drawPlot(const std::vector<Row>& rows) {
   text(img, "HIC 1000: potentially fatal", {x0 + 12, P.y(kFatalHic) - 8}, 0.55, fatal, 1);
 
   // Curves (colours in BGR).
-  const std::array<cv::Scalar, 5> colors = {cv::Scalar(180, 90, 20), cv::Scalar(30, 150, 240),
-                                            cv::Scalar(60, 160, 60), cv::Scalar(150, 60, 150),
-                                            cv::Scalar(40, 40, 200)};
+  const std::array<cv::Scalar, 5> colors = {cv::Scalar(180, 90, 20), cv::Scalar(30, 150, 240), cv::Scalar(60, 160, 60),
+                                            cv::Scalar(150, 60, 150), cv::Scalar(40, 40, 200)};
   for (std::size_t c = 0; c < rows.size(); ++c) {
     std::vector<cv::Point> pts;
     for (int i = 0; i <= 400; ++i) {
@@ -219,9 +218,10 @@ int writeAnalysis(const std::filesystem::path& out_dir);
 
 int main(int argc, char** argv) {
   std::string out_dir = "out/hic";
-  CLI::App app{"Regenerates the HIC table and curves of thesis Fig. 4-13 (section 4.6.1): writes DIR/hic.md, "
-               "DIR/hic.png and DIR/hic.log.",
-               "domo_hic"};
+  CLI::App app{
+      "Regenerates the HIC table and curves of thesis Fig. 4-13 (section 4.6.1): writes DIR/hic.md, "
+      "DIR/hic.png and DIR/hic.log.",
+      "domo_hic"};
   app.add_option("--out", out_dir, "output folder DIR")->capture_default_str();
   if (const auto code = domo::examples::parseCommandLine(app, argc, argv)) return *code;
   return domo::examples::reportErrors("domo_hic", [&] { return writeAnalysis(out_dir); });
@@ -242,8 +242,8 @@ int writeAnalysis(const std::filesystem::path& out_dir) {
     r.vmax = domo::safety::speedForHic(c.params, kTargetHic);
     r.vmax_from_thesis_hic = std::pow(kTargetHic / c.thesis_hic_at_1ms, 0.4);
     r.hic_from_thesis_vmax = kTargetHic / std::pow(c.thesis_vmax_hic100, 2.5);
-    r.implied_mrob = domo::safety::robotMassForHic(c.params.covering_stiffness, c.params.operator_mass,
-                                                   1.0, c.thesis_hic_at_1ms);
+    r.implied_mrob =
+        domo::safety::robotMassForHic(c.params.covering_stiffness, c.params.operator_mass, 1.0, c.thesis_hic_at_1ms);
     rows.push_back(r);
   }
 
@@ -256,9 +256,10 @@ int writeAnalysis(const std::filesystem::path& out_dir) {
      << "    HIC  = 2 (2/π)^{3/2} (Kcov/Moper)^{3/4} (Mrob/(Mrob+Moper))^{7/4} v^{5/2}\n"
      << "    Mrob = Mlink + Ks/(Ks+γ) Mrot\n\n"
      << "Parameters (Fig. 4-13 caption): Ks = " << fixed(domo_params.drive_stiffness / 1e3, 0)
-     << " kN/m, γ = " << fixed(domo_params.joint_stiffness / 1e3, 0) << " kN/m, Kcov = "
-     << fixed(domo_params.covering_stiffness / 1e3, 0) << " kN/m, Moper = " << domo_params.operator_mass
-     << " kg, Mrotor = " << domo_params.rotor_mass << " kg; Mlink = 2.8 kg (Domo, cable drive) or "
+     << " kN/m, γ = " << fixed(domo_params.joint_stiffness / 1e3, 0)
+     << " kN/m, Kcov = " << fixed(domo_params.covering_stiffness / 1e3, 0)
+     << " kN/m, Moper = " << domo_params.operator_mass << " kg, Mrotor = " << domo_params.rotor_mass
+     << " kg; Mlink = 2.8 kg (Domo, cable drive) or "
      << "4.6 kg (non-cable-drive); Puma 560 Mrob ≈ 25 kg (Zinn et al. 2004).\n\n"
      << "Interpretation of **non-SEA**: a stiff drivetrain, Ks → ∞, so Ks/(Ks+γ) = 1 and the whole rotor "
      << "mass adds to the link (Mrob = Mlink + Mrot). This reading reproduces the thesis's non-SEA "
@@ -273,8 +274,8 @@ int writeAnalysis(const std::filesystem::path& out_dir) {
   for (const Row& r : rows) {
     md << "| " << r.config->name << " | " << describe(r.config->params) << " | " << fixed(r.mrob, 3) << " | "
        << fixed(r.config->thesis_hic_at_1ms, 0) << " | " << fixed(r.hic_1ms, 1) << " | "
-       << pct(r.hic_1ms, r.config->thesis_hic_at_1ms) << " | " << fixed(r.config->thesis_vmax_hic100, 2)
-       << " | " << fixed(r.vmax, 3) << " | " << pct(r.vmax, r.config->thesis_vmax_hic100) << " |\n";
+       << pct(r.hic_1ms, r.config->thesis_hic_at_1ms) << " | " << fixed(r.config->thesis_vmax_hic100, 2) << " | "
+       << fixed(r.vmax, 3) << " | " << pct(r.vmax, r.config->thesis_vmax_hic100) << " |\n";
   }
 
   // Which of the table's ten numbers follow from the formula and the caption's parameters. vmax is
@@ -291,8 +292,8 @@ int writeAnalysis(const std::filesystem::path& out_dir) {
     findings << "- **" << c.name << "**. ";
     if (hic_ok) {
       ++follow;
-      findings << "HIC " << fixed(c.thesis_hic_at_1ms, 0) << " follows from the formula (ours "
-               << fixed(r.hic_1ms, 1) << ", " << pct(r.hic_1ms, c.thesis_hic_at_1ms) << "). ";
+      findings << "HIC " << fixed(c.thesis_hic_at_1ms, 0) << " follows from the formula (ours " << fixed(r.hic_1ms, 1)
+               << ", " << pct(r.hic_1ms, c.thesis_hic_at_1ms) << "). ";
     } else {
       ++not_follow;
       failing.push_back("HIC of \"" + std::string(c.name) + "\"");
@@ -301,8 +302,8 @@ int writeAnalysis(const std::filesystem::path& out_dir) {
                << " against the thesis. *What would reproduce the thesis's figure (not used):* Mrob = "
                << fixed(r.implied_mrob, 3) << " kg instead of " << fixed(r.mrob, 3) << " kg";
       if (c.params.robot_mass_override <= 0.0 && !std::isinf(c.params.drive_stiffness)) {
-        const double ks = domo::safety::driveStiffnessForMass(r.implied_mrob, c.params.link_mass,
-                                                              c.params.rotor_mass, c.params.joint_stiffness);
+        const double ks = domo::safety::driveStiffnessForMass(r.implied_mrob, c.params.link_mass, c.params.rotor_mass,
+                                                              c.params.joint_stiffness);
         if (std::isfinite(ks)) {
           findings << ", i.e. Ks = " << fixed(ks / 1e3, 1) << " kN/m instead of "
                    << fixed(c.params.drive_stiffness / 1e3, 0) << " kN/m";
@@ -312,26 +313,28 @@ int writeAnalysis(const std::filesystem::path& out_dir) {
           findings << ". That is below Mlink = " << c.params.link_mass
                    << " kg, so no drivetrain stiffness gives it (even Ks = 0, Mrob = Mlink, gives HIC "
                    << fixed(domo::safety::headInjuryCriterion(c.params.link_mass, c.params.covering_stiffness,
-                                                            c.params.operator_mass, 1.0), 1)
-                   << "); with Ks = " << fixed(c.params.drive_stiffness / 1e3, 0) << " kN/m it needs Mlink = "
-                   << fixed(r.implied_mrob - coupled, 3) << " kg instead of " << c.params.link_mass << " kg";
+                                                              c.params.operator_mass, 1.0),
+                            1)
+                   << "); with Ks = " << fixed(c.params.drive_stiffness / 1e3, 0)
+                   << " kN/m it needs Mlink = " << fixed(r.implied_mrob - coupled, 3) << " kg instead of "
+                   << c.params.link_mass << " kg";
         }
       }
       findings << ". ";
     }
     if (!v_ours.empty()) {
       ++follow;
-      findings << "vmax " << fixed(c.thesis_vmax_hic100, 2) << " m/s follows: ours is " << fixed(r.vmax, 4)
-               << " m/s, " << v_ours << " to two decimals.";
+      findings << "vmax " << fixed(c.thesis_vmax_hic100, 2) << " m/s follows: ours is " << fixed(r.vmax, 4) << " m/s, "
+               << v_ours << " to two decimals.";
     } else {
       ++not_follow;
       failing.push_back("vmax of \"" + std::string(c.name) + "\"");
       findings << "vmax " << fixed(c.thesis_vmax_hic100, 2) << " m/s does **not** follow from the formula: ours is "
                << fixed(r.vmax, 4) << " m/s (" << pct(r.vmax, c.thesis_vmax_hic100) << " against the thesis)";
       if (!v_self.empty()) {
-        findings << "; it does follow from the thesis's own HIC " << fixed(c.thesis_hic_at_1ms, 0)
-                 << " ((100/" << fixed(c.thesis_hic_at_1ms, 0) << ")^{2/5} = " << fixed(r.vmax_from_thesis_hic, 4)
-                 << " m/s, " << v_self << "), so it inherits that error.";
+        findings << "; it does follow from the thesis's own HIC " << fixed(c.thesis_hic_at_1ms, 0) << " ((100/"
+                 << fixed(c.thesis_hic_at_1ms, 0) << ")^{2/5} = " << fixed(r.vmax_from_thesis_hic, 4) << " m/s, "
+                 << v_self << "), so it inherits that error.";
       } else {
         const double m = domo::safety::robotMassForHic(c.params.covering_stiffness, c.params.operator_mass, 1.0,
                                                        r.hic_from_thesis_vmax);
@@ -340,8 +343,8 @@ int writeAnalysis(const std::filesystem::path& out_dir) {
                  << " m/s). *What would reproduce it (not used):* HIC " << fixed(r.hic_from_thesis_vmax, 1)
                  << " at 1 m/s, i.e. Mrob = " << fixed(m, 3) << " kg";
         if (c.params.robot_mass_override <= 0.0 && !std::isinf(c.params.drive_stiffness)) {
-          const double ks = domo::safety::driveStiffnessForMass(m, c.params.link_mass, c.params.rotor_mass,
-                                                                c.params.joint_stiffness);
+          const double ks =
+              domo::safety::driveStiffnessForMass(m, c.params.link_mass, c.params.rotor_mass, c.params.joint_stiffness);
           if (std::isfinite(ks)) findings << " (Ks = " << fixed(ks / 1e3, 1) << " kN/m)";
         }
         findings << ".";
@@ -373,16 +376,15 @@ int writeAnalysis(const std::filesystem::path& out_dir) {
   out.writeText("hic.md", md.str());
 
   // ---- the log ----
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
   log << "domo_hic: HIC analysis of thesis section 4.6.1, Fig. 4-13\n";
   log << "HIC scale 2(2/pi)^1.5 (Kcov/Moper)^0.75 = "
       << fixed(domo::safety::hicScale(domo_params.covering_stiffness, domo_params.operator_mass), 3) << "\n";
   for (const Row& r : rows) {
     log << std::left << std::setw(34) << r.config->name << " Mrob " << fixed(r.mrob, 3) << " kg  HIC(1 m/s) "
         << fixed(r.hic_1ms, 2) << " (thesis " << fixed(r.config->thesis_hic_at_1ms, 0) << ", "
-        << pct(r.hic_1ms, r.config->thesis_hic_at_1ms) << ")  vmax(HIC 100) " << fixed(r.vmax, 4)
-        << " m/s (thesis " << fixed(r.config->thesis_vmax_hic100, 2) << ")\n";
+        << pct(r.hic_1ms, r.config->thesis_hic_at_1ms) << ")  vmax(HIC 100) " << fixed(r.vmax, 4) << " m/s (thesis "
+        << fixed(r.config->thesis_vmax_hic100, 2) << ")\n";
   }
   log << "HIC at the thesis's 0.84 m/s DSP limit: " << fixed(hic_at_084, 2) << "\n";
   log << "thesis numbers following from the formula and parameters: " << follow << " of " << (follow + not_follow)

@@ -41,17 +41,17 @@ using kinematics::ArmVec;
 namespace {
 
 struct RecordingParams {
-  double sample_period = 0.1;       // s between recorded samples (10 Hz)
-  double correlation_time = 2.0;    // s, how long the guide keeps moving in one direction
+  double sample_period = 0.1;     // s between recorded samples (10 Hz)
+  double correlation_time = 2.0;  // s, how long the guide keeps moving in one direction
   // relaxed posture the guide returns to (rad): shoulder pitch, roll, yaw, elbow, wrist roll, pitch
   ArmVec rest = (ArmVec() << 0.7, 0.25, 0.0, 1.1, 0.0, 0.0).finished();
   // stationary spread of each joint about the rest posture (rad)
   ArmVec spread = (ArmVec() << 0.75, 0.35, 0.45, 0.55, 0.6, 0.45).finished();
-  double range_fraction = 0.9;      // joints are reflected at this fraction of their range, centred
-  double body_clearance = 0.02;     // m, the arm keeps this far from the torso, neck and head
-  double min_hand_x = -0.05;        // m, the hand stays in front of this plane ({W} x)
-  double min_hand_z = -0.2;         // m, and above this height
-  std::size_t samples = 4000;       // thesis: "approximately 4000 joint angle samples"
+  double range_fraction = 0.9;   // joints are reflected at this fraction of their range, centred
+  double body_clearance = 0.02;  // m, the arm keeps this far from the torso, neck and head
+  double min_hand_x = -0.05;     // m, the hand stays in front of this plane ({W} x)
+  double min_hand_z = -0.2;      // m, and above this height
+  std::size_t samples = 4000;    // thesis: "approximately 4000 joint angle samples"
 };
 
 double reflect(double q, double lo, double hi) {
@@ -119,9 +119,10 @@ int main(int argc, char** argv) {
   kinematics::PostureClusteringParams kp;
   kp.k = 100;
   std::string out = dataDirectory() + "/postures";
-  CLI::App app{"Records natural arm postures for each arm and clusters them into the canonical postures of thesis "
-               "§4.3.3: writes OUT/<side>_arm_samples.csv and OUT/<side>_arm_canonical.csv.",
-               "domo_make_postures"};
+  CLI::App app{
+      "Records natural arm postures for each arm and clusters them into the canonical postures of thesis "
+      "§4.3.3: writes OUT/<side>_arm_samples.csv and OUT/<side>_arm_canonical.csv.",
+      "domo_make_postures"};
   examples::addSeed(app, seed, "seed of the recording and the clustering");
   app.add_option("--samples", rp.samples, "postures recorded per arm")
       ->check(examples::wholeWithin(1, 1000000))
@@ -153,18 +154,18 @@ int makePostures(std::uint64_t seed, const RecordingParams& rp, kinematics::Post
     const std::string provenance = "made by domo_make_postures --seed " + std::to_string(seed) +
                                    " (examples/make_postures.cpp; procedure in docs/kinematics.md)";
     const std::string samples_path = out + "/" + name + "_arm_samples.csv";
-    kinematics::writePostureFile(
-        samples_path, side, rec.samples,
-        {"libdomo: " + std::to_string(rec.samples.size()) + " natural postures of the " + name +
-             " arm of data/domo.urdf (thesis §4.3.3), joint angles in rad",
-         provenance,
-         "guided random walk at 10 Hz; " + std::to_string(rec.rejected_collision) +
-             " steps refused for body contact, " + std::to_string(rec.rejected_workspace) +
-             " for leaving the workspace"},
-        6);
+    kinematics::writePostureFile(samples_path, side, rec.samples,
+                                 {"libdomo: " + std::to_string(rec.samples.size()) + " natural postures of the " +
+                                      name + " arm of data/domo.urdf (thesis §4.3.3), joint angles in rad",
+                                  provenance,
+                                  "guided random walk at 10 Hz; " + std::to_string(rec.rejected_collision) +
+                                      " steps refused for body contact, " + std::to_string(rec.rejected_workspace) +
+                                      " for leaving the workspace"},
+                                 6);
     // cluster what the file holds, so the canonical set follows from the shipped samples alone
     kp.seed = seed;
-    const std::vector<ArmVec> centres = kinematics::clusterPostures(kinematics::readPostureFile(samples_path, side), kp);
+    const std::vector<ArmVec> centres =
+        kinematics::clusterPostures(kinematics::readPostureFile(samples_path, side), kp);
     const kinematics::CanonicalPostures table(ik, model, centres);
     kinematics::writePostureFile(out + "/" + name + "_arm_canonical.csv", side, centres,
                                  {"libdomo: the k = " + std::to_string(kp.k) + " canonical postures of the " + name +
@@ -173,10 +174,11 @@ int makePostures(std::uint64_t seed, const RecordingParams& rp, kinematics::Post
                                   provenance});
     double mean_phi = 0.0;
     for (const auto& c : table.postures()) mean_phi += c.phi / static_cast<double>(table.size());
-    std::printf("%s arm: %zu samples (%zu refused for contact, %zu for workspace); %zu canonical postures, "
-                "%zu usable (collision-free, within limits); mean swivel %.1f deg\n",
-                name.c_str(), rec.samples.size(), rec.rejected_collision, rec.rejected_workspace, table.size(),
-                table.usableCount(), mean_phi * 180.0 / M_PI);
+    std::printf(
+        "%s arm: %zu samples (%zu refused for contact, %zu for workspace); %zu canonical postures, "
+        "%zu usable (collision-free, within limits); mean swivel %.1f deg\n",
+        name.c_str(), rec.samples.size(), rec.rejected_collision, rec.rejected_workspace, table.size(),
+        table.usableCount(), mean_phi * 180.0 / M_PI);
   }
   std::printf("wrote %s/{right,left}_arm_{samples,canonical}.csv\n", out.c_str());
   return 0;

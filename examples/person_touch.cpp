@@ -39,8 +39,8 @@ int main(int argc, char** argv) {
   const auto cycles = static_cast<long>(seconds * 100);
   for (long k = 0; k < cycles; ++k) {
     process.runCycles(1);
-    const std::string now = std::string(slate::toString(demo.person_touch.stage())) + "  arm: " +
-                            process.moduleName(bridge.owner(robot::Resource::right_arm)) +
+    const std::string now = std::string(slate::toString(demo.person_touch.stage())) +
+                            "  arm: " + process.moduleName(bridge.owner(robot::Resource::right_arm)) +
                             "  head: " + process.moduleName(bridge.owner(robot::Resource::head)) +
                             (demo.face.value().present ? "  (person seen)" : "");
     if (now != last) {

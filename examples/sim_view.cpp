@@ -42,7 +42,7 @@ struct Options {
   int png_every = 10;       // write every n-th eye frame as PNG (3 Hz; the MP4 has every other frame)
   double video_fps = 15.0;  // MP4 frame rate (frames are taken from the 30 Hz eye stream)
   bool video = true, png = true, speech = false, quiet = false;
-  std::string stills;                    // directory for still images ("" = none)
+  std::string stills;  // directory for still images ("" = none)
   std::vector<double> stills_at = {1.0, 4.5, 6.0, 9.0};
 };
 
@@ -202,8 +202,8 @@ int run(const Options& opt) {
   // Summary: what each object ended up doing.
   std::ofstream summary = out.open("summary.json");
   summary << "{\n  \"scenario\": " << examples::jsonString(scenario.name)
-          << ",\n  \"simulated_seconds\": " << robot.time()
-          << ",\n  \"wall_seconds\": " << wall << ",\n  \"real_time_factor\": " << robot.time() / wall
+          << ",\n  \"simulated_seconds\": " << robot.time() << ",\n  \"wall_seconds\": " << wall
+          << ",\n  \"real_time_factor\": " << robot.time() / wall
           << ",\n  \"person_actions_finished\": " << robot.person().finishedCount()
           << ",\n  \"person_actions_failed\": " << robot.person().failedCount()
           << ",\n  \"robot_script_timeouts\": " << script.timeouts() << ",\n  \"objects_in_right_hand\": [";

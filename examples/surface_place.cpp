@@ -90,7 +90,8 @@ int main(int argc, char** argv) {
         if (runner.poll() && !shelf_png && runner.last().ok()) {
           // The right eye with ShelfDetect's stickers.
           cv::Mat img = runner.frame().image.clone();
-          for (const Vec2& p : runner.last().pixel) cv::circle(img, cv::Point2d(p.x(), p.y()), 6, cv::Scalar(0, 0, 255), 1);
+          for (const Vec2& p : runner.last().pixel)
+            cv::circle(img, cv::Point2d(p.x(), p.y()), 6, cv::Scalar(0, 0, 255), 1);
           cv::line(img, cv::Point2d(runner.last().pixel[0].x(), runner.last().pixel[0].y()),
                    cv::Point2d(runner.last().pixel[1].x(), runner.last().pixel[1].y()), cv::Scalar(0, 0, 255), 1);
           examples::writeImage(dir.file("right_eye_shelf.png"), img);
@@ -162,28 +163,37 @@ int main(int argc, char** argv) {
     const Vec3 e = scenario.shelf.position;
     const bool on_board = bottle.x() > e.x() && bottle.x() < e.x() + scenario.shelf.depth &&
                           std::abs(bottle.y() - e.y()) < 0.5 * scenario.shelf.width;
-    const bool success = ok && placed && tilt < 20.0 * M_PI / 180.0 && on_board && !robot.objectInHand("bottle", body::Side::right, 1);
+    const bool success =
+        ok && placed && tilt < 20.0 * M_PI / 180.0 && on_board && !robot.objectInHand("bottle", body::Side::right, 1);
 
     std::ofstream md = dir.open("report.md");
     md << "# SurfaceTest and SurfacePlace on the simulated Domo\n\n"
-       << "Scenario `" << scenario_file << "`, eyes " << width << "×" << height << ", " << process.now() << " s simulated.\n\n"
+       << "Scenario `" << scenario_file << "`, eyes " << width << "×" << height << ", " << process.now()
+       << " s simulated.\n\n"
        << "| | |\n|---|---|\n"
        << "| result | " << (success ? "**success**" : "**failure**") << " |\n"
        << "| SurfaceTest outcome | " << toString(surface.outcome) << " |\n"
        << "| shelf top (truth) | " << truth_height << " m |\n";
-    if (surface.height.ok()) md << "| shelf top (measured) | " << surface.height.value << " m (error " << 1000.0 * (surface.height.value - truth_height) << " mm) |\n";
-    md << "| edge seen by ShelfDetect | " << fmt3(surface.edge_mid_W) << " m (truth " << fmt3(0.5 * (f[0] + f[1])) << ") |\n"
-       << "| premature contact during CameraReach | " << (surface.premature_contact ? "yes (retracted)" : "no") << " |\n"
+    if (surface.height.ok())
+      md << "| shelf top (measured) | " << surface.height.value << " m (error "
+         << 1000.0 * (surface.height.value - truth_height) << " mm) |\n";
+    md << "| edge seen by ShelfDetect | " << fmt3(surface.edge_mid_W) << " m (truth " << fmt3(0.5 * (f[0] + f[1]))
+       << ") |\n"
+       << "| premature contact during CameraReach | " << (surface.premature_contact ? "yes (retracted)" : "no")
+       << " |\n"
        << "| reach depth along the ray | " << surface.reach_depth << " m |\n"
-       << "| hand above / at contact | " << fmt3(surface.hand_above_W) << " / " << fmt3(surface.hand_contact_W) << " |\n";
+       << "| hand above / at contact | " << fmt3(surface.hand_above_W) << " / " << fmt3(surface.hand_contact_W)
+       << " |\n";
     if (decision.ok()) {
-      md << "| g_a, ‖a‖, η = g_a/‖a‖ | " << 1000.0 * decision.aperture << " mm, " << 1000.0 * decision.axis_length << " mm, "
-         << decision.stability << " → " << toString(decision.placement) << " |\n";
+      md << "| g_a, ‖a‖, η = g_a/‖a‖ | " << 1000.0 * decision.aperture << " mm, " << 1000.0 * decision.axis_length
+         << " mm, " << decision.stability << " → " << toString(decision.placement) << " |\n";
     }
-    md << "| bottle after placing | " << fmt3(bottle) << ", tilt " << tilt * 180.0 / M_PI << "°, " << (on_board ? "on the board" : "not on the board") << " |\n"
+    md << "| bottle after placing | " << fmt3(bottle) << ", tilt " << tilt * 180.0 / M_PI << "°, "
+       << (on_board ? "on the board" : "not on the board") << " |\n"
        << "| hand to bottle at the end | " << hand_distance << " m |\n\n## Events\n\n```\n";
     for (const auto& ev : events) md << ev << "\n";
-    md << "```\n\nPictures: `right_eye_shelf.png` (ShelfDetect's stickers), `external_surface_test.png` (the hand on the shelf), "
+    md << "```\n\nPictures: `right_eye_shelf.png` (ShelfDetect's stickers), `external_surface_test.png` (the hand on "
+          "the shelf), "
        << "`external_contact.png` (the bottle touching down), `external_placed.png`, `right_eye_placed.png`.\n";
     std::cout << (success ? "success" : "failure") << ": report in " << out << "/report.md\n";
     return success ? 0 : 1;

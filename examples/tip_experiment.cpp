@@ -74,7 +74,7 @@ struct ToolResult {
   Tool tool;
   Vec3 motion_estimate, labelled_estimate;
   double motion_px = 0, labelled_px = 0;  // mean test-set pixel errors
-  double raw_px = 0;                       // % of raw motion detections within 15 px of the label
+  double raw_px = 0;                      // % of raw motion detections within 15 px of the label
   double motion_mm = 0, labelled_mm = 0, nocal_mm = 0;
   double worst_stddev_mm = 0;
   int inliers = 0, test_samples = 0;
@@ -119,9 +119,9 @@ ToolResult runTool(const Tool& tool, int index, const WristRig& rig, const Wrist
   r.lm_us = microseconds([&] { lm.estimate(motion); }, 400);
   r.nm_us = microseconds([&] { nm.estimate(motion); }, 100);
   if (!a.ok() || !b.ok() || !c.ok() || !d.ok()) {
-    std::fprintf(stderr, "%s: estimate not ok (%s, %s, %s, %s)\n", tool.name.c_str(), std::string(toString(a.status)).c_str(),
-                 std::string(toString(b.status)).c_str(), std::string(toString(c.status)).c_str(),
-                 std::string(toString(d.status)).c_str());
+    std::fprintf(stderr, "%s: estimate not ok (%s, %s, %s, %s)\n", tool.name.c_str(),
+                 std::string(toString(a.status)).c_str(), std::string(toString(b.status)).c_str(),
+                 std::string(toString(c.status)).c_str(), std::string(toString(d.status)).c_str());
   }
   // Test set: the predicted tip, through the model, against the hand label (the true projection).
   std::vector<double> em, el, raw;
@@ -181,7 +181,8 @@ void drawRays(const std::string& path, const WristRig& rig, const ToolResult& r)
     const Vec3 est = panel == 0 ? r.labelled_estimate : r.motion_estimate;
     cv::circle(img, project(r.tool.tip, panel), 6, cv::Scalar(0, 200, 0), 2, cv::LINE_AA);
     cv::circle(img, project(est, panel), 5, cv::Scalar(255, 90, 0), cv::FILLED, cv::LINE_AA);
-    cv::putText(roi, titles[panel], cv::Point(12, 24), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    cv::putText(roi, titles[panel], cv::Point(12, 24), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 1,
+                cv::LINE_AA);
     cv::putText(roi, r.tool.name + ": estimate (blue), true tip (green ring), {H} axes", cv::Point(12, H - 14),
                 cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(200, 200, 200), 1, cv::LINE_AA);
   }
@@ -204,13 +205,15 @@ void drawBars(const std::string& path, const std::string& title, const std::vect
   for (int t = 0; t <= 5; ++t) {
     const int yy = static_cast<int>(H - bottom - plot_h * t / 5.0);
     cv::line(img, cv::Point(left, yy), cv::Point(W - 20, yy), cv::Scalar(225, 225, 225), 1);
-    cv::putText(img, fixed(vmax * t / 5.0, 0), cv::Point(10, yy + 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::putText(img, fixed(vmax * t / 5.0, 0), cv::Point(10, yy + 4), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   }
   for (std::size_t g = 0; g < labels.size(); ++g) {
     for (std::size_t s = 0; s < series.size(); ++s) {
       const double x0 = left + g * group + 0.1 * group + s * bar;
       const double h = plot_h * series[s][g] / vmax;
-      cv::rectangle(img, cv::Point2d(x0, H - bottom - h), cv::Point2d(x0 + bar - 2, H - bottom), colours[s % 3], cv::FILLED);
+      cv::rectangle(img, cv::Point2d(x0, H - bottom - h), cv::Point2d(x0 + bar - 2, H - bottom), colours[s % 3],
+                    cv::FILLED);
     }
     cv::Mat text(20, static_cast<int>(bottom) - 10, CV_8UC3, cv::Scalar(255, 255, 255));
     cv::putText(text, labels[g], cv::Point(2, 14), cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
@@ -219,11 +222,13 @@ void drawBars(const std::string& path, const std::string& title, const std::vect
     const int xc = static_cast<int>(left + g * group + group / 2 - 10);
     rotated.copyTo(img(cv::Rect(xc, H - bottom + 5, rotated.cols, rotated.rows)));
   }
-  cv::putText(img, title + " (" + unit + ")", cv::Point(left, 24), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(img, title + " (" + unit + ")", cv::Point(left, 24), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0),
+              1, cv::LINE_AA);
   for (std::size_t s = 0; s < legend.size(); ++s) {
     const int x0 = W - 330, y0 = 14 + 18 * static_cast<int>(s);
     cv::rectangle(img, cv::Point(x0, y0), cv::Point(x0 + 14, y0 + 12), colours[s % 3], cv::FILLED);
-    cv::putText(img, legend[s], cv::Point(x0 + 20, y0 + 11), cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::putText(img, legend[s], cv::Point(x0 + 20, y0 + 11), cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1,
+                cv::LINE_AA);
   }
   examples::writeImage(path, img);
 }
@@ -272,7 +277,8 @@ GeneralisedResult runGeneralised(const Tool& tool, const WristRig& rig, std::uin
     // The fastest-moving point: a point of the rim, half the time; a false detection otherwise.
     if (px && rng.bernoulli(0.5)) {
       const double a = rng.uniform(0, 2 * M_PI);
-      motion.push_back({*px + r_true * Vec2(std::cos(a), std::sin(a)) + Vec2(rng.normal(0, 3), rng.normal(0, 3)), s.T_C_H_model});
+      motion.push_back(
+          {*px + r_true * Vec2(std::cos(a), std::sin(a)) + Vec2(rng.normal(0, 3), rng.normal(0, 3)), s.T_C_H_model});
     } else {
       motion.push_back({Vec2(rng.uniform(0, k.width), rng.uniform(0, k.height)), s.T_C_H_model});
     }
@@ -350,8 +356,9 @@ void drawPriors(const std::string& path, const std::vector<TaskCategory>& cats, 
         cv::circle(img, pt(*trials[c].prior.expectedTip()), 7, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
       }
       cv::drawMarker(img, pt(Vec3::Zero()), cv::Scalar(0, 0, 0), cv::MARKER_CROSS, 10, 1);
-      cv::putText(img, cats[c].name + (view == 0 ? "  (x right, y up)" : "  (z right, y up)"), cv::Point(roi.x + 6, roi.y + 16),
-                  cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+      cv::putText(img, cats[c].name + (view == 0 ? "  (x right, y up)" : "  (z right, y up)"),
+                  cv::Point(roi.x + 6, roi.y + 16), cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1,
+                  cv::LINE_AA);
     }
   }
   examples::writeImage(path, img);
@@ -363,9 +370,10 @@ int runExperiments(const std::filesystem::path& out_dir);
 
 int main(int argc, char** argv) {
   std::string out = (std::filesystem::path(DOMO_SOURCE_DATA_DIR) / ".." / "docs" / "experiments").string();
-  CLI::App app{"The tip estimation experiments of thesis chapter 9 on synthetic data with ground truth: writes "
-               "OUT_DIR/tip_estimation.md and OUT_DIR/tip_*.png.",
-               "domo_tip_experiment"};
+  CLI::App app{
+      "The tip estimation experiments of thesis chapter 9 on synthetic data with ground truth: writes "
+      "OUT_DIR/tip_estimation.md and OUT_DIR/tip_*.png.",
+      "domo_tip_experiment"};
   app.add_option("out_dir", out, "output folder (default: docs/experiments of the source tree)");
   if (const auto code = domo::examples::parseCommandLine(app, argc, argv)) return *code;
   return domo::examples::reportErrors("domo_tip_experiment", [&] { return runExperiments(out); });
@@ -375,8 +383,8 @@ int runExperiments(const std::filesystem::path& out_dir) {
   namespace fs = std::filesystem;
   const domo::examples::OutputDir dir(out_dir);
   const fs::path& out = dir.path();
-  const WristRig rig;                                    // the default calibration error
-  const WristRig exact({}, CalibrationError::none());    // the same rig, modelled exactly
+  const WristRig rig;                                  // the default calibration error
+  const WristRig exact({}, CalibrationError::none());  // the same rig, modelled exactly
   const CalibrationError& ce = rig.calibrationError();
 
   // §9.1.4 -------------------------------------------------------------------------------------
@@ -468,12 +476,15 @@ int runExperiments(const std::filesystem::path& out_dir) {
      << "Written by `domo_tip_experiment` (examples/tip_experiment.cpp); do not edit by hand. Synthetic data\n"
      << "with ground truth from `domo/tip/synthetic_wrist.hpp` (seed " << kSeed << "), described in docs/tip.md.\n\n"
      << "**Rig.** A 320×240 head camera (f = " << fixed(rig.camera().intrinsics().f) << " px) watches the hand "
-     << fixed(rig.params().wrist_in_camera.norm(), 2) << " m away; the wrist roll and pitch are ramped smoothly to random\n"
+     << fixed(rig.params().wrist_in_camera.norm(), 2)
+     << " m away; the wrist roll and pitch are ramped smoothly to random\n"
      << "targets within ±60° (0.3-0.9 s per ramp) and sampled at 30 Hz. {H} has its origin at the palm centre, 9 cm\n"
      << "distal of the wrist centre.\n\n"
      << "**Calibration error.** The estimator sees the kinematic model, not the true chain: the camera pose is off by\n"
-     << fixed(ce.camera_rotation * 180 / M_PI) << "° (axis " << "(0.6, −0.8, 0)) and " << fixed(1e3 * ce.camera_translation.norm()) << " mm, and the wrist roll and pitch encoders by "
-     << fixed(ce.roll_offset * 180 / M_PI) << "° and " << fixed(ce.pitch_offset * 180 / M_PI) << "°.\n\n";
+     << fixed(ce.camera_rotation * 180 / M_PI) << "° (axis "
+     << "(0.6, −0.8, 0)) and " << fixed(1e3 * ce.camera_translation.norm())
+     << " mm, and the wrist roll and pitch encoders by " << fixed(ce.roll_offset * 180 / M_PI) << "° and "
+     << fixed(ce.pitch_offset * 180 / M_PI) << "°.\n\n";
 
   md << "## §9.1.4 Tool tip estimation (Fig. 9-4, Fig. 9-5)\n\n"
      << "Per tool: 500 samples, 400 for training and 100 for testing, split at random. Training detections are\n"
@@ -481,44 +492,51 @@ int runExperiments(const std::filesystem::path& out_dir) {
      << "tip is out of view — a false detection uniform over the image) or hand-labelled (the exact projection).\n"
      << "x̂_t is estimated with `TipEstimator` (Eq. 9.5, σ_t = 5 px, σ_f = 150 px, m = 0.5) through the miscalibrated\n"
      << "model; on the test set the tip predicted through the model is compared with the hand label (the true\n"
-     << "projection). The hand-labelled estimate is the baseline: its error is the kinematic calibration error alone.\n\n"
-     << "| tool | tip in {H} (mm) | motion: test error (px) | hand-labelled: test error (px) | raw detections within 15 px (%) | 3D error (mm) | 3D error, exact model (mm) | Cramér-Rao σ (mm) | probable detections |\n"
+     << "projection). The hand-labelled estimate is the baseline: its error is the kinematic calibration error "
+        "alone.\n\n"
+     << "| tool | tip in {H} (mm) | motion: test error (px) | hand-labelled: test error (px) | raw detections within "
+        "15 px (%) | 3D error (mm) | 3D error, exact model (mm) | Cramér-Rao σ (mm) | probable detections |\n"
      << "|---|---|---|---|---|---|---|---|---|\n";
   std::vector<double> all_motion, all_lab, all_mm, all_nocal;
   for (const auto& r : results) {
-    md << "| " << r.tool.name << " | " << vec(r.tool.tip) << " | " << fixed(r.motion_px) << " | " << fixed(r.labelled_px) << " | "
-       << fixed(r.raw_px, 0) << " | " << fixed(r.motion_mm) << " | " << fixed(r.nocal_mm) << " | " << fixed(r.worst_stddev_mm) << " | "
-       << r.inliers << " / 400 |\n";
+    md << "| " << r.tool.name << " | " << vec(r.tool.tip) << " | " << fixed(r.motion_px) << " | "
+       << fixed(r.labelled_px) << " | " << fixed(r.raw_px, 0) << " | " << fixed(r.motion_mm) << " | "
+       << fixed(r.nocal_mm) << " | " << fixed(r.worst_stddev_mm) << " | " << r.inliers << " / 400 |\n";
     all_motion.push_back(r.motion_px);
     all_lab.push_back(r.labelled_px);
     all_mm.push_back(r.motion_mm);
     all_nocal.push_back(r.nocal_mm);
   }
-  md << "| **mean** | | **" << fixed(mean(all_motion)) << "** | **" << fixed(mean(all_lab)) << "** | | **" << fixed(mean(all_mm))
-     << "** | **" << fixed(mean(all_nocal)) << "** | | |\n\n"
+  md << "| **mean** | | **" << fixed(mean(all_motion)) << "** | **" << fixed(mean(all_lab)) << "** | | **"
+     << fixed(mean(all_mm)) << "** | **" << fixed(mean(all_nocal)) << "** | | |\n\n"
      << "![Mean prediction error per tool](tip_prediction_error.png)\n\n"
      << "As in Fig. 9-5, the motion-based estimate predicts the tip about as well as the hand-labelled baseline: the\n"
      << "false detections are absorbed by the mixture, and what remains is the calibration error. The 3D error\n"
      << "under this calibration error is " << fixed(*std::min_element(all_mm.begin(), all_mm.end()), 0) << "-"
-     << fixed(*std::max_element(all_mm.begin(), all_mm.end()), 0) << " mm (the thesis reports 15-50 mm on Domo); with the exact\n"
-     << "model it is " << fixed(*std::min_element(all_nocal.begin(), all_nocal.end())) << "-" << fixed(*std::max_element(all_nocal.begin(), all_nocal.end()))
+     << fixed(*std::max_element(all_mm.begin(), all_mm.end()), 0)
+     << " mm (the thesis reports 15-50 mm on Domo); with the exact\n"
+     << "model it is " << fixed(*std::min_element(all_nocal.begin(), all_nocal.end())) << "-"
+     << fixed(*std::max_element(all_nocal.begin(), all_nocal.end()))
      << " mm, within a few Cramér-Rao standard deviations.\n\n"
      << "![Detection rays in the hand frame](tip_rays.png)\n\n"
-     << "Fig. 9-4 analogue for the " << results[2].tool.name << ": every other training detection drawn as its ray in {H}\n"
+     << "Fig. 9-4 analogue for the " << results[2].tool.name
+     << ": every other training detection drawn as its ray in {H}\n"
      << "(white) near the estimate (blue); the green ring is the true tip — the distance between the two is the\n"
      << "calibration error, since the rays are drawn through the model. Left: hand-labelled detections; right:\n"
      << "motion detections, half of them false — their rays scatter, while the true detections still meet at the\n"
      << "estimate.\n\n"
      << "**Ceres against Nelder-Mead** on each tool's motion detections (400, same start-point protocol):\n\n"
-     << "| tool | Ceres (µs CPU) | Ceres evaluations | Nelder-Mead (µs CPU) | Nelder-Mead evaluations | ‖x̂_Ceres − x̂_NM‖ (mm) |\n"
+     << "| tool | Ceres (µs CPU) | Ceres evaluations | Nelder-Mead (µs CPU) | Nelder-Mead evaluations | ‖x̂_Ceres − "
+        "x̂_NM‖ (mm) |\n"
      << "|---|---|---|---|---|---|\n";
   std::vector<double> ratio;
   for (const auto& r : results) {
-    md << "| " << r.tool.name << " | " << fixed(r.lm_us, 0) << " | " << r.lm_evals << " | " << fixed(r.nm_us, 0) << " | " << r.nm_evals
-       << " | " << fixed(r.lm_nm_mm, 3) << " |\n";
+    md << "| " << r.tool.name << " | " << fixed(r.lm_us, 0) << " | " << r.lm_evals << " | " << fixed(r.nm_us, 0)
+       << " | " << r.nm_evals << " | " << fixed(r.lm_nm_mm, 3) << " |\n";
     ratio.push_back(r.nm_us / r.lm_us);
   }
-  md << "\nNelder-Mead / Ceres CPU time: median " << fixed(median(ratio)) << "× (a shared machine; `domo_bench_tip` measures\n"
+  md << "\nNelder-Mead / Ceres CPU time: median " << fixed(median(ratio))
+     << "× (a shared machine; `domo_bench_tip` measures\n"
      << "it with repetitions). On the benchmark's 300 detections: Ceres " << fixed(lm300, 0) << " µs, Nelder-Mead "
      << fixed(nm300, 0) << " µs of CPU time.\n\n";
 
@@ -528,12 +546,13 @@ int runExperiments(const std::filesystem::path& out_dir) {
      << "0-0.8) — and the top three are kept as tip detections (≈200 over 67 frame pairs, §9.3.1). The fastest-moving\n"
      << "point, for these broad tips, is a point of the rim (or a false detection half of the time). The size is\n"
      << "2 r_s z_i / f averaged over detections with p(d_i | x̂_t, c_i) > ε = 4·10⁻⁵ px⁻².\n\n"
-     << "| object | true tip size (mm) | estimated (mm) | spread (mm) | probable / detections | hand-labelled (px) | InterestRegions (px) | fastest point (px) |\n"
+     << "| object | true tip size (mm) | estimated (mm) | spread (mm) | probable / detections | hand-labelled (px) | "
+        "InterestRegions (px) | fastest point (px) |\n"
      << "|---|---|---|---|---|---|---|---|\n";
   for (const auto& g : gen) {
-    md << "| " << g.name << " | " << fixed(1e3 * g.diameter_true) << " | " << fixed(1e3 * g.diameter_est) << " | " << fixed(1e3 * g.diameter_sd)
-       << " | " << g.probable << " / " << g.detections << " | " << fixed(g.labelled_px) << " | " << fixed(g.regions_px) << " | "
-       << fixed(g.motion_px) << " |\n";
+    md << "| " << g.name << " | " << fixed(1e3 * g.diameter_true) << " | " << fixed(1e3 * g.diameter_est) << " | "
+       << fixed(1e3 * g.diameter_sd) << " | " << g.probable << " / " << g.detections << " | " << fixed(g.labelled_px)
+       << " | " << fixed(g.regions_px) << " | " << fixed(g.motion_px) << " |\n";
   }
   md << "\n![Generalised tip](tip_generalised.png)\n\n";
 
@@ -543,19 +562,24 @@ int runExperiments(const std::filesystem::path& out_dir) {
      << "with 5 px noise. Ray pairs within k_ray = 10 mm and ≥ 15° of wrist rotation, a 64³ histogram over a 500 mm\n"
      << "cube, 50 mm < ‖x‖ < 500 mm, the 2-means dropping the cluster nearest the hand, x_q the heaviest bin.\n"
      << kTrials << " trials per category; a trial succeeds when x_q is within 30 mm of one of the category's tips.\n\n"
-     << "| category | object tips in {H} (mm) | x_q, trial 0 (mm) | success (2-means) | median error (mm) | success without the 2-means | median error (mm) | success with the calibration error | median error (mm) |\n"
+     << "| category | object tips in {H} (mm) | x_q, trial 0 (mm) | success (2-means) | median error (mm) | success "
+        "without the 2-means | median error (mm) | success with the calibration error | median error (mm) |\n"
      << "|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t c = 0; c < cats.size(); ++c) {
     std::string tips;
     for (const auto& o : cats[c].objects) tips += (tips.empty() ? "" : ", ") + o.name + " " + vec(o.tip);
     const TaskPrior* back = reloaded.find(cats[c].name);
-    md << "| " << cats[c].name << " | " << tips << " | " << (back && back->expectedTip() ? vec(*back->expectedTip()) : "none") << " | "
-       << ps[c].ok_drop << "/" << kTrials << " | " << fixed(1e3 * median(ps[c].e_drop), 0) << " | " << ps[c].ok_keep << "/" << kTrials << " | "
-       << fixed(1e3 * median(ps[c].e_keep), 0) << " | " << ps[c].ok_cal << "/" << kTrials << " | " << fixed(1e3 * median(ps[c].e_cal), 0) << " |\n";
+    md << "| " << cats[c].name << " | " << tips << " | "
+       << (back && back->expectedTip() ? vec(*back->expectedTip()) : "none") << " | " << ps[c].ok_drop << "/" << kTrials
+       << " | " << fixed(1e3 * median(ps[c].e_drop), 0) << " | " << ps[c].ok_keep << "/" << kTrials << " | "
+       << fixed(1e3 * median(ps[c].e_keep), 0) << " | " << ps[c].ok_cal << "/" << kTrials << " | "
+       << fixed(1e3 * median(ps[c].e_cal), 0) << " |\n";
   }
   md << "\n![Task priors](tip_task_priors.png)\n\n"
-     << "Fig. 9-14 analogue (trial 0): candidates x_m of the kept cluster (red) and of the dropped cluster nearest the\n"
-     << "hand (grey), the objects' tips (green rings), x_q (yellow); the cross is the palm centre, panels 0.3 m across.\n"
+     << "Fig. 9-14 analogue (trial 0): candidates x_m of the kept cluster (red) and of the dropped cluster nearest "
+        "the\n"
+     << "hand (grey), the objects' tips (green rings), x_q (yellow); the cross is the palm centre, panels 0.3 m "
+        "across.\n"
      << "The priors were saved per category and loaded back (`TaskPriorLibrary`) before the x_q column was read.\n\n"
      << "Without the 2-means the heaviest bin is often the hand's fingertip; with it x_q lands on the category's\n"
      << "tips. Under the calibration error the rays of one tip no longer meet within k_ray = 10 mm from views far\n"

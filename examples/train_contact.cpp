@@ -268,8 +268,8 @@ void drawFigure71(const RampTrace& tr, const learning::ContactMotionDetector& gv
   plotSeries(img, mid, tr.t, tr.hand_distance, 0, T, 0.0, 0.6, cv::Scalar(0, 0, 220));
   axes(img, bot, "arm stiffness Kps", 0.0, 1.0);
   plotSeries(img, bot, tr.t, tr.kps, 0, T, 0.0, 1.0, cv::Scalar(0, 0, 0));
-  cv::putText(img, "time (s), 0 - " + std::to_string(int(T)), cv::Point(W / 2 - 50, H - 20), cv::FONT_HERSHEY_SIMPLEX, 0.5,
-              cv::Scalar(0, 0, 0));
+  cv::putText(img, "time (s), 0 - " + std::to_string(int(T)), cv::Point(W / 2 - 50, H - 20), cv::FONT_HERSHEY_SIMPLEX,
+              0.5, cv::Scalar(0, 0, 0));
   examples::writeImage(path, img);
 }
 
@@ -288,20 +288,25 @@ void drawFigure74(const learning::ContactForceModel& m, const fs::path& path) {
       for (int b = 0; b < h.bins(); ++b) {
         const double f = h.counts[std::size_t(b)] / std::max(1.0, h.total()) / std::max(peak, 1e-9);
         const int x0 = box.x + int(b * bw), x1 = box.x + int((b + 1) * bw);
-        cv::rectangle(img, cv::Point(x0, box.y + box.height - int(f * box.height)), cv::Point(x1 - 1, box.y + box.height),
-                      c == 0 ? cv::Scalar(200, 120, 0) : cv::Scalar(0, 0, 200), cv::FILLED);
+        cv::rectangle(img, cv::Point(x0, box.y + box.height - int(f * box.height)),
+                      cv::Point(x1 - 1, box.y + box.height), c == 0 ? cv::Scalar(200, 120, 0) : cv::Scalar(0, 0, 200),
+                      cv::FILLED);
       }
       const int xt = box.x + int((m.threshold[std::size_t(j)] - h.min) / (h.max - h.min) * box.width);
       const int xt2 = box.x + int((-m.threshold[std::size_t(j)] - h.min) / (h.max - h.min) * box.width);
       cv::line(img, cv::Point(xt, box.y), cv::Point(xt, box.y + box.height), cv::Scalar(0, 150, 0));
       cv::line(img, cv::Point(xt2, box.y), cv::Point(xt2, box.y + box.height), cv::Scalar(0, 150, 0));
-      cv::putText(img, std::string(names[j]) + (c == 0 ? " - free reaching" : " - with contact") +
-                           (m.signals[std::size_t(j)] ? " (signals)" : ""),
+      cv::putText(img,
+                  std::string(names[j]) + (c == 0 ? " - free reaching" : " - with contact") +
+                      (m.signals[std::size_t(j)] ? " (signals)" : ""),
                   cv::Point(box.x + 5, box.y + 15), cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0));
       if (j == 3) {
-        cv::putText(img, "-6", cv::Point(box.x - 8, box.y + box.height + 15), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
-        cv::putText(img, "0", cv::Point(box.x + box.width / 2 - 4, box.y + box.height + 15), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
-        cv::putText(img, "6 N m", cv::Point(box.x + box.width - 12, box.y + box.height + 15), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
+        cv::putText(img, "-6", cv::Point(box.x - 8, box.y + box.height + 15), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                    cv::Scalar(0, 0, 0));
+        cv::putText(img, "0", cv::Point(box.x + box.width / 2 - 4, box.y + box.height + 15), cv::FONT_HERSHEY_SIMPLEX,
+                    0.4, cv::Scalar(0, 0, 0));
+        cv::putText(img, "6 N m", cv::Point(box.x + box.width - 12, box.y + box.height + 15), cv::FONT_HERSHEY_SIMPLEX,
+                    0.4, cv::Scalar(0, 0, 0));
       }
     }
   }
@@ -320,7 +325,8 @@ double quantile(std::vector<double> v, double q) {
 double overlap(const learning::ErrorHistogram& a, const learning::ErrorHistogram& b) {
   double s = 0.0;
   for (int i = 0; i < a.bins(); ++i) {
-    s += std::min(a.counts[std::size_t(i)] / std::max(1.0, a.total()), b.counts[std::size_t(i)] / std::max(1.0, b.total()));
+    s += std::min(a.counts[std::size_t(i)] / std::max(1.0, a.total()),
+                  b.counts[std::size_t(i)] / std::max(1.0, b.total()));
   }
   return s;
 }
@@ -361,7 +367,8 @@ int train(const Options& opt) {
   learning::SvrParams base;
   base.epsilon = 0.02;
   Rng cv_rng(opt.seed + 1);
-  const learning::SvrSelection sel = learning::selectSvrParams(Xk, yv, base, {1.0, 10.0, 100.0}, {0.1, 0.5, 2.0}, 5, cv_rng);
+  const learning::SvrSelection sel =
+      learning::selectSvrParams(Xk, yv, base, {1.0, 10.0, 100.0}, {0.1, 0.5, 2.0}, 5, cv_rng);
   learning::SupportVectorRegressor gv = learning::SupportVectorRegressor::train(Xk, yv, sel.params);
   gv.input_names = {"Kps"};
   gv.output_name = "maximum hand speed while tracking [m/s]";
@@ -376,7 +383,8 @@ int train(const Options& opt) {
   {
     std::ofstream csv = out.open("contact_gv.samples.csv");
     csv << "# domo_train_contact --seed " << opt.seed << " --minutes " << opt.minutes << "\nkps,vmax\n";
-    for (std::size_t i = 0; i < ramp.segment_kps.size(); ++i) csv << ramp.segment_kps[i] << ',' << ramp.segment_vmax[i] << "\n";
+    for (std::size_t i = 0; i < ramp.segment_kps.size(); ++i)
+      csv << ramp.segment_kps[i] << ',' << ramp.segment_vmax[i] << "\n";
   }
   const learning::ContactMotionDetector motion(gv);
   drawFigure71(ramp, motion, report.file("contact_ramp.png"));
@@ -407,7 +415,8 @@ int train(const Options& opt) {
   std::ostringstream fdesc;
   fdesc << "reaching to random targets across the workspace of the simulated right arm (3 s each, Kps in [0.3, 1]), "
         << reach_seconds << " s free and " << reach_seconds << " s with " << contact_run.pushes
-        << " pushes of 3-20 N on the forearm or hand; tau_dyn - tau_sense at 10 Hz; threshold = 1.5 x the 99th percentile of "
+        << " pushes of 3-20 N on the forearm or hand; tau_dyn - tau_sense at 10 Hz; threshold = 1.5 x the 99th "
+           "percentile of "
         << "|e| in free reaching; shoulder pitch and yaw signal (thesis §7.2.2).";
   fm.provenance.description = fdesc.str();
   fm.save(out.file("contact_force.json").string());
@@ -422,12 +431,15 @@ int train(const Options& opt) {
   std::ofstream md = report.open("contact_detect.md");
   md << "# ContactDetect on the simulated arm (thesis §7.2, Fig. 7-1, Fig. 7-4)\n\n"
      << "Written by `domo_train_contact --seed " << opt.seed << " --minutes " << opt.minutes
-     << "` (examples/train_contact.cpp). Models: `data/learning/contact_gv.json`, `data/learning/contact_force.json`.\n\n"
-     << "## g_v(Kps): the ramp experiment (§7.2.1, Fig. 7-1)\n\n" << gdesc.str() << " " << ramp.segment_kps.size()
-     << " pairs, " << gv.supportVectorCount() << " support vectors, training RMSE " << gv.provenance.train_rmse
+     << "` (examples/train_contact.cpp). Models: `data/learning/contact_gv.json`, "
+        "`data/learning/contact_force.json`.\n\n"
+     << "## g_v(Kps): the ramp experiment (§7.2.1, Fig. 7-1)\n\n"
+     << gdesc.str() << " " << ramp.segment_kps.size() << " pairs, " << gv.supportVectorCount()
+     << " support vectors, training RMSE " << gv.provenance.train_rmse
      << " m/s.\n\n![ramp experiment](contact_ramp.png)\n\n"
      << "*Top: hand speed and the learned g_v(Kps) along the ramp; middle: the desired and actual distance of the "
-     << "hand from the first target; bottom: Kps (as in Fig. 7-1).*\n\n| Kps | 1.0 | 0.75 | 0.5 | 0.25 | 0.1 | 0.05 | 0.02 |\n|---|---|---|---|---|---|---|---|\n| g_v (m/s) |";
+     << "hand from the first target; bottom: Kps (as in Fig. 7-1).*\n\n| Kps | 1.0 | 0.75 | 0.5 | 0.25 | 0.1 | 0.05 | "
+        "0.02 |\n|---|---|---|---|---|---|---|---|\n| g_v (m/s) |";
   for (double k : {1.0, 0.75, 0.5, 0.25, 0.1, 0.05, 0.02}) {
     char buf[32];
     std::snprintf(buf, sizeof buf, " %.2f |", motion.expectedSpeed(k));
@@ -435,42 +447,47 @@ int train(const Options& opt) {
   }
   const double v_hi = motion.expectedSpeed(1.0), v_lo = motion.expectedSpeed(0.1);
   char trend[1400];
-  std::snprintf(trend, sizeof trend,
-                "\n\nIn the thesis (Fig. 7-1) the maximum hand speed falls steadily as the stiffness is lowered, so a "
-                "disturbed low-stiffness hand moves faster than it can move by itself. On the simulated arm g_v is %.2f m/s "
-                "at Kps = 1 and %.2f m/s at Kps = 0.1: it %s. Every move is limited by the DSP's joint speed limit and its "
-                "HIC-derived hand speed limit (§4.6.1), and the simulated drive trains have far less friction and reflected "
-                "inertia than Domo's ballscrews, so even a small fraction of the Eq. 4.4 torque reaches that limit; at low "
-                "Kps the loop, whose damping also scales with Kps, overshoots. The motion detector is therefore sensitive "
-                "only to disturbances faster than about %.1f m/s here, which is why ContactDetect also runs the force "
-                "detector at low stiffness (docs/learning.md).\n\n",
-                v_hi, v_lo, v_lo > v_hi + 0.02 ? "rises as the stiffness is lowered instead" :
-                            (v_lo < v_hi - 0.02 ? "falls as in the thesis, but only a little" : "hardly changes"),
-                std::min(v_hi, v_lo));
-  md << trend
-     << "## Torque-error histograms (§7.2.2, Fig. 7-4)\n\n" << fdesc.str() << "\n\n![error histograms](contact_histograms.png)\n\n"
+  std::snprintf(
+      trend, sizeof trend,
+      "\n\nIn the thesis (Fig. 7-1) the maximum hand speed falls steadily as the stiffness is lowered, so a "
+      "disturbed low-stiffness hand moves faster than it can move by itself. On the simulated arm g_v is %.2f m/s "
+      "at Kps = 1 and %.2f m/s at Kps = 0.1: it %s. Every move is limited by the DSP's joint speed limit and its "
+      "HIC-derived hand speed limit (§4.6.1), and the simulated drive trains have far less friction and reflected "
+      "inertia than Domo's ballscrews, so even a small fraction of the Eq. 4.4 torque reaches that limit; at low "
+      "Kps the loop, whose damping also scales with Kps, overshoots. The motion detector is therefore sensitive "
+      "only to disturbances faster than about %.1f m/s here, which is why ContactDetect also runs the force "
+      "detector at low stiffness (docs/learning.md).\n\n",
+      v_hi, v_lo,
+      v_lo > v_hi + 0.02 ? "rises as the stiffness is lowered instead"
+                         : (v_lo < v_hi - 0.02 ? "falls as in the thesis, but only a little" : "hardly changes"),
+      std::min(v_hi, v_lo));
+  md << trend << "## Torque-error histograms (§7.2.2, Fig. 7-4)\n\n"
+     << fdesc.str() << "\n\n![error histograms](contact_histograms.png)\n\n"
      << "| joint | threshold (N m) | overlap of free and contact histograms | signals |\n|---|---|---|---|\n";
   const char* jn[6] = {"shoulder pitch", "shoulder roll", "shoulder yaw", "elbow pitch", "wrist roll", "wrist pitch"};
   for (std::size_t j = 0; j < 6; ++j) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "| %s | %.2f | %.2f | %s |\n", jn[j], fm.threshold[j], overlap(fm.free[j], fm.contact[j]),
-                  fm.signals[j] ? "yes" : "no");
+    std::snprintf(buf, sizeof buf, "| %s | %.2f | %.2f | %s |\n", jn[j], fm.threshold[j],
+                  overlap(fm.free[j], fm.contact[j]), fm.signals[j] ? "yes" : "no");
     md << buf;
   }
   char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "\nThe thesis: \"contact errors are largest for the first two joints (pitch, yaw) of the shoulder. For the "
-                "other joints, the two error types are difficult to distinguish\"; the overlap column is the same "
-                "comparison on our data (smaller = easier to tell apart).\n\n## Check on fresh runs\n\n"
-                "With the learned histograms the force detector (shoulder pitch and yaw) detected %d of %d pushes during "
-                "60 s of reaching with contact, and signalled in %.2f %% of the 10 ms cycles of 60 s of free reaching "
-                "(%d cycles).\n",
-                check_contact.pushes_detected, check_contact.pushes, 100.0 * check_free.false_alarm_cycles / std::max(1.0, 100.0 * check_free.free_seconds),
-                check_free.false_alarm_cycles);
+  std::snprintf(
+      buf, sizeof buf,
+      "\nThe thesis: \"contact errors are largest for the first two joints (pitch, yaw) of the shoulder. For the "
+      "other joints, the two error types are difficult to distinguish\"; the overlap column is the same "
+      "comparison on our data (smaller = easier to tell apart).\n\n## Check on fresh runs\n\n"
+      "With the learned histograms the force detector (shoulder pitch and yaw) detected %d of %d pushes during "
+      "60 s of reaching with contact, and signalled in %.2f %% of the 10 ms cycles of 60 s of free reaching "
+      "(%d cycles).\n",
+      check_contact.pushes_detected, check_contact.pushes,
+      100.0 * check_free.false_alarm_cycles / std::max(1.0, 100.0 * check_free.free_seconds),
+      check_free.false_alarm_cycles);
   md << buf;
-  std::printf("g_v: %d SVs (C %.3g, gamma %.3g); force: thresholds pitch %.2f yaw %.2f N m; pushes detected %d/%d; "
-              "free false-alarm cycles %d\n",
-              gv.supportVectorCount(), sel.params.C, sel.params.gamma, fm.threshold[0], fm.threshold[2],
-              check_contact.pushes_detected, check_contact.pushes, check_free.false_alarm_cycles);
+  std::printf(
+      "g_v: %d SVs (C %.3g, gamma %.3g); force: thresholds pitch %.2f yaw %.2f N m; pushes detected %d/%d; "
+      "free false-alarm cycles %d\n",
+      gv.supportVectorCount(), sel.params.C, sel.params.gamma, fm.threshold[0], fm.threshold[2],
+      check_contact.pushes_detected, check_contact.pushes, check_free.false_alarm_cycles);
   return 0;
 }

@@ -62,7 +62,8 @@ std::vector<learning::HandVec> graspTrial(double diameter, Rng& rng, double dist
   sim::SimRobot& robot = trial.robot;
   // The cylinder across the palm at the grasp point, shifted along its axis and tilted a little.
   const Mat3 tilt = (Eigen::AngleAxisd(rng.uniform(-0.08, 0.08), Vec3::UnitY()) *
-                     Eigen::AngleAxisd(rng.uniform(-0.08, 0.08), Vec3::UnitZ())).toRotationMatrix();
+                     Eigen::AngleAxisd(rng.uniform(-0.08, 0.08), Vec3::UnitZ()))
+                        .toRotationMatrix();
   trial.hold(tilt, rng.uniform(-0.015, 0.015));
   trial.run(1.0);
   trial.release();
@@ -107,9 +108,11 @@ void drawReport(const std::vector<HeldOut>& train, const std::vector<HeldOut>& t
   cv::rectangle(img, cv::Point(L, Tp), cv::Point(W - R, H - B), cv::Scalar(0, 0, 0), 1);
   for (int v = 20; v <= 80; v += 10) {
     cv::line(img, cv::Point(int(px(v)), H - B), cv::Point(int(px(v)), H - B + 5), cv::Scalar(0, 0, 0));
-    cv::putText(img, std::to_string(v), cv::Point(int(px(v)) - 9, H - B + 20), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
+    cv::putText(img, std::to_string(v), cv::Point(int(px(v)) - 9, H - B + 20), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                cv::Scalar(0, 0, 0));
     cv::line(img, cv::Point(L - 5, int(py(v))), cv::Point(L, int(py(v))), cv::Scalar(0, 0, 0));
-    cv::putText(img, std::to_string(v), cv::Point(L - 32, int(py(v)) + 5), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
+    cv::putText(img, std::to_string(v), cv::Point(L - 32, int(py(v)) + 5), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                cv::Scalar(0, 0, 0));
   }
   cv::line(img, cv::Point(int(px(15)), int(py(15))), cv::Point(int(px(85)), int(py(85))), cv::Scalar(180, 180, 180), 1);
   cv::line(img, cv::Point(int(px(15)), int(py(25))), cv::Point(int(px(75)), int(py(85))), cv::Scalar(200, 200, 255), 1);
@@ -125,7 +128,8 @@ void drawReport(const std::vector<HeldOut>& train, const std::vector<HeldOut>& t
   };
   plot(train, cv::Scalar(200, 120, 0));
   plot(test, cv::Scalar(0, 0, 200));
-  cv::putText(img, "cylinder diameter (mm)", cv::Point(W / 2 - 90, H - 15), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0));
+  cv::putText(img, "cylinder diameter (mm)", cv::Point(W / 2 - 90, H - 15), cv::FONT_HERSHEY_SIMPLEX, 0.55,
+              cv::Scalar(0, 0, 0));
   cv::putText(img, "g_a (mm)", cv::Point(8, Tp - 10), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0));
   cv::putText(img, "blue: training cylinders   red: held-out cylinders   pink: +/-10 mm", cv::Point(L + 10, Tp + 20),
               cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 60, 60));
@@ -159,8 +163,7 @@ int main(int argc, char** argv) {
       ->check(examples::wholeWithin(1, 1000))
       ->capture_default_str();
   app.add_option("--model", opt.model, "the model file to write (its samples go beside it)")->capture_default_str();
-  app.add_option("--report", opt.report, "folder for grasp_aperture.md and grasp_aperture.png")
-      ->capture_default_str();
+  app.add_option("--report", opt.report, "folder for grasp_aperture.md and grasp_aperture.png")->capture_default_str();
   if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
   return examples::reportErrors("domo_train_grasp_aperture", [&] { return train(opt); });
 }
@@ -179,7 +182,8 @@ int train(const Options& opt) {
       dropped_trials += dropped;
       for (const auto& q : s) samples.push_back({q, train_d[k], int(k) * opt.trials + t});
       per_train[k].insert(per_train[k].end(), s.begin(), s.end());
-      std::fprintf(stderr, "cylinder %.1f mm, trial %d: %zu samples%s\n", 1000 * train_d[k], t, s.size(), dropped ? " (dropped)" : "");
+      std::fprintf(stderr, "cylinder %.1f mm, trial %d: %zu samples%s\n", 1000 * train_d[k], t, s.size(),
+                   dropped ? " (dropped)" : "");
     }
   }
   MatX X(static_cast<Eigen::Index>(samples.size()), 4);
@@ -236,12 +240,13 @@ int train(const Options& opt) {
      << "Written by `domo_train_grasp_aperture --seed " << opt.seed << " --trials " << opt.trials
      << "` (examples/train_grasp_aperture.cpp); the model is `data/learning/grasp_aperture.json`.\n\n"
      << "Training: " << desc.str() << " " << samples.size() << " samples, " << g.supportVectorCount()
-     << " support vectors, training RMSE " << g.provenance.train_rmse * 1000 << " mm; " << dropped_trials
-     << " of " << 5 * opt.trials << " trials lost the object during the pushes (their samples up to then are kept).\n\n"
+     << " support vectors, training RMSE " << g.provenance.train_rmse * 1000 << " mm; " << dropped_trials << " of "
+     << 5 * opt.trials << " trials lost the object during the pushes (their samples up to then are kept).\n\n"
      << "![g_a versus the cylinder diameter](grasp_aperture.png)\n\n"
      << "*Mean (dot) and extent (bar) of g_a over every sample of each cylinder, as in Fig. 7-5; held-out "
      << "cylinders (red) come from 3 fresh grasps each.*\n\n"
-     << "| cylinder (mm) | set | samples | mean g_a (mm) | min (mm) | max (mm) | largest error (mm) |\n|---|---|---|---|---|---|---|\n";
+     << "| cylinder (mm) | set | samples | mean g_a (mm) | min (mm) | max (mm) | largest error (mm) "
+        "|\n|---|---|---|---|---|---|---|\n";
   auto row = [&](const HeldOut& h, const char* set) {
     char buf[256];
     std::snprintf(buf, sizeof buf, "| %.1f | %s | %zu | %.1f | %.1f | %.1f | %.1f |\n", 1000 * h.diameter, set, h.n,

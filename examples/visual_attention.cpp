@@ -63,7 +63,8 @@ cv::Mat framePanel(const cv::Mat& frame, const MotionEstimate* e, const std::vec
         cv::circle(colour, zoomed(p), 2, cv::Scalar(0, 200, 0), cv::FILLED, cv::LINE_AA);
       }
     }
-    for (const SalientPoint& s : e->salient) cv::circle(colour, zoomed(s.prev_pixel), 3, cv::Scalar(0, 0, 255), cv::FILLED);
+    for (const SalientPoint& s : e->salient)
+      cv::circle(colour, zoomed(s.prev_pixel), 3, cv::Scalar(0, 0, 255), cv::FILLED);
   }
   for (int i = 0; i < std::min<int>(max_regions, int(regions.size())); ++i) {
     const InterestRegion& r = regions[std::size_t(i)];
@@ -153,8 +154,8 @@ void handPrediction(const std::filesystem::path& dir) {
   const synthetic::AffinePair& pair = scene.pair;
   const CameraIntrinsics cam = CameraIntrinsics{}.scaled(0.5);
   const PinholeCamera camera(cam);
-  const auto A_hand = handMotionPrediction(camera.backproject(scene.hand.centre, 0.6),
-                                           camera.backproject(scene.hand_next, 0.6), cam);
+  const auto A_hand =
+      handMotionPrediction(camera.backproject(scene.hand.centre, 0.6), camera.backproject(scene.hand_next, 0.6), cam);
   AffineMotionModel model;
   InterestRegions ir;
   const MotionEstimate plain = model.estimate(pair.prev, pair.next);
@@ -174,11 +175,13 @@ void handPrediction(const std::filesystem::path& dir) {
 void circles(const std::filesystem::path& dir) {
   std::vector<cv::Mat> row;
   for (std::uint64_t seed : {10u, 11u}) {
-    const synthetic::CircleScene s = synthetic::makeCircleScene(cv::Size(160, 120), {2, 3, 4.5, 7, 10, 15, 22}, 60, 2.0, seed);
+    const synthetic::CircleScene s =
+        synthetic::makeCircleScene(cv::Size(160, 120), {2, 3, 4.5, 7, 10, 15, 22}, 60, 2.0, seed);
     InterestRegions ir;
     cv::Mat panel = framePanel(s.image, nullptr, ir.detect(s.image), 10);
     for (const synthetic::Circle& c : s.circles) {
-      cv::circle(panel, zoomed(c.centre), int(std::lround(c.radius * kZoom)) + 3, cv::Scalar(0, 0, 255), 1, cv::LINE_AA);
+      cv::circle(panel, zoomed(c.centre), int(std::lround(c.radius * kZoom)) + 3, cv::Scalar(0, 0, 255), 1,
+                 cv::LINE_AA);
     }
     label(panel, "top 10 regions (green), drawn circles (red)");
     row.push_back(panel);

@@ -50,9 +50,9 @@ struct Line {
 // §10.5: "A person asks for help in preparing a drink ... hands Domo a spoon ... putting away
 // groceries ... clearing off the table ... Domo lowers the box onto the table."
 const Line kScript[] = {
-    {0.5, "domo help me make a drink"}, {4.0, "what time is it"},       {6.5, "domo hold this"},
-    {9.5, "domo give it back"},         {12.5, "put it on the shelf"},  {15.0, "domo put this on the shelf"},
-    {18.5, "domo hold the box"},        {22.0, "domo lower the box"},   {25.5, "domo stop"},
+    {0.5, "domo help me make a drink"}, {4.0, "what time is it"},      {6.5, "domo hold this"},
+    {9.5, "domo give it back"},         {12.5, "put it on the shelf"}, {15.0, "domo put this on the shelf"},
+    {18.5, "domo hold the box"},        {22.0, "domo lower the box"},  {25.5, "domo stop"},
 };
 
 }  // namespace
@@ -105,8 +105,8 @@ int main(int argc, char** argv) {
   // RetractArm holds the arms by default; the task skills have lower fixed priorities and win only
   // while VocalRequest raises them (Appendix A names, so bindDefaults finds them).
   p.add<Skill>(bridge, "RetractArm", 1.0);
-  for (const char* name : {"AssistedGrasp", "AssistedGive", "PuttingStuffAway", "BimanualFixture", "BimanualPlace",
-                           "ContainerInsert"}) {
+  for (const char* name :
+       {"AssistedGrasp", "AssistedGive", "PuttingStuffAway", "BimanualFixture", "BimanualPlace", "ContainerInsert"}) {
     p.add<Skill>(bridge, name, 0.5);
   }
   speech::VocalRequestParams params;
@@ -117,8 +117,10 @@ int main(int argc, char** argv) {
   vocal.bindDefaults();
 
   std::printf("VocalRequest (thesis §8.1.4) on the KinematicRobot: %s\n",
-              text ? "text channel" : ("microphone, voice " + voice + ", " + std::to_string(rate) + " wpm, " +
-                                       std::to_string(static_cast<int>(snr_db)) + " dB SNR").c_str());
+              text ? "text channel"
+                   : ("microphone, voice " + voice + ", " + std::to_string(rate) + " wpm, " +
+                      std::to_string(static_cast<int>(snr_db)) + " dB SNR")
+                         .c_str());
   std::size_t next_line = 0;
   std::uint64_t heard = 0;
   slate::ModuleId owner = slate::kNoModule;

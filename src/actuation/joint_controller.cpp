@@ -17,27 +17,28 @@ enum class Group { shoulder, upper_arm, wrist, finger, neck_sea, neck_pan, head_
 
 Group groupOf(Joint j) {
   switch (j) {
-    case Joint::right_shoulder_pitch: case Joint::right_shoulder_roll:
-    case Joint::left_shoulder_pitch: case Joint::left_shoulder_roll:
-      return Group::shoulder;
-    case Joint::right_shoulder_yaw: case Joint::right_elbow_pitch:
-    case Joint::left_shoulder_yaw: case Joint::left_elbow_pitch:
-      return Group::upper_arm;
-    case Joint::right_wrist_roll: case Joint::right_wrist_pitch:
-    case Joint::left_wrist_roll: case Joint::left_wrist_pitch:
-      return Group::wrist;
-    case Joint::neck_pitch: case Joint::neck_roll:
-      return Group::neck_sea;
-    case Joint::neck_pan:
-      return Group::neck_pan;
-    case Joint::head_roll: case Joint::head_pitch:
-      return Group::head_differential;
-    case Joint::eye_tilt: case Joint::right_eye_pan: case Joint::left_eye_pan:
-      return Group::eye;
-    case Joint::eyelids:
-      return Group::eyelids;
-    default:
-      return Group::finger;  // the 8 hand joints
+    case Joint::right_shoulder_pitch:
+    case Joint::right_shoulder_roll:
+    case Joint::left_shoulder_pitch:
+    case Joint::left_shoulder_roll: return Group::shoulder;
+    case Joint::right_shoulder_yaw:
+    case Joint::right_elbow_pitch:
+    case Joint::left_shoulder_yaw:
+    case Joint::left_elbow_pitch: return Group::upper_arm;
+    case Joint::right_wrist_roll:
+    case Joint::right_wrist_pitch:
+    case Joint::left_wrist_roll:
+    case Joint::left_wrist_pitch: return Group::wrist;
+    case Joint::neck_pitch:
+    case Joint::neck_roll: return Group::neck_sea;
+    case Joint::neck_pan: return Group::neck_pan;
+    case Joint::head_roll:
+    case Joint::head_pitch: return Group::head_differential;
+    case Joint::eye_tilt:
+    case Joint::right_eye_pan:
+    case Joint::left_eye_pan: return Group::eye;
+    case Joint::eyelids: return Group::eyelids;
+    default: return Group::finger;  // the 8 hand joints
   }
 }
 
@@ -98,8 +99,7 @@ AngleGains gains(double kpp, double kbp, double kpi, double kbi, double kpd) {
 
 void fail(std::string_view joint, std::string_view field, std::string_view problem, double value) {
   std::ostringstream os;
-  os << "JointControllerParams: joint '" << joint << "', " << field << " = " << value << ": "
-     << problem;
+  os << "JointControllerParams: joint '" << joint << "', " << field << " = " << value << ": " << problem;
   throw std::invalid_argument(os.str());
 }
 
@@ -249,9 +249,8 @@ void validate(const JointControllerParams& params) {
   }
 }
 
-void applyModelLimits(JointControllerParams& params, const JointArray<double>& lower,
-                      const JointArray<double>& upper, const JointArray<double>& velocity,
-                      const JointArray<double>& effort) {
+void applyModelLimits(JointControllerParams& params, const JointArray<double>& lower, const JointArray<double>& upper,
+                      const JointArray<double>& velocity, const JointArray<double>& effort) {
   for (std::size_t i = 0; i < body::kJointCount; ++i) {
     JointParams& p = params.joints[i];
     p.min_angle = lower[i];
@@ -335,8 +334,7 @@ JointOutput stepJoint(const JointParams& p, const JointCommand& cmd, const Joint
   return out;
 }
 
-JointController::JointController(const JointControllerParams& params)
-    : params_(params), dt_(0.0) {
+JointController::JointController(const JointControllerParams& params) : params_(params), dt_(0.0) {
   validate(params_);
   dt_ = 1.0 / params_.rate_hz;
   for (std::size_t i = 0; i < body::kJointCount; ++i) {
@@ -347,13 +345,11 @@ JointController::JointController(const JointControllerParams& params)
   }
 }
 
-void JointController::step(const JointArray<JointCommand>& commands,
-                           const JointArray<JointMeasurement>& state,
-                           const JointArray<double>& gravity_torque,
-                           JointArray<JointOutput>& out) noexcept {
+void JointController::step(const JointArray<JointCommand>& commands, const JointArray<JointMeasurement>& state,
+                           const JointArray<double>& gravity_torque, JointArray<JointOutput>& out) noexcept {
   for (std::size_t i = 0; i < body::kJointCount; ++i) {
-    out[i] = stepJoint(params_.joints[i], commands[i], state[i], gravity_torque[i], angle_[i],
-                       force_[i], last_gravity_[i]);
+    out[i] =
+        stepJoint(params_.joints[i], commands[i], state[i], gravity_torque[i], angle_[i], force_[i], last_gravity_[i]);
   }
 }
 

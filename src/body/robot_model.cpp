@@ -68,7 +68,9 @@ std::string fmt(double v) {
 }  // namespace
 
 ModelError::ModelError(std::string file, std::string element, const std::string& problem)
-    : std::runtime_error(composeMessage(file, element, problem)), file_(std::move(file)), element_(std::move(element)) {}
+    : std::runtime_error(composeMessage(file, element, problem)),
+      file_(std::move(file)),
+      element_(std::move(element)) {}
 
 struct RobotModelBuilder {
   const std::string& src;
@@ -96,12 +98,10 @@ struct RobotModelBuilder {
       std::string all;
       for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
       if (all.empty()) all = "urdfdom could not parse the robot description";
-      const bool xml_error = all.find("Error reading") != std::string::npos ||
-                             all.find("Error document empty") != std::string::npos ||
-                             all.find("Could not find the 'robot'") != std::string::npos ||
-                             all.find("Error parsing") != std::string::npos;
-      fail(xml_error ? "XML document" : "<robot>",
-           (xml_error ? "unparsable XML: " : "invalid URDF: ") + all);
+      const bool xml_error =
+          all.find("Error reading") != std::string::npos || all.find("Error document empty") != std::string::npos ||
+          all.find("Could not find the 'robot'") != std::string::npos || all.find("Error parsing") != std::string::npos;
+      fail(xml_error ? "XML document" : "<robot>", (xml_error ? "unparsable XML: " : "invalid URDF: ") + all);
     }
 
     RobotModel m;
@@ -125,7 +125,8 @@ struct RobotModelBuilder {
       std::vector<urdf::LinkSharedPtr> v;
       um->getLinks(v);
       for (auto& l : v) {
-        if (!link_index.count(l->name)) fail("link " + q(l->name), "is not connected to the root link " + q(root->name));
+        if (!link_index.count(l->name))
+          fail("link " + q(l->name), "is not connected to the root link " + q(root->name));
       }
     }
 
@@ -176,8 +177,7 @@ struct RobotModelBuilder {
             cs.size = Vec3(s.radius, 0.0, 0.0);
             break;
           }
-          default:
-            fail(le, "<collision> geometry must be a box, cylinder or sphere (meshes are not supported)");
+          default: fail(le, "<collision> geometry must be a box, cylinder or sphere (meshes are not supported)");
         }
         if (!cs.size.allFinite() || (cs.size.array() < 0.0).any() || cs.size.maxCoeff() <= 0.0) {
           fail(le, "<collision> geometry has a non-positive or non-finite size");
@@ -219,7 +219,8 @@ struct RobotModelBuilder {
           const urdf::JointLimits& L = *uj->limits;
           if (ji.type != JointType::continuous) {
             if (!std::isfinite(L.lower) || !std::isfinite(L.upper)) fail(je, "<limit> lower/upper is not finite");
-            if (L.lower > L.upper) fail(je, "<limit> lower (" + fmt(L.lower) + ") is above upper (" + fmt(L.upper) + ")");
+            if (L.lower > L.upper)
+              fail(je, "<limit> lower (" + fmt(L.lower) + ") is above upper (" + fmt(L.upper) + ")");
             ji.limits.lower = L.lower;
             ji.limits.upper = L.upper;
           }
@@ -240,7 +241,8 @@ struct RobotModelBuilder {
     for (std::size_t a = 0; a < kJointCount; ++a) {
       const std::string n(kJointNames[a]);
       auto it = joint_index.find(n);
-      if (it == joint_index.end()) fail("joint " + q(n), "is missing (it is one of Domo's 29 actuated joints, joints.hpp)");
+      if (it == joint_index.end())
+        fail("joint " + q(n), "is missing (it is one of Domo's 29 actuated joints, joints.hpp)");
       JointInfo& ji = m.joints_[static_cast<std::size_t>(it->second)];
       const urdf::JointConstSharedPtr uj = um->getJoint(n);
       if (!ji.isMovable()) fail("joint " + q(n), "is an actuated joint but its type is fixed");
@@ -321,8 +323,8 @@ struct RobotModelBuilder {
       const Chain& c = m.armChain(s);
       for (std::size_t j = 0; j < kArmDof; ++j) {
         if (c.actuated.size() != kArmDof || c.actuated[j] != static_cast<int>(armBegin(s) + j)) {
-          fail("chain " + q(c.name), "must consist of the six " + std::string(sideName(s)) +
-                                         " arm joints of joints.hpp, shoulder to wrist");
+          fail("chain " + q(c.name),
+               "must consist of the six " + std::string(sideName(s)) + " arm joints of joints.hpp, shoulder to wrist");
         }
       }
     }

@@ -67,9 +67,8 @@ SelfCollision::SelfCollision(const RobotModel& model, const SelfCollisionParams&
   if (!std::isfinite(params.contact_margin) || params.contact_margin < 0.0) {
     throw std::invalid_argument("SelfCollisionParams: contact_margin must be finite and >= 0");
   }
-  const std::array<int, 2> arm_roots = {
-      model.joint(model.modelJoint(Joint::right_shoulder_pitch)).child_link,
-      model.joint(model.modelJoint(Joint::left_shoulder_pitch)).child_link};
+  const std::array<int, 2> arm_roots = {model.joint(model.modelJoint(Joint::right_shoulder_pitch)).child_link,
+                                        model.joint(model.modelJoint(Joint::left_shoulder_pitch)).child_link};
   std::vector<int> group;
   for (std::size_t l = 0; l < model.links().size(); ++l) {
     for (const CollisionShape& s : model.links()[l].collisions) {

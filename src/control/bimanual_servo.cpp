@@ -22,7 +22,9 @@ Vec3 palmContactPoint(const body::RobotModel& model, body::Side side) {
       break;
     }
   }
-  if (!box) throw std::invalid_argument("palmContactPoint: link '" + palm_name + "' of '" + model.source() + "' has no collision box");
+  if (!box)
+    throw std::invalid_argument("palmContactPoint: link '" + palm_name + "' of '" + model.source() +
+                                "' has no collision box");
   body::RobotData data(model);
   body::forwardKinematics(model, data, VecX::Zero(static_cast<Eigen::Index>(body::kJointCount)));
   const Iso3 T_H_palm = body::linkPose(data, model.armChain(side).tip_link).inverse() * body::linkPose(data, palm);
@@ -50,7 +52,8 @@ BimanualServo::BimanualServo(const body::RobotModel& model, const kinematics::Sw
   if (!pos(p_.radius) || !std::isfinite(p_.height) || !(p_.squeeze_gain >= 0.0) || !std::isfinite(p_.squeeze_gain) ||
       !(p_.sigma >= 0.0) || !std::isfinite(p_.sigma) || !(p_.stiffness >= 0.0 && p_.stiffness <= 1.0) ||
       !pos(p_.max_heading) || !pos(p_.min_width) || !(p_.max_width >= p_.min_width) || !std::isfinite(p_.max_width)) {
-    throw std::invalid_argument("BimanualServoParams: radius, widths, max_heading > 0; gains >= 0; stiffness in [0, 1]");
+    throw std::invalid_argument(
+        "BimanualServoParams: radius, widths, max_heading > 0; gains >= 0; stiffness in [0, 1]");
   }
 }
 

@@ -15,7 +15,8 @@ CameraReach::CameraReach(const kinematics::SwivelIK& ik, const kinematics::Canon
     throw std::invalid_argument("CameraReachParams: need 0 < z_start < z_end");
   }
   if (!finite(p_.speed) || !(p_.speed > 0.0)) throw std::invalid_argument("CameraReachParams: speed must be > 0");
-  if (!(p_.stiffness >= 0.0 && p_.stiffness <= 1.0)) throw std::invalid_argument("CameraReachParams: stiffness must be in [0, 1]");
+  if (!(p_.stiffness >= 0.0 && p_.stiffness <= 1.0))
+    throw std::invalid_argument("CameraReachParams: stiffness must be in [0, 1]");
   if (!finite(p_.retract_distance) || p_.retract_distance < 0.0) {
     throw std::invalid_argument("CameraReachParams: retract_distance must be >= 0");
   }

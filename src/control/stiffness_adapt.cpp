@@ -28,7 +28,8 @@ StiffnessWires StiffnessWires::declare(slate::Process& p, const StiffnessParams&
   for (std::size_t g = 0; g < kJointGroupCount; ++g) {
     const auto group = static_cast<JointGroup>(g);
     w.arbitrators[g] = &p.arbitrator(camel(group) + "Stiffness", hysteresis_ms);
-    w.wires[g] = &p.wire<double>("Stiffness:" + std::string(toString(group)), *w.arbitrators[g], params.default_stiffness[g]);
+    w.wires[g] =
+        &p.wire<double>("Stiffness:" + std::string(toString(group)), *w.arbitrators[g], params.default_stiffness[g]);
   }
   return w;
 }
@@ -52,7 +53,8 @@ void ArmStiffnessRequest::release() noexcept {
   module_->release(*wrist_arbitrator_);
 }
 
-StiffnessAdapt::StiffnessAdapt(slate::Process& p, const StiffnessWires& wires, const StiffnessParams& params, int period_ms)
+StiffnessAdapt::StiffnessAdapt(slate::Process& p, const StiffnessWires& wires, const StiffnessParams& params,
+                               int period_ms)
     : Module(p, "StiffnessAdapt"), wires_(wires), arbiter_(params) {
   for (std::size_t g = 0; g < kJointGroupCount; ++g) readers_[g] = reads(*wires_.wires[g]);
   JointStiffness initial;

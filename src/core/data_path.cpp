@@ -17,9 +17,8 @@ std::string dataDirectory() {
   for (const char* dir : {DOMO_SOURCE_DATA_DIR, DOMO_INSTALL_DATA_DIR}) {
     if (fs::is_directory(dir)) return dir;
   }
-  throw std::runtime_error(std::string("libdomo data directory not found: tried ") +
-                           DOMO_SOURCE_DATA_DIR + " and " + DOMO_INSTALL_DATA_DIR +
-                           "; set DOMO_DATA_DIR");
+  throw std::runtime_error(std::string("libdomo data directory not found: tried ") + DOMO_SOURCE_DATA_DIR + " and " +
+                           DOMO_INSTALL_DATA_DIR + "; set DOMO_DATA_DIR");
 }
 
 std::string dataPath(const std::string& relative) {

@@ -47,14 +47,16 @@ std::string trim(const std::string& s) {
 
 std::vector<ArmVec> clusterPostures(const std::vector<ArmVec>& samples, const PostureClusteringParams& p) {
   if (p.k < 1) throw std::invalid_argument("PostureClusteringParams: k must be >= 1");
-  if (p.dimensions < 1 || p.dimensions > 6) throw std::invalid_argument("PostureClusteringParams: dimensions must be in 1..6");
+  if (p.dimensions < 1 || p.dimensions > 6)
+    throw std::invalid_argument("PostureClusteringParams: dimensions must be in 1..6");
   if (p.max_iterations < 1) throw std::invalid_argument("PostureClusteringParams: max_iterations must be >= 1");
   if (samples.size() < static_cast<std::size_t>(p.k)) {
-    throw std::invalid_argument("clusterPostures: " + std::to_string(samples.size()) + " samples for k = " +
-                                std::to_string(p.k));
+    throw std::invalid_argument("clusterPostures: " + std::to_string(samples.size()) +
+                                " samples for k = " + std::to_string(p.k));
   }
   for (std::size_t i = 0; i < samples.size(); ++i) {
-    if (!samples[i].allFinite()) throw std::invalid_argument("clusterPostures: sample " + std::to_string(i) + " is not finite");
+    if (!samples[i].allFinite())
+      throw std::invalid_argument("clusterPostures: sample " + std::to_string(i) + " is not finite");
   }
   const std::size_t n = samples.size();
   const std::size_t k = static_cast<std::size_t>(p.k);
@@ -217,7 +219,8 @@ CanonicalPostures::CanonicalPostures(const SwivelIK& ik, const body::RobotModel&
   postures_.reserve(postures.size());
   for (std::size_t i = 0; i < postures.size(); ++i) {
     const ArmVec& q = postures[i];
-    if (!q.allFinite()) throw std::invalid_argument("CanonicalPostures: posture " + std::to_string(i) + " is not finite");
+    if (!q.allFinite())
+      throw std::invalid_argument("CanonicalPostures: posture " + std::to_string(i) + " is not finite");
     CanonicalPosture c;
     c.q = q;
     ik.elbowAndWrist(q, c.elbow, c.hand);

@@ -15,10 +15,12 @@ constexpr Eigen::Index kNeckPan = 0, kNeckPitch = 1, kNeckRoll = 2, kHeadRoll = 
 constexpr double kBehind = 1e6;  // px reported for a target behind a camera (saturates the loop)
 
 void requirePositive(double v, const char* name) {
-  if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument(std::string("HeadControllerParams: ") + name + " must be > 0");
+  if (!(v > 0.0) || !std::isfinite(v))
+    throw std::invalid_argument(std::string("HeadControllerParams: ") + name + " must be > 0");
 }
 void requireNonNegative(double v, const char* name) {
-  if (!(v >= 0.0) || !std::isfinite(v)) throw std::invalid_argument(std::string("HeadControllerParams: ") + name + " must be >= 0");
+  if (!(v >= 0.0) || !std::isfinite(v))
+    throw std::invalid_argument(std::string("HeadControllerParams: ") + name + " must be >= 0");
 }
 
 }  // namespace
@@ -57,8 +59,9 @@ HeadController::HeadController(const body::RobotModel& model, const HeadControll
   auto sgn = [](double v) { return v >= 0.0 ? 1.0 : -1.0; };
   const Vec2 d_pan = pixelShift(kRightPan), d_tilt = pixelShift(kEyeTilt);
   if (std::abs(d_pan.x()) < 1e-6 || std::abs(d_tilt.y()) < 1e-6) {
-    throw std::invalid_argument("HeadController: in '" + model.source() +
-                                "' the eye pan does not move the image sideways or the eye tilt does not move it vertically");
+    throw std::invalid_argument(
+        "HeadController: in '" + model.source() +
+        "' the eye pan does not move the image sideways or the eye tilt does not move it vertically");
   }
   pan_sign_ = sgn(d_pan.x());
   tilt_sign_ = sgn(d_tilt.y());
@@ -119,7 +122,8 @@ GazeCommand HeadController::step(const HeadVec& q, const Vec3& target_W, double 
   return c;
 }
 
-GazeCommand HeadController::stepPixels(const HeadVec& q, const Vec2& right_px, const Vec2& left_px, double dt) noexcept {
+GazeCommand HeadController::stepPixels(const HeadVec& q, const Vec2& right_px, const Vec2& left_px,
+                                       double dt) noexcept {
   GazeCommand c;
   c.angle = q.allFinite() ? q : HeadVec::Zero();
   c.error_right = right_px;

@@ -14,9 +14,7 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * M_PI;
 
-std::string armName(const body::ArmModel& arm) {
-  return std::string(body::sideName(arm.side())) + " arm";
-}
+std::string armName(const body::ArmModel& arm) { return std::string(body::sideName(arm.side())) + " arm"; }
 
 // Distance from point p to the line through o along unit a.
 double lineDistance(const Vec3& p, const Vec3& o, const Vec3& a) { return (p - o).cross(a).norm(); }
@@ -90,14 +88,16 @@ SwivelIK::SwivelIK(const body::ArmModel& arm, const SwivelIkParams& params) : ar
   }
   a_hat_ = a_ / l1_;
   if (std::abs(a_hat_.dot(w_[3])) > kGeomTol || std::abs(b_.dot(w_[3])) / l2_ > kGeomTol) {
-    throw std::invalid_argument("SwivelIK (" + name + "): the elbow axis is not perpendicular to the upper arm and forearm");
+    throw std::invalid_argument("SwivelIK (" + name +
+                                "): the elbow axis is not perpendicular to the upper arm and forearm");
   }
   // {H} must stay at the wrist centre whatever the wrist angles (position-only IK of the wrist).
   for (const Vec2& wr : {Vec2(0.9, -0.7), Vec2(-1.3, 0.4)}) {
     ArmVec q = ArmVec::Zero();
     q.tail<2>() = wr;
     if ((arm.handPose(q).translation() - w0).norm() > kGeomTol) {
-      throw std::invalid_argument("SwivelIK (" + name + "): the hand frame origin moves with the wrist joints; "
+      throw std::invalid_argument("SwivelIK (" + name +
+                                  "): the hand frame origin moves with the wrist joints; "
                                   "position-only swivel IK needs {H} at the wrist centre");
     }
   }
@@ -141,12 +141,12 @@ SwivelIK::SwivelIK(const body::ArmModel& arm, const SwivelIkParams& params) : ar
   yaw_ref_ = w_[2].unitOrthogonal();
   // With mutually perpendicular shoulder axes the two decompositions are (q1, q2, q3) and
   // (q1 + π, π − q2, q3 + π); a yaw range narrower than π holds at most one of them.
-  single_branch_within_limits_ = std::abs(w_[0].dot(w_[1])) < 1e-9 && std::abs(w_[1].dot(w_[2])) < 1e-9 &&
-                                 upper_[2] - lower_[2] < M_PI;
+  single_branch_within_limits_ =
+      std::abs(w_[0].dot(w_[1])) < 1e-9 && std::abs(w_[1].dot(w_[2])) < 1e-9 && upper_[2] - lower_[2] < M_PI;
 
   // φ reference directions: u hangs along gravity; the only singular direction points across the
   // body (toward the other shoulder), where no target can be; φ grows as the elbow swings outward.
-  down_ = Vec3(0.0, 0.0, -1.0);  // {W} is gravity aligned, z up (docs/body-model.md "Frames")
+  down_ = Vec3(0.0, 0.0, -1.0);                       // {W} is gravity aligned, z up (docs/body-model.md "Frames")
   const double outward = s_.y() >= 0.0 ? 1.0 : -1.0;  // the arm's side of the body ({W} y is left)
   singular_ = Vec3(0.0, -outward, 0.0);
   const Vec3 n_fwd = Vec3::UnitX();
@@ -236,7 +236,7 @@ IkSolution SwivelIK::solveImpl(const Vec3& x, double phi, const Vec2& wrist, con
   {
     const double d0 = w0.norm();
     k.centre = s_ + a_.dot(w0) / d0 * k.normal;  // l1 cos α
-    k.radius = a_.cross(w0).norm() / d0;          // l1 sin α
+    k.radius = a_.cross(w0).norm() / d0;         // l1 sin α
   }
   const Vec3 m = std::cos(phi) * k.u + std::sin(phi) * k.v;
   out.elbow = k.centre + k.radius * m;

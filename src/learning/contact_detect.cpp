@@ -62,8 +62,8 @@ ContactMotionResult ContactMotionDetector::update(double hand_speed, double kps)
   r.status = Status::ok;
   r.speed = hand_speed;
   r.expected = expectedSpeed(kps);
-  r.excess = hand_speed - r.expected;               // ‖JΘ̇‖ − g_v(Kps), §7.2.1
-  r.active = kps <= params_.max_stiffness;          // "ContactDetect ignores detections when Kps > 0.5"
+  r.excess = hand_speed - r.expected;       // ‖JΘ̇‖ − g_v(Kps), §7.2.1
+  r.active = kps <= params_.max_stiffness;  // "ContactDetect ignores detections when Kps > 0.5"
   r.contact = r.active && r.excess > params_.threshold;
   return r;
 }
@@ -108,7 +108,8 @@ ErrorHistogram histogramFrom(const json& j, const std::string& key, const std::s
   ErrorHistogram h;
   h.min = j["min"].get<double>();
   h.max = j["max"].get<double>();
-  if (!std::isfinite(h.min) || !std::isfinite(h.max) || !(h.max > h.min)) throw ModelError(file, key, "needs finite min < max");
+  if (!std::isfinite(h.min) || !std::isfinite(h.max) || !(h.max > h.min))
+    throw ModelError(file, key, "needs finite min < max");
   const json& c = j["counts"];
   if (!c.is_array() || c.empty()) throw ModelError(file, key + ".counts", "must be a non-empty array of numbers");
   for (std::size_t i = 0; i < c.size(); ++i) {
@@ -151,7 +152,8 @@ ContactForceModel ContactForceModel::load(const std::string& path) {
   ContactForceModel m;
   for (const char* key : {"free", "contact", "signals", "threshold"}) {
     if (!j.contains(key)) throw ModelError(path, key, "is missing");
-    if (!j[key].is_array() || j[key].size() != 6) throw ModelError(path, key, "must be an array of 6 (one per arm joint)");
+    if (!j[key].is_array() || j[key].size() != 6)
+      throw ModelError(path, key, "must be an array of 6 (one per arm joint)");
   }
   for (std::size_t i = 0; i < 6; ++i) {
     const std::string idx = "[" + std::to_string(i) + "]";
@@ -169,8 +171,10 @@ ContactForceModel ContactForceModel::load(const std::string& path) {
     const json& p = j["provenance"];
     if (p.contains("program") && p["program"].is_string()) m.provenance.program = p["program"].get<std::string>();
     if (p.contains("seed") && p["seed"].is_number_unsigned()) m.provenance.seed = p["seed"].get<std::uint64_t>();
-    if (p.contains("description") && p["description"].is_string()) m.provenance.description = p["description"].get<std::string>();
-    if (p.contains("samples") && p["samples"].is_number_unsigned()) m.provenance.samples = p["samples"].get<std::size_t>();
+    if (p.contains("description") && p["description"].is_string())
+      m.provenance.description = p["description"].get<std::string>();
+    if (p.contains("samples") && p["samples"].is_number_unsigned())
+      m.provenance.samples = p["samples"].get<std::size_t>();
   }
   return m;
 }
@@ -219,7 +223,7 @@ ContactForceResult ContactForceDetector::update(const ArmVec& q, const ArmVec& q
   qd_prev_ = qd;
   t_prev_ = t;
   r.tau_dyn = arm_->inverseDynamics(q, qdd_);  // τ_dyn = M(Θ)Θ̈ + G(Θ), V = 0 (§7.2.2)
-  raw_error_ = r.tau_dyn - tau_sensed;        // τ_dyn − τ_sense
+  raw_error_ = r.tau_dyn - tau_sensed;         // τ_dyn − τ_sense
   if (!have_error_) {
     filtered_error_ = raw_error_;
     have_error_ = true;

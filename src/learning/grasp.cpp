@@ -14,14 +14,18 @@ GraspAperture::GraspAperture(SupportVectorRegressor g_a) : g_a_(std::move(g_a)) 
   }
 }
 
-GraspAperture GraspAperture::loadDefault() { return GraspAperture(SupportVectorRegressor::load(dataPath(defaultFile()), 4)); }
+GraspAperture GraspAperture::loadDefault() {
+  return GraspAperture(SupportVectorRegressor::load(dataPath(defaultFile()), 4));
+}
 
 Status GraspAperture::estimate(const HandVec& hand, double& diameter) const noexcept {
   return g_a_.predict(hand, diameter);  // g_a(Θ), §7.3
 }
 
 void GraspDetectParams::validate() const {
-  auto bad = [](const char* f, const char* why) { throw std::invalid_argument(std::string("GraspDetectParams.") + f + ": " + why); };
+  auto bad = [](const char* f, const char* why) {
+    throw std::invalid_argument(std::string("GraspDetectParams.") + f + ": " + why);
+  };
   if (!std::isfinite(min_net_torque)) bad("min_net_torque", "must be finite");
   if (!(max_net_speed > 0.0) || !std::isfinite(max_net_speed)) bad("max_net_speed", "must be finite and > 0");
   if (!std::isfinite(min_aperture)) bad("min_aperture", "must be finite");
@@ -33,7 +37,9 @@ GraspDetect::GraspDetect(GraspAperture aperture, const GraspDetectParams& params
   params_.validate();
 }
 
-GraspDetect GraspDetect::loadDefault(const GraspDetectParams& params) { return GraspDetect(GraspAperture::loadDefault(), params); }
+GraspDetect GraspDetect::loadDefault(const GraspDetectParams& params) {
+  return GraspDetect(GraspAperture::loadDefault(), params);
+}
 
 Stamped<GraspState> GraspDetect::update(const HandVec& q, const HandVec& qd, const HandVec& tau, double t) noexcept {
   Stamped<GraspState> out;
@@ -52,8 +58,8 @@ Stamped<GraspState> GraspDetect::update(const HandVec& q, const HandVec& qd, con
   double a = 0.0;
   s.wrapped = aperture_.estimate(q, a) == Status::ok && a > params_.min_aperture;  // g_a(Θ) > 20 mm
   s.aperture = a;
-  s.closing = s.net_torque > params_.min_net_torque;   // closing and above a threshold
-  s.still = s.net_speed < params_.max_net_speed;       // net finger velocity near zero
+  s.closing = s.net_torque > params_.min_net_torque;  // closing and above a threshold
+  s.still = s.net_speed < params_.max_net_speed;      // net finger velocity near zero
   if (s.closing && s.still && s.wrapped) {
     if (all_since_ < 0.0) all_since_ = t;
     s.since = all_since_;

@@ -77,15 +77,16 @@ SupportVectorRegressor SupportVectorRegressor::train(const MatX& X, const VecX& 
   svm->setC(params.C);
   svm->setP(params.epsilon);
   svm->setGamma(params.gamma);
-  svm->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS, params.max_iterations,
-                                        params.tolerance));
+  svm->setTermCriteria(
+      cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS, params.max_iterations, params.tolerance));
   if (!svm->train(cv::ml::TrainData::create(samples, cv::ml::ROW_SAMPLE, responses))) {
     throw std::runtime_error("SupportVectorRegressor::train: cv::ml::SVM::train failed");
   }
   const cv::Mat sv = svm->getSupportVectors();
   cv::Mat alpha, svidx;
   const double rho = svm->getDecisionFunction(0, alpha, svidx);
-  if (sv.empty() || alpha.empty()) throw std::runtime_error("SupportVectorRegressor::train: the machine has no support vectors");
+  if (sv.empty() || alpha.empty())
+    throw std::runtime_error("SupportVectorRegressor::train: the machine has no support vectors");
 
   // The decision function's support vectors are sv.row(svidx[k]) with coefficient alpha[k].
   const int m = static_cast<int>(alpha.total());
@@ -109,14 +110,22 @@ SupportVectorRegressor SupportVectorRegressor::fromParts(MatX support_vectors, V
                                                          const std::string& source) {
   const Eigen::Index d = input_mean.size();
   if (d == 0) throw ModelError(source, "input_mean", "must have at least one input");
-  if (input_scale.size() != d) throw ModelError(source, "input_scale", "has " + std::to_string(input_scale.size()) + " entries, expected " + std::to_string(d));
+  if (input_scale.size() != d)
+    throw ModelError(source, "input_scale",
+                     "has " + std::to_string(input_scale.size()) + " entries, expected " + std::to_string(d));
   if (support_vectors.rows() == 0) throw ModelError(source, "support_vectors", "is empty");
-  if (support_vectors.cols() != d) throw ModelError(source, "support_vectors", "rows have " + std::to_string(support_vectors.cols()) + " entries, expected " + std::to_string(d));
-  if (coefficients.size() != support_vectors.rows()) throw ModelError(source, "coefficients", "has " + std::to_string(coefficients.size()) + " entries for " + std::to_string(support_vectors.rows()) + " support vectors");
+  if (support_vectors.cols() != d)
+    throw ModelError(source, "support_vectors",
+                     "rows have " + std::to_string(support_vectors.cols()) + " entries, expected " + std::to_string(d));
+  if (coefficients.size() != support_vectors.rows())
+    throw ModelError(source, "coefficients",
+                     "has " + std::to_string(coefficients.size()) + " entries for " +
+                         std::to_string(support_vectors.rows()) + " support vectors");
   if (!allFinite(support_vectors)) throw ModelError(source, "support_vectors", "contains a non-finite number");
   if (!coefficients.allFinite()) throw ModelError(source, "coefficients", "contains a non-finite number");
   if (!input_mean.allFinite()) throw ModelError(source, "input_mean", "contains a non-finite number");
-  if (!input_scale.allFinite() || !(input_scale.minCoeff() > 0.0)) throw ModelError(source, "input_scale", "must be finite and > 0");
+  if (!input_scale.allFinite() || !(input_scale.minCoeff() > 0.0))
+    throw ModelError(source, "input_scale", "must be finite and > 0");
   if (!std::isfinite(rho)) throw ModelError(source, "rho", "must be finite");
   if (!(gamma > 0.0) || !std::isfinite(gamma)) throw ModelError(source, "gamma", "must be finite and > 0");
   SupportVectorRegressor r;
@@ -157,7 +166,8 @@ double SupportVectorRegressor::operator()(const Eigen::Ref<const VecX>& x) const
   double y = 0.0;
   const Status s = predict(x, y);
   if (s != Status::ok) {
-    throw std::invalid_argument(std::string("SupportVectorRegressor: cannot predict (") + std::string(toString(s)) + ")");
+    throw std::invalid_argument(std::string("SupportVectorRegressor: cannot predict (") + std::string(toString(s)) +
+                                ")");
   }
   return y;
 }
@@ -167,7 +177,7 @@ double SupportVectorRegressor::rmse(const MatX& X, const VecX& y) const {
   double s = 0.0;
   for (Eigen::Index i = 0; i < X.rows(); ++i) {
     const VecX xi = X.row(i).transpose();
-    const double e = (*this)(xi) - y[i];
+    const double e = (*this)(xi)-y[i];
     s += e * e;
   }
   return std::sqrt(s / static_cast<double>(X.rows()));
@@ -188,7 +198,8 @@ void SupportVectorRegressor::save(const std::string& path) const {
   json svs = json::array();
   for (Eigen::Index i = 0; i < support_vectors_.rows(); ++i) {
     std::vector<double> row(static_cast<std::size_t>(support_vectors_.cols()));
-    for (Eigen::Index c = 0; c < support_vectors_.cols(); ++c) row[static_cast<std::size_t>(c)] = support_vectors_(i, c);
+    for (Eigen::Index c = 0; c < support_vectors_.cols(); ++c)
+      row[static_cast<std::size_t>(c)] = support_vectors_(i, c);
     svs.push_back(row);
   }
   j["support_vectors"] = svs;
@@ -258,7 +269,8 @@ SupportVectorRegressor SupportVectorRegressor::load(const std::string& path, int
     const std::string key = "support_vectors[" + std::to_string(i) + "]";
     if (!svs[i].is_array()) throw ModelError(path, key, "must be an array of numbers");
     if (static_cast<Eigen::Index>(svs[i].size()) != mean.size()) {
-      throw ModelError(path, key, "has " + std::to_string(svs[i].size()) + " entries, expected " + std::to_string(mean.size()));
+      throw ModelError(path, key,
+                       "has " + std::to_string(svs[i].size()) + " entries, expected " + std::to_string(mean.size()));
     }
     for (std::size_t c = 0; c < svs[i].size(); ++c) {
       if (!svs[i][c].is_number()) throw ModelError(path, key + "[" + std::to_string(c) + "]", "must be a number");
@@ -266,14 +278,17 @@ SupportVectorRegressor SupportVectorRegressor::load(const std::string& path, int
     }
   }
   if (expected_inputs > 0 && mean.size() != expected_inputs) {
-    throw ModelError(path, "input_mean", "the model has " + std::to_string(mean.size()) + " inputs, expected " +
-                                             std::to_string(expected_inputs));
+    throw ModelError(
+        path, "input_mean",
+        "the model has " + std::to_string(mean.size()) + " inputs, expected " + std::to_string(expected_inputs));
   }
-  SupportVectorRegressor r = fromParts(std::move(S), std::move(coef), rho, gamma, std::move(mean), std::move(scale), path);
+  SupportVectorRegressor r =
+      fromParts(std::move(S), std::move(coef), rho, gamma, std::move(mean), std::move(scale), path);
   r.input_names = stringArray(j, "input_names", path);
   if (!r.input_names.empty() && static_cast<int>(r.input_names.size()) != r.inputDimension()) {
-    throw ModelError(path, "input_names", "has " + std::to_string(r.input_names.size()) + " names for " +
-                                              std::to_string(r.inputDimension()) + " inputs");
+    throw ModelError(
+        path, "input_names",
+        "has " + std::to_string(r.input_names.size()) + " names for " + std::to_string(r.inputDimension()) + " inputs");
   }
   if (j.contains("output_name")) {
     if (!j["output_name"].is_string()) throw ModelError(path, "output_name", "must be a string");
@@ -284,9 +299,12 @@ SupportVectorRegressor SupportVectorRegressor::load(const std::string& path, int
     if (!p.is_object()) throw ModelError(path, "provenance", "must be an object");
     if (p.contains("program") && p["program"].is_string()) r.provenance.program = p["program"].get<std::string>();
     if (p.contains("seed") && p["seed"].is_number_unsigned()) r.provenance.seed = p["seed"].get<std::uint64_t>();
-    if (p.contains("description") && p["description"].is_string()) r.provenance.description = p["description"].get<std::string>();
-    if (p.contains("train_rmse") && p["train_rmse"].is_number()) r.provenance.train_rmse = p["train_rmse"].get<double>();
-    if (p.contains("samples") && p["samples"].is_number_unsigned()) r.provenance.samples = p["samples"].get<std::size_t>();
+    if (p.contains("description") && p["description"].is_string())
+      r.provenance.description = p["description"].get<std::string>();
+    if (p.contains("train_rmse") && p["train_rmse"].is_number())
+      r.provenance.train_rmse = p["train_rmse"].get<double>();
+    if (p.contains("samples") && p["samples"].is_number_unsigned())
+      r.provenance.samples = p["samples"].get<std::size_t>();
   }
   return r;
 }

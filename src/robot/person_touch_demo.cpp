@@ -39,8 +39,8 @@ class PersonDetect final : public Module {
       : Module(p, "PersonDetect"), bridge_(bridge), face_(writes(face)), person_(person), params_(params) {
     addThread("detect", 30, [this] {  // ~30 Hz, the rate of face detection (§8.1.2)
       const double gaze = bridge_.state().angle[static_cast<Eigen::Index>(body::index(Joint::neck_pan))];
-      const bool visible = person_.visitAt(now()) != nullptr &&
-                           std::abs(gaze - person_.azimuth) <= params_.fov_half_angle;
+      const bool visible =
+          person_.visitAt(now()) != nullptr && std::abs(gaze - person_.azimuth) <= params_.fov_half_angle;
       face_.write(Face{visible, visible ? person_.azimuth : 0.0});
     });
   }
@@ -64,7 +64,10 @@ HeadCommand headToward(double current_pan, double target_pan, double speed) noex
 class PersonSeek final : public Module {
  public:
   PersonSeek(Process& p, RobotBridge& bridge, slate::Wire<Face>& face, const PersonTouchParams& params)
-      : Module(p, "PersonSeek"), bridge_(bridge), face_(reads(face)), params_(params),
+      : Module(p, "PersonSeek"),
+        bridge_(bridge),
+        face_(reads(face)),
+        params_(params),
         head_(bridge.claimHead(*this, 1.0)) {
     addThread("gaze", 10, [this] {
       const double target = face_->present
@@ -116,7 +119,8 @@ class ContactDetect final : public Module {
   PersonTouchParams params_;
 };
 
-ArmCommand armToward(const RobotState& s, const std::array<double, 6>& target, double speed, double stiffness) noexcept {
+ArmCommand armToward(const RobotState& s, const std::array<double, 6>& target, double speed,
+                     double stiffness) noexcept {
   ArmCommand a;
   for (std::size_t k = 0; k < 6; ++k) {
     const double current = s.angle[static_cast<Eigen::Index>(body::armBegin(body::Side::right) + k)];
@@ -139,9 +143,8 @@ class ArmRest final : public Module {
  public:
   ArmRest(Process& p, RobotBridge& bridge, const PersonTouchParams& params)
       : Module(p, "ArmRest"), bridge_(bridge), params_(params), arm_(bridge.claimArm(*this, body::Side::right, 1.0)) {
-    addThread("hold", 10, [this] {
-      arm_.write(armToward(bridge_.state(), params_.rest_posture, params_.reach_speed, 0.6));
-    });
+    addThread("hold", 10,
+              [this] { arm_.write(armToward(bridge_.state(), params_.rest_posture, params_.reach_speed, 0.6)); });
   }
 
  private:
@@ -152,18 +155,23 @@ class ArmRest final : public Module {
 
 slate::ManualSkillParams touchSkillParams(const PersonTouchParams& p) {
   slate::ManualSkillParams s;
-  s.timeout_ms[static_cast<std::size_t>(Stage::success)] = p.contact_timeout_ms;  // "If ContactDetect is not signalled, the module reverts"
+  s.timeout_ms[static_cast<std::size_t>(Stage::success)] =
+      p.contact_timeout_ms;  // "If ContactDetect is not signalled, the module reverts"
   return s;
 }
 
 /// The manual skill of Fig. 5-3.
 class PersonTouch final : public slate::ManualSkill {
  public:
-  PersonTouch(Process& p, RobotBridge& bridge, slate::Wire<Face>& face, slate::Wire<bool>& contact,
-              const Module& seek, const PersonTouchParams& params)
-      : ManualSkill(p, "PersonTouch", touchSkillParams(params)), bridge_(bridge), face_(reads(face)),
+  PersonTouch(Process& p, RobotBridge& bridge, slate::Wire<Face>& face, slate::Wire<bool>& contact, const Module& seek,
+              const PersonTouchParams& params)
+      : ManualSkill(p, "PersonTouch", touchSkillParams(params)),
+        bridge_(bridge),
+        face_(reads(face)),
         contact_(reads(contact)),
-        seek_(raises(bridge.arbitrator(Resource::head), seek, params.seek_boost, "keep the person in view")), params_(params), arm_(writes(bridge.armWire(body::Side::right))) {
+        seek_(raises(bridge.arbitrator(Resource::head), seek, params.seek_boost, "keep the person in view")),
+        params_(params),
+        arm_(writes(bridge.armWire(body::Side::right))) {
     needs(bridge.arbitrator(Resource::right_arm), 2.0);
     // Step 2 of §5.3.1, kept up while the skill is active: PersonSeek keeps the person in view.
     addThread("activate", 10, [this] {

@@ -16,8 +16,8 @@ SafetyMonitorParams SafetyMonitorParams::fromHicTarget(const HicParams& hic, dou
   const double v = speedForHic(hic, target_hic);
   if (!std::isfinite(v) || v <= 0.0) {
     std::ostringstream os;
-    os << "SafetyMonitorParams::fromHicTarget: target HIC " << target_hic
-       << " gives no positive hand speed (" << v << ")";
+    os << "SafetyMonitorParams::fromHicTarget: target HIC " << target_hic << " gives no positive hand speed (" << v
+       << ")";
     throw std::invalid_argument(os.str());
   }
   SafetyMonitorParams p;
@@ -25,8 +25,7 @@ SafetyMonitorParams SafetyMonitorParams::fromHicTarget(const HicParams& hic, dou
   return p;
 }
 
-SafetyMonitor::SafetyMonitor(const SafetyMonitorParams& params)
-    : params_(params), watchdog_(params.command_timeout) {
+SafetyMonitor::SafetyMonitor(const SafetyMonitorParams& params) : params_(params), watchdog_(params.command_timeout) {
   auto check = [](const char* field, double v) {
     if (!std::isfinite(v) || v <= 0.0) {
       std::ostringstream os;
@@ -53,8 +52,7 @@ bool SafetyMonitor::filter(double now, const actuation::JointArray<actuation::Jo
   return expired;
 }
 
-ArmVector SafetyMonitor::nominalArmSpeeds(body::Side side,
-                                          const actuation::JointControllerParams& params) noexcept {
+ArmVector SafetyMonitor::nominalArmSpeeds(body::Side side, const actuation::JointControllerParams& params) noexcept {
   ArmVector v{};
   const std::size_t b = body::armBegin(side);
   for (std::size_t i = 0; i < body::kArmDof; ++i) v[i] = params.joints[b + i].max_speed;

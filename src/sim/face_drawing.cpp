@@ -56,8 +56,12 @@ void tint(cv::Mat& img, const cv::Mat& mask, double amplitude, Rng& rng) {
 cv::Mat drawFace(const FaceDrawingParams& p, std::uint64_t seed) {
   Rng rng(seed);
   const double sx = p.width / 200.0, sy = p.height / 240.0;
-  auto P = [&](double x, double y) { return cv::Point(static_cast<int>(std::lround(x * sx)), static_cast<int>(std::lround(y * sy))); };
-  auto A = [&](double a, double b) { return cv::Size(static_cast<int>(std::lround(a * sx)), static_cast<int>(std::lround(b * sy))); };
+  auto P = [&](double x, double y) {
+    return cv::Point(static_cast<int>(std::lround(x * sx)), static_cast<int>(std::lround(y * sy)));
+  };
+  auto A = [&](double a, double b) {
+    return cv::Size(static_cast<int>(std::lround(a * sx)), static_cast<int>(std::lround(b * sy)));
+  };
   const cv::Size size(p.width, p.height);
   const cv::Scalar hair = bgr(p.hair_rgb);
   const cv::Scalar skin = bgr(p.skin_rgb);
@@ -79,7 +83,8 @@ cv::Mat drawFace(const FaceDrawingParams& p, std::uint64_t seed) {
   // Tone variation: low-frequency tint (±5 %) and rosy cheeks.
   tint(img, skin_mask, p.tint_variation, rng);
   {
-    cv::Mat cheeks = softEllipse(size, P(58, 160), A(20, 14), 8 * sx) + softEllipse(size, P(142, 160), A(20, 14), 8 * sx);
+    cv::Mat cheeks =
+        softEllipse(size, P(58, 160), A(20, 14), 8 * sx) + softEllipse(size, P(142, 160), A(20, 14), 8 * sx);
     std::vector<cv::Mat> ch;
     cv::split(img, ch);
     ch[2] = ch[2].mul(1.0 + 0.10 * cheeks);  // more red
@@ -185,15 +190,11 @@ cv::Mat drawClutter(int width, int height, std::uint64_t seed) {
   const int n = rng.uniformInt(15, 40) * std::max(1, (width * height) / (320 * 240));
   for (int i = 0; i < n; ++i) {
     switch (rng.uniformInt(0, 4)) {
-      case 0:
-        cv::rectangle(img, pt(), pt(), colour(), rng.bernoulli(0.6) ? cv::FILLED : rng.uniformInt(1, 3));
-        break;
+      case 0: cv::rectangle(img, pt(), pt(), colour(), rng.bernoulli(0.6) ? cv::FILLED : rng.uniformInt(1, 3)); break;
       case 1:
         cv::circle(img, pt(), rng.uniformInt(3, 40), colour(), rng.bernoulli(0.6) ? cv::FILLED : 2, cv::LINE_AA);
         break;
-      case 2:
-        cv::line(img, pt(), pt(), colour(), rng.uniformInt(1, 4), cv::LINE_AA);
-        break;
+      case 2: cv::line(img, pt(), pt(), colour(), rng.uniformInt(1, 4), cv::LINE_AA); break;
       case 3: {
         std::vector<cv::Point> poly;
         const cv::Point c = pt();

@@ -23,8 +23,7 @@ Quat zTo(const Vec3& d) { return Quat::FromTwoVectors(Vec3::UnitZ(), d.normalize
 
 /// An open container: a bottom disk and `n` wall panels; the wall leans outward by `flare` [rad]
 /// (a cup or a bowl). Outer radius r_top at the rim, height h, wall thickness t.
-void container(std::vector<GeomDef>& gs, double r_top, double r_bottom, double h, double t, int n,
-               const Vec3& rgb) {
+void container(std::vector<GeomDef>& gs, double r_top, double r_bottom, double h, double t, int n, const Vec3& rgb) {
   // The bottom is a thin square plate inscribed in the base circle (box-box contacts are analytic:
   // four contacts with a table instead of libccd's one), and the walls start on top of it, so only
   // the plate touches a surface the container stands on.
@@ -83,30 +82,24 @@ std::vector<GeomDef> objectGeoms(const ObjectSpec& s) {
     case ObjectKind::bottle: {
       // Body 80 % of the length, a narrower neck and cap on top.
       const double body = 0.8 * L;
-      gs.push_back(makeGeom(T::cylinder, Vec3(r, 0.5 * body, 0), Vec3(0, 0, -0.5 * L + 0.5 * body),
-                            Quat::Identity(), c));
-      gs.push_back(makeGeom(T::cylinder, Vec3(0.45 * r, 0.1 * L, 0), Vec3(0, 0, 0.5 * L - 0.1 * L),
-                            Quat::Identity(), Vec3(0.9, 0.9, 0.92)));
+      gs.push_back(
+          makeGeom(T::cylinder, Vec3(r, 0.5 * body, 0), Vec3(0, 0, -0.5 * L + 0.5 * body), Quat::Identity(), c));
+      gs.push_back(makeGeom(T::cylinder, Vec3(0.45 * r, 0.1 * L, 0), Vec3(0, 0, 0.5 * L - 0.1 * L), Quat::Identity(),
+                            Vec3(0.9, 0.9, 0.92)));
       break;
     }
-    case ObjectKind::paper_cup:
-      container(gs, r, 0.7 * r, L, 0.003, 12, c);
-      break;
-    case ObjectKind::bowl:
-      container(gs, r, 0.55 * r, L, 0.006, 14, c);
-      break;
-    case ObjectKind::jar:
-      container(gs, r, r, L, 0.006, 12, c);
-      break;
+    case ObjectKind::paper_cup: container(gs, r, 0.7 * r, L, 0.003, 12, c); break;
+    case ObjectKind::bowl: container(gs, r, 0.55 * r, L, 0.006, 14, c); break;
+    case ObjectKind::jar: container(gs, r, r, L, 0.006, 12, c); break;
     case ObjectKind::mug: {
       container(gs, r, r, L, 0.006, 12, c);
       // Handle: a C of three capsules on the +x side.
       const double hr = 0.006, hx = r + 0.02, hz = 0.3 * L;
       gs.push_back(makeGeom(T::capsule, Vec3(hr, hz, 0), Vec3(hx, 0, 0), Quat::Identity(), c));
-      gs.push_back(makeGeom(T::capsule, Vec3(hr, 0.5 * (hx - r), 0), Vec3(0.5 * (hx + r), 0, hz),
-                            zTo(Vec3::UnitX()), c));
-      gs.push_back(makeGeom(T::capsule, Vec3(hr, 0.5 * (hx - r), 0), Vec3(0.5 * (hx + r), 0, -hz),
-                            zTo(Vec3::UnitX()), c));
+      gs.push_back(
+          makeGeom(T::capsule, Vec3(hr, 0.5 * (hx - r), 0), Vec3(0.5 * (hx + r), 0, hz), zTo(Vec3::UnitX()), c));
+      gs.push_back(
+          makeGeom(T::capsule, Vec3(hr, 0.5 * (hx - r), 0), Vec3(0.5 * (hx + r), 0, -hz), zTo(Vec3::UnitX()), c));
       break;
     }
     case ObjectKind::mixing_spoon:
@@ -115,8 +108,8 @@ std::vector<GeomDef> objectGeoms(const ObjectSpec& s) {
       const double bowl_len = s.kind == ObjectKind::mixing_spoon ? 0.07 : 0.045;
       const double bowl_w = s.kind == ObjectKind::mixing_spoon ? 0.045 : 0.03;
       const double handle = L - bowl_len;
-      gs.push_back(makeGeom(T::capsule, Vec3(r, 0.5 * handle - r, 0), Vec3(0, 0, -0.5 * L + 0.5 * handle),
-                            Quat::Identity(), c));
+      gs.push_back(
+          makeGeom(T::capsule, Vec3(r, 0.5 * handle - r, 0), Vec3(0, 0, -0.5 * L + 0.5 * handle), Quat::Identity(), c));
       gs.push_back(makeGeom(T::ellipsoid, Vec3(0.5 * bowl_w, 0.008, 0.5 * bowl_len),
                             Vec3(0, 0, 0.5 * L - 0.5 * bowl_len), Quat::Identity(), c));
       break;
@@ -124,11 +117,10 @@ std::vector<GeomDef> objectGeoms(const ObjectSpec& s) {
     case ObjectKind::paint_brush: {
       // Handle (70 %), metal ferrule, bristles at the +z end.
       const double handle = 0.62 * L, ferrule = 0.14 * L, bristle = 0.24 * L;
-      gs.push_back(makeGeom(T::capsule, Vec3(r, 0.5 * handle - r, 0), Vec3(0, 0, -0.5 * L + 0.5 * handle),
-                            Quat::Identity(), c));
-      gs.push_back(makeGeom(T::cylinder, Vec3(1.3 * r, 0.5 * ferrule, 0),
-                            Vec3(0, 0, -0.5 * L + handle + 0.5 * ferrule), Quat::Identity(),
-                            Vec3(0.75, 0.75, 0.78)));
+      gs.push_back(
+          makeGeom(T::capsule, Vec3(r, 0.5 * handle - r, 0), Vec3(0, 0, -0.5 * L + 0.5 * handle), Quat::Identity(), c));
+      gs.push_back(makeGeom(T::cylinder, Vec3(1.3 * r, 0.5 * ferrule, 0), Vec3(0, 0, -0.5 * L + handle + 0.5 * ferrule),
+                            Quat::Identity(), Vec3(0.75, 0.75, 0.78)));
       gs.push_back(makeGeom(T::box, Vec3(2.2 * r, 0.8 * r, 0.5 * bristle), Vec3(0, 0, 0.5 * L - 0.5 * bristle),
                             Quat::Identity(), Vec3(0.15, 0.12, 0.1)));
       break;
@@ -136,12 +128,12 @@ std::vector<GeomDef> objectGeoms(const ObjectSpec& s) {
     case ObjectKind::paint_roller: {
       // Handle along z, a wire frame, and the roller across the top (axis x).
       const double handle = 0.45 * L, frame = 0.4 * L, roller_r = 0.024, roller_w = 0.1;
-      gs.push_back(makeGeom(T::capsule, Vec3(r, 0.5 * handle - r, 0), Vec3(0, 0, -0.5 * L + 0.5 * handle),
-                            Quat::Identity(), c));
-      gs.push_back(makeGeom(T::capsule, Vec3(0.004, 0.5 * frame, 0),
-                            Vec3(0, 0, -0.5 * L + handle + 0.5 * frame), Quat::Identity(), Vec3(0.7, 0.7, 0.72)));
-      gs.push_back(makeGeom(T::cylinder, Vec3(roller_r, 0.5 * roller_w, 0),
-                            Vec3(0, 0, 0.5 * L - roller_r), zTo(Vec3::UnitX()), Vec3(0.95, 0.93, 0.85)));
+      gs.push_back(
+          makeGeom(T::capsule, Vec3(r, 0.5 * handle - r, 0), Vec3(0, 0, -0.5 * L + 0.5 * handle), Quat::Identity(), c));
+      gs.push_back(makeGeom(T::capsule, Vec3(0.004, 0.5 * frame, 0), Vec3(0, 0, -0.5 * L + handle + 0.5 * frame),
+                            Quat::Identity(), Vec3(0.7, 0.7, 0.72)));
+      gs.push_back(makeGeom(T::cylinder, Vec3(roller_r, 0.5 * roller_w, 0), Vec3(0, 0, 0.5 * L - roller_r),
+                            zTo(Vec3::UnitX()), Vec3(0.95, 0.93, 0.85)));
       break;
     }
     case ObjectKind::hose: {
@@ -172,21 +164,17 @@ Vec3 objectFeaturePoint(const ObjectSpec& s) {
     case ObjectKind::paper_cup:
     case ObjectKind::bowl:
     case ObjectKind::jar:
-    case ObjectKind::mug:
-      return Vec3(0, 0, 0.5 * s.length);  // top / centre of the opening
+    case ObjectKind::mug: return Vec3(0, 0, 0.5 * s.length);  // top / centre of the opening
     case ObjectKind::mixing_spoon:
     case ObjectKind::small_spoon:
-    case ObjectKind::paint_brush:
-      return Vec3(0, 0, 0.5 * s.length);  // the tool tip
-    case ObjectKind::paint_roller:
-      return Vec3(0, 0, 0.5 * s.length - 0.024);  // roller centre
+    case ObjectKind::paint_brush: return Vec3(0, 0, 0.5 * s.length);           // the tool tip
+    case ObjectKind::paint_roller: return Vec3(0, 0, 0.5 * s.length - 0.024);  // roller centre
     case ObjectKind::hose: {
       const double bend = 60.0 * M_PI / 180.0;
       return Vec3(0, 0, 0.25 * s.length) + 0.5 * s.length * Vec3(std::sin(bend), 0.0, std::cos(bend));
     }
     case ObjectKind::box:
-    case ObjectKind::cracker_box:
-      return Vec3::Zero();
+    case ObjectKind::cracker_box: return Vec3::Zero();
   }
   return Vec3::Zero();
 }

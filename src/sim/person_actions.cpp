@@ -48,8 +48,7 @@ void PersonModel::stepAction(double t, double dt,
     if (moveHand(kRetractTime)) finishAction(t, succeeded);
     return true;
   };
-  const ObjectIds* obj =
-      target_object_ >= 0 ? &world_.objects()[static_cast<std::size_t>(target_object_)] : nullptr;
+  const ObjectIds* obj = target_object_ >= 0 ? &world_.objects()[static_cast<std::size_t>(target_object_)] : nullptr;
 
   switch (a.type) {
     case PersonAction::Type::wait:
@@ -311,8 +310,8 @@ void PersonModel::stepAction(double t, double dt,
         }
         body_id = obj->body;
       } else {
-        body_id = a.type == PersonAction::Type::push_arm ? world_.forearmBody(target_side_)
-                                                         : world_.palmBody(target_side_);
+        body_id =
+            a.type == PersonAction::Type::push_arm ? world_.forearmBody(target_side_) : world_.palmBody(target_side_);
       }
       if (body_id < 0) {
         finishAction(t, false);

@@ -21,9 +21,11 @@ PersonModel::PersonModel(World& world, const Scenario& scenario, std::uint64_t s
   heading_offset_ = spec_.yaw;
   actions_.reserve(spec_.script.size() + 16);
   action_text_.reserve(spec_.script.size() + 16);
-  for (int h = 0; h < 2; ++h) restPose(h, hand_pos_[static_cast<std::size_t>(h)], hand_quat_[static_cast<std::size_t>(h)]);
+  for (int h = 0; h < 2; ++h)
+    restPose(h, hand_pos_[static_cast<std::size_t>(h)], hand_quat_[static_cast<std::size_t>(h)]);
   placeBody(0.0);
-  for (int h = 0; h < 2; ++h) setHandTarget(h, hand_pos_[static_cast<std::size_t>(h)], hand_quat_[static_cast<std::size_t>(h)]);
+  for (int h = 0; h < 2; ++h)
+    setHandTarget(h, hand_pos_[static_cast<std::size_t>(h)], hand_quat_[static_cast<std::size_t>(h)]);
   updateArms();
   mj_kinematics(world_.m(), world_.d());
   // Objects that start in a hand: put them in the palm and weld them.
@@ -243,11 +245,10 @@ void PersonModel::update(double t, double dt,
   }
   // Free hands follow the body.
   for (int h = 0; h < 2; ++h) {
-    const bool busy = !idle() && started_ && handIndex(actions_[current_].hand) == h &&
-                      actions_[current_].type != PersonAction::Type::say &&
-                      actions_[current_].type != PersonAction::Type::wait &&
-                      actions_[current_].type != PersonAction::Type::move_to &&
-                      actions_[current_].type != PersonAction::Type::wander;
+    const bool busy =
+        !idle() && started_ && handIndex(actions_[current_].hand) == h &&
+        actions_[current_].type != PersonAction::Type::say && actions_[current_].type != PersonAction::Type::wait &&
+        actions_[current_].type != PersonAction::Type::move_to && actions_[current_].type != PersonAction::Type::wander;
     if (!busy && held_[static_cast<std::size_t>(h)] < 0) {
       Vec3 p;
       Quat q;
@@ -289,8 +290,7 @@ void PersonModel::startAction(double t) noexcept {
       spoken_[spoken_total_ % spoken_.size()] = SpokenEvent{t, action_text_[current_]};
       ++spoken_total_;
       break;
-    default:
-      break;
+    default: break;
   }
 }
 

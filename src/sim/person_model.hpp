@@ -35,8 +35,7 @@ class PersonModel {
   void clear();
 
   /// One physics step at time t [s] (before mj_step). Sets mocap poses, welds and forces.
-  void update(double t, double dt,
-              const actuation::JointArray<actuation::JointMeasurement>& joints) noexcept;
+  void update(double t, double dt, const actuation::JointArray<actuation::JointMeasurement>& joints) noexcept;
 
   bool idle() const noexcept { return current_ >= actions_.size(); }
   int currentIndex() const noexcept { return idle() ? -1 : static_cast<int>(current_); }
@@ -71,15 +70,13 @@ class PersonModel {
 
   void startAction(double t) noexcept;
   void finishAction(double t, bool ok) noexcept;
-  void stepAction(double t, double dt,
-                  const actuation::JointArray<actuation::JointMeasurement>& joints) noexcept;
+  void stepAction(double t, double dt, const actuation::JointArray<actuation::JointMeasurement>& joints) noexcept;
   void placeBody(double t) noexcept;
   void setHandTarget(int h, const Vec3& p, const Quat& q) noexcept;
   void updateArms() noexcept;
   void restPose(int h, Vec3& p, Quat& q) const noexcept;
   Vec3 shoulder(int h) const noexcept;
-  bool robotHandReady(int side, double t,
-                      const actuation::JointArray<actuation::JointMeasurement>& joints) noexcept;
+  bool robotHandReady(int side, double t, const actuation::JointArray<actuation::JointMeasurement>& joints) noexcept;
   bool robotGrasping(int side, int object,
                      const actuation::JointArray<actuation::JointMeasurement>& joints) const noexcept;
   bool fingersOpen(int side, const actuation::JointArray<actuation::JointMeasurement>& joints) const noexcept;
@@ -111,7 +108,7 @@ class PersonModel {
 
   // Body.
   Vec3 feet_ = Vec3::Zero();
-  double heading_offset_ = 0.0;    // yaw relative to facing the robot
+  double heading_offset_ = 0.0;  // yaw relative to facing the robot
   Vec3 forward_ = -Vec3::UnitX();
   Vec3 move_from_ = Vec3::Zero(), move_to_ = Vec3::Zero();
   double yaw_from_ = 0.0, yaw_to_ = 0.0;
@@ -131,7 +128,7 @@ class PersonModel {
   Iso3 target_pose_ = Iso3::Identity();
   Quat error_rotation_ = Quat::Identity();
   double last_error_ = 0.0;
-  Vec3 anchor_ = Vec3::Zero();      // grab anchor in {W}
+  Vec3 anchor_ = Vec3::Zero();  // grab anchor in {W}
   Vec3 anchor_local_ = Vec3::Zero();
   int force_body_ = -1;
   // Wander.

@@ -8,15 +8,15 @@ namespace domo::sim::detail {
 
 // [s] the robot must hold the object this long before the person lets go
 inline constexpr double kGraspHoldTime = 0.3;
-inline constexpr double kStillTime = 0.5;       // [s] the robot's hand must be still this long before a hand-over
-inline constexpr double kStillSpeed = 0.03;     // [m/s] "still" palm speed
-inline constexpr double kStillAngular = 0.25;   // [rad/s] "still" palm angular speed
-inline constexpr double kOpenAngle = 0.35;      // [rad] finger angles below this are "open"
-inline constexpr double kClosedAngle = 0.25;    // [rad] mean finger angle above this is "closing on it"
-inline constexpr double kApproachTime = 1.2;    // [s] hand moves to the pre-pose
-inline constexpr double kInsertTime = 0.8;      // [s] from the pre-pose to the target
-inline constexpr double kRetractTime = 1.0;     // [s] back to the side
-inline constexpr double kMaxForce = 60.0;       // [N] cap on any force the person applies to the robot or an object
+inline constexpr double kStillTime = 0.5;      // [s] the robot's hand must be still this long before a hand-over
+inline constexpr double kStillSpeed = 0.03;    // [m/s] "still" palm speed
+inline constexpr double kStillAngular = 0.25;  // [rad/s] "still" palm angular speed
+inline constexpr double kOpenAngle = 0.35;     // [rad] finger angles below this are "open"
+inline constexpr double kClosedAngle = 0.25;   // [rad] mean finger angle above this is "closing on it"
+inline constexpr double kApproachTime = 1.2;   // [s] hand moves to the pre-pose
+inline constexpr double kInsertTime = 0.8;     // [s] from the pre-pose to the target
+inline constexpr double kRetractTime = 1.0;    // [s] back to the side
+inline constexpr double kMaxForce = 60.0;      // [N] cap on any force the person applies to the robot or an object
 
 inline Quat headingQuat(double h) { return Quat(Eigen::AngleAxisd(h, Vec3::UnitZ())); }
 

@@ -26,7 +26,9 @@ RobotScript::RobotScript(const SimRobot& robot, std::vector<RobotAction> actions
   }
 }
 
-std::string RobotScript::currentAction() const { return done() ? std::string("done") : toString(actions_[index_].type); }
+std::string RobotScript::currentAction() const {
+  return done() ? std::string("done") : toString(actions_[index_].type);
+}
 
 void RobotScript::lookAt(const Vec3& p) {
   // Neck pan toward the point; the elevation is shared between head pitch and eye tilt; the eye
@@ -72,16 +74,14 @@ void RobotScript::start(SimRobot& robot, double t) {
       const bool close = a.grip == "close";
       for (std::size_t k = 0; k < 3; ++k) {
         // Closing: drive the knuckles toward their limit with a bias torque (a power grasp).
-        commands_[b + k] = JointCommand{close ? 1.4 : 0.0, params_.hand_stiffness, close ? a.torque : 0.0, JointMode::angle};
+        commands_[b + k] =
+            JointCommand{close ? 1.4 : 0.0, params_.hand_stiffness, close ? a.torque : 0.0, JointMode::angle};
         from_[b + k] = target_[b + k] = commands_[b + k].angle;
       }
       break;
     }
-    case RobotAction::Type::look_at:
-      lookAt(a.position);
-      break;
-    default:
-      break;
+    case RobotAction::Type::look_at: lookAt(a.position); break;
+    default: break;
   }
   (void)robot;
 }
@@ -110,12 +110,8 @@ void RobotScript::update(SimRobot& robot) {
         break;
       }
       case RobotAction::Type::hand:
-      case RobotAction::Type::look_at:
-        finished = true;
-        break;
-      case RobotAction::Type::wait:
-        finished = ta >= a.duration;
-        break;
+      case RobotAction::Type::look_at: finished = true; break;
+      case RobotAction::Type::wait: finished = ta >= a.duration; break;
       case RobotAction::Type::wait_grasp: {
         const body::Side side = a.side == "left" ? body::Side::left : body::Side::right;
         const Vec3 g = robot.graspPoint(side);

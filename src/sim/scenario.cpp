@@ -24,22 +24,35 @@ ScenarioError::ScenarioError(std::string file, std::string key, std::string reas
 namespace {
 
 const std::pair<ObjectKind, const char*> kKinds[] = {
-    {ObjectKind::bottle, "bottle"},           {ObjectKind::paper_cup, "paper_cup"},
-    {ObjectKind::bowl, "bowl"},               {ObjectKind::mug, "mug"},
-    {ObjectKind::jar, "jar"},                 {ObjectKind::mixing_spoon, "mixing_spoon"},
-    {ObjectKind::small_spoon, "small_spoon"}, {ObjectKind::paint_brush, "paint_brush"},
-    {ObjectKind::paint_roller, "paint_roller"}, {ObjectKind::hose, "hose"},
-    {ObjectKind::box, "box"},                 {ObjectKind::cracker_box, "cracker_box"},
+    {ObjectKind::bottle, "bottle"},
+    {ObjectKind::paper_cup, "paper_cup"},
+    {ObjectKind::bowl, "bowl"},
+    {ObjectKind::mug, "mug"},
+    {ObjectKind::jar, "jar"},
+    {ObjectKind::mixing_spoon, "mixing_spoon"},
+    {ObjectKind::small_spoon, "small_spoon"},
+    {ObjectKind::paint_brush, "paint_brush"},
+    {ObjectKind::paint_roller, "paint_roller"},
+    {ObjectKind::hose, "hose"},
+    {ObjectKind::box, "box"},
+    {ObjectKind::cracker_box, "cracker_box"},
 };
 
 const std::pair<PersonAction::Type, const char*> kPersonActions[] = {
-    {PersonAction::Type::wait, "wait"},           {PersonAction::Type::move_to, "move_to"},
-    {PersonAction::Type::wander, "wander"},       {PersonAction::Type::wave, "wave"},
-    {PersonAction::Type::say, "say"},             {PersonAction::Type::hand_over, "hand_over"},
-    {PersonAction::Type::take_back, "take_back"}, {PersonAction::Type::push_arm, "push_arm"},
-    {PersonAction::Type::grab_arm, "grab_arm"},   {PersonAction::Type::pull_object, "pull_object"},
-    {PersonAction::Type::take_away, "take_away"}, {PersonAction::Type::pick_up, "pick_up"},
-    {PersonAction::Type::present, "present"},     {PersonAction::Type::retract, "retract"},
+    {PersonAction::Type::wait, "wait"},
+    {PersonAction::Type::move_to, "move_to"},
+    {PersonAction::Type::wander, "wander"},
+    {PersonAction::Type::wave, "wave"},
+    {PersonAction::Type::say, "say"},
+    {PersonAction::Type::hand_over, "hand_over"},
+    {PersonAction::Type::take_back, "take_back"},
+    {PersonAction::Type::push_arm, "push_arm"},
+    {PersonAction::Type::grab_arm, "grab_arm"},
+    {PersonAction::Type::pull_object, "pull_object"},
+    {PersonAction::Type::take_away, "take_away"},
+    {PersonAction::Type::pick_up, "pick_up"},
+    {PersonAction::Type::present, "present"},
+    {PersonAction::Type::retract, "retract"},
 };
 
 const std::pair<RobotAction::Type, const char*> kRobotActions[] = {
@@ -54,7 +67,8 @@ using detail::Reader;
 
 bool validName(const std::string& n) {
   if (n.empty() || n.size() > 60) return false;
-  return std::all_of(n.begin(), n.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+  return std::all_of(n.begin(), n.end(),
+                     [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
 }
 
 ObjectSpec parseObject(const Reader& r) {
@@ -262,7 +276,8 @@ Scenario parse(const json& root, const std::string& file) {
     } else {
       const Reader lr = child(r, "lighting");
       lr.onlyKeys({"preset", "intensity"});
-      s.lighting.preset = lr.oneOf("preset", "day", {"day", "night"}) == "day" ? LightingPreset::day : LightingPreset::night;
+      s.lighting.preset =
+          lr.oneOf("preset", "day", {"day", "night"}) == "day" ? LightingPreset::day : LightingPreset::night;
       s.lighting.intensity = lr.number("intensity", 1.0, 0.05, 3.0);
     }
   }
@@ -327,40 +342,86 @@ ObjectSpec objectDefaults(ObjectKind kind) {
   o.kind = kind;
   switch (kind) {
     case ObjectKind::bottle:
-      o.diameter = 0.06; o.length = 0.18; o.mass = 0.3; o.friction = 0.6; o.color = Vec3(0.15, 0.45, 0.85);
+      o.diameter = 0.06;
+      o.length = 0.18;
+      o.mass = 0.3;
+      o.friction = 0.6;
+      o.color = Vec3(0.15, 0.45, 0.85);
       break;
     case ObjectKind::paper_cup:
-      o.diameter = 0.08; o.length = 0.095; o.mass = 0.012; o.friction = 0.5; o.color = Vec3(0.95, 0.95, 0.9);
+      o.diameter = 0.08;
+      o.length = 0.095;
+      o.mass = 0.012;
+      o.friction = 0.5;
+      o.color = Vec3(0.95, 0.95, 0.9);
       break;
     case ObjectKind::bowl:
-      o.diameter = 0.16; o.length = 0.065; o.mass = 0.25; o.friction = 0.5; o.color = Vec3(0.9, 0.3, 0.25);
+      o.diameter = 0.16;
+      o.length = 0.065;
+      o.mass = 0.25;
+      o.friction = 0.5;
+      o.color = Vec3(0.9, 0.3, 0.25);
       break;
     case ObjectKind::mug:
-      o.diameter = 0.082; o.length = 0.095; o.mass = 0.32; o.friction = 0.6; o.color = Vec3(0.95, 0.85, 0.2);
+      o.diameter = 0.082;
+      o.length = 0.095;
+      o.mass = 0.32;
+      o.friction = 0.6;
+      o.color = Vec3(0.95, 0.85, 0.2);
       break;
     case ObjectKind::jar:
-      o.diameter = 0.09; o.length = 0.12; o.mass = 0.35; o.friction = 0.5; o.color = Vec3(0.7, 0.8, 0.85);
+      o.diameter = 0.09;
+      o.length = 0.12;
+      o.mass = 0.35;
+      o.friction = 0.5;
+      o.color = Vec3(0.7, 0.8, 0.85);
       break;
     case ObjectKind::mixing_spoon:
-      o.diameter = 0.012; o.length = 0.30; o.mass = 0.05; o.friction = 0.7; o.color = Vec3(0.75, 0.55, 0.3);
+      o.diameter = 0.012;
+      o.length = 0.30;
+      o.mass = 0.05;
+      o.friction = 0.7;
+      o.color = Vec3(0.75, 0.55, 0.3);
       break;
     case ObjectKind::small_spoon:
-      o.diameter = 0.008; o.length = 0.15; o.mass = 0.025; o.friction = 0.4; o.color = Vec3(0.8, 0.8, 0.82);
+      o.diameter = 0.008;
+      o.length = 0.15;
+      o.mass = 0.025;
+      o.friction = 0.4;
+      o.color = Vec3(0.8, 0.8, 0.82);
       break;
     case ObjectKind::paint_brush:
-      o.diameter = 0.016; o.length = 0.22; o.mass = 0.045; o.friction = 0.7; o.color = Vec3(0.8, 0.15, 0.1);
+      o.diameter = 0.016;
+      o.length = 0.22;
+      o.mass = 0.045;
+      o.friction = 0.7;
+      o.color = Vec3(0.8, 0.15, 0.1);
       break;
     case ObjectKind::paint_roller:
-      o.diameter = 0.028; o.length = 0.28; o.mass = 0.15; o.friction = 0.7; o.color = Vec3(0.1, 0.2, 0.6);
+      o.diameter = 0.028;
+      o.length = 0.28;
+      o.mass = 0.15;
+      o.friction = 0.7;
+      o.color = Vec3(0.1, 0.2, 0.6);
       break;
     case ObjectKind::hose:
-      o.diameter = 0.025; o.length = 0.30; o.mass = 0.15; o.friction = 0.8; o.color = Vec3(0.1, 0.55, 0.55);
+      o.diameter = 0.025;
+      o.length = 0.30;
+      o.mass = 0.15;
+      o.friction = 0.8;
+      o.color = Vec3(0.1, 0.55, 0.55);
       break;
     case ObjectKind::box:
-      o.size = Vec3(0.30, 0.22, 0.16); o.mass = 0.5; o.friction = 0.6; o.color = Vec3(0.7, 0.55, 0.35);
+      o.size = Vec3(0.30, 0.22, 0.16);
+      o.mass = 0.5;
+      o.friction = 0.6;
+      o.color = Vec3(0.7, 0.55, 0.35);
       break;
     case ObjectKind::cracker_box:
-      o.size = Vec3(0.16, 0.06, 0.21); o.mass = 0.25; o.friction = 0.5; o.color = Vec3(0.85, 0.2, 0.15);
+      o.size = Vec3(0.16, 0.06, 0.21);
+      o.mass = 0.25;
+      o.friction = 0.5;
+      o.color = Vec3(0.85, 0.2, 0.15);
       break;
   }
   return o;

@@ -19,9 +19,7 @@ std::string num(double v) {
   return os.str();
 }
 std::string vec(const Vec3& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
-std::string quat(const Quat& q) {
-  return num(q.w()) + " " + num(q.x()) + " " + num(q.y()) + " " + num(q.z());
-}
+std::string quat(const Quat& q) { return num(q.w()) + " " + num(q.x()) + " " + num(q.y()) + " " + num(q.z()); }
 std::string rgba(const Vec3& c, double a = 1.0) { return vec(c) + " " + num(a); }
 
 /// Camera orientation (MuJoCo: looks along −z, y up) looking from pos at target.
@@ -73,12 +71,12 @@ struct RobotWriter {
     if (L.mass > 0.0) {
       const Mat3& I = L.inertia;
       os << pad << "<inertial pos=\"" << vec(L.com) << "\" mass=\"" << num(L.mass) << "\" fullinertia=\""
-         << num(I(0, 0)) << " " << num(I(1, 1)) << " " << num(I(2, 2)) << " " << num(I(0, 1)) << " "
-         << num(I(0, 2)) << " " << num(I(1, 2)) << "\"/>\n";
+         << num(I(0, 0)) << " " << num(I(1, 1)) << " " << num(I(2, 2)) << " " << num(I(0, 1)) << " " << num(I(0, 2))
+         << " " << num(I(1, 2)) << "\"/>\n";
     }
     const int side = sideOfLink(L.name);
     const bool pad_link = isPadLink(L.name);
-    const char* cls = side == 0 ? (pad_link ? "pad_right" : "robot_right")
+    const char* cls = side == 0   ? (pad_link ? "pad_right" : "robot_right")
                       : side == 1 ? (pad_link ? "pad_left" : "robot_left")
                                   : "robot_core";
     int gi = 0;
@@ -87,9 +85,7 @@ struct RobotWriter {
       os << pad << "<geom name=\"" << L.name << "_g" << gi++ << "\" class=\"" << cls << "\" pos=\""
          << vec(c.origin.translation()) << "\" quat=\"" << quat(q) << "\" ";
       switch (c.type) {
-        case body::CollisionShape::Type::box:
-          os << "type=\"box\" size=\"" << vec(0.5 * c.size) << "\"";
-          break;
+        case body::CollisionShape::Type::box: os << "type=\"box\" size=\"" << vec(0.5 * c.size) << "\""; break;
         case body::CollisionShape::Type::cylinder: {
           // A capsule of the same radius and overall length: analytic contacts with boxes and
           // capsules (a cylinder goes through libccd and gets one contact per pair).
@@ -97,9 +93,7 @@ struct RobotWriter {
           os << "type=\"capsule\" size=\"" << num(r) << " " << num(std::max(half - r, 0.25 * half)) << "\"";
           break;
         }
-        case body::CollisionShape::Type::sphere:
-          os << "type=\"sphere\" size=\"" << num(c.size.x()) << "\"";
-          break;
+        case body::CollisionShape::Type::sphere: os << "type=\"sphere\" size=\"" << num(c.size.x()) << "\""; break;
       }
       os << " material=\"" << (pad_link ? "rubber" : "domo_grey") << "\"/>\n";
     }
@@ -115,8 +109,8 @@ struct RobotWriter {
       const vision::CameraIntrinsics k =
           params.eye_intrinsics.scaled(static_cast<double>(params.image_width) / params.eye_intrinsics.width);
       const double fovy = 2.0 * std::atan(0.5 * k.height / k.f) * 180.0 / M_PI;
-      os << pad << "<camera name=\"" << kEyeCamera[eye] << "\" pos=\"0 0 0\" quat=\"0 1 0 0\" fovy=\""
-         << num(fovy) << "\"/>\n";
+      os << pad << "<camera name=\"" << kEyeCamera[eye] << "\" pos=\"0 0 0\" quat=\"0 1 0 0\" fovy=\"" << num(fovy)
+         << "\"/>\n";
     }
     for (int j : children[static_cast<std::size_t>(link)]) writeJoint(j, depth);
   }
@@ -132,8 +126,8 @@ struct RobotWriter {
       const bool hand = n.find("finger") != std::string::npos || n.find("spread") != std::string::npos;
       const bool eye = n.find("eye") != std::string::npos || n == "eyelids";
       const bool head = !hand && !eye && (n.find("neck") != std::string::npos || n.find("head") != std::string::npos);
-      const auto actuated = J.actuated >= 0 ? std::optional<body::Joint>(static_cast<body::Joint>(J.actuated))
-                                            : std::nullopt;
+      const auto actuated =
+          J.actuated >= 0 ? std::optional<body::Joint>(static_cast<body::Joint>(J.actuated)) : std::nullopt;
       const bool stiff_motor = actuated && !body::isSea(*actuated);
       double damping = params.joints.arm_damping;
       if (hand) damping = params.joints.hand_damping;
@@ -141,8 +135,8 @@ struct RobotWriter {
       if (eye) damping = params.joints.eye_damping;
       double armature = 0.0;
       if (stiff_motor) armature = eye ? params.joints.eye_armature : params.joints.stiff_motor_armature;
-      os << pad << "  <joint name=\"" << n << "\" type=\""
-         << (J.type == JointType::prismatic ? "slide" : "hinge") << "\" axis=\"" << vec(J.axis) << "\"";
+      os << pad << "  <joint name=\"" << n << "\" type=\"" << (J.type == JointType::prismatic ? "slide" : "hinge")
+         << "\" axis=\"" << vec(J.axis) << "\"";
       if (J.type != JointType::continuous) {
         os << " limited=\"true\" range=\"" << num(J.limits.lower) << " " << num(J.limits.upper) << "\"";
       }
@@ -172,9 +166,11 @@ void writeDefaults(std::ostringstream& os, const SimParams& p) {
         "    <default class=\"robot_left\"><geom contype=\"8\" conaffinity=\"7\" condim=\"3\"/></default>\n"
         "    <default class=\"robot_core\"><geom contype=\"16\" conaffinity=\"15\" condim=\"3\"/></default>\n"
         "    <default class=\"pad_right\"><geom contype=\"4\" conaffinity=\"11\" "
-     << pad_contact << "/></default>\n"
+     << pad_contact
+     << "/></default>\n"
         "    <default class=\"pad_left\"><geom contype=\"8\" conaffinity=\"7\" "
-     << pad_contact << "/></default>\n"
+     << pad_contact
+     << "/></default>\n"
         "    <default class=\"visual\"><geom contype=\"0\" conaffinity=\"0\" group=\"1\"/></default>\n"
         "  </default>\n";
 }
@@ -198,12 +194,12 @@ void writeAssets(std::ostringstream& os, const Scenario& s, std::vector<TextureF
   const bool clutter = s.background.clutter;
   os << "    <material name=\"wall_front\" texture=\"tex_wall_front\" texrepeat=\"2 1\" rgba=\""
      << (clutter ? "1 1 1 1" : "0.8 0.8 0.78 1") << "\"/>\n";
-  os << "    <material name=\"wall_left\" texture=\"tex_wall_left\" texrepeat=\"2 1\" rgba=\"" << (clutter ? "1 1 1 1" : "0.8 0.8 0.78 1")
-     << "\"/>\n";
+  os << "    <material name=\"wall_left\" texture=\"tex_wall_left\" texrepeat=\"2 1\" rgba=\""
+     << (clutter ? "1 1 1 1" : "0.8 0.8 0.78 1") << "\"/>\n";
   os << "    <material name=\"wall_right\" texture=\"tex_wall_right\" texrepeat=\"2 1\" rgba=\""
      << (clutter ? "1 1 1 1" : "0.8 0.8 0.78 1") << "\"/>\n";
-  os << "    <material name=\"wall_back\" texture=\"tex_wall_back\" texrepeat=\"2 1\" rgba=\"" << (clutter ? "1 1 1 1" : "0.8 0.8 0.78 1")
-     << "\"/>\n";
+  os << "    <material name=\"wall_back\" texture=\"tex_wall_back\" texrepeat=\"2 1\" rgba=\""
+     << (clutter ? "1 1 1 1" : "0.8 0.8 0.78 1") << "\"/>\n";
   os << "    <material name=\"wood\" texture=\"tex_wood\" texrepeat=\"2 2\" rgba=\"" << rgba(s.table.color * 1.6)
      << "\"/>\n";
   os << "    <material name=\"floor\" texture=\"tex_floor\" texrepeat=\"6 6\" texuniform=\"true\"/>\n";
@@ -218,7 +214,8 @@ void writeAssets(std::ostringstream& os, const Scenario& s, std::vector<TextureF
   os << "    <material name=\"fiducial\" rgba=\"" << rgba(s.shelf.fiducial_color) << "\" emission=\"0.3\"/>\n";
   for (const MarkerSpec& m : s.markers) {
     // Fully emissive: the marker's colour does not depend on the lighting (calibration targets).
-    os << "    <material name=\"marker_" << m.name << "\" rgba=\"" << rgba(m.color) << "\" emission=\"1\" specular=\"0\"/>\n";
+    os << "    <material name=\"marker_" << m.name << "\" rgba=\"" << rgba(m.color)
+       << "\" emission=\"1\" specular=\"0\"/>\n";
   }
   os << "  </asset>\n";
 }
@@ -228,10 +225,10 @@ void writeLights(std::ostringstream& os, const Scenario& s) {
   if (s.lighting.preset == LightingPreset::day) {
     // Daylight: bright diffuse ceiling light from above-front plus a fill light behind the robot.
     os << "    <light name=\"sun\" directional=\"true\" pos=\"0.5 0 3\" dir=\"0.25 0.1 -1\" diffuse=\"" << num(0.6 * k)
-       << " " << num(0.6 * k) << " " << num(0.58 * k) << "\" ambient=\"" << num(0.38 * k) << " " << num(0.38 * k)
-       << " " << num(0.38 * k) << "\" specular=\"0.1 0.1 0.1\" castshadow=\"false\"/>\n";
-    os << "    <light name=\"fill\" directional=\"true\" pos=\"-1 0 1.5\" dir=\"1 0 -0.3\" diffuse=\"" << num(0.3 * k) << " "
-       << num(0.3 * k) << " " << num(0.3 * k) << "\" specular=\"0 0 0\" castshadow=\"false\"/>\n";
+       << " " << num(0.6 * k) << " " << num(0.58 * k) << "\" ambient=\"" << num(0.38 * k) << " " << num(0.38 * k) << " "
+       << num(0.38 * k) << "\" specular=\"0.1 0.1 0.1\" castshadow=\"false\"/>\n";
+    os << "    <light name=\"fill\" directional=\"true\" pos=\"-1 0 1.5\" dir=\"1 0 -0.3\" diffuse=\"" << num(0.3 * k)
+       << " " << num(0.3 * k) << " " << num(0.3 * k) << "\" specular=\"0 0 0\" castshadow=\"false\"/>\n";
   } else {
     // Night: one warm lamp above the table, low ambient light.
     os << "    <light name=\"lamp\" pos=\"0.7 0.2 1.3\" dir=\"0 0 -1\" directional=\"false\" attenuation=\"1 0.1 0\" "
@@ -265,8 +262,8 @@ void writeWorld(std::ostringstream& os, const Scenario& s) {
     const double top = 0.03;
     os << "    <body name=\"table\" pos=\"" << vec(t.position) << "\">\n";
     os << "      <geom name=\"table_top\" class=\"env\" type=\"box\" pos=\"0 0 " << num(-0.5 * top) << "\" size=\""
-       << num(0.5 * t.size.x()) << " " << num(0.5 * t.size.y()) << " " << num(0.5 * top) << "\" material=\"wood\" friction=\""
-       << num(t.friction) << " 0.005 0.0001\"/>\n";
+       << num(0.5 * t.size.x()) << " " << num(0.5 * t.size.y()) << " " << num(0.5 * top)
+       << "\" material=\"wood\" friction=\"" << num(t.friction) << " 0.005 0.0001\"/>\n";
     const double leg_h = t.position.z() - floor_z - top;
     if (leg_h > 0.02) {
       for (int i = 0; i < 4; ++i) {
@@ -346,8 +343,8 @@ void writePerson(std::ostringstream& os, const Scenario& s) {
   }
   os << "      <geom name=\"person_torso\" class=\"visual\" type=\"box\" pos=\"0 0 " << num(0.5 * (hip_z + shoulder_z))
      << "\" size=\"0.11 0.2 " << num(0.5 * (shoulder_z - hip_z) + 0.04) << "\" material=\"shirt\"/>\n";
-  os << "      <geom class=\"visual\" type=\"capsule\" fromto=\"0 0 " << num(shoulder_z) << " 0 0 " << num(head_z - 0.09)
-     << "\" size=\"0.05\" material=\"skin\"/>\n";
+  os << "      <geom class=\"visual\" type=\"capsule\" fromto=\"0 0 " << num(shoulder_z) << " 0 0 "
+     << num(head_z - 0.09) << "\" size=\"0.05\" material=\"skin\"/>\n";
   // Head: a hair-coloured ellipsoid with the face panel in front (local +z of the panel faces
   // forward, local y up, so the 2D face texture is upright for an observer in front).
   os << "      <body name=\"person_head\" pos=\"0 0 " << num(head_z) << "\">\n";
@@ -362,16 +359,19 @@ void writePerson(std::ostringstream& os, const Scenario& s) {
   for (int h = 0; h < 2; ++h) {
     os << "    <body name=\"" << kPersonUpperArm[h] << "\" mocap=\"true\" pos=\"" << num(p.position.x()) << " "
        << num(p.position.y() + (h == 0 ? -0.2 : 0.2)) << " " << num(floor_z + shoulder_z - 0.15) << "\">\n";
-    os << "      <geom class=\"visual\" type=\"capsule\" size=\"0.045 " << num(0.15 * H / 1.72) << "\" material=\"shirt\"/>\n";
+    os << "      <geom class=\"visual\" type=\"capsule\" size=\"0.045 " << num(0.15 * H / 1.72)
+       << "\" material=\"shirt\"/>\n";
     os << "    </body>\n";
     os << "    <body name=\"" << kPersonForearm[h] << "\" mocap=\"true\" pos=\"" << num(p.position.x()) << " "
        << num(p.position.y() + (h == 0 ? -0.2 : 0.2)) << " " << num(floor_z + shoulder_z - 0.43) << "\">\n";
-    os << "      <geom class=\"visual\" type=\"capsule\" size=\"0.035 " << num(0.125 * H / 1.72) << "\" material=\"skin\"/>\n";
+    os << "      <geom class=\"visual\" type=\"capsule\" size=\"0.035 " << num(0.125 * H / 1.72)
+       << "\" material=\"skin\"/>\n";
     os << "    </body>\n";
     // Hand frame: origin at the palm centre, local z along the fingers, local x out of the palm.
     os << "    <body name=\"" << kPersonHand[h] << "\" mocap=\"true\" pos=\"" << num(p.position.x()) << " "
        << num(p.position.y() + (h == 0 ? -0.2 : 0.2)) << " " << num(floor_z + shoulder_z - 0.62) << "\">\n";
-    os << "      <geom name=\"" << kPersonHand[h] << "_palm\" class=\"visual\" type=\"ellipsoid\" size=\"0.02 0.045 0.055\" "
+    os << "      <geom name=\"" << kPersonHand[h]
+       << "_palm\" class=\"visual\" type=\"ellipsoid\" size=\"0.02 0.045 0.055\" "
           "material=\"skin\"/>\n";
     os << "      <geom class=\"visual\" type=\"capsule\" fromto=\"0.01 " << (h == 0 ? "0.04" : "-0.04")
        << " -0.02 0.035 " << (h == 0 ? "0.065" : "-0.065") << " 0.02\" size=\"0.011\" material=\"skin\"/>\n";

@@ -24,8 +24,8 @@ struct TextureFill {
 };
 
 struct SceneDescription {
-  std::string xml;                   // the MJCF document
-  std::vector<TextureFill> textures; // textures to fill after compiling
+  std::string xml;                    // the MJCF document
+  std::vector<TextureFill> textures;  // textures to fill after compiling
 };
 
 /// Builds the MJCF for a robot model and a scenario. Throws std::invalid_argument for a robot

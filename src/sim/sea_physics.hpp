@@ -16,12 +16,12 @@ namespace domo::sim::detail {
 
 struct SeaJoint {
   bool is_sea = false;
-  double stiffness = 0.0;   // k = Ks r² [N m/rad]
-  double inertia = 0.0;     // N² I r² [kg m²]
-  double viscous = 0.0;     // [N m s/rad] joint-equivalent viscous friction
-  double coulomb = 0.0;     // [N m] joint-equivalent Coulomb friction
-  double angle = 0.0;       // θ_motor = x_motor / r [rad]
-  double velocity = 0.0;    // [rad/s]
+  double stiffness = 0.0;  // k = Ks r² [N m/rad]
+  double inertia = 0.0;    // N² I r² [kg m²]
+  double viscous = 0.0;    // [N m s/rad] joint-equivalent viscous friction
+  double coulomb = 0.0;    // [N m] joint-equivalent Coulomb friction
+  double angle = 0.0;      // θ_motor = x_motor / r [rad]
+  double velocity = 0.0;   // [rad/s]
 };
 
 class SeaPhysics {

@@ -14,8 +14,8 @@ std::string StateLogger::line() const {
   json joints = json::object();
   for (std::size_t k = 0; k < body::kJointCount; ++k) {
     const SeaJoint& s = physics_.sea().joint(k);
-    json jj = json::array({meas[k].angle, meas[k].velocity, meas[k].spring_torque,
-                           s.is_sea ? s.angle : meas[k].angle, out[k].motor_command});
+    json jj = json::array({meas[k].angle, meas[k].velocity, meas[k].spring_torque, s.is_sea ? s.angle : meas[k].angle,
+                           out[k].motor_command});
     joints[std::string(body::kJointNames[k])] = jj;
   }
   j["joints"] = joints;  // [angle, velocity, spring torque, motor angle, motor command]
@@ -31,8 +31,9 @@ std::string StateLogger::line() const {
                  {"head", {head.x(), head.y(), head.z()}},
                  {"right_hand", {p.handPosition(0).x(), p.handPosition(0).y(), p.handPosition(0).z()}},
                  {"left_hand", {p.handPosition(1).x(), p.handPosition(1).y(), p.handPosition(1).z()}},
-                 {"holding", {p.holdingObject(0) >= 0 ? p.objectName(p.holdingObject(0)) : "",
-                              p.holdingObject(1) >= 0 ? p.objectName(p.holdingObject(1)) : ""}}};
+                 {"holding",
+                  {p.holdingObject(0) >= 0 ? p.objectName(p.holdingObject(0)) : "",
+                   p.holdingObject(1) >= 0 ? p.objectName(p.holdingObject(1)) : ""}}};
   j["watchdog_expired"] = physics_.watchdogExpired();
   j["contacts"] = world.d()->ncon;
   j["constraints"] = world.d()->nefc;

@@ -9,9 +9,7 @@
 namespace domo::sim::detail {
 namespace {
 
-std::vector<std::int16_t> synthCallback(const std::string& text, void*) {
-  return synthesiseSpeech(text, 16000, 140);
-}
+std::vector<std::int16_t> synthCallback(const std::string& text, void*) { return synthesiseSpeech(text, 16000, 140); }
 
 }  // namespace
 

@@ -50,7 +50,7 @@ class Microphone {
   std::size_t read_ = 0;            // read position of read()
   std::size_t chunk_read_ = 0;      // read position of readChunk()
   FastNoise noise_;
-  double sigma_ = 95.0;             // noise floor (standard deviation, sample units)
+  double sigma_ = 95.0;  // noise floor (standard deviation, sample units)
   const std::vector<std::int16_t>* playing_ = nullptr;
   std::size_t play_pos_ = 0;
   double accum_ = 0.0;              // fractional samples due

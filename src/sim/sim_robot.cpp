@@ -100,9 +100,7 @@ bool SimRobot::doSpeaking() const noexcept { return impl_->speaker.speaking(impl
 
 std::int64_t SimRobot::timeNs() const noexcept { return impl_->physics.steps() * impl_->physics.dtNs(); }
 double SimRobot::time() const noexcept { return impl_->physics.time(); }
-const JointArray<JointMeasurement>& SimRobot::measurements() const noexcept {
-  return impl_->physics.measurements();
-}
+const JointArray<JointMeasurement>& SimRobot::measurements() const noexcept { return impl_->physics.measurements(); }
 const JointArray<JointOutput>& SimRobot::controllerOutputs() const noexcept { return impl_->physics.outputs(); }
 const JointArray<double>& SimRobot::gravityTorques() const noexcept { return impl_->physics.gravity(); }
 

@@ -29,8 +29,7 @@ class WorldScript {
   /// At time t [s]: replaces the applied body forces by the external forces, and moves the shelf.
   void moveBodies(double t) noexcept;
   /// The person's step at time t [s] (of length dt), reacting to the robot's sampled joints.
-  void updatePerson(double t, double dt,
-                    const actuation::JointArray<actuation::JointMeasurement>& joints) noexcept;
+  void updatePerson(double t, double dt, const actuation::JointArray<actuation::JointMeasurement>& joints) noexcept;
 
   PersonModel& person() noexcept { return *person_; }
   const PersonModel& person() const noexcept { return *person_; }

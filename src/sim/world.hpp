@@ -49,8 +49,8 @@ struct DataDeleter {
 struct ObjectIds {
   std::string name;
   int body = -1;
-  int qpos = -1;   // freejoint qpos address (7: position, quaternion w x y z)
-  int dof = -1;    // freejoint dof address (6)
+  int qpos = -1;                             // freejoint qpos address (7: position, quaternion w x y z)
+  int dof = -1;                              // freejoint dof address (6)
   std::array<int, 2> person_grip{{-1, -1}};  // weld ids (person right, left hand)
   std::array<int, 2> palm_fix{{-1, -1}};     // weld ids (robot right, left palm)
   int first_geom = -1, geom_count = 0;
@@ -67,7 +67,7 @@ class World {
   mjData* d() const noexcept { return data_.get(); }
   const std::string& xml() const noexcept { return xml_; }
 
-  int body(const std::string& name) const;    // throws std::out_of_range naming it
+  int body(const std::string& name) const;  // throws std::out_of_range naming it
   int geom(const std::string& name) const;
   int camera(const std::string& name) const;
   int bodyOrMinus1(const std::string& name) const noexcept;

@@ -12,15 +12,17 @@ namespace domo::skills {
 
 namespace {
 
-std::string moduleName(const char* base, body::Side s) { return std::string(base) + "." + std::string(body::sideName(s)); }
-
+std::string moduleName(const char* base, body::Side s) {
+  return std::string(base) + "." + std::string(body::sideName(s));
+}
 
 /// Angle-mode commands with the per-joint Kps StiffnessAdapt granted.
 robot::ArmCommand commandWith(const ArmVec& q, const control::JointStiffness& kps, body::Side side) noexcept {
   robot::ArmCommand c{};
   for (std::size_t i = 0; i < body::kArmDof; ++i) {
-    c.joints[i] = robot::JointCommand{q[static_cast<Eigen::Index>(i)], std::clamp(kps[body::armBegin(side) + i], 0.0, 1.0), 0.0,
-                                      robot::JointMode::angle};
+    c.joints[i] =
+        robot::JointCommand{q[static_cast<Eigen::Index>(i)], std::clamp(kps[body::armBegin(side) + i], 0.0, 1.0), 0.0,
+                            robot::JointMode::angle};
   }
   return c;
 }
@@ -37,12 +39,10 @@ void setPhase(MotorStatus& s, MotorPhase p, double t) noexcept {
 // --- RetractArm -------------------------------------------------------------------------------------
 
 RetractArm::RetractArm(slate::Process& p, const BodyModules& body, body::Side side, const RetractArmParams& params)
-    : Module(p, moduleName("RetractArm", side)),
-      bridge_(body.bridge),
-      side_(side),
-      params_(params) {
+    : Module(p, moduleName("RetractArm", side)), bridge_(body.bridge), side_(side), params_(params) {
   if (!params_.posture.allFinite()) throw std::invalid_argument("RetractArmParams.posture: must be finite");
-  if (!(params_.stiffness >= 0.0 && params_.stiffness <= 1.0)) throw std::invalid_argument("RetractArmParams.stiffness: must be in [0, 1]");
+  if (!(params_.stiffness >= 0.0 && params_.stiffness <= 1.0))
+    throw std::invalid_argument("RetractArmParams.stiffness: must be in [0, 1]");
   arm_ = bridge_.claimArm(*this, side, params_.fixed_priority);
   stiffness_ = control::ArmStiffnessRequest(*this, body.stiffness_wires, side, params_.stiffness_priority);
   granted_ = reads(body.stiffness);
@@ -56,7 +56,8 @@ void RetractArm::update() noexcept {
   const bool owns_arm = owns(bridge_.arbitrator(robot::arm(side_)));
   const ArmVec q = measuredArm(bridge_, side_);
   if (owns_arm && !owned_) {
-    trajectory_.start(q, params_.posture, t, params_.max_speed, params_.min_duration);  // a fresh move each time it takes the arm
+    trajectory_.start(q, params_.posture, t, params_.max_speed,
+                      params_.min_duration);  // a fresh move each time it takes the arm
     ++s_.activations;
   }
   owned_ = owns_arm;
@@ -64,7 +65,8 @@ void RetractArm::update() noexcept {
   if (owns_arm) {
     desired = trajectory_.at(t);
     stiffness_.request(params_.stiffness);
-    const bool done = trajectory_.finished(t) && (q - params_.posture).cwiseAbs().maxCoeff() < params_.arrived_tolerance;
+    const bool done =
+        trajectory_.finished(t) && (q - params_.posture).cwiseAbs().maxCoeff() < params_.arrived_tolerance;
     setPhase(s_, done ? MotorPhase::arrived : MotorPhase::moving, t);
   } else {
     trajectory_.stop();
@@ -88,8 +90,10 @@ PersonReach::PersonReach(slate::Process& p, const BodyModules& body, body::Side 
       frame_(params.ses.origin_W),
       person_(reads(person)) {
   if (!(params_.reach_distance > 0.1)) throw std::invalid_argument("PersonReachParams.reach_distance: must be > 0.1 m");
-  if (!(params_.stiffness >= 0.0 && params_.stiffness <= 1.0)) throw std::invalid_argument("PersonReachParams.stiffness: must be in [0, 1]");
-  if (!(params_.max_height > params_.min_height)) throw std::invalid_argument("PersonReachParams.max_height: must exceed min_height");
+  if (!(params_.stiffness >= 0.0 && params_.stiffness <= 1.0))
+    throw std::invalid_argument("PersonReachParams.stiffness: must be in [0, 1]");
+  if (!(params_.max_height > params_.min_height))
+    throw std::invalid_argument("PersonReachParams.max_height: must exceed min_height");
   if (orientation) {
     orientation_ = reads(*orientation);
     has_orientation_ = true;

@@ -34,14 +34,22 @@ ArmPrimitives ArmPrimitives::declare(slate::Process& p, const BodyModules& body,
                                      const ArmPrimitivesParams& params) {
   const std::string S = side == body::Side::right ? "Right" : "Left";
   slate::Arbitrator& task = p.arbitrator(S + "ArmTask");
-  auto& contact_module =
-      p.add<ContactDetect>(body.bridge, side, std::move(contact), body.stiffness, params.contact);
+  auto& contact_module = p.add<ContactDetect>(body.bridge, side, std::move(contact), body.stiffness, params.contact);
   auto& grasp_module = p.add<GraspDetect>(body.bridge, side, std::move(grasp), params.grasp);
   auto& retract = p.add<RetractArm>(body, side, params.retract);
   auto& release = p.add<GraspRelease>(body.bridge, side, params.release);
   auto& power_grasp = p.add<PowerGrasp>(body.bridge, side, grasp_module.output(), params.power_grasp);
-  return ArmPrimitives{side,           body.bridge, body.kit.arm(side), body.stiffness_wires, body.stiffness, task,
-                       contact_module, grasp_module, retract,           power_grasp,          release};
+  return ArmPrimitives{side,
+                       body.bridge,
+                       body.kit.arm(side),
+                       body.stiffness_wires,
+                       body.stiffness,
+                       task,
+                       contact_module,
+                       grasp_module,
+                       retract,
+                       power_grasp,
+                       release};
 }
 
 void PrimitiveModules::pointAt(const BodyModules& body, const ArmPrimitives& arm) noexcept {

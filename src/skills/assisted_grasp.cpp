@@ -14,7 +14,8 @@ void HandOverSkillParams::validate() const {
   auto bad = [](const char* f, const char* why) {
     throw std::invalid_argument(std::string("HandOverSkillParams.") + f + ": " + why);
   };
-  if (!(reach_boost > 0.0) || !(grasp_boost > 0.0) || !(release_boost > 0.0) || !(seek_boost >= 0.0)) bad("*_boost", "must be > 0");
+  if (!(reach_boost > 0.0) || !(grasp_boost > 0.0) || !(release_boost > 0.0) || !(seek_boost >= 0.0))
+    bad("*_boost", "must be > 0");
   if (!(detect_stiffness >= 0.0 && detect_stiffness <= 1.0)) bad("detect_stiffness", "must be in [0, 1]");
   if (max_cues < 1) bad("max_cues", "must be >= 1");
   if (!(person_memory >= 0.0) || !(withdraw_time >= 0.0) || !(settle_time >= 0.0)) bad("times", "must be >= 0");
@@ -40,7 +41,8 @@ HandOverSkill::HandOverSkill(slate::Process& p, std::string name, const HandOver
   tare_ = writes(a.contact.tareWire());
   tare_now_ = reads(a.contact.tareWire());
   if (params_.seek_boost > 0.0) {  // 0: the skill does not seek the person itself
-    seek_raise_ = raises(a.bridge.arbitrator(robot::Resource::head), m_.seek, params_.seek_boost, "Ready: find the person");
+    seek_raise_ =
+        raises(a.bridge.arbitrator(robot::Resource::head), m_.seek, params_.seek_boost, "Ready: find the person");
   }
   reach_raise_ = raises(a.armArbitrator(), m_.reach, params_.reach_boost, "Precondition-Success: offer the hand");
 }
@@ -114,9 +116,7 @@ void HandOverSkill::releaseStiffness() noexcept {
   lowered_at_ = -1.0;
 }
 
-void HandOverSkill::holdOffer() noexcept {
-  reach_raise_.raise();
-}
+void HandOverSkill::holdOffer() noexcept { reach_raise_.raise(); }
 
 StageResult HandOverSkill::precondition() {
   // Re-cue: withdraw first (RetractArm has the arm while PersonReach is not raised), then reach again.

@@ -30,7 +30,8 @@ CooperativeSkills CooperativeSkills::declare(slate::Process& p, robot::RobotBrid
                                              const kinematics::BodyKit& kit, LatestValue<PersonPercept>& percepts,
                                              CooperativeSkillsParams params) {
   const body::ArmModel& arm = kit.arm(params.side).arm();
-  return declare(p, bridge, kit, percepts, learning::ContactDetect::loadDefault(arm, params.primitives.contact_detector),
+  return declare(p, bridge, kit, percepts,
+                 learning::ContactDetect::loadDefault(arm, params.primitives.contact_detector),
                  learning::GraspDetect::loadDefault(params.primitives.grasp_detector), std::move(params));
 }
 

@@ -59,7 +59,11 @@ void ContactDetect::update() noexcept {
 
 GraspDetect::GraspDetect(slate::Process& p, robot::RobotBridge& bridge, body::Side side, learning::GraspDetect detector,
                          const GraspDetectModuleParams& params)
-    : Module(p, "GraspDetect." + suffix(side)), bridge_(bridge), side_(side), detector_(std::move(detector)), params_(params) {
+    : Module(p, "GraspDetect." + suffix(side)),
+      bridge_(bridge),
+      side_(side),
+      detector_(std::move(detector)),
+      params_(params) {
   output_ = &p.wire<GraspPercept>(name() + ".Grasp");
   writer_ = writes(*output_);
   addThread("detect", params_.period_ms, [this] { update(); });

@@ -44,7 +44,8 @@ const std::vector<FaceBox>& FaceDetector::detect(const cv::Mat& grey) {
   for (const cv::Rect& r : I.rects) {
     I.boxes.push_back(FaceBox{Vec2(r.x + 0.5 * r.width - 0.5, r.y + 0.5 * r.height - 0.5), double(r.width)});
   }
-  std::stable_sort(I.boxes.begin(), I.boxes.end(), [](const FaceBox& a, const FaceBox& b) { return a.width > b.width; });
+  std::stable_sort(I.boxes.begin(), I.boxes.end(),
+                   [](const FaceBox& a, const FaceBox& b) { return a.width > b.width; });
   return I.boxes;
 }
 

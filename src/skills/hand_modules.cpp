@@ -8,7 +8,9 @@
 namespace domo::skills {
 
 namespace {
-std::string moduleName(const char* base, body::Side s) { return std::string(base) + "." + std::string(body::sideName(s)); }
+std::string moduleName(const char* base, body::Side s) {
+  return std::string(base) + "." + std::string(body::sideName(s));
+}
 void setPhase(MotorStatus& s, MotorPhase p, double t) noexcept {
   if (s.phase != p) {
     s.phase = p;
@@ -43,7 +45,7 @@ void PowerGrasp::update() noexcept {
   }
   owned_ = owns_hand;
   // The grasp reflex: a held object stays held after the skill that formed the grasp finished.
-  if (grasp_->grasped) hold_.raise();  // an empty handle (hold_boost 0) does nothing
+  if (grasp_->grasped) hold_.raise();             // an empty handle (hold_boost 0) does nothing
   hand_.write(powerGraspCommand(params_.grasp));  // always a request at the low fixed priority
   if (owns_hand) {
     const auto b = static_cast<Eigen::Index>(body::handBegin(side_));
@@ -54,7 +56,9 @@ void PowerGrasp::update() noexcept {
     } else {
       still_since_ = -1.0;
     }
-    setPhase(s_, still_since_ >= 0.0 && t - still_since_ >= params_.still_time ? MotorPhase::arrived : MotorPhase::moving, t);
+    setPhase(s_,
+             still_since_ >= 0.0 && t - still_since_ >= params_.still_time ? MotorPhase::arrived : MotorPhase::moving,
+             t);
   } else {
     setPhase(s_, MotorPhase::idle, t);
   }
@@ -62,7 +66,8 @@ void PowerGrasp::update() noexcept {
   status_.write(s_);
 }
 
-GraspRelease::GraspRelease(slate::Process& p, robot::RobotBridge& bridge, body::Side side, const GraspReleaseModuleParams& params)
+GraspRelease::GraspRelease(slate::Process& p, robot::RobotBridge& bridge, body::Side side,
+                           const GraspReleaseModuleParams& params)
     : Module(p, moduleName("GraspRelease", side)), bridge_(bridge), side_(side), params_(params) {
   hand_ = bridge.claimHand(*this, side, params_.fixed_priority);
   status_wire_ = &p.wire<MotorStatus>(name() + ".Status");

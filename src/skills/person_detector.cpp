@@ -40,7 +40,8 @@ vision::CameraIntrinsics visionIntrinsics(const I& i) {
   return k;
 }
 
-std::optional<std::array<int, 2>> binOf(const attention::SpatialDistribution::Histogram& h, const attention::SesPoint& x) {
+std::optional<std::array<int, 2>> binOf(const attention::SpatialDistribution::Histogram& h,
+                                        const attention::SesPoint& x) {
   return h.binOf(Vec2(x.theta, x.phi));
 }
 
@@ -208,10 +209,12 @@ void PersonDetector::findHands(const robot::CameraFrame& frame) {
   k = k.scaled(double(params_.width) / k.width);
   const vision::PinholeCamera camera(k);
   // grey_ still holds this image here (swapped with prev_grey_ after).
-  const vision::MotionPrediction prediction = vision::MotionPrediction::ego(vision::egoMotionPrediction(prev_T_W_C_, frame.T_W_C, k));
+  const vision::MotionPrediction prediction =
+      vision::MotionPrediction::ego(vision::egoMotionPrediction(prev_T_W_C_, frame.T_W_C, k));
   const vision::MotionEstimate& m = motion_.estimate(prev_grey_, grey_, prediction);
   if (m.status != Status::ok) return;
-  const std::vector<vision::InterestRegion>& regions = regions_.detect(m.edges, cv::Size(params_.width, params_.height));
+  const std::vector<vision::InterestRegion>& regions =
+      regions_.detect(m.edges, cv::Size(params_.width, params_.height));
   const FaceObservation& face = percept_.face;
   int examined = 0;
   for (const vision::InterestRegion& r : regions) {
@@ -221,15 +224,17 @@ void PersonDetector::findHands(const robot::CameraFrame& frame) {
     // Not the face: outside its box (ours) ...
     if ((r.centre - face.pixel).norm() < 0.5 * face.width_px + r.radius) continue;
     const int rad = std::max(1, int(std::lround(r.radius)));
-    const cv::Rect box(int(std::lround(r.centre.x())) - rad, int(std::lround(r.centre.y())) - rad, 2 * rad + 1, 2 * rad + 1);
+    const cv::Rect box(int(std::lround(r.centre.x())) - rad, int(std::lround(r.centre.y())) - rad, 2 * rad + 1,
+                       2 * rad + 1);
     const double skin = skin_.probability(box);
-    if (skin <= params_.min_skin) continue;                       // p(K|skin) > ε_s
+    if (skin <= params_.min_skin) continue;  // p(K|skin) > ε_s
     // The hand's depth: the face's (ours; a hand of the person is about as far as their face — the
     // 500 mm sphere of §6.3 would shift it by the eye's parallax).
     const Vec3 p_W = frame.T_W_C * camera.backproject(r.centre, face.depth);
     const attention::SesPoint x_S = ses_.fromWorld(p_W);
     if (!x_S.finite()) continue;
-    if (faces_.totalWeight() >= params_.min_face_weight && facePrior(x_S) >= params_.max_hand_face_prior) continue;  // p(x_S|face) < ε_f
+    if (faces_.totalWeight() >= params_.min_face_weight && facePrior(x_S) >= params_.max_hand_face_prior)
+      continue;  // p(x_S|face) < ε_f
     HandObservation& h = percept_.hands[std::size_t(percept_.hand_count++)];
     h.pixel = r.centre;
     h.radius_px = r.radius;

@@ -56,8 +56,10 @@ void PersonSeekParams::validate() const {
   if (!(search_rate > 0.0)) throw std::invalid_argument("PersonSeekParams.search_rate: must be > 0");
   if (!(waving_hold > 0.0)) throw std::invalid_argument("PersonSeekParams.waving_hold: must be > 0");
   if (!(search_distance > 0.2)) throw std::invalid_argument("PersonSeekParams.search_distance: must be > 0.2 m");
-  if (!(head_stiffness >= 0.0 && head_stiffness <= 1.0)) throw std::invalid_argument("PersonSeekParams.head_stiffness: must be in [0, 1]");
-  if (!(scan_phi_max > scan_phi_min)) throw std::invalid_argument("PersonSeekParams.scan_phi_max: must exceed scan_phi_min");
+  if (!(head_stiffness >= 0.0 && head_stiffness <= 1.0))
+    throw std::invalid_argument("PersonSeekParams.head_stiffness: must be in [0, 1]");
+  if (!(scan_phi_max > scan_phi_min))
+    throw std::invalid_argument("PersonSeekParams.scan_phi_max: must exceed scan_phi_min");
 }
 
 PersonSeek::PersonSeek(slate::Process& p, robot::RobotBridge& bridge, slate::Wire<PersonState>& person,

@@ -24,7 +24,8 @@ void ShelfDetectorParams::validate() const {
   }
   if (!(fiducial_spacing > 0.0) || !std::isfinite(fiducial_spacing)) bad("fiducial_spacing", "must be finite and > 0");
   if (!(min_ray_drop > 0.0 && min_ray_drop < 1.0)) bad("min_ray_drop", "must be in (0, 1)");
-  if (!(min_range > 0.0) || !(max_range > min_range) || !std::isfinite(max_range)) bad("min_range/max_range", "need 0 < min < max");
+  if (!(min_range > 0.0) || !(max_range > min_range) || !std::isfinite(max_range))
+    bad("min_range/max_range", "need 0 < min < max");
 }
 
 Status shelfEdgeFromRays(const Vec3& o, const std::array<Vec3, 2>& d, const ShelfDetectorParams& p,
@@ -97,7 +98,8 @@ ShelfPercept ShelfDetector::process(const robot::CameraFrame& frame) {
     return out;
   }
   for (int k = 0; k < 2; ++k) {
-    out.pixel[static_cast<std::size_t>(k)] = Vec2(b.centroids.at<double>(best[k], 0), b.centroids.at<double>(best[k], 1));
+    out.pixel[static_cast<std::size_t>(k)] =
+        Vec2(b.centroids.at<double>(best[k], 0), b.centroids.at<double>(best[k], 1));
     out.area_px[static_cast<std::size_t>(k)] = b.stats.at<int>(best[k], cv::CC_STAT_AREA);
   }
   if (out.pixel[0].x() > out.pixel[1].x()) {
@@ -106,7 +108,8 @@ ShelfPercept ShelfDetector::process(const robot::CameraFrame& frame) {
   }
   // The pixel rays into {W} with the camera pose at capture (pinhole model, §4.1.1).
   const vision::PinholeCamera cam(frame.intrinsics);
-  const std::array<Vec3, 2> rays{frame.T_W_C.linear() * cam.ray(out.pixel[0]), frame.T_W_C.linear() * cam.ray(out.pixel[1])};
+  const std::array<Vec3, 2> rays{frame.T_W_C.linear() * cam.ray(out.pixel[0]),
+                                 frame.T_W_C.linear() * cam.ray(out.pixel[1])};
   out.status = shelfEdgeFromRays(frame.T_W_C.translation(), rays, params_, out.fiducial_W);
   if (out.ok()) {
     out.edge_mid_W = 0.5 * (out.fiducial_W[0] + out.fiducial_W[1]);
@@ -117,8 +120,8 @@ ShelfPercept ShelfDetector::process(const robot::CameraFrame& frame) {
 
 // --- the runner -------------------------------------------------------------------------------------
 
-ShelfPerceptionRunner::ShelfPerceptionRunner(robot::Robot& robot, ShelfDetector& detector, LatestValue<ShelfPercept>& out,
-                                             robot::Eye eye)
+ShelfPerceptionRunner::ShelfPerceptionRunner(robot::Robot& robot, ShelfDetector& detector,
+                                             LatestValue<ShelfPercept>& out, robot::Eye eye)
     : robot_(robot), detector_(detector), out_(out), eye_(eye) {}
 
 bool ShelfPerceptionRunner::poll() {
@@ -137,7 +140,8 @@ ShelfDetect::ShelfDetect(slate::Process& p, LatestValue<ShelfPercept>& percepts,
     : Module(p, "ShelfDetect"), percepts_(percepts), params_(params) {
   if (params_.period_ms <= 0) throw std::invalid_argument("ShelfDetectModuleParams.period_ms: must be > 0");
   if (!(params_.timeout > 0.0)) throw std::invalid_argument("ShelfDetectModuleParams.timeout: must be > 0");
-  if (!(params_.smoothing > 0.0 && params_.smoothing <= 1.0)) throw std::invalid_argument("ShelfDetectModuleParams.smoothing: must be in (0, 1]");
+  if (!(params_.smoothing > 0.0 && params_.smoothing <= 1.0))
+    throw std::invalid_argument("ShelfDetectModuleParams.smoothing: must be in (0, 1]");
   output_ = &p.wire<ShelfState>("ShelfDetect.Shelf");
   writer_ = writes(*output_);
   addThread("detect", params_.period_ms, [this] { update(); });
@@ -152,7 +156,8 @@ void ShelfDetect::update() noexcept {
     const double w = fresh ? 1.0 : params_.smoothing;
     state_.edge_mid.value = fresh ? percept_.edge_mid_W : (1.0 - w) * state_.edge_mid.value + w * percept_.edge_mid_W;
     for (std::size_t k = 0; k < 2; ++k) {
-      state_.fiducial_W[k] = fresh ? percept_.fiducial_W[k] : (1.0 - w) * state_.fiducial_W[k] + w * percept_.fiducial_W[k];
+      state_.fiducial_W[k] =
+          fresh ? percept_.fiducial_W[k] : (1.0 - w) * state_.fiducial_W[k] + w * percept_.fiducial_W[k];
     }
     state_.edge_dir_W = (state_.fiducial_W[1] - state_.fiducial_W[0]).normalized();
     state_.pixel = percept_.pixel;

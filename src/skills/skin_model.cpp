@@ -11,7 +11,9 @@
 namespace domo::skills {
 
 void SkinModelParams::validate() const {
-  auto bad = [](const char* f, const char* why) { throw std::invalid_argument(std::string("SkinModelParams.") + f + ": " + why); };
+  auto bad = [](const char* f, const char* why) {
+    throw std::invalid_argument(std::string("SkinModelParams.") + f + ": " + why);
+  };
   if (hue_bins < 1 || hue_bins > 180) bad("hue_bins", "must be in [1, 180]");
   if (saturation_bins < 1 || saturation_bins > 256) bad("saturation_bins", "must be in [1, 256]");
   if (!(decay_per_step > 0.0 && decay_per_step <= 1.0)) bad("decay_per_step", "must be in (0, 1]");
@@ -49,7 +51,8 @@ void SkinModel::setImage(const cv::Mat& bgr) {
 
 void SkinModel::learn(const cv::Rect& box) {
   if (hsv_.empty()) return;
-  const cv::Rect patch(box.x + int(std::lround(params_.patch_x0 * box.width)), box.y + int(std::lround(params_.patch_y0 * box.height)),
+  const cv::Rect patch(box.x + int(std::lround(params_.patch_x0 * box.width)),
+                       box.y + int(std::lround(params_.patch_y0 * box.height)),
                        std::max(1, int(std::lround((params_.patch_x1 - params_.patch_x0) * box.width))),
                        std::max(1, int(std::lround((params_.patch_y1 - params_.patch_y0) * box.height))));
   const cv::Rect r = patch & cv::Rect(0, 0, hsv_.cols, hsv_.rows);
@@ -60,7 +63,7 @@ void SkinModel::learn(const cv::Rect& box) {
       const cv::Vec3b& p = row[x];
       if (p[1] < params_.min_saturation || p[2] < params_.min_value) continue;
       const int b = binOf(p[0], p[1]);
-      slot[b] += 1;            // a contribution of initial weight 1.0 (§8.1.2)
+      slot[b] += 1;  // a contribution of initial weight 1.0 (§8.1.2)
       live_count_[std::size_t(b)] += 1.0;
       weights_[std::size_t(b)] += 1.0;
       total_weight_ += 1.0;

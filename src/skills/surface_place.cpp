@@ -30,16 +30,22 @@ PlacementDecision choosePlacement(double g_a, const Vec3& a, const PlacementPara
 }
 
 void SurfacePlaceParams::validate() const {
-  auto bad = [](const char* f, const char* why) { throw std::invalid_argument(std::string("SurfacePlaceParams.") + f + ": " + why); };
+  auto bad = [](const char* f, const char* why) {
+    throw std::invalid_argument(std::string("SurfacePlaceParams.") + f + ": " + why);
+  };
   if (!(arm_priority > 1.0)) bad("arm_priority", "must exceed RetractArm's 1.0");
   if (!(release_boost > 0.0)) bad("release_boost", "must be > 0");
   if (!(reach_stiffness >= 0.0 && reach_stiffness <= 1.0) || !(wrist_stiffness >= 0.0 && wrist_stiffness <= 1.0)) {
     bad("reach_stiffness/wrist_stiffness", "must be in [0, 1]");
   }
-  if (!palm_point_H.allFinite() || !std::isfinite(inset) || !(clearance >= 0.0)) bad("palm_point_H/inset/clearance", "must be finite (clearance >= 0)");
-  if (!(max_speed > 0.0) || !(still_speed > 0.0) || !(stall_speed > 0.0) || !(stall_time > 0.0)) bad("speeds", "must be > 0");
-  if (!(release_time > 0.0) || !(withdraw_time > 0.0) || !(reach_timeout > 0.0) || !(lower_timeout > 0.0)) bad("times", "must be > 0");
-  if (!(lower_speed > 0.0) || !(lower_arm_stiffness >= 0.0 && lower_arm_stiffness <= 1.0)) bad("lower_speed/lower_arm_stiffness", "need speed > 0, Kps in [0, 1]");
+  if (!palm_point_H.allFinite() || !std::isfinite(inset) || !(clearance >= 0.0))
+    bad("palm_point_H/inset/clearance", "must be finite (clearance >= 0)");
+  if (!(max_speed > 0.0) || !(still_speed > 0.0) || !(stall_speed > 0.0) || !(stall_time > 0.0))
+    bad("speeds", "must be > 0");
+  if (!(release_time > 0.0) || !(withdraw_time > 0.0) || !(reach_timeout > 0.0) || !(lower_timeout > 0.0))
+    bad("times", "must be > 0");
+  if (!(lower_speed > 0.0) || !(lower_arm_stiffness >= 0.0 && lower_arm_stiffness <= 1.0))
+    bad("lower_speed/lower_arm_stiffness", "need speed > 0, Kps in [0, 1]");
   if (!(placement.min_stability > 0.0) || !(placement.min_aperture > 0.0)) bad("placement", "thresholds must be > 0");
 }
 
@@ -119,7 +125,8 @@ bool SurfacePlace::planReach() noexcept {
         const Vec3 a_W = arm_.handPose(sol.q).linear() * a_H;
         const double c = a_W.normalized().z();
         // Upright: a along the surface normal (tip up); lying down: a parallel to the surface.
-        const double err = decision_.placement == Placement::upright ? std::acos(std::clamp(c, -1.0, 1.0)) : std::asin(std::min(1.0, std::abs(c)));
+        const double err = decision_.placement == Placement::upright ? std::acos(std::clamp(c, -1.0, 1.0))
+                                                                     : std::asin(std::min(1.0, std::abs(c)));
         if (err < best) {
           best = err;
           best_q = sol.q;
@@ -135,8 +142,8 @@ bool SurfacePlace::planReach() noexcept {
     x.z() = s.height.value + params_.clearance + lowest;
   }
   const kinematics::CanonicalMatch match = postures_.nearest(x);
-  const kinematics::IkSolution sol =
-      ik_.solveWithinLimits(x, match.phi, best_q.tail<2>(), postures_.postures()[static_cast<std::size_t>(match.index)].q);
+  const kinematics::IkSolution sol = ik_.solveWithinLimits(
+      x, match.phi, best_q.tail<2>(), postures_.postures()[static_cast<std::size_t>(match.index)].q);
   if (!match.ok() || !sol.reachable() || !sol.withinLimits()) return false;
   goal_ = sol.q;
   alignment_error_ = best;
@@ -152,7 +159,9 @@ void SurfacePlace::onEnter(Stage s) {
     // SurfaceReach through SurfaceTest's approach posture (close to the body), so that the object does
     // not pass under the shelf's edge (ours).
     via_ = planned_ && surface_->approach_valid;
-    if (planned_) trajectory_.start(measuredArm(m_.arm.bridge, m_.arm.side), via_ ? surface_->approach_posture : goal_, now(), params_.max_speed, params_.min_duration);
+    if (planned_)
+      trajectory_.start(measuredArm(m_.arm.bridge, m_.arm.side), via_ ? surface_->approach_posture : goal_, now(),
+                        params_.max_speed, params_.min_duration);
   }
   if (s == Stage::control) {
     lower_start_q_ = measuredArm(m_.arm.bridge, m_.arm.side).cwiseMax(arm_.lowerLimits()).cwiseMin(arm_.upperLimits());
@@ -260,7 +269,8 @@ StageResult SurfacePlace::success() {
     return StageResult::running();
   }
   release_raise_.raise();
-  arm_cmd_.write(withinLimits(control::makeArmCommand(trajectory_.at(t), params_.reach_stiffness, ArmVec::Zero()), arm_));
+  arm_cmd_.write(
+      withinLimits(control::makeArmCommand(trajectory_.at(t), params_.reach_stiffness, ArmVec::Zero()), arm_));
   if (trajectory_.finished(t)) return StageResult::done();
   return StageResult::running();
 }

@@ -43,17 +43,20 @@ const char* toString(SurfaceOutcome o) noexcept {
 // --- ShelfSeek --------------------------------------------------------------------------------------
 
 void ShelfSeekParams::validate() const {
-  auto bad = [](const char* f, const char* why) { throw std::invalid_argument(std::string("ShelfSeekParams.") + f + ": " + why); };
+  auto bad = [](const char* f, const char* why) {
+    throw std::invalid_argument(std::string("ShelfSeekParams.") + f + ": " + why);
+  };
   if (period_ms <= 0) bad("period_ms", "must be > 0");
-  if (!(search_period > 0.0) || !(search_distance > 0.2)) bad("search_period/search_distance", "must be > 0 (distance > 0.2 m)");
+  if (!(search_period > 0.0) || !(search_distance > 0.2))
+    bad("search_period/search_distance", "must be > 0 (distance > 0.2 m)");
   if (!(scan_phi_max > scan_phi_min) || !(scan_theta >= 0.0)) bad("scan_*", "need phi_max > phi_min and theta >= 0");
   if (!(centre_tolerance > 0.0 && centre_tolerance < 0.5)) bad("centre_tolerance", "must be in (0, 0.5)");
   if (!(head_stiffness >= 0.0 && head_stiffness <= 1.0)) bad("head_stiffness", "must be in [0, 1]");
   if (!origin_W.allFinite() || !std::isfinite(fixate_height)) bad("origin_W/fixate_height", "must be finite");
 }
 
-ShelfSeek::ShelfSeek(slate::Process& p, robot::RobotBridge& bridge, slate::Wire<ShelfState>& shelf, const body::RobotModel& model,
-                     const ShelfSeekParams& params)
+ShelfSeek::ShelfSeek(slate::Process& p, robot::RobotBridge& bridge, slate::Wire<ShelfState>& shelf,
+                     const body::RobotModel& model, const ShelfSeekParams& params)
     : Module(p, (params.validate(), "ShelfSeek")),
       params_(params),
       bridge_(bridge),
@@ -68,7 +71,9 @@ ShelfSeek::ShelfSeek(slate::Process& p, robot::RobotBridge& bridge, slate::Wire<
   addThread("gaze", params_.period_ms, [this] { update(); });
 }
 
-Iso3 ShelfSeek::cameraPose(const robot::RobotState& s) noexcept { return controller_.cameraPose(headAngles(s), body::Side::right); }
+Iso3 ShelfSeek::cameraPose(const robot::RobotState& s) noexcept {
+  return controller_.cameraPose(headAngles(s), body::Side::right);
+}
 
 void ShelfSeek::update() noexcept {
   const double t = now();
@@ -93,7 +98,8 @@ void ShelfSeek::update() noexcept {
       // VisualSearch: "scan the gaze around a room" until ShelfDetect is signaled (§7.4, App. A 36).
       const double th = rng_.uniform(-params_.scan_theta, params_.scan_theta);
       const double ph = rng_.uniform(params_.scan_phi_min, params_.scan_phi_max);
-      s_.target_W = params_.origin_W + params_.search_distance * Vec3(std::cos(ph) * std::cos(th), std::cos(ph) * std::sin(th), std::sin(ph));
+      s_.target_W = params_.origin_W + params_.search_distance *
+                                           Vec3(std::cos(ph) * std::cos(th), std::cos(ph) * std::sin(th), std::sin(ph));
       next_search_ = t + params_.search_period;
       s_.mode = ShelfSeekMode::search;
     }
@@ -126,10 +132,12 @@ HandGeometry::HandGeometry(const body::RobotModel& model, body::Side side)
   const std::string prefix = side == body::Side::right ? "right_" : "left_";
   for (int i = 0; i < static_cast<int>(model.links().size()); ++i) {
     const body::LinkInfo& L = model.link(i);
-    const bool hand = L.name.rfind(prefix, 0) == 0 && (L.name.find("palm") != std::string::npos || L.name.find("finger") != std::string::npos);
+    const bool hand = L.name.rfind(prefix, 0) == 0 &&
+                      (L.name.find("palm") != std::string::npos || L.name.find("finger") != std::string::npos);
     if (hand && !L.collisions.empty()) links_.push_back(i);
   }
-  if (links_.empty()) throw std::invalid_argument("HandGeometry: the model has no " + prefix + "palm/finger collision shapes");
+  if (links_.empty())
+    throw std::invalid_argument("HandGeometry: the model has no " + prefix + "palm/finger collision shapes");
 }
 
 double HandGeometry::lowestPoint(const robot::JointVector& q) noexcept {
@@ -165,10 +173,14 @@ double HandGeometry::lowestPoint(const robot::JointVector& q) noexcept {
 // --- SurfaceTest ----------------------------------------------------------------------------------------
 
 void SurfaceTestParams::validate() const {
-  auto bad = [](const char* f, const char* why) { throw std::invalid_argument(std::string("SurfaceTestParams.") + f + ": " + why); };
+  auto bad = [](const char* f, const char* why) {
+    throw std::invalid_argument(std::string("SurfaceTestParams.") + f + ": " + why);
+  };
   if (!(arm_priority > 1.0)) bad("arm_priority", "must exceed RetractArm's 1.0");
-  if (!(contact_error > 0.0) || !(still_speed > 0.0) || !(stall_speed > 0.0)) bad("contact_error/still_speed/stall_speed", "must be > 0");
-  if (!(settle_time >= 0.0) || !(still_time >= 0.0) || !(stall_time > 0.0) || !(min_descent_time >= 0.0)) bad("times", "must be >= 0");
+  if (!(contact_error > 0.0) || !(still_speed > 0.0) || !(stall_speed > 0.0))
+    bad("contact_error/still_speed/stall_speed", "must be > 0");
+  if (!(settle_time >= 0.0) || !(still_time >= 0.0) || !(stall_time > 0.0) || !(min_descent_time >= 0.0))
+    bad("times", "must be >= 0");
   if (!(reach_timeout > 0.0) || !(lower_timeout > 0.0)) bad("timeouts", "must be > 0");
 }
 
@@ -209,9 +221,12 @@ bool SurfaceTest::activated() {
 bool SurfaceTest::ready() {
   // "Wait until VisualSearch, ShelfDetect, and VisualFixate find and center a candidate shelf edge."
   // From Precondition on the head is held and the arm may occlude the stickers: readiness is kept.
-  if (stage() == Stage::precondition || stage() == Stage::detect || stage() == Stage::control || stage() == Stage::success) return true;
+  if (stage() == Stage::precondition || stage() == Stage::detect || stage() == Stage::control ||
+      stage() == Stage::success)
+    return true;
   const ShelfSeekStatus& s = *seek_;
-  return shelf_->present() && s.centred && s.mode == ShelfSeekMode::fixate && now() - s.centred_since >= params_.centred_time;
+  return shelf_->present() && s.centred && s.mode == ShelfSeekMode::fixate &&
+         now() - s.centred_since >= params_.centred_time;
 }
 
 void SurfaceTest::seekReadiness() {
@@ -258,8 +273,8 @@ void SurfaceTest::onEnter(Stage s) {
     const Vec3 x = ik_.shoulder() + params_.approach_offset;
     const kinematics::CanonicalMatch match = postures_.nearest(x);
     if (match.ok() && params_.approach_time > 0.0) {
-      const kinematics::IkSolution sol = ik_.solveWithinLimits(x, match.phi, start_q_.tail<2>(),
-                                                               postures_.postures()[static_cast<std::size_t>(match.index)].q);
+      const kinematics::IkSolution sol = ik_.solveWithinLimits(
+          x, match.phi, start_q_.tail<2>(), postures_.postures()[static_cast<std::size_t>(match.index)].q);
       if (sol.reachable() && sol.withinLimits()) {
         approach_q_ = sol.q;
         model_.approach_posture = sol.q;
@@ -288,7 +303,8 @@ StageResult SurfaceTest::precondition() {
   const ArmVec q = measuredArm(m_.arm.bridge, m_.arm.side);
   if (approaching_) {
     stiffness_.request(params_.approach_stiffness);
-    arm_cmd_.write(withinLimits(control::makeArmCommand(approach_.at(now()), params_.approach_stiffness, ArmVec::Zero()), arm_));
+    arm_cmd_.write(
+        withinLimits(control::makeArmCommand(approach_.at(now()), params_.approach_stiffness, ArmVec::Zero()), arm_));
     if (approach_.finished(now())) {
       approaching_ = false;
       reach_.start(T_W_C_, start_q_, ray_C_);
@@ -397,7 +413,8 @@ StageResult SurfaceTest::success() {
     return StageResult::done();
   }
   stiffness_.request(params_.approach_stiffness);
-  arm_cmd_.write(withinLimits(control::makeArmCommand(approach_.at(t), params_.approach_stiffness, ArmVec::Zero()), arm_));
+  arm_cmd_.write(
+      withinLimits(control::makeArmCommand(approach_.at(t), params_.approach_stiffness, ArmVec::Zero()), arm_));
   return StageResult::running();
 }
 

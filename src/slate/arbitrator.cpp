@@ -116,8 +116,7 @@ void Arbitrator::arbitrate(const CycleInfo& cycle, TraceBuffer& trace) noexcept 
   } else if (!candidates_[owner_].requesting) {
     next = best;  // handed on at once, whatever the hysteresis (§5.3.3)
     reason = OwnershipReason::released;
-  } else if (best != owner_ && best_priority > candidates_[owner_].last_effective &&
-             cycle.time_ns >= hold_until_ns_) {
+  } else if (best != owner_ && best_priority > candidates_[owner_].last_effective && cycle.time_ns >= hold_until_ns_) {
     next = best;  // §5.2.1: "a hysteresis setting in the arbitrator prevents rapid switching"
     reason = OwnershipReason::priority;
   } else if (best == owner_ && best_boosted) {

@@ -31,8 +31,8 @@ void Fsa::setTimeout(StateId state, int timeout_ms, StateId next) {
   }
   if (msToNs(timeout_ms) % quantum_ns_ != 0) {
     throw DeclarationError("FSA '" + name_ + "': timeout of state '" + s.name + "' (" + std::to_string(timeout_ms) +
-                           " ms) is not a multiple of the " +
-                           std::to_string(quantum_ns_ / kNanosecondsPerMillisecond) + " ms quantum");
+                           " ms) is not a multiple of the " + std::to_string(quantum_ns_ / kNanosecondsPerMillisecond) +
+                           " ms quantum");
   }
   if (next >= states_.size()) {
     throw DeclarationError("FSA '" + name_ + "': timeout of state '" + s.name + "' goes to unknown state " +

@@ -69,10 +69,11 @@ std::string Process::dump() const {
   os << "process " << params_.name << ": cycle " << cycle_.index << ", t = " << std::fixed << std::setprecision(3)
      << now() << " s, quantum " << params_.quantum_ms << " ms, " << (clock_.simulated() ? "stepped" : "wall")
      << " clock\n";
-  os << "  cycles " << cs.cycles << ", overruns " << cs.overruns << " (last " << ms(cs.last_overrun_ns > 0 ? cs.last_overrun_ns : 0)
-     << ", max " << ms(cs.max_overrun_ns) << "), start lag last " << ms(cs.last_start_lag_ns) << " max "
-     << ms(cs.max_start_lag_ns) << ", skipped quanta " << cs.skipped_quanta << ", cycle time last "
-     << ms(cs.last_duration_ns) << " max " << ms(cs.max_duration_ns) << ", faults " << faults_ << "\n";
+  os << "  cycles " << cs.cycles << ", overruns " << cs.overruns << " (last "
+     << ms(cs.last_overrun_ns > 0 ? cs.last_overrun_ns : 0) << ", max " << ms(cs.max_overrun_ns) << "), start lag last "
+     << ms(cs.last_start_lag_ns) << " max " << ms(cs.max_start_lag_ns) << ", skipped quanta " << cs.skipped_quanta
+     << ", cycle time last " << ms(cs.last_duration_ns) << " max " << ms(cs.max_duration_ns) << ", faults " << faults_
+     << "\n";
   for (const auto& m : modules_) {
     if (!m) continue;
     os << "module " << m->name() << "\n";
@@ -99,7 +100,8 @@ std::string Process::dump() const {
   for (const auto& w : wires_) {
     std::ostringstream value;  // the value prints with the stream's default format
     w->printValue(value);
-    os << "wire " << w->name() << " <" << w->typeName() << "> = " << value.str() << "  written by " << moduleName(w->publishedWriter()) << " in cycle " << w->writtenCycle();
+    os << "wire " << w->name() << " <" << w->typeName() << "> = " << value.str() << "  written by "
+       << moduleName(w->publishedWriter()) << " in cycle " << w->writtenCycle();
     if (w->arbitrator()) os << "  arbitrator " << w->arbitrator()->name();
     os << "\n";
   }
@@ -135,7 +137,8 @@ std::string Process::wiring() const {
     os << "module " << m->name() << "\n";
     for (const Thread* t : m->threads()) os << "  thread " << t->name() << " every " << t->periodMs() << " ms\n";
     for (const Fsa* f : m->fsas()) {
-      os << "  fsa " << f->name() << " every " << f->periodMs() << " ms, idle " << f->stateName(f->idle()) << ", states";
+      os << "  fsa " << f->name() << " every " << f->periodMs() << " ms, idle " << f->stateName(f->idle())
+         << ", states";
       for (std::size_t s = 0; s < f->stateCount(); ++s) {
         const auto id = static_cast<Fsa::StateId>(s);
         os << " " << f->stateName(id);
@@ -186,7 +189,8 @@ std::vector<std::string> Process::checkWiring() const {
   for (const auto& a : arbitrators_) {
     bool governs = false;
     for (const auto& w : wires_) governs |= (w->arbitrator() == a.get());
-    if (!governs) issues.push_back("arbitrator '" + a->name() + "' governs no wire (it can still arbitrate a resource)");
+    if (!governs)
+      issues.push_back("arbitrator '" + a->name() + "' governs no wire (it can still arbitrate a resource)");
     if (a->candidateCount() == 0) issues.push_back("arbitrator '" + a->name() + "' has no competing module");
   }
   return issues;
@@ -220,9 +224,15 @@ std::size_t Process::drainTrace(std::ostream& out) {
         out << ",\"event\":\"ownership\",\"arbitrator\":";
         jsonString(out, a ? a->name() : "?");
         out << ",\"from\":";
-        if (e.from < 0) out << "null"; else jsonString(out, moduleName(static_cast<ModuleId>(e.from)));
+        if (e.from < 0)
+          out << "null";
+        else
+          jsonString(out, moduleName(static_cast<ModuleId>(e.from)));
         out << ",\"to\":";
-        if (e.to < 0) out << "null"; else jsonString(out, moduleName(static_cast<ModuleId>(e.to)));
+        if (e.to < 0)
+          out << "null";
+        else
+          jsonString(out, moduleName(static_cast<ModuleId>(e.to)));
         out << ",\"reason\":";
         jsonString(out, toString(static_cast<OwnershipReason>(e.reason)));
         out << ",\"priority\":";

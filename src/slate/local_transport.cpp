@@ -9,7 +9,9 @@ namespace domo::slate {
 // One subscriber's single-producer single-consumer queue. Slot layout: [stamp (8 bytes)][message].
 struct LocalTransport::Queue {
   Queue(std::size_t message_size, std::size_t depth)
-      : message_size(message_size), slot_size(8 + ((message_size + 7) / 8) * 8), depth(depth),
+      : message_size(message_size),
+        slot_size(8 + ((message_size + 7) / 8) * 8),
+        depth(depth),
         data(slot_size * depth) {}
 
   bool push(const std::byte* message, std::int64_t stamp) noexcept {

@@ -30,7 +30,8 @@ ManualSkill::ManualSkill(Process& process, std::string name, ManualSkillParams p
         target >= i && target != static_cast<std::size_t>(Stage::failure)) {
       throw DeclarationError("manual skill '" + this->name() + "': on_readiness_lost of stage " +
                              std::string(toString(static_cast<Stage>(i))) + " goes forward to " +
-                             std::string(toString(static_cast<Stage>(target))) + "; it must return to an earlier stage (or Failure)");
+                             std::string(toString(static_cast<Stage>(target))) +
+                             "; it must return to an earlier stage (or Failure)");
     }
   }
   if (!std::isfinite(params_.active_boost) || params_.active_boost < 0.0) {
@@ -42,7 +43,8 @@ ManualSkill::ManualSkill(Process& process, std::string name, ManualSkillParams p
     fsa_->addState(std::string(toString(s)), [this, s] { return runStage(s); });
   }
   for (std::size_t i = 0; i < kStageCount; ++i) {
-    if (params_.timeout_ms[i] > 0) fsa_->setTimeout(static_cast<Fsa::StateId>(i), params_.timeout_ms[i], stateOf(Stage::failure));
+    if (params_.timeout_ms[i] > 0)
+      fsa_->setTimeout(static_cast<Fsa::StateId>(i), params_.timeout_ms[i], stateOf(Stage::failure));
   }
   fsa_->setIdle(stateOf(Stage::wait));
 }
@@ -90,8 +92,7 @@ Fsa::StateId ManualSkill::runStage(Stage s) {
     case Stage::wait:
       if (fsa_->justEntered()) releaseAll();
       return activated() ? stateOf(Stage::ready) : Fsa::kStay;
-    case Stage::failure:
-      return finish(false);
+    case Stage::failure: return finish(false);
     case Stage::ready:
       if (!activated()) {
         releaseAll();
@@ -104,8 +105,7 @@ Fsa::StateId ManualSkill::runStage(Stage s) {
       }
       requestAll();  // ready: compete for the resources; Slate decides (§5.3.1 step 4)
       return ownsResources() ? stateOf(Stage::compensatory) : Fsa::kStay;
-    default:
-      break;
+    default: break;
   }
   // Compensatory .. Success: readiness is monitored throughout (§5.3.3).
   if (!activated()) {
@@ -130,13 +130,11 @@ Fsa::StateId ManualSkill::runStage(Stage s) {
     default: break;
   }
   switch (r.kind) {
-    case StageResult::Kind::running:
-      return Fsa::kStay;
+    case StageResult::Kind::running: return Fsa::kStay;
     case StageResult::Kind::done:
       if (s == Stage::success) return finish(true);
       return stateOf(static_cast<Stage>(static_cast<std::size_t>(s) + 1));
-    case StageResult::Kind::failed:
-      return stateOf(Stage::failure);
+    case StageResult::Kind::failed: return stateOf(Stage::failure);
     case StageResult::Kind::back:
       if (r.target <= Stage::ready) releaseAll();
       return r.target >= s ? Fsa::kStay : stateOf(r.target);

@@ -61,7 +61,8 @@ Fsa& Module::addFsa(std::string name, int period_ms) {
 std::size_t Module::declareWriter(WireBase& wire) {
   checkDeclaring("a written wire");
   for (const WireBase* w : writes_) {
-    if (w == &wire) throw DeclarationError("module '" + name_ + "' declares that it writes '" + wire.name() + "' twice");
+    if (w == &wire)
+      throw DeclarationError("module '" + name_ + "' declares that it writes '" + wire.name() + "' twice");
   }
   if (!wire.arbitrator() && !wire.writers().empty()) {
     throw DeclarationError("wire '" + wire.name() + "' already has the writer '" +

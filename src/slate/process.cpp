@@ -24,7 +24,8 @@ Process::~Process() {
 }
 
 void Process::checkDeclarable(const char* what, const std::string& name) const {
-  if (started_) throw DeclarationError(std::string("cannot declare ") + what + " '" + name + "' after the process started");
+  if (started_)
+    throw DeclarationError(std::string("cannot declare ") + what + " '" + name + "' after the process started");
   if (broken_) throw DeclarationError("a module constructor failed earlier; this process cannot be used");
   if (name.empty()) throw DeclarationError(std::string("a ") + what + " needs a name");
 }
@@ -32,8 +33,8 @@ void Process::checkDeclarable(const char* what, const std::string& name) const {
 void Process::claimName(const char* what, const std::string& name) {
   checkDeclarable(what, name);
   if (std::find(names_.begin(), names_.end(), name) != names_.end()) {
-    throw DeclarationError(std::string("duplicate name: ") + what + " '" + name +
-                           "' is already declared in process '" + params_.name + "'");
+    throw DeclarationError(std::string("duplicate name: ") + what + " '" + name + "' is already declared in process '" +
+                           params_.name + "'");
   }
   names_.push_back(name);
 }
@@ -140,8 +141,9 @@ void Process::start() {
     if (!w->arbitrator()) continue;
     for (ModuleId m : w->writers()) {
       if (!w->arbitrator()->competes(m)) {
-        throw DeclarationError("module '" + moduleName(m) + "' writes wire '" + w->name() + "' governed by arbitrator '" +
-                               w->arbitrator()->name() + "' but declares no priority on it (Module::competes)");
+        throw DeclarationError("module '" + moduleName(m) + "' writes wire '" + w->name() +
+                               "' governed by arbitrator '" + w->arbitrator()->name() +
+                               "' but declares no priority on it (Module::competes)");
       }
     }
   }

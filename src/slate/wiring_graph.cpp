@@ -40,8 +40,8 @@ std::string Process::wiringDot(bool wires) const {
   }
   for (const auto& a : arbitrators_) {
     if (a->candidateCount() == 0) continue;  // declared but unused (e.g. the other arm's resources)
-    os << "  " << arbitratorNode(*a) << " [shape=hexagon, style=filled, fillcolor=\"#eeeeee\", label="
-       << quoted(a->name()) << "];\n";
+    os << "  " << arbitratorNode(*a)
+       << " [shape=hexagon, style=filled, fillcolor=\"#eeeeee\", label=" << quoted(a->name()) << "];\n";
   }
   for (const auto& m : modules_) {
     if (!m) continue;
@@ -50,8 +50,10 @@ std::string Process::wiringDot(bool wires) const {
          << ", color=\"#555555\"];\n";
     }
     for (const auto& r : m->raiseDeclarations()) {
-      os << "  " << moduleNode(*m) << " -> " << moduleNode(*modules_[r->target]) << " [style=dashed, color=\"#c0392b\", "
-         << "fontcolor=\"#c0392b\", label=" << quoted("+" + num(r->increment) + " on " + r->arbitrator->name()) << "];\n";
+      os << "  " << moduleNode(*m) << " -> " << moduleNode(*modules_[r->target])
+         << " [style=dashed, color=\"#c0392b\", "
+         << "fontcolor=\"#c0392b\", label=" << quoted("+" + num(r->increment) + " on " + r->arbitrator->name())
+         << "];\n";
     }
   }
   if (wires) {

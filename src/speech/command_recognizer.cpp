@@ -29,10 +29,9 @@ namespace {
 
 // The 39 context-independent phones of the CMU dictionary (and of the en-us acoustic model): one
 // pseudo-word each for the garbage loop (docs/speech.md "The grammar").
-constexpr std::array<const char*, 39> kPhones = {"AA", "AE", "AH", "AO", "AW", "AY", "B",  "CH", "D",  "DH",
-                                                 "EH", "ER", "EY", "F",  "G",  "HH", "IH", "IY", "JH", "K",
-                                                 "L",  "M",  "N",  "NG", "OW", "OY", "P",  "R",  "S",  "SH",
-                                                 "T",  "TH", "UH", "UW", "V",  "W",  "Y",  "Z",  "ZH"};
+constexpr std::array<const char*, 39> kPhones = {
+    "AA", "AE", "AH", "AO", "AW", "AY", "B", "CH", "D", "DH", "EH", "ER", "EY", "F",  "G", "HH", "IH", "IY", "JH", "K",
+    "L",  "M",  "N",  "NG", "OW", "OY", "P", "R",  "S", "SH", "T",  "TH", "UH", "UW", "V", "W",  "Y",  "Z",  "ZH"};
 constexpr std::string_view kPhoneWordPrefix = "ph_";
 
 constexpr const char* kCommandSearch = "domo";
@@ -78,11 +77,13 @@ void RecognizerParams::validate() const {
   auto bad = [](const char* field, const char* why) {
     throw std::invalid_argument(std::string("RecognizerParams.") + field + " " + why);
   };
-  if (!(garbage_phone_probability > 0.0 && garbage_phone_probability < 1.0)) bad("garbage_phone_probability", "must be in (0, 1)");
+  if (!(garbage_phone_probability > 0.0 && garbage_phone_probability < 1.0))
+    bad("garbage_phone_probability", "must be in (0, 1)");
   if (!(prefix_garbage_phone_probability >= 0.0 && prefix_garbage_phone_probability < 1.0)) {
     bad("prefix_garbage_phone_probability", "must be in [0, 1) (0 removes the branch)");
   }
-  if (prefix_garbage_min_phones < 1 || prefix_garbage_min_phones > 20) bad("prefix_garbage_min_phones", "must be in [1, 20]");
+  if (prefix_garbage_min_phones < 1 || prefix_garbage_min_phones > 20)
+    bad("prefix_garbage_min_phones", "must be in [1, 20]");
   if (!(command_word_probability >= 0.0 && command_word_probability <= 1.0)) {
     bad("command_word_probability", "must be in [0, 1] (0: 1 / number of branches)");
   }
@@ -91,7 +92,8 @@ void RecognizerParams::validate() const {
   if (!(padding_s >= 0.0 && padding_s <= 2.0)) bad("padding_s", "must be in [0, 2] s");
   if (!(max_duration_s > 0.0 && max_duration_s <= 600.0)) bad("max_duration_s", "must be in (0, 600] s");
   if (!(confidence_scale > 0.0 && std::isfinite(confidence_scale))) bad("confidence_scale", "must be finite and > 0");
-  if (vad.sample_rate != CommandRecognizer::kSampleRate) bad("vad.sample_rate", "must be 16000 (the acoustic model's rate)");
+  if (vad.sample_rate != CommandRecognizer::kSampleRate)
+    bad("vad.sample_rate", "must be 16000 (the acoustic model's rate)");
   vad.validate();
 }
 
@@ -158,9 +160,10 @@ struct CommandRecognizer::Impl {
       }
       for (const Node& n : nodes) {
         const std::size_t outs = n.children.size() + (n.ends ? 1 : 0);
-        const double p = params.command_word_probability > 0.0 ? params.command_word_probability
-                                                               : 1.0 / static_cast<double>(outs);
-        for (const auto& [w, ci] : n.children) arcs.push_back({n.state, nodes[static_cast<std::size_t>(ci)].state, p, w});
+        const double p =
+            params.command_word_probability > 0.0 ? params.command_word_probability : 1.0 / static_cast<double>(outs);
+        for (const auto& [w, ci] : n.children)
+          arcs.push_back({n.state, nodes[static_cast<std::size_t>(ci)].state, p, w});
         if (n.ends) arcs.push_back({n.state, final_state, p, ""});
       }
       if (params.prefix_garbage_phone_probability > 0.0) {
@@ -206,10 +209,14 @@ struct CommandRecognizer::Impl {
     if (!fp) throw std::runtime_error("CommandRecognizer: cannot open the generated grammar");
     fsg_model_t* fsg = fsg_model_read(fp, ps_get_logmath(ps), static_cast<float>(params.language_weight));
     std::fclose(fp);
-    if (!fsg) throw std::runtime_error(std::string("CommandRecognizer: pocketsphinx rejected the generated grammar '") + name + "'");
+    if (!fsg)
+      throw std::runtime_error(std::string("CommandRecognizer: pocketsphinx rejected the generated grammar '") + name +
+                               "'");
     const int rc = ps_set_fsg(ps, name, fsg);
     fsg_model_free(fsg);  // ps_set_fsg keeps its own reference
-    if (rc < 0) throw std::runtime_error(std::string("CommandRecognizer: pocketsphinx could not build the search '") + name + "'");
+    if (rc < 0)
+      throw std::runtime_error(std::string("CommandRecognizer: pocketsphinx could not build the search '") + name +
+                               "'");
   }
 
   struct Decoded {
@@ -277,7 +284,7 @@ struct CommandRecognizer::Impl {
     const auto pad = static_cast<std::size_t>(params.padding_s * kSampleRate);
     const std::size_t a = first > pad ? first - pad : 0;
     const std::size_t b = std::min(n, last + pad);
-    const std::size_t lead = pad > first ? pad - first : 0;   // missing context before: silence
+    const std::size_t lead = pad > first ? pad - first : 0;  // missing context before: silence
     const std::size_t tail = last + pad > n ? last + pad - n : 0;
     work.assign(lead + (b - a) + tail, 0);
     std::copy(s + a, s + b, work.begin() + static_cast<std::ptrdiff_t>(lead));
@@ -336,7 +343,8 @@ CommandRecognizer::CommandRecognizer(const RecognizerParams& params) : impl_(std
   I.vocabulary = params.vocabulary.empty() ? Vocabulary::loadDefault() : Vocabulary::load(params.vocabulary);
   namespace fs = std::filesystem;
   if (!fs::is_directory(hmm) || !fs::exists(hmm + "/mdef")) {
-    throw std::runtime_error(hmm + ": not a pocketsphinx acoustic model directory (no mdef; install pocketsphinx-en-us)");
+    throw std::runtime_error(hmm +
+                             ": not a pocketsphinx acoustic model directory (no mdef; install pocketsphinx-en-us)");
   }
   if (!fs::exists(dict)) throw std::runtime_error(dict + ": dictionary file not found");
   // Dither is ours (seeded, in run()); pocketsphinx's own is random.
@@ -379,7 +387,8 @@ Stamped<Recognition> CommandRecognizer::recognize(const std::int16_t* samples, s
   };
   if (samples == nullptr || n == 0) return invalid("empty buffer");
   if (sample_rate != kSampleRate) return invalid("sample rate must be 16000 Hz");
-  if (static_cast<double>(n) > impl_->params.max_duration_s * kSampleRate) return invalid("buffer longer than max_duration_s");
+  if (static_cast<double>(n) > impl_->params.max_duration_s * kSampleRate)
+    return invalid("buffer longer than max_duration_s");
   // Endpointing: the extent of all speech in the buffer.
   VoiceActivityDetector vad(impl_->params.vad);
   std::array<SpeechSegment, 16> segs{};

@@ -61,9 +61,9 @@ struct RecognitionWorker::Impl {
   detail::SpscQueue<Result> results;
   // tick-side state
   std::uint64_t next_seq = 1;
-  double last_stamp = 0.0;           // stamp of the last chunk's first sample
+  double last_stamp = 0.0;             // stamp of the last chunk's first sample
   std::uint64_t last_stamp_index = 0;  // its absolute index
-  std::array<Job, 64> pending{};     // lockstep: queued jobs not yet waited for (tick thread only)
+  std::array<Job, 64> pending{};       // lockstep: queued jobs not yet waited for (tick thread only)
   std::size_t pending_head = 0, pending_count = 0;
   std::uint64_t queued = 0, jobs_dropped = 0, stalls = 0, rejected_chunks = 0;
   // shared counters
@@ -73,7 +73,11 @@ struct RecognitionWorker::Impl {
   std::thread thread;
 
   Impl(const WorkerParams& p, Timing t)
-      : params(p), timing(t), recognizer(p.recognizer), vad(p.recognizer.vad), jobs(p.job_capacity),
+      : params(p),
+        timing(t),
+        recognizer(p.recognizer),
+        vad(p.recognizer.vad),
+        jobs(p.job_capacity),
         results(p.result_capacity) {
     std::size_t n = 1;
     while (static_cast<double>(n) < p.ring_seconds * CommandRecognizer::kSampleRate) n <<= 1;
@@ -83,8 +87,9 @@ struct RecognitionWorker::Impl {
 
   void loop() {
     std::vector<std::int16_t> buf;
-    buf.reserve(static_cast<std::size_t>(
-        (params.recognizer.vad.max_utterance_ms * 1e-3 + 2 * params.recognizer.padding_s) * CommandRecognizer::kSampleRate));
+    buf.reserve(
+        static_cast<std::size_t>((params.recognizer.vad.max_utterance_ms * 1e-3 + 2 * params.recognizer.padding_s) *
+                                 CommandRecognizer::kSampleRate));
     Job job;
     while (!stop.load(std::memory_order_acquire)) {
       if (!jobs.pop(job)) {
@@ -131,8 +136,8 @@ struct RecognitionWorker::Impl {
     j.first = std::max(oldest, s.start > pad ? s.start - pad : 0);
     j.last = std::min(w, s.end + pad);
     j.duration = static_cast<double>(s.end - s.start) / CommandRecognizer::kSampleRate;
-    j.stamp = last_stamp + (static_cast<double>(s.start) - static_cast<double>(last_stamp_index)) /
-                               CommandRecognizer::kSampleRate;
+    j.stamp = last_stamp +
+              (static_cast<double>(s.start) - static_cast<double>(last_stamp_index)) / CommandRecognizer::kSampleRate;
     j.due_ns = timing == Timing::lockstep ? now_ns + msToNs(params.lockstep_latency_ms) : 0;
     if (j.last <= j.first) return;
     if (timing == Timing::lockstep && pending_count == pending.size()) {

@@ -37,9 +37,8 @@ class Resampler {
         const double x = 2.0 * fc * tau;
         const double sinc = std::abs(x) < 1e-12 ? 1.0 : std::sin(kPi * x) / (kPi * x);
         const double u = (tau + half_taps_) / (2.0 * half_taps_);  // 0..1 across the window
-        const double w = (u <= 0.0 || u >= 1.0)
-                             ? 0.0
-                             : 0.42 - 0.5 * std::cos(2.0 * kPi * u) + 0.08 * std::cos(4.0 * kPi * u);
+        const double w =
+            (u <= 0.0 || u >= 1.0) ? 0.0 : 0.42 - 0.5 * std::cos(2.0 * kPi * u) + 0.08 * std::cos(4.0 * kPi * u);
         const double v = 2.0 * fc * sinc * w;
         h[k] = static_cast<float>(v);
         sum += v;
@@ -54,10 +53,9 @@ class Resampler {
   /// Resample a whole signal (zeros outside it); output length round(n * out / in).
   std::vector<std::int16_t> process(const std::int16_t* in, std::size_t n) const {
     if (up_ == down_) return std::vector<std::int16_t>(in, in + n);
-    const std::size_t n_out =
-        static_cast<std::size_t>((static_cast<std::uint64_t>(n) * static_cast<std::uint64_t>(up_) +
-                                  static_cast<std::uint64_t>(down_ / 2)) /
-                                 static_cast<std::uint64_t>(down_));
+    const std::size_t n_out = static_cast<std::size_t>(
+        (static_cast<std::uint64_t>(n) * static_cast<std::uint64_t>(up_) + static_cast<std::uint64_t>(down_ / 2)) /
+        static_cast<std::uint64_t>(down_));
     std::vector<std::int16_t> out(n_out);
     const int taps = 2 * half_taps_;
     for (std::size_t j = 0; j < n_out; ++j) {

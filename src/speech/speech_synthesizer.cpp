@@ -36,7 +36,8 @@ int collect(short* wav, int n, espeak_EVENT* events) {
 int initialiseEngine() {
   if (g_native_rate > 0) return g_native_rate;
   const int rate = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 200, nullptr, espeakINITIALIZE_DONT_EXIT);
-  if (rate <= 0) throw std::runtime_error("SpeechSynthesizer: espeak-ng failed to initialise (is espeak-ng-data installed?)");
+  if (rate <= 0)
+    throw std::runtime_error("SpeechSynthesizer: espeak-ng failed to initialise (is espeak-ng-data installed?)");
   g_native_rate = rate;
   return rate;
 }
@@ -68,16 +69,17 @@ std::string deterministicVoice(const std::string& voice) {
   const std::string base = lowerCase(voice.substr(0, plus));
   const std::string variant = plus == std::string::npos ? "" : voice.substr(plus + 1);
   const char* env = std::getenv("ESPEAK_DATA_PATH");
-  const std::filesystem::path data = env && *env ? std::filesystem::path(env) / "espeak-ng-data"
-                                                 : std::filesystem::path(DOMO_ESPEAKNG_DATADIR);
+  const std::filesystem::path data =
+      env && *env ? std::filesystem::path(env) / "espeak-ng-data" : std::filesystem::path(DOMO_ESPEAKNG_DATADIR);
   std::string identifier;
   const espeak_VOICE** voices = espeak_ListVoices(nullptr);
   for (int i = 0; voices && voices[i] && identifier.empty(); ++i) {
     const espeak_VOICE* v = voices[i];
     const std::string id = v->identifier ? v->identifier : "";
     const std::string lid = lowerCase(id);
-    bool match = (v->name && lowerCase(v->name) == base) || lid == base ||
-                 (lid.size() > base.size() && lid.compare(lid.size() - base.size() - 1, std::string::npos, "/" + base) == 0);
+    bool match =
+        (v->name && lowerCase(v->name) == base) || lid == base ||
+        (lid.size() > base.size() && lid.compare(lid.size() - base.size() - 1, std::string::npos, "/" + base) == 0);
     // languages: pairs of a priority byte and a NUL-terminated name, ended by a 0 priority
     for (const char* l = v->languages; l && *l && !match; l += std::char_traits<char>::length(l + 1) + 2) {
       match = lowerCase(l + 1) == base;

@@ -80,7 +80,8 @@ void VocalRequest::bind(Command command, const slate::Module& module, double inc
     for (const auto& owned : process().arbitrators()) {
       if (owned.get() == pr.arbitrator) a = owned.get();
     }
-    if (a == nullptr) throw slate::DeclarationError("VocalRequest.bind: module '" + module.name() + "' is in another process");
+    if (a == nullptr)
+      throw slate::DeclarationError("VocalRequest.bind: module '" + module.name() + "' is in another process");
     bind(command, *a, module, increment);
   }
 }

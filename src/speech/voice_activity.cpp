@@ -11,14 +11,16 @@ void VadParams::validate() const {
     throw std::invalid_argument(std::string("VadParams.") + field + " " + why);
   };
   if (sample_rate <= 0) bad("sample_rate", "must be > 0");
-  if (frame_ms <= 0 || (sample_rate * frame_ms) % 1000 != 0) bad("frame_ms", "must be > 0 and a whole number of samples");
+  if (frame_ms <= 0 || (sample_rate * frame_ms) % 1000 != 0)
+    bad("frame_ms", "must be > 0 and a whole number of samples");
   if (!std::isfinite(threshold_db) || threshold_db <= 0.0) bad("threshold_db", "must be finite and > 0");
   if (!std::isfinite(min_rms) || min_rms < 0.0) bad("min_rms", "must be finite and >= 0");
   if (onset_ms < frame_ms) bad("onset_ms", "must be at least one frame");
   if (hangover_ms < frame_ms) bad("hangover_ms", "must be at least one frame");
   if (min_speech_ms < 0) bad("min_speech_ms", "must be >= 0");
   if (max_utterance_ms <= onset_ms) bad("max_utterance_ms", "must exceed onset_ms");
-  if (!std::isfinite(floor_time_constant_s) || floor_time_constant_s <= 0.0) bad("floor_time_constant_s", "must be > 0");
+  if (!std::isfinite(floor_time_constant_s) || floor_time_constant_s <= 0.0)
+    bad("floor_time_constant_s", "must be > 0");
   if (!std::isfinite(floor_rise_db_per_s) || floor_rise_db_per_s < 0.0) bad("floor_rise_db_per_s", "must be >= 0");
 }
 

@@ -56,8 +56,8 @@ void TaskPriorParams::validate() const {
 }
 
 std::vector<Vec3> collectRayPairCandidates(const vision::CameraIntrinsics& camera,
-                                           const std::vector<TipObservation>& detections,
-                                           const TaskPriorParams& p, RayPairStats* stats) {
+                                           const std::vector<TipObservation>& detections, const TaskPriorParams& p,
+                                           RayPairStats* stats) {
   p.validate();
   const vision::PinholeCamera cam(camera);
   std::vector<Ray> rays;
@@ -161,7 +161,8 @@ Vec3 TaskPrior::binCentre(const BinIndex& b) const noexcept {
 
 std::uint32_t TaskPrior::linear(const BinIndex& b) const noexcept {
   const auto k = static_cast<std::uint32_t>(p_.k_b);
-  return (static_cast<std::uint32_t>(b[0]) * k + static_cast<std::uint32_t>(b[1])) * k + static_cast<std::uint32_t>(b[2]);
+  return (static_cast<std::uint32_t>(b[0]) * k + static_cast<std::uint32_t>(b[1])) * k +
+         static_cast<std::uint32_t>(b[2]);
 }
 
 TaskPrior::BinIndex TaskPrior::unlinear(std::uint32_t i) const noexcept {
@@ -369,14 +370,42 @@ TaskPrior TaskPrior::load(const std::string& path) {
     if (ss.fail() || version != 1) fail("not a domo-task-prior version 1 file");
   }
   std::string category;
-  { auto ss = next("category"); ss >> category; expectEnd(ss, "category"); }
+  {
+    auto ss = next("category");
+    ss >> category;
+    expectEnd(ss, "category");
+  }
   TaskPriorParams p;
-  { auto ss = next("k_ray"); ss >> p.k_ray; expectEnd(ss, "k_ray"); }
-  { auto ss = next("min_wrist_rotation"); ss >> p.min_wrist_rotation; expectEnd(ss, "min_wrist_rotation"); }
-  { auto ss = next("k_b"); ss >> p.k_b; expectEnd(ss, "k_b"); }
-  { auto ss = next("k_d"); ss >> p.k_d; expectEnd(ss, "k_d"); }
-  { auto ss = next("min_radius"); ss >> p.min_radius; expectEnd(ss, "min_radius"); }
-  { auto ss = next("max_radius"); ss >> p.max_radius; expectEnd(ss, "max_radius"); }
+  {
+    auto ss = next("k_ray");
+    ss >> p.k_ray;
+    expectEnd(ss, "k_ray");
+  }
+  {
+    auto ss = next("min_wrist_rotation");
+    ss >> p.min_wrist_rotation;
+    expectEnd(ss, "min_wrist_rotation");
+  }
+  {
+    auto ss = next("k_b");
+    ss >> p.k_b;
+    expectEnd(ss, "k_b");
+  }
+  {
+    auto ss = next("k_d");
+    ss >> p.k_d;
+    expectEnd(ss, "k_d");
+  }
+  {
+    auto ss = next("min_radius");
+    ss >> p.min_radius;
+    expectEnd(ss, "min_radius");
+  }
+  {
+    auto ss = next("max_radius");
+    ss >> p.max_radius;
+    expectEnd(ss, "max_radius");
+  }
   {
     auto ss = next("drop_hand_cluster");
     int v = -1;
@@ -385,8 +414,16 @@ TaskPrior TaskPrior::load(const std::string& path) {
     if (v != 0 && v != 1) fail("drop_hand_cluster must be 0 or 1");
     p.drop_hand_cluster = v == 1;
   }
-  { auto ss = next("kmeans_iterations"); ss >> p.kmeans_iterations; expectEnd(ss, "kmeans_iterations"); }
-  { auto ss = next("kmeans_separation"); ss >> p.kmeans_separation; expectEnd(ss, "kmeans_separation"); }
+  {
+    auto ss = next("kmeans_iterations");
+    ss >> p.kmeans_iterations;
+    expectEnd(ss, "kmeans_iterations");
+  }
+  {
+    auto ss = next("kmeans_separation");
+    ss >> p.kmeans_separation;
+    expectEnd(ss, "kmeans_separation");
+  }
   // Checked here so that the error names the file and the line.
   if (const std::string problem = categoryProblem(category); !problem.empty()) fail(problem);
   if (const std::string problem = problemOf(p); !problem.empty()) fail(problem);
@@ -408,7 +445,12 @@ TaskPrior TaskPrior::load(const std::string& path) {
     }
   }
   long count = -1;
-  { auto ss = next("bins"); ss >> count; expectEnd(ss, "bins"); if (count < 0) fail("bin count must be >= 0"); }
+  {
+    auto ss = next("bins");
+    ss >> count;
+    expectEnd(ss, "bins");
+    if (count < 0) fail("bin count must be >= 0");
+  }
   for (long r = 0; r < count; ++r) {
     if (!std::getline(in, line)) {
       ++line_no;
@@ -452,13 +494,15 @@ std::vector<std::string> TaskPriorLibrary::categories() const {
 
 void TaskPriorLibrary::save(const std::string& directory) const {
   namespace fs = std::filesystem;
-  if (!fs::is_directory(directory)) throw std::runtime_error("TaskPriorLibrary::save: " + directory + " is not a directory");
+  if (!fs::is_directory(directory))
+    throw std::runtime_error("TaskPriorLibrary::save: " + directory + " is not a directory");
   for (const auto& [c, prior] : priors_) prior.save((fs::path(directory) / (c + ".tipprior")).string());
 }
 
 TaskPriorLibrary TaskPriorLibrary::load(const std::string& directory) {
   namespace fs = std::filesystem;
-  if (!fs::is_directory(directory)) throw std::runtime_error("TaskPriorLibrary::load: " + directory + " is not a directory");
+  if (!fs::is_directory(directory))
+    throw std::runtime_error("TaskPriorLibrary::load: " + directory + " is not a directory");
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(directory)) {
     if (e.is_regular_file() && e.path().extension() == ".tipprior") files.push_back(e.path());

@@ -47,7 +47,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Candidate {
   Vec3 x;
-  double score;   // −rankingCost on the sample (higher is better)
+  double score;  // −rankingCost on the sample (higher is better)
   bool prior;
 };
 
@@ -55,11 +55,12 @@ struct Candidate {
 
 struct TipEstimator::Impl {
   Impl(const vision::CameraIntrinsics& camera, const TipEstimatorParams& p)
-      : camera_(camera), p_((p.validate(), p)), objective_(camera, p.likelihood, p.prior),
+      : camera_(camera),
+        p_((p.validate(), p)),
+        objective_(camera, p.likelihood, p.prior),
         refiner_(makeLocalRefiner(p)) {}
 
-  Stamped<TipEstimate> estimate(const std::vector<TipObservation>& obs, const std::optional<Vec3>& x_q,
-                                double stamp) {
+  Stamped<TipEstimate> estimate(const std::vector<TipObservation>& obs, const std::optional<Vec3>& x_q, double stamp) {
     TipEstimate est;
     if (x_q && !x_q->allFinite()) return {stamp, Status::invalid_input, est};
     const Status prepared = prepare(obs, est);

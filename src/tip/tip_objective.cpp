@@ -90,19 +90,19 @@ struct CachedTerm {
 // at e = 0 (φ → √w(0)/σ_t), so Levenberg-Marquardt minimises −(Eq. 9.5) itself.
 struct TipObjective::Data {
   double f = 1.0, uc = 0.0, vc = 0.0;
-  double sigma2 = 25.0;       // σ_t²
-  double log_a = 0.0;         // log((1 − m) / (2πσ_t²))
+  double sigma2 = 25.0;  // σ_t²
+  double log_a = 0.0;    // log((1 − m) / (2πσ_t²))
   TipLikelihoodParams lp;
   PositionPriorParams prior;
   std::vector<FlatDetection> det;
-  double sum_log_max = 0.0;   // Σ_i log_max
+  double sum_log_max = 0.0;  // Σ_i log_max
   // Contiguous columns for the vectorised part of setObservations (load-time scratch).
   std::vector<double> log_b, w0, omw0, log_max, h_far, u_far;
   // The image errors and tip probabilities of the last cost() evaluation, read by derivatives() at the
   // same x: a pass of its own keeps the derivative accumulators out of the loop that calls exp and log.
   mutable Vec3 cache_x = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   mutable std::vector<CachedTerm> cache;
-  mutable double cache_cost = 0.0;    // Σ h_i at cache_x
+  mutable double cache_cost = 0.0;        // Σ h_i at cache_x
   mutable std::vector<double> scratch_u;  // u of every detection, between the two passes
 
   int n() const noexcept { return static_cast<int>(det.size()); }
@@ -244,9 +244,9 @@ Status TipObjective::setObservations(const std::vector<TipObservation>& obs) {
       h_far = (1.0 + omw0).log();
     }
     w0 = (1.0 + omw0).inverse();
-    omw0 *= w0;                          // ρ/(1 + ρ)
+    omw0 *= w0;  // ρ/(1 + ρ)
     log_max = D.log_a + h_far;
-    h_far -= lb - D.log_a;               // log(1 + ρ) − log ρ
+    h_far -= lb - D.log_a;  // log(1 + ρ) − log ρ
     // Beyond u_far, e^{log_a − u} < 1e-17 e^{log_b}: the tip term no longer changes log p.
     u_far = D.log_a - lb + 39.2;
   } else {
@@ -310,9 +310,7 @@ double TipObjective::rankingCost(const Vec3& x, int count) const noexcept {
 
 double TipObjective::logLikelihoodBound() const noexcept { return d_->sum_log_max; }
 
-int TipObjective::residualCount() const noexcept {
-  return 2 * d_->n() + 1 + static_cast<int>(d_->prior.body.size());
-}
+int TipObjective::residualCount() const noexcept { return 2 * d_->n() + 1 + static_cast<int>(d_->prior.body.size()); }
 
 void TipObjective::residuals(const Vec3& x, double* r, double* J) const noexcept {
   const Data& D = *d_;

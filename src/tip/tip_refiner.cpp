@@ -79,8 +79,8 @@ class LevenbergMarquardtRefiner final : public LocalRefiner {
  public:
   explicit LevenbergMarquardtRefiner(const TipEstimatorParams& p) : max_step_(p.max_step) {
     solver_.options.max_num_iterations = p.max_iterations;
-    solver_.options.function_tolerance = 1e-6;     // nats
-    solver_.options.parameter_tolerance = 1e-8;    // relative step (~2 nm at 0.2 m)
+    solver_.options.function_tolerance = 1e-6;   // nats
+    solver_.options.parameter_tolerance = 1e-8;  // relative step (~2 nm at 0.2 m)
     // Jacobi-scaled gradient g/(1 + √H_ii) ~ √(2 × remaining decrease in nats): 1e-2 leaves ~1e-4
     // nats and ~10 µm to go (Nelder-Mead stops at 0.1 mm).
     solver_.options.gradient_tolerance = 1e-2;

@@ -210,8 +210,8 @@ void AffineMotionModel::searchBlocks(const cv::Mat& prev, const cv::Mat& next, c
     r.y1 = std::min({y1, h - b, h - mn - o.y});
     if (r.x1 > r.x0 && r.y1 > r.y0) denseBlockSearch(prev, next, r, b, order_, best_sad_, best_index_, scratch_);
   };
-  const bool uniform = std::all_of(tile_offset_.begin(), tile_offset_.end(),
-                                   [&](const cv::Point& o) { return o == tile_offset_[0]; });
+  const bool uniform =
+      std::all_of(tile_offset_.begin(), tile_offset_.end(), [&](const cv::Point& o) { return o == tile_offset_[0]; });
   if (uniform) {
     // One rectangle around the tiles with edges: the running sums restart only once.
     int tx0 = tiles_x_, tx1 = -1, ty0 = tiles_y_, ty1 = -1;
@@ -252,12 +252,12 @@ namespace {
 // The quadratic through a 3×3 matching-error surface E (gradient and Hessian by finite differences),
 // with the Hessian's smaller eigenvalue raised to λmax / max_anisotropy.
 struct SurfaceFit {
-  bool ok = false;                // λmax > 0: a minimum to locate
-  double lmax = 0.0, lmin = 0.0;  // eigenvalues of H
+  bool ok = false;                         // λmax > 0: a minimum to locate
+  double lmax = 0.0, lmin = 0.0;           // eigenvalues of H
   double Huu = 0.0, Huv = 0.0, Hvv = 0.0;  // H with the raised λmin
   double iuu = 0.0, iuv = 0.0, ivv = 0.0;  // its inverse
-  double du = 0.0, dv = 0.0;      // the quadratic's minimum relative to the centre (clamped to ±1 px)
-  double Emin = 0.0;              // E there
+  double du = 0.0, dv = 0.0;               // the quadratic's minimum relative to the centre (clamped to ±1 px)
+  double Emin = 0.0;                       // E there
 };
 
 template <typename T>
@@ -308,8 +308,8 @@ SurfaceFit fitSurface(const T* e, double max_anisotropy) {
 // The translation of edge i's block from the SSD surface e at (qu, qv) in next, re-centred once on
 // its minimum if that stays within `reach` of `centre` (qu, qv and e are then the re-centred ones).
 AffineMotionModel::Match AffineMotionModel::measureEdge(const cv::Mat& prev, const cv::Mat& next, std::size_t i,
-                                                       int& qu, int& qv, cv::Point centre, int reach,
-                                                       std::int32_t e[9], FitRow& row) {
+                                                        int& qu, int& qv, cv::Point centre, int reach,
+                                                        std::int32_t e[9], FitRow& row) {
   const int b = params_.block_size / 2;
   const double npix = double(params_.block_size) * params_.block_size;
   const double floor2 = params_.noise_floor * params_.noise_floor;
@@ -425,8 +425,8 @@ bool AffineMotionModel::refine(const cv::Mat& prev, const cv::Mat& next) {
     // image. (A first match whose sub-pixel translation merely rounds to it is measured again: its
     // quadratic was extrapolated more than half a pixel from the surface's centre.)
     const bool searched = f.e[4] != INT32_MAX;
-    if ((searched && pu == f.qu && pv == f.qv) || u < b || v < b || u >= width_ - b || v >= height_ - b ||
-        pu < m || pv < m || pu >= width_ - m || pv >= height_ - m) {
+    if ((searched && pu == f.qu && pv == f.qv) || u < b || v < b || u >= width_ - b || v >= height_ - b || pu < m ||
+        pv < m || pu >= width_ - m || pv >= height_ - m) {
       lost += result_.motion[i].lost;
       continue;
     }

@@ -50,8 +50,8 @@ DOMO_ALWAYS_INLINE void absDiff(const std::uint8_t* __restrict a, const std::uin
 // long, so no row ends in a scalar remainder loop; the padding's results are discarded.
 template <int B>
 DOMO_ALWAYS_INLINE void denseSearchImpl(const cv::Mat& prev, const cv::Mat& next, const BlockSearchRect& r,
-                                        const std::vector<cv::Point>& order, cv::Mat& best_sad,
-                                        cv::Mat& best_index, BlockSearchScratch& s) {
+                                        const std::vector<cv::Point>& order, cv::Mat& best_sad, cv::Mat& best_index,
+                                        BlockSearchScratch& s) {
   constexpr int n = 2 * B + 1;
   constexpr int kLanes = 64;
   const int cols = r.x1 - r.x0, rows = r.y1 - r.y0;
@@ -61,8 +61,8 @@ DOMO_ALWAYS_INLINE void denseSearchImpl(const cv::Mat& prev, const cv::Mat& next
     rx = std::max(rx, std::abs(d.x));
     ry = std::max(ry, std::abs(d.y));
   }
-  const int wp = cp + 2 * B, hp = rows + 2 * B;            // prev patch
-  const int wn = cp + 2 * B + 2 * rx, hn = hp + 2 * ry;    // next patch
+  const int wp = cp + 2 * B, hp = rows + 2 * B;          // prev patch
+  const int wn = cp + 2 * B + 2 * rx, hn = hp + 2 * ry;  // next patch
   const std::size_t cs = static_cast<std::size_t>(cp);
   auto grow = [](auto& v, std::size_t size) {
     if (v.size() < size) v.resize(size);
@@ -106,7 +106,7 @@ DOMO_ALWAYS_INLINE void denseSearchImpl(const cv::Mat& prev, const cv::Mat& next
 
   for (std::size_t k = 0; k < order.size(); ++k) {
     const int dx = rx + order[k].x, dy = ry + order[k].y;  // displacement within the next patch
-    auto diffRow = [&](int i) {  // row i of the prev patch against its displaced row of next
+    auto diffRow = [&](int i) {                            // row i of the prev patch against its displaced row of next
       absDiff(P + std::size_t(i) * wp, N + std::size_t(i + dy) * wn + dx, cp + 2 * B, d);
     };
     for (int i = 0; i < n; ++i) {
@@ -171,9 +171,9 @@ DOMO_SIMD_CLONES void denseSearchDispatch(const cv::Mat& prev, const cv::Mat& ne
 
 }  // namespace
 
-void denseBlockSearch(const cv::Mat& prev, const cv::Mat& next, const BlockSearchRect& rect,
-                      int block_half, const std::vector<cv::Point>& order, cv::Mat& best_sad,
-                      cv::Mat& best_index, BlockSearchScratch& scratch) {
+void denseBlockSearch(const cv::Mat& prev, const cv::Mat& next, const BlockSearchRect& rect, int block_half,
+                      const std::vector<cv::Point>& order, cv::Mat& best_sad, cv::Mat& best_index,
+                      BlockSearchScratch& scratch) {
   if (rect.x1 <= rect.x0 || rect.y1 <= rect.y0 || order.empty()) return;
   denseSearchDispatch(prev, next, rect, block_half, order, best_sad, best_index, scratch);
 }
@@ -240,8 +240,7 @@ int blockSsd(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, i
 namespace {
 
 template <int B>
-void ssdSurfaceImpl(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, int qv,
-                    std::int32_t out[9]) {
+void ssdSurfaceImpl(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, int qv, std::int32_t out[9]) {
   constexpr int n = 2 * B + 1;
   int a[n][n];
   for (int j = 0; j < n; ++j) {
@@ -298,8 +297,8 @@ void ssdSurface5(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int q
 
 }  // namespace
 
-void blockSsdSurface(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, int qv,
-                     int block_half, std::int32_t out[9]) {
+void blockSsdSurface(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, int qv, int block_half,
+                     std::int32_t out[9]) {
   switch (block_half) {
     case 1: ssdSurfaceImpl<1>(prev, next, pu, pv, qu, qv, out); return;
 #if defined(__SSE2__)
@@ -317,8 +316,8 @@ void blockSsdSurface(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, i
   }
 }
 
-void blockSsdSurfaceMoved(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, int qv,
-                          int block_half, int dx, int dy, const std::int32_t in[9], std::int32_t out[9]) {
+void blockSsdSurfaceMoved(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, int qv, int block_half,
+                          int dx, int dy, const std::int32_t in[9], std::int32_t out[9]) {
   std::int32_t e[9];
   for (int j = -1; j <= 1; ++j) {
     for (int i = -1; i <= 1; ++i) {

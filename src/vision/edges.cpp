@@ -140,8 +140,7 @@ Status CannyEdgeDetector::detect(const cv::Mat& gray) {
       const bool e = st[x] == 2 && x > 0 && y > 0 && x < w - 1 && y < h - 1;
       out[x] = e ? 255 : 0;
       if (e) {
-        edges_.push_back(EdgePixel{static_cast<std::int16_t>(x), static_cast<std::int16_t>(y),
-                                   dxr[x], dyr[x]});
+        edges_.push_back(EdgePixel{static_cast<std::int16_t>(x), static_cast<std::int16_t>(y), dxr[x], dyr[x]});
       }
     }
   }

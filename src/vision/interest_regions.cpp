@@ -33,8 +33,7 @@ void InterestRegionParams::validate() const {
   if (nms_scale_steps < 0) bad("nms_scale_steps must be >= 0");
 }
 
-InterestRegions::InterestRegions(const InterestRegionParams& params)
-    : params_(params), canny_(params.canny) {
+InterestRegions::InterestRegions(const InterestRegionParams& params) : params_(params), canny_(params.canny) {
   params_.validate();
   const int K = params_.smoothing_radius;
   kernel_.resize(std::size_t(2 * K + 1));
@@ -63,8 +62,9 @@ void InterestRegions::prepare(cv::Size size) {
   smoothed_.assign(std::size_t(S), cv::Mat());
   for (int s = 0; s < S; ++s) {
     // Geometrically spaced radii from min_radius to max_radius (8 scales, 2-30 px at 160×120).
-    const double r = S == 1 ? params_.min_radius
-                            : params_.min_radius * std::pow(params_.max_radius / params_.min_radius, double(s) / (S - 1));
+    const double r = S == 1
+                         ? params_.min_radius
+                         : params_.min_radius * std::pow(params_.max_radius / params_.min_radius, double(s) / (S - 1));
     radius_[std::size_t(s)] = r * k;
   }
   margin_ = int(std::ceil(radius_.back())) + 1;
@@ -200,8 +200,7 @@ const std::vector<InterestRegion>& InterestRegions::detect(const cv::Mat& gray) 
   return detect(unit_edges_, gray.size());
 }
 
-const std::vector<InterestRegion>& InterestRegions::detect(const std::vector<WeightedEdge>& edges,
-                                                           cv::Size size) {
+const std::vector<InterestRegion>& InterestRegions::detect(const std::vector<WeightedEdge>& edges, cv::Size size) {
   regions_.clear();
   if (size.width <= 0 || size.height <= 0) return regions_;
   if (size != size_) prepare(size);
@@ -261,7 +260,9 @@ void InterestRegions::select() {
     if (int(regions_.size()) >= params_.max_regions) break;
     const cv::Mat& m = smoothed_[std::size_t(c.scale)];
     const int l = bin_length_[std::size_t(c.scale)], pad = pad_[std::size_t(c.scale)];
-    auto at = [&](int x, int y) { return (x < 0 || y < 0 || x >= m.cols || y >= m.rows) ? 0.0 : double(m.at<float>(y, x)); };
+    auto at = [&](int x, int y) {
+      return (x < 0 || y < 0 || x >= m.cols || y >= m.rows) ? 0.0 : double(m.at<float>(y, x));
+    };
     auto vertex = [](double a, double b, double d) {  // parabola through (-1, a), (0, b), (1, d)
       const double den = a - 2.0 * b + d;
       return den < 0.0 ? std::clamp(0.5 * (a - d) / den, -0.5, 0.5) : 0.0;

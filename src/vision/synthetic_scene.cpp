@@ -41,7 +41,8 @@ void drawShapes(cv::Mat& img, Rng& rng, int shapes, double min_size, double max_
         break;
       }
       case 1:  // ellipse
-        cv::ellipse(img, cv::RotatedRect(c, cv::Size2f(float(a), float(b)), float(angle)), grey, cv::FILLED, cv::LINE_AA);
+        cv::ellipse(img, cv::RotatedRect(c, cv::Size2f(float(a), float(b)), float(angle)), grey, cv::FILLED,
+                    cv::LINE_AA);
         break;
       case 2: {  // bar
         const double t = angle * M_PI / 180.0;
@@ -84,7 +85,8 @@ cv::Mat render(const std::vector<Layer>& layers, cv::Size size, int ss, std::vec
   cv::Mat canvas(hr, CV_32FC1, cv::Scalar(0));
   std::vector<cv::Mat> cover;
   for (const Layer& l : layers) {
-    if (l.texture.empty() || l.texture.type() != CV_8UC1) throw std::invalid_argument("render: texture must be CV_8UC1");
+    if (l.texture.empty() || l.texture.type() != CV_8UC1)
+      throw std::invalid_argument("render: texture must be CV_8UC1");
     const cv::Mat H = toCv(l.G * S);
     cv::Mat tex;
     cv::warpPerspective(l.texture, tex, H, hr, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REFLECT);
@@ -93,7 +95,8 @@ cv::Mat render(const std::vector<Layer>& layers, cv::Size size, int ss, std::vec
     if (l.alpha.empty()) {
       a = cv::Mat(hr, CV_32FC1, cv::Scalar(1.0));
     } else {
-      cv::warpPerspective(l.alpha, a, H, hr, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT, cv::Scalar(0));
+      cv::warpPerspective(l.alpha, a, H, hr, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT,
+                          cv::Scalar(0));
       a.convertTo(a, CV_32F, 1.0 / 255.0);
     }
     canvas = canvas.mul(1.0 - a) + tex.mul(a);
@@ -192,8 +195,7 @@ AffinePair makeAffinePair(cv::Size size, const Mat23& background, const std::vec
   return out;
 }
 
-PanoramaCamera::PanoramaCamera(const CameraIntrinsics& cam, std::uint64_t seed, double span)
-    : cam_(cam), rng_(seed) {
+PanoramaCamera::PanoramaCamera(const CameraIntrinsics& cam, std::uint64_t seed, double span) : cam_(cam), rng_(seed) {
   cam_.validate();
   const cv::Size ps(int(span * cam.width), int(span * cam.height));
   panorama_ = randomTexture(ps, rng_, int(1600 * span * span / 4), 1.0);

@@ -87,7 +87,7 @@ TEST(JointAngleController, IntegralIsBoundedAndRecoversAtOnce) {
   JointAngleController c(g, 100.0, 1e-3);
   c.step(0.1, 1.0, 0.0, 0.0, 0.0, 0.0);  // reference jumps to 0.1 (speed limit 100 rad/s)
   for (int i = 0; i < 5000; ++i) c.step(0.1, 1.0, 0.0, 0.0, 0.0, 0.0);  // 5 s of Ep = 0.1
-  EXPECT_NEAR(c.integral(), g.kbi, 1e-12);                               // 0.5 rad s, clamped to 0.2
+  EXPECT_NEAR(c.integral(), g.kbi, 1e-12);                              // 0.5 rad s, clamped to 0.2
   EXPECT_NEAR(c.step(0.1, 1.0, 0.0, 0.0, 0.0, 0.0), 20 * 0.1 + 10 * 0.2, 1e-12);
   // The error changes sign: the integral starts falling on the next tick (no windup).
   c.step(0.1, 1.0, 0.0, 0.2, 0.0, 0.0);

@@ -16,8 +16,8 @@
 namespace domo::actuation {
 namespace {
 
-using body::Joint;
 using body::index;
+using body::Joint;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -47,8 +47,7 @@ TEST(JointControllerParams, DomoDefaults) {
     }
     if (p.joints[i].is_sea) {
       // τ_desired can never ask for more than the actuator's stall force.
-      EXPECT_LE(p.joints[i].max_torque, SeaModel(p.joints[i].sea).maxJointTorque() + 1e-9)
-          << body::name(j);
+      EXPECT_LE(p.joints[i].max_torque, SeaModel(p.joints[i].sea).maxJointTorque() + 1e-9) << body::name(j);
     }
   }
   // The arm SEAs have N² I = 12 kg (Fig. 4-13's Mrotor).
@@ -197,8 +196,7 @@ TEST_P(BadInput, NeverBecomesAMotorCommand) {
   const JointOutput& o = io.out[s];
   EXPECT_TRUE(o.status.has(static_cast<JointStatus::Bits>(bc.expected_bit))) << bc.what;
   EXPECT_TRUE(o.status.faulted()) << bc.what;
-  EXPECT_TRUE(std::isfinite(o.desired_torque) && std::isfinite(o.motor_command) &&
-              std::isfinite(o.motor_force))
+  EXPECT_TRUE(std::isfinite(o.desired_torque) && std::isfinite(o.motor_command) && std::isfinite(o.motor_force))
       << bc.what;
   if (bc.expected_bit == JointStatus::invalid_command ||
       (bc.expected_bit == JointStatus::invalid_state && std::isnan(bc.state.angle))) {
@@ -228,16 +226,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadInputCase{"Kps -0.1", {0.1, -0.1, 0.0, JointMode::angle}, {}, 1.0, JointStatus::invalid_command},
         BadInputCase{"NaN Kps", {0.1, kNaN, 0.0, JointMode::angle}, {}, 1.0, JointStatus::invalid_command},
         BadInputCase{"NaN bias", {0.1, 1.0, kNaN, JointMode::angle}, {}, 1.0, JointStatus::invalid_command},
-        BadInputCase{"unknown mode", {0.1, 1.0, 0.0, static_cast<JointMode>(7)}, {}, 1.0,
-                     JointStatus::invalid_command},
-        BadInputCase{"NaN measured angle", {0.1, 1.0, 0.0, JointMode::angle}, {kNaN, 0.0, 0.0}, 1.0,
-                     JointStatus::invalid_state},
-        BadInputCase{"Inf velocity", {0.1, 1.0, 0.0, JointMode::angle}, {0.0, -kInf, 0.0}, 1.0,
-                     JointStatus::invalid_state},
-        BadInputCase{"NaN spring torque", {0.1, 1.0, 0.0, JointMode::angle}, {0.0, 0.0, kNaN}, 1.0,
-                     JointStatus::invalid_state},
-        BadInputCase{"NaN gravity", {0.1, 1.0, 0.0, JointMode::angle}, {}, kNaN,
-                     JointStatus::invalid_gravity}));
+        BadInputCase{"unknown mode", {0.1, 1.0, 0.0, static_cast<JointMode>(7)}, {}, 1.0, JointStatus::invalid_command},
+        BadInputCase{
+            "NaN measured angle", {0.1, 1.0, 0.0, JointMode::angle}, {kNaN, 0.0, 0.0}, 1.0, JointStatus::invalid_state},
+        BadInputCase{
+            "Inf velocity", {0.1, 1.0, 0.0, JointMode::angle}, {0.0, -kInf, 0.0}, 1.0, JointStatus::invalid_state},
+        BadInputCase{
+            "NaN spring torque", {0.1, 1.0, 0.0, JointMode::angle}, {0.0, 0.0, kNaN}, 1.0, JointStatus::invalid_state},
+        BadInputCase{"NaN gravity", {0.1, 1.0, 0.0, JointMode::angle}, {}, kNaN, JointStatus::invalid_gravity}));
 
 TEST(JointController, RecoversWhenInputsBecomeValidAgain) {
   JointController c;
@@ -268,8 +264,8 @@ TEST(JointController, RandomGarbageNeverProducesNonFiniteOrUnboundedCommands) {
   int faults = 0;
   for (int tick = 0; tick < 20000; ++tick) {
     for (std::size_t i = 0; i < body::kJointCount; ++i) {
-      io.cmd[i] = JointCommand{garbage(), rng.bernoulli(0.5) ? rng.uniform(0, 1) : garbage(),
-                               garbage(), static_cast<JointMode>(rng.uniformInt(0, 2))};
+      io.cmd[i] = JointCommand{garbage(), rng.bernoulli(0.5) ? rng.uniform(0, 1) : garbage(), garbage(),
+                               static_cast<JointMode>(rng.uniformInt(0, 2))};
       io.state[i] = JointMeasurement{garbage(), garbage(), garbage()};
       io.gravity[i] = garbage();
     }

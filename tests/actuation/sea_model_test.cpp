@@ -104,9 +104,8 @@ TEST(SeaModel, StiffActuatorImpedanceIsReflectedRotorInertia) {
   SeaParams p2 = p;
   p2.gear_ratio *= 2.0;
   const cd s(0.0, 2.0 * M_PI * 5.0);
-  EXPECT_NEAR(std::abs(SeaModel(p2).outputImpedance(pd(0, 0), s)) /
-                  std::abs(stiff.outputImpedance(pd(0, 0), s)),
-              4.0, 1e-9);
+  EXPECT_NEAR(std::abs(SeaModel(p2).outputImpedance(pd(0, 0), s)) / std::abs(stiff.outputImpedance(pd(0, 0), s)), 4.0,
+              1e-9);
 }
 
 TEST(SeaModel, LoopGainWithDerivativeFilter) {

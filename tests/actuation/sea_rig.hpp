@@ -92,7 +92,9 @@ class SeaRig {
 class RigLoop {
  public:
   RigLoop(const JointParams& params, SeaRig& rig, double dt = 1e-3)
-      : params_(params), rig_(rig), dt_(dt),
+      : params_(params),
+        rig_(rig),
+        dt_(dt),
         angle_(params.angle, params.max_speed, dt),
         force_(params.force, dt, params.sea.max_force) {}
 

@@ -49,13 +49,13 @@ TEST(SeaRigForce, StepResponse) {
   mean /= static_cast<double>(settled.size());
   const double overshoot = (peak - fd) / fd;
   const double steady_error = std::abs(mean - fd) / fd;
-  std::printf("force step 0 -> %.0f N: 90%% rise %.1f ms, overshoot %.1f %%, steady-state error %.2f %%\n",
-              fd, t90 * 1e3, overshoot * 100.0, steady_error * 100.0);
+  std::printf("force step 0 -> %.0f N: 90%% rise %.1f ms, overshoot %.1f %%, steady-state error %.2f %%\n", fd,
+              t90 * 1e3, overshoot * 100.0, steady_error * 100.0);
   RecordProperty("rise_time_ms", std::to_string(t90 * 1e3));
   EXPECT_GT(t90, 0.0);
-  EXPECT_LT(t90, 0.030);           // well inside the force-loop bandwidth (~28 Hz)
-  EXPECT_LT(overshoot, 0.15);      // ζ ≈ 0.7 by design
-  EXPECT_LT(steady_error, 0.01);   // the drive's Coulomb friction / (1 + Kfp)
+  EXPECT_LT(t90, 0.030);          // well inside the force-loop bandwidth (~28 Hz)
+  EXPECT_LT(overshoot, 0.15);     // ζ ≈ 0.7 by design
+  EXPECT_LT(steady_error, 0.01);  // the drive's Coulomb friction / (1 + Kfp)
 }
 
 TrackingResult trackSine(double frequency_hz, double amplitude, double offset) {
@@ -87,10 +87,10 @@ TrackingResult trackSine(double frequency_hz, double amplitude, double offset) {
 TEST(SeaRigForce, SinusoidTracking) {
   const TrackingResult slow = trackSine(1.0, 100.0, 150.0);
   const TrackingResult fast = trackSine(5.0, 100.0, 150.0);
-  std::printf("force sine 100 N amplitude: 1 Hz rms %.2f N (max %.2f), 5 Hz rms %.2f N (max %.2f)\n",
-              slow.rms_error, slow.max_error, fast.rms_error, fast.max_error);
-  EXPECT_LT(slow.rms_error, 3.0);    // < 3 % of the amplitude at 1 Hz
-  EXPECT_LT(fast.rms_error, 15.0);   // < 15 % at 5 Hz
+  std::printf("force sine 100 N amplitude: 1 Hz rms %.2f N (max %.2f), 5 Hz rms %.2f N (max %.2f)\n", slow.rms_error,
+              slow.max_error, fast.rms_error, fast.max_error);
+  EXPECT_LT(slow.rms_error, 3.0);   // < 3 % of the amplitude at 1 Hz
+  EXPECT_LT(fast.rms_error, 15.0);  // < 15 % at 5 Hz
   EXPECT_GT(fast.rms_error, slow.rms_error);
 }
 
@@ -119,8 +119,7 @@ TEST(SeaRigStiffness, RestoringTorqueIsProportionalToKps) {
   const double full = restoringTorque(1.0, delta, hold);
   // Expected from Eq. 4.4 with Ep = −δ held for T: −(Kpp δ + Kpi δ T) (δ T < Kbi here).
   const double expected = -(p.angle.kpp * delta + p.angle.kpi * delta * hold);
-  std::printf("restoring torque at Kps = 1 for δ = %.2f rad: %.3f N m (Eq. 4.4: %.3f)\n", delta, full,
-              expected);
+  std::printf("restoring torque at Kps = 1 for δ = %.2f rad: %.3f N m (Eq. 4.4: %.3f)\n", delta, full, expected);
   EXPECT_NEAR(full, expected, 0.03 * std::abs(expected));
   for (double kps : {0.75, 0.5, 0.25, 0.1}) {
     const double tau = restoringTorque(kps, delta, hold);
@@ -147,7 +146,7 @@ PushResult push(bool compensate_gravity) {
   const JointCommand cmd{0.8, 0.0, 0.0, JointMode::angle};  // Kps = 0: zero-gravity mode
   for (int k = 0; k < 200; ++k) loop.tick(cmd, 0.0, compensate_gravity);
   PushResult r{rig.angle(), 0.0, 0.0};
-  for (int k = 0; k < 300; ++k) loop.tick(cmd, 0.5, compensate_gravity);  // push 0.5 N m for 0.3 s
+  for (int k = 0; k < 300; ++k) loop.tick(cmd, 0.5, compensate_gravity);   // push 0.5 N m for 0.3 s
   for (int k = 0; k < 1000; ++k) loop.tick(cmd, 0.0, compensate_gravity);  // let it come to rest
   r.after_push = rig.angle();
   for (int k = 0; k < 2000; ++k) loop.tick(cmd, 0.0, compensate_gravity);  // 2 s more
@@ -157,11 +156,10 @@ PushResult push(bool compensate_gravity) {
 
 TEST(SeaRigZeroGravity, PushedLinkStaysWhereItIsPushed) {
   const PushResult r = push(true);
-  std::printf("zero-gravity: %.3f rad -> pushed to %.3f rad -> %.3f rad 2 s later\n", r.before,
-              r.after_push, r.end);
-  EXPECT_NEAR(r.before, 0.8, 0.01);           // it did not fall while waiting
-  EXPECT_GT(r.after_push - r.before, 0.2);    // the push moved it (against gravity: upward)
-  EXPECT_NEAR(r.end, r.after_push, 0.01);     // and it stays there
+  std::printf("zero-gravity: %.3f rad -> pushed to %.3f rad -> %.3f rad 2 s later\n", r.before, r.after_push, r.end);
+  EXPECT_NEAR(r.before, 0.8, 0.01);         // it did not fall while waiting
+  EXPECT_GT(r.after_push - r.before, 0.2);  // the push moved it (against gravity: upward)
+  EXPECT_NEAR(r.end, r.after_push, 0.01);   // and it stays there
 }
 
 TEST(SeaRigZeroGravity, WithoutGravityCompensationItFalls) {
@@ -216,8 +214,7 @@ TEST_P(DefaultGains, StepSettlesWithoutOscillation) {
   EXPECT_LT(late_excursion, 0.01);
 }
 
-RigParams link(double inertia, double gravity_moment, double damping, double coulomb,
-               double motor_coulomb) {
+RigParams link(double inertia, double gravity_moment, double damping, double coulomb, double motor_coulomb) {
   RigParams r;
   r.link_inertia = inertia;
   r.gravity_moment = gravity_moment;
@@ -227,19 +224,18 @@ RigParams link(double inertia, double gravity_moment, double damping, double cou
   return r;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    SeaRig, DefaultGains,
-    ::testing::Values(
-        // outstretched arm about the shoulder: I_link = 0.24 kg m² (Fig. 4-12), m g l ≈ 12 N m
-        GroupCase{Joint::right_shoulder_pitch, link(0.24, 12.0, 0.1, 0.1, 5.0)},
-        GroupCase{Joint::right_elbow_pitch, link(0.08, 3.2, 0.05, 0.05, 5.0)},
-        // hand (0.45 kg) about the wrist
-        GroupCase{Joint::right_wrist_pitch, link(0.004, 0.35, 0.01, 0.01, 5.0)},
-        GroupCase{Joint::right_finger0, link(5e-5, 0.01, 5e-4, 1e-4, 0.5)},
-        GroupCase{Joint::neck_pitch, link(0.03, 1.5, 0.05, 0.02, 5.0)}),
-    [](const ::testing::TestParamInfo<GroupCase>& info) {
-      return std::string(body::name(info.param.joint));
-    });
+INSTANTIATE_TEST_SUITE_P(SeaRig, DefaultGains,
+                         ::testing::Values(
+                             // outstretched arm about the shoulder: I_link = 0.24 kg m² (Fig. 4-12), m g l ≈ 12 N m
+                             GroupCase{Joint::right_shoulder_pitch, link(0.24, 12.0, 0.1, 0.1, 5.0)},
+                             GroupCase{Joint::right_elbow_pitch, link(0.08, 3.2, 0.05, 0.05, 5.0)},
+                             // hand (0.45 kg) about the wrist
+                             GroupCase{Joint::right_wrist_pitch, link(0.004, 0.35, 0.01, 0.01, 5.0)},
+                             GroupCase{Joint::right_finger0, link(5e-5, 0.01, 5e-4, 1e-4, 0.5)},
+                             GroupCase{Joint::neck_pitch, link(0.03, 1.5, 0.05, 0.02, 5.0)}),
+                         [](const ::testing::TestParamInfo<GroupCase>& info) {
+                           return std::string(body::name(info.param.joint));
+                         });
 
 }  // namespace
 }  // namespace domo::actuation

@@ -110,7 +110,7 @@ TEST(BlockTracker, StaysInsideTheImageAndRejectsBadInput) {
   cv::Mat img(30, 30, CV_8UC1, cv::Scalar(0));
   cv::rectangle(img, cv::Rect(0, 0, 6, 6), cv::Scalar(200), cv::FILLED);
   BlockTracker tracker;
-  EXPECT_FALSE(tracker.start(img, Vec2(0.0, 0.0), 0.0));   // the block does not fit
+  EXPECT_FALSE(tracker.start(img, Vec2(0.0, 0.0), 0.0));  // the block does not fit
   EXPECT_FALSE(tracker.start(cv::Mat(), Vec2(10, 10), 0.0));
   EXPECT_FALSE(tracker.start(cv::Mat(30, 30, CV_8UC3), Vec2(10, 10), 0.0));
   EXPECT_FALSE(tracker.start(img, Vec2(NAN, 10), 0.0));

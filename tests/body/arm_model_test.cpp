@@ -70,8 +70,8 @@ TEST(ArmModel, SwivelIkGeometry) {
 
 TEST(ArmModel, MassesFollowFig4_12) {
   const ArmModel arm(domo(), Side::left);
-  EXPECT_NEAR(arm.bodyMass(2), 1.2 + 1.2, 1e-12);  // bicep mb with the wrist actuators mw
-  EXPECT_NEAR(arm.bodyMass(5), 0.45, 1e-12);       // the hand mh
+  EXPECT_NEAR(arm.bodyMass(2), 1.2 + 1.2, 1e-12);     // bicep mb with the wrist actuators mw
+  EXPECT_NEAR(arm.bodyMass(5), 0.45, 1e-12);          // the hand mh
   EXPECT_LT(arm.bodyMass(0) + arm.bodyMass(1), 0.2);  // shoulder actuators ms are in the torso
 }
 

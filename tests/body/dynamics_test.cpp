@@ -60,10 +60,10 @@ TEST(Gravity, HandComputedRightArmRaisedForward) {
 
   const double l1 = 0.28, l2 = 0.27;
   // Σ m·x along the hand's z_H, measured from the wrist centre
-  const double hand_moment = 0.26 * 0.05                                          // palm
-                             + 2 * 0.005 * 0.09                                   // spread bases
-                             + 2 * (0.03 * 0.11 + 0.02 * 0.145 + 0.01 * 0.17)     // fingers 1, 2
-                             + (0.03 + 0.02 + 0.01) * 0.03;                       // thumb at z_H = 0.03
+  const double hand_moment = 0.26 * 0.05                                       // palm
+                             + 2 * 0.005 * 0.09                                // spread bases
+                             + 2 * (0.03 * 0.11 + 0.02 * 0.145 + 0.01 * 0.17)  // fingers 1, 2
+                             + (0.03 + 0.02 + 0.01) * 0.03;                    // thumb at z_H = 0.03
   const double hand_mass = 0.45;
   const double wrist_side = 0.1 * (l2 / 2) + 0.05 * l2 + hand_mass * l2 + hand_moment;  // about the elbow
   const double pitch = 2.4 * (l1 / 2) + 0.1 * (l1 + l2 / 2) + 0.05 * (l1 + l2) + hand_mass * (l1 + l2) + hand_moment;

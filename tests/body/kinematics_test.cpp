@@ -176,9 +176,7 @@ TEST_F(Fk, MimicKnucklesCurlWithTheTopKnuckle) {
   EXPECT_DOUBLE_EQ(d.joint_positions[m.jointIndex("right_spread_mirror")], -0.3);
 }
 
-TEST_F(Fk, RejectsAWrongSizedPosture) {
-  EXPECT_THROW(forwardKinematics(m, d, VecX::Zero(28)), std::invalid_argument);
-}
+TEST_F(Fk, RejectsAWrongSizedPosture) { EXPECT_THROW(forwardKinematics(m, d, VecX::Zero(28)), std::invalid_argument); }
 
 // Finite-difference Jacobian of a point fixed on a link: [dp/dq; rotation rate].
 Matrix6X numericJacobian(const RobotModel& m, const VecX& q, int link, const Vec3& p_link) {

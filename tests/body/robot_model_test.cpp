@@ -75,8 +75,8 @@ TEST(RobotModel, NamedChains) {
     EXPECT_EQ(m.link(c.tip_link).name, std::string(sideName(s)) + "_hand");
   }
   const Chain& hr = m.chain(kHeadRightCameraChain);
-  const std::vector<int> expect = {index(Joint::neck_pan), index(Joint::neck_pitch), index(Joint::neck_roll),
-                                   index(Joint::head_roll), index(Joint::head_pitch), index(Joint::eye_tilt),
+  const std::vector<int> expect = {index(Joint::neck_pan),     index(Joint::neck_pitch), index(Joint::neck_roll),
+                                   index(Joint::head_roll),    index(Joint::head_pitch), index(Joint::eye_tilt),
                                    index(Joint::right_eye_pan)};
   EXPECT_EQ(hr.actuated, expect);  // the 7-DOF torso-to-camera chain of §4.5.2
   EXPECT_EQ(m.link(m.chain(kHeadLeftCameraChain).tip_link).name, "left_camera");

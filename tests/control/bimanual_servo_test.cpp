@@ -159,7 +159,9 @@ TEST(BimanualServo, SqueezeEntersAsAJointBiasThatPushesThePalmsTogether) {
   const BimanualServo::Result r = servo.step(q_r, q_l, 0.0, 0.01);
   ASSERT_TRUE(r.ok());
   // Δθ = σ Jᵀ f exactly
-  EXPECT_LT((r.right.bias - forceBias(a.right, q_r, servo.palmPoint(body::Side::right), r.forces.right, p.sigma)).norm(), 1e-15);
+  EXPECT_LT(
+      (r.right.bias - forceBias(a.right, q_r, servo.palmPoint(body::Side::right), r.forces.right, p.sigma)).norm(),
+      1e-15);
   // the bias moves each palm along its squeeze force (J Δθ = σ J Jᵀ f has a positive projection on f)
   body::ArmModel::Kinematics k;
   a.right.forwardKinematics(q_r, k);

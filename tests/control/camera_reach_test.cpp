@@ -104,7 +104,7 @@ TEST(CameraReach, RejectsBadParamsAndInput) {
   p.stiffness = 1.5;
   EXPECT_THROW(CameraReach(rig.ik, rig.postures, p), std::invalid_argument);
   CameraReach reach(rig.ik, rig.postures);
-  EXPECT_EQ(reach.step(0.01).status, Status::invalid_input);  // not started
+  EXPECT_EQ(reach.step(0.01).status, Status::invalid_input);                                        // not started
   EXPECT_EQ(reach.start(Iso3::Identity(), ArmVec::Zero(), Vec3(0, 0, -1)), Status::invalid_input);  // behind the camera
   EXPECT_EQ(reach.start(Iso3::Identity(), ArmVec::Constant(NAN)), Status::invalid_input);
   const body::ArmModel left(domo(), body::Side::left);

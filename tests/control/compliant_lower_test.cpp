@@ -38,7 +38,8 @@ TEST(CompliantLower, BiasTorqueIsJTransposeOfADownwardForceAndStiffnessIsZero) {
     for (std::size_t i = 0; i < 6; ++i) {
       const auto k = static_cast<Eigen::Index>(i);
       EXPECT_NEAR(r.command.joints[i].bias_torque, J.col(k).head<3>().dot(F), 1e-12);
-      const int mj = domo().chain(side == body::Side::right ? body::kRightArmChain : body::kLeftArmChain).model_joints[i];
+      const int mj =
+          domo().chain(side == body::Side::right ? body::kRightArmChain : body::kLeftArmChain).model_joints[i];
       const Vec3 a = data.joint_axes[static_cast<std::size_t>(mj)];
       const Vec3 o = data.link_poses[static_cast<std::size_t>(domo().joint(mj).child_link)].translation();
       EXPECT_NEAR(r.command.joints[i].bias_torque, a.cross(hand - o).dot(F), 1e-12);

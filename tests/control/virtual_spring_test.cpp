@@ -93,7 +93,7 @@ TEST_P(TipPoseArm, DrivesTheTipAndPalmToTheirTargets) {
       goal[i] = rng.uniform(lo + 0.25 * (hi - lo), hi - 0.25 * (hi - lo));
     }
     TipPoseTargets tg;
-    tg.tip_H = Vec3(0.02, 0.0, 0.18);   // a tool tip 18 cm past the wrist, beyond the fingers
+    tg.tip_H = Vec3(0.02, 0.0, 0.18);  // a tool tip 18 cm past the wrist, beyond the fingers
     tg.palm_H = Vec3(0.015, 0.0, 0.05);
     const Iso3 T = arm.handPose(goal);
     tg.tip_target_W = T * tg.tip_H;

@@ -31,7 +31,7 @@ TEST(Clock, SteppedClockAdvancesAndStepsAttachedModelsInOrder) {
   EXPECT_EQ(clock.nowNs(), msToNs(25));
   EXPECT_DOUBLE_EQ(clock.now(), 0.025);
   const std::vector<std::pair<std::int64_t, std::int64_t>> expected = {{msToNs(5), msToNs(10)},
-                                                                      {msToNs(15), msToNs(10)}};
+                                                                       {msToNs(15), msToNs(10)}};
   EXPECT_EQ(a.steps, expected);
   EXPECT_EQ(b.steps, expected);
   clock.detach(a);

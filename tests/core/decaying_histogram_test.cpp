@@ -160,9 +160,7 @@ TEST(DecayingHistogram, SaveLoadRoundTrip) {
 
 TEST(DecayingHistogram, LoadErrorsNameTheFileAndProblem) {
   const std::string path = (std::filesystem::temp_directory_path() / "domo_hist_bad.txt").string();
-  {
-    std::ofstream(path) << "domo-decaying-histogram 1 3\n";
-  }
+  { std::ofstream(path) << "domo-decaying-histogram 1 3\n"; }
   try {
     H2::load(path);
     FAIL();
@@ -171,9 +169,7 @@ TEST(DecayingHistogram, LoadErrorsNameTheFileAndProblem) {
     EXPECT_NE(msg.find(path), std::string::npos);
     EXPECT_NE(msg.find("dimensions"), std::string::npos);
   }
-  {
-    std::ofstream(path) << "domo-decaying-histogram 1 2\n0 1 10\n0 1 10\n0 0.01 100 0\n1\n9999 1 1\n";
-  }
+  { std::ofstream(path) << "domo-decaying-histogram 1 2\n0 1 10\n0 1 10\n0 0.01 100 0\n1\n9999 1 1\n"; }
   EXPECT_THROW(H2::load(path), std::runtime_error);
   EXPECT_THROW(H2::load("/nonexistent/x.txt"), std::runtime_error);
   std::remove(path.c_str());

@@ -10,9 +10,7 @@ namespace {
 TEST(CrossMatrix, MatchesHandComputedEq97) {
   // P(t) for t = (1, 2, 3), written out by hand from Eq. 9.7.
   Mat3 expected;
-  expected << 0, -3, 2,
-              3, 0, -1,
-             -2, 1, 0;
+  expected << 0, -3, 2, 3, 0, -1, -2, 1, 0;
   EXPECT_TRUE(crossMatrix(Vec3(1, 2, 3)).isApprox(expected));
 }
 

@@ -89,8 +89,9 @@ TEST(PostureFile, RoundTripsAndNamesTheProblem) {
     EXPECT_NE(m.find(path + ":2:"), std::string::npos) << m;
     EXPECT_NE(m.find("right_shoulder_pitch"), std::string::npos) << m;
   }
-  const std::string header = "right_shoulder_pitch,right_shoulder_roll,right_shoulder_yaw,right_elbow_pitch,"
-                             "right_wrist_roll,right_wrist_pitch\n";
+  const std::string header =
+      "right_shoulder_pitch,right_shoulder_roll,right_shoulder_yaw,right_elbow_pitch,"
+      "right_wrist_roll,right_wrist_pitch\n";
   const std::string bad = tempFile("postures_bad.csv");
   writeText(bad, header + "0,0,0,0,0,0\n0,0,0,x,0,0\n");
   try {
@@ -154,7 +155,8 @@ std::vector<ArmVec> collidingPostures(const body::ArmModel& arm) {
 TEST(CanonicalPostures, LookupNeverReturnsACollidingPosture) {
   const body::ArmModel arm(domo(), body::Side::right);
   const SwivelIK ik(arm);
-  std::vector<ArmVec> postures = readPostureFile(dataPath(CanonicalPostures::defaultFile(body::Side::right)), body::Side::right);
+  std::vector<ArmVec> postures =
+      readPostureFile(dataPath(CanonicalPostures::defaultFile(body::Side::right)), body::Side::right);
   const std::vector<ArmVec> bad = collidingPostures(arm);
   postures.insert(postures.end(), bad.begin(), bad.end());
   const CanonicalPostures table(ik, domo(), postures);

@@ -104,7 +104,7 @@ TEST_P(SwivelIkArm, IncreasingPhiSwingsTheElbowAwayFromTheBody) {
   const body::ArmModel arm(domo(), GetParam());
   const SwivelIK ik(arm);
   const double out = GetParam() == body::Side::right ? -1.0 : 1.0;  // {W} y is left
-  const Vec3 x = ik.shoulder() + Vec3(0.4, 0.0, -0.1);                // in front of the shoulder
+  const Vec3 x = ik.shoulder() + Vec3(0.4, 0.0, -0.1);              // in front of the shoulder
   const SwivelCircle c = ik.circle(x);
   EXPECT_LT(c.u.z(), -0.9);  // φ = 0: the elbow hangs down
   EXPECT_GT((c.elbow(M_PI / 2) - c.elbow(0.0)).y() * out, 0.0);
@@ -253,8 +253,7 @@ TEST(SwivelIK, RejectsAnArmWithoutASphericalShoulder) {
 }
 
 TEST(SwivelIK, RejectsAHandFrameAwayFromTheWristCentre) {
-  const body::RobotModel m =
-      modifiedDomo("left_hand_frame", R"(<origin xyz="0 0 -0.08" rpy="3.141593 0 -1.570796"/>)");
+  const body::RobotModel m = modifiedDomo("left_hand_frame", R"(<origin xyz="0 0 -0.08" rpy="3.141593 0 -1.570796"/>)");
   const body::ArmModel arm(m, body::Side::left);
   EXPECT_THROW(SwivelIK{arm}, std::invalid_argument);
 }

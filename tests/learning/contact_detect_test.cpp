@@ -90,7 +90,7 @@ TEST(ContactDetect, MotionDetectorSignalsSpeedBeyondTheLearnedBoundAtLowStiffnes
   EXPECT_NEAR(r.excess, 0.02, 0.01);
   EXPECT_FALSE(r.contact);  // 0.02 < threshold 0.05
   r = d.update(0.50, 0.3);
-  EXPECT_TRUE(r.contact);   // 0.12 > 0.05
+  EXPECT_TRUE(r.contact);  // 0.12 > 0.05
   EXPECT_NEAR(r.expected, 0.38, 0.01);
   // Kps 0.8: the same excess is ignored (§7.2.1: Kps > 0.5).
   r = d.update(0.68 + 0.5, 0.8);
@@ -249,8 +249,8 @@ TEST(ContactDetect, CombinedDetectorUsesMotionAtLowStiffnessAndForceWhereAllowed
   ArmVec ext = ArmVec::Zero();
   ext[0] = 1.5;
   auto make = [&](double force_min) {
-    return ContactDetect(arm, ContactMotionDetector(linearSpeedModel()), ContactForceDetector(arm, syntheticForceModel()),
-                         ContactDetectParams{force_min});
+    return ContactDetect(arm, ContactMotionDetector(linearSpeedModel()),
+                         ContactForceDetector(arm, syntheticForceModel()), ContactDetectParams{force_min});
   };
   {
     ContactDetect c = make(0.0);

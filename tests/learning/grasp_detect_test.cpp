@@ -78,7 +78,8 @@ TEST(GraspDetect, SignalsOnlyWhenClosingStillAndWrappedForTheHoldTime) {
   s = g.update(closedOn(0.8), still, closingTorque(-0.1), 0.12);
   EXPECT_FALSE(s.value.closing);
   // 2: the fingers still move together (net 0.6 rad/s).
-  for (double u = 0.13; u < 0.5; u += 0.01) s = g.update(closedOn(0.8), HandVec(0.2, 0.2, 0.2, 0), closingTorque(0.1), u);
+  for (double u = 0.13; u < 0.5; u += 0.01)
+    s = g.update(closedOn(0.8), HandVec(0.2, 0.2, 0.2, 0), closingTorque(0.1), u);
   EXPECT_FALSE(s.value.grasped);
   EXPECT_FALSE(s.value.still);
   // Fingers moving in opposite directions have a net velocity near zero: still.

@@ -51,7 +51,7 @@ constexpr const char* kRigScenario = "shipped_models_test";
 
 TEST(ShippedModels, GraspApertureIsWithinTenMillimetresOnHeldOutCylinders) {
   const learning::GraspAperture ga = learning::GraspAperture::loadDefault();
-  Rng rng(424242);  // not the training seed
+  Rng rng(424242);                   // not the training seed
   for (double d : {0.033, 0.066}) {  // neither is a training cylinder (25, 37.5, 50, 62.5, 75 mm)
     examples::CylinderGrasp rig(d, kRigScenario, rng);
     rig.hold();
@@ -147,8 +147,8 @@ TEST(ShippedModels, MaxHandSpeedOfNewRampMovesIsNearTheLearnedBound) {
 TEST(ShippedModels, ForceDetectorIsQuietWhileReachingFreelyAndFeelsAPush) {
   const body::RobotModel& model = body::RobotModel::loadDefault();
   const body::ArmModel armModel(model, kRight);
-  learning::ContactForceDetector detect(armModel, learning::ContactForceModel::load(
-                                                      dataPath(learning::ContactForceModel::defaultFile())));
+  learning::ContactForceDetector detect(
+      armModel, learning::ContactForceModel::load(dataPath(learning::ContactForceModel::defaultFile())));
   sim::SimRobot r(sim::emptyScenario(), examples::physicsOnlyParams());
   ArmVec targets[3];
   targets[0] << 0.6, 0.2, 0.1, 1.0, 0.2, 0.0;

@@ -82,7 +82,8 @@ TEST(SupportVectorRegressor, AgreesWithOpenCvsOwnPrediction) {
   svm->setC(p.C);
   svm->setP(p.epsilon);
   svm->setGamma(p.gamma);
-  svm->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS, p.max_iterations, p.tolerance));
+  svm->setTermCriteria(
+      cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS, p.max_iterations, p.tolerance));
   ASSERT_TRUE(svm->train(cv::ml::TrainData::create(samples, cv::ml::ROW_SAMPLE, responses)));
   Rng rng(4);
   for (int k = 0; k < 50; ++k) {

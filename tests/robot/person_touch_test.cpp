@@ -20,11 +20,11 @@ namespace {
 using slate::Stage;
 
 struct Recording {
-  std::vector<Stage> stage;            // after each cycle
-  std::vector<slate::ModuleId> arm;    // right arm owner after each cycle
-  std::vector<slate::ModuleId> head;   // head owner after each cycle
-  std::vector<double> pan;             // neck pan after each cycle
-  double max_arm_step = 0.0;           // largest change of a right-arm joint in one cycle, rad
+  std::vector<Stage> stage;           // after each cycle
+  std::vector<slate::ModuleId> arm;   // right arm owner after each cycle
+  std::vector<slate::ModuleId> head;  // head owner after each cycle
+  std::vector<double> pan;            // neck pan after each cycle
+  double max_arm_step = 0.0;          // largest change of a right-arm joint in one cycle, rad
   std::string trace;
 };
 
@@ -100,8 +100,9 @@ TEST(PersonTouch, ReturnsToPersonSeekWhenThePersonDisappearsThenSucceeds) {
   EXPECT_GT(std::abs(r.pan[static_cast<std::size_t>(back) + 80] - r.pan[static_cast<std::size_t>(back)]), 0.1);
   EXPECT_NE(r.trace.find("\"fsa\":\"skill\",\"from\":\"Control\",\"to\":\"Ready\",\"reason\":\"readiness_lost\""),
             std::string::npos);
-  EXPECT_NE(r.trace.find("\"arbitrator\":\"RightArm\",\"from\":\"PersonTouch\",\"to\":\"ArmRest\",\"reason\":\"released\""),
-            std::string::npos);
+  EXPECT_NE(
+      r.trace.find("\"arbitrator\":\"RightArm\",\"from\":\"PersonTouch\",\"to\":\"ArmRest\",\"reason\":\"released\""),
+      std::string::npos);
 
   // The second visit (from 5 s): reach, contact, retract, success; the arm goes back to ArmRest and,
   // with PersonTouch done, IdleGaze gets the head back.

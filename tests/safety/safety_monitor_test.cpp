@@ -15,8 +15,8 @@ namespace {
 using actuation::JointArray;
 using actuation::JointCommand;
 using actuation::JointMode;
-using body::Joint;
 using body::index;
+using body::Joint;
 
 JointArray<JointCommand> stiffCommands() {
   JointArray<JointCommand> c{};
@@ -25,7 +25,7 @@ JointArray<JointCommand> stiffCommands() {
 }
 
 TEST(CommandWatchdog, ExpiresAfterTheTimeout) {
-  CommandWatchdog w(0.125);  // binary-exact times, so "exactly the timeout" is exact
+  CommandWatchdog w(0.125);     // binary-exact times, so "exactly the timeout" is exact
   EXPECT_TRUE(w.expired(0.0));  // no command yet
   w.feed(1.0);
   EXPECT_FALSE(w.expired(1.0));

@@ -21,13 +21,11 @@ struct TestArm {
 
   Eigen::Vector3d hand_position(const Vec6d& q) const {
     using Eigen::AngleAxisd;
-    const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(),
-                          z = Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ();
     const Eigen::Matrix3d r_shoulder =
         (AngleAxisd(q[0], y) * AngleAxisd(q[1], x) * AngleAxisd(q[2], z)).toRotationMatrix();
     const Eigen::Matrix3d r_elbow = r_shoulder * AngleAxisd(q[3], y).toRotationMatrix();
-    const Eigen::Matrix3d r_wrist =
-        r_elbow * (AngleAxisd(q[4], z) * AngleAxisd(q[5], y)).toRotationMatrix();
+    const Eigen::Matrix3d r_wrist = r_elbow * (AngleAxisd(q[4], z) * AngleAxisd(q[5], y)).toRotationMatrix();
     return r_shoulder * Eigen::Vector3d(0, 0, -upper) + r_elbow * Eigen::Vector3d(0, 0, -fore) +
            r_wrist * Eigen::Vector3d(0.02, 0, -hand + 0.02);  // a hand point slightly off the axes
   }
@@ -90,8 +88,7 @@ TEST(SpeedLimit, NoJointMotionWithinTheLimitsExceedsTheHandSpeed) {
   const TestArm arm;
   const ArmVector nominal{1.0, 1.0, 1.0, 1.5, 3.0, 3.0};
   const double v_limit = 0.84;  // §4.6.1
-  const ArmVector constant = jointSpeedLimits(leverArmBounds(arm.upper, arm.fore, arm.hand + 0.03),
-                                              nominal, v_limit);
+  const ArmVector constant = jointSpeedLimits(leverArmBounds(arm.upper, arm.fore, arm.hand + 0.03), nominal, v_limit);
   Rng rng(2007);
   double worst_seen = 0.0;
   for (int k = 0; k < 300; ++k) {

@@ -31,8 +31,8 @@ std::string markerJson(const std::vector<Marker>& ms) {
     const Marker& m = ms[i];
     s += (i ? "," : "") + std::string("{\"name\":\"m") + std::to_string(i) + "\",\"radius\":0.008,\"position\":[" +
          std::to_string(m.p.x()) + "," + std::to_string(m.p.y()) + "," + std::to_string(m.p.z()) + "],\"color\":[" +
-         std::to_string(m.bgr[2] / 255.0) + "," + std::to_string(m.bgr[1] / 255.0) + "," + std::to_string(m.bgr[0] / 255.0) +
-         "]}";
+         std::to_string(m.bgr[2] / 255.0) + "," + std::to_string(m.bgr[1] / 255.0) + "," +
+         std::to_string(m.bgr[0] / 255.0) + "]}";
   }
   return s + "]";
 }
@@ -56,7 +56,8 @@ std::optional<Vec2> centroid(const cv::Mat& img, const cv::Vec3b& c, int tol = 6
 
 Scenario markerScene(const std::vector<Marker>& ms) {
   return parseScenario(std::string(R"({"table": {"enabled": false}, "shelf": {"enabled": false},
-     "background": {"clutter": false}, "markers": )") + markerJson(ms) + "}");
+     "background": {"clutter": false}, "markers": )") +
+                       markerJson(ms) + "}");
 }
 
 void expectMarkersAtPredictedPixels(SimRobot& r, Eye eye, const std::vector<Marker>& ms) {
@@ -79,9 +80,9 @@ void expectMarkersAtPredictedPixels(SimRobot& r, Eye eye, const std::vector<Mark
 }
 
 const std::vector<Marker> kMarkers = {
-    {Vec3(1.0, 0.0, 0.66), cv::Vec3b(0, 0, 255)},      {Vec3(1.2, 0.25, 0.8), cv::Vec3b(0, 255, 0)},
-    {Vec3(0.8, -0.2, 0.5), cv::Vec3b(255, 0, 0)},      {Vec3(1.5, -0.4, 0.9), cv::Vec3b(0, 255, 255)},
-    {Vec3(0.9, 0.25, 0.45), cv::Vec3b(255, 0, 255)},   {Vec3(1.1, -0.05, 0.75), cv::Vec3b(255, 255, 0)},
+    {Vec3(1.0, 0.0, 0.66), cv::Vec3b(0, 0, 255)},    {Vec3(1.2, 0.25, 0.8), cv::Vec3b(0, 255, 0)},
+    {Vec3(0.8, -0.2, 0.5), cv::Vec3b(255, 0, 0)},    {Vec3(1.5, -0.4, 0.9), cv::Vec3b(0, 255, 255)},
+    {Vec3(0.9, 0.25, 0.45), cv::Vec3b(255, 0, 255)}, {Vec3(1.1, -0.05, 0.75), cv::Vec3b(255, 255, 0)},
 };
 
 SimParams renderParams(int w, int h) {
@@ -152,9 +153,9 @@ namespace {
 /// counts detections overlapping the face's predicted position.
 int detectFaceAt(double d, double y, int width, int height, const char* cascade_name, double scale_factor,
                  const std::string& lighting = "day") {
-  const Scenario s = parseScenario("{\"table\": {\"enabled\": false}, \"shelf\": {\"enabled\": false}, \"lighting\": \"" +
-                                   lighting + "\", \"person\": {\"position\": [" + std::to_string(d + 0.095) + ", " +
-                                   std::to_string(y) + ", 0]}}");
+  const Scenario s = parseScenario(
+      "{\"table\": {\"enabled\": false}, \"shelf\": {\"enabled\": false}, \"lighting\": \"" + lighting +
+      "\", \"person\": {\"position\": [" + std::to_string(d + 0.095) + ", " + std::to_string(y) + ", 0]}}");
   SimParams p = renderParams(width, height);
   p.image_noise_stddev = 2.0;
   SimRobot r(s, p);
@@ -189,7 +190,8 @@ TEST(SimFace, DetectedByTheStockCascadesAtTheSkillDistances_320x240) {
   // PersonReach and the hand-over work with the person 0.8-1.6 m away (§8.2).
   for (double d : {0.8, 1.2, 1.6}) {
     EXPECT_GE(detectFaceAt(d, 0.0, 320, 240, "haarcascade_frontalface_alt2.xml", 1.1), 1) << "alt2 at " << d << " m";
-    EXPECT_GE(detectFaceAt(d, 0.0, 320, 240, "haarcascade_frontalface_default.xml", 1.1), 1) << "default at " << d << " m";
+    EXPECT_GE(detectFaceAt(d, 0.0, 320, 240, "haarcascade_frontalface_default.xml", 1.1), 1)
+        << "default at " << d << " m";
   }
   EXPECT_GE(detectFaceAt(1.2, 0.35, 320, 240, "haarcascade_frontalface_alt2.xml", 1.1), 1) << "off to the side";
 }

@@ -21,7 +21,8 @@ using namespace domo::sim::test;
 namespace {
 
 void closeRightHand(JointArray<JointCommand>& c, double torque) {
-  for (std::size_t k = 0; k < 3; ++k) c[body::handBegin(body::Side::right) + k] = JointCommand{1.4, 1.0, torque, JointMode::angle};
+  for (std::size_t k = 0; k < 3; ++k)
+    c[body::handBegin(body::Side::right) + k] = JointCommand{1.4, 1.0, torque, JointMode::angle};
 }
 
 /// The power-grasp pose of a cylinder in the right hand: its axis along the palm's width.
@@ -103,9 +104,9 @@ TEST(SimGrasp, PowerGraspHoldsABottleForFiveSecondsWhileTheArmMoves) {
     worst_angle = std::max(worst_angle, Eigen::AngleAxisd(rel.rotation() * rel0.rotation().transpose()).angle());
     moved = std::max(moved, (r.bodyPose("right_palm").translation() - start).norm());
   }
-  EXPECT_GT(moved, 0.15);          // the hand really moved
-  EXPECT_LT(worst, 0.008);         // the bottle stayed put in the hand (measured about 2.5 mm)
-  EXPECT_LT(worst_angle, 0.15);    // and did not turn in it
+  EXPECT_GT(moved, 0.15);        // the hand really moved
+  EXPECT_LT(worst, 0.008);       // the bottle stayed put in the hand (measured about 2.5 mm)
+  EXPECT_LT(worst_angle, 0.15);  // and did not turn in it
   EXPECT_TRUE(r.objectInHand("bottle", body::Side::right));
   EXPECT_GT(r.objectPose("bottle").translation().z(), z0 - 0.3);  // not dropped
   EXPECT_EQ(r.instabilityCount(), 0u);
@@ -168,9 +169,11 @@ TEST(SimPerson, PicksUpATurnedBoxAndHandsItOverFlatAgainstThePalm) {
   // by that face's half-extent — so the fingers close around it; a box presented on an edge or seated
   // by a round-object radius jams the palm and the fingers close in front of it.
   for (const double roll : {0.6, 1.1}) {
-    const std::string js = R"({"seed": 4, "table": {"position": [0.75, 0.0, -0.15], "size": [0.5, 1.0]}, "shelf": {"enabled": false},
+    const std::string js =
+        R"({"seed": 4, "table": {"position": [0.75, 0.0, -0.15], "size": [0.5, 1.0]}, "shelf": {"enabled": false},
       "objects": [{"name": "box", "kind": "box", "size": [0.085, 0.06, 0.2], "mass": 0.2, "position": [0.72, 0.05, -0.11],
-                   "rpy": [1.5708, 0, )" + std::to_string(roll) + R"(]}],
+                   "rpy": [1.5708, 0, )" +
+        std::to_string(roll) + R"(]}],
       "person": {"position": [1.1, -0.15, 0], "script": [
         {"action": "pick_up", "object": "box", "hand": "right"},
         {"action": "hand_over", "object": "box", "hand": "right", "side": "right", "orientation_error_deg": 0, "timeout": 15}]}})";
@@ -179,9 +182,11 @@ TEST(SimPerson, PicksUpATurnedBoxAndHandsItOverFlatAgainstThePalm) {
     double released_at = -1.0;
     for (int i = 0; i < 1400 && released_at < 0; ++i) {
       runScript(r, script, 0.01);
-      if (r.time() > 1.0 && r.person().currentAction() == "hand_over" && r.person().holding(0).empty()) released_at = r.time();
+      if (r.time() > 1.0 && r.person().currentAction() == "hand_over" && r.person().holding(0).empty())
+        released_at = r.time();
     }
-    ASSERT_GT(released_at, 0.0) << "roll " << roll << ": the person never let go (" << r.person().currentAction() << ")";
+    ASSERT_GT(released_at, 0.0) << "roll " << roll << ": the person never let go (" << r.person().currentAction()
+                                << ")";
     runScript(r, script, 2.0);
     EXPECT_TRUE(r.objectInHand("box", body::Side::right)) << "roll " << roll;
     EXPECT_LT((r.objectPose("box").translation() - r.graspPoint(body::Side::right)).norm(), 0.06) << "roll " << roll;

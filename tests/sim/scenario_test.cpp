@@ -116,9 +116,10 @@ TEST(Scenario, ErrorsNameTheKeyAndTheReason) {
   expectError("{\"objects\": [{\"name\": \"b\", \"kind\": \"bottle\"}, {\"name\": \"b\", \"kind\": \"mug\"}]}",
               "objects[1].name", "duplicate");
   expectError("{\"objects\": [{\"name\": \"right_palm\", \"kind\": \"bottle\"}]}", "objects[0].name", "reserved");
-  expectError("{\"person\": {\"script\": [{\"action\": \"dance\"}]}}", "person.script[0].action", "unknown person action");
-  expectError("{\"person\": {\"script\": [{\"action\": \"hand_over\", \"object\": \"ghost\"}]}}", "person.script[0].object",
-              "no object named");
+  expectError("{\"person\": {\"script\": [{\"action\": \"dance\"}]}}", "person.script[0].action",
+              "unknown person action");
+  expectError("{\"person\": {\"script\": [{\"action\": \"hand_over\", \"object\": \"ghost\"}]}}",
+              "person.script[0].object", "no object named");
   expectError("{\"person\": {\"script\": [{\"action\": \"say\"}]}}", "person.script[0].text", "is required");
   expectError("{\"person\": {\"script\": [{\"action\": \"wave\", \"hand\": \"middle\"}]}}", "person.script[0].hand",
               "must be one of");
@@ -126,8 +127,10 @@ TEST(Scenario, ErrorsNameTheKeyAndTheReason) {
               "unknown joint");
   expectError("{\"robot\": {\"script\": [{\"action\": \"posture\"}]}}", "robot.script[0].joints", "is required");
   expectError("{\"lighting\": \"dusk\"}", "lighting", "must be");
-  expectError("{\"shelf\": {\"moves\": [{\"time\": 2, \"position\": [0.5, 0.5, 0]}, {\"time\": 1, \"position\": [0.5, 0.5, 0]}]}}",
-              "shelf.moves[1].time", "sorted");
+  expectError(
+      "{\"shelf\": {\"moves\": [{\"time\": 2, \"position\": [0.5, 0.5, 0]}, {\"time\": 1, \"position\": [0.5, 0.5, "
+      "0]}]}}",
+      "shelf.moves[1].time", "sorted");
   expectError("{\"table\": {\"position\": [0.8, 0, -1.2]}}", "table.position", "below the floor");
   expectError("{\"seed\": -3}", "seed", "non-negative integer");
   expectError("{\"external_view\": {\"position\": [1, 1, 1], \"target\": [1, 1, 1]}}", "external_view.target",

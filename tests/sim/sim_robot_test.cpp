@@ -21,9 +21,7 @@ using body::Joint;
 
 using namespace domo::sim::test;
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 TEST(SimModel, JointsAndMassesMatchTheUrdf) {
   // The MuJoCo model is generated from data/domo.urdf: at random postures every joint axis and
@@ -229,9 +227,9 @@ TEST(SimDsp, HicSpeedLimitKeepsTheHandBelow084MetresPerSecond) {
     r.setPosture(q);
     JointArray<JointCommand> c = hold(q, 1.0);
     runWith(r, c, 0.5);
-    c[0].angle = 1.9;   // a big, fast reach: shoulder pitch forward
-    c[1].angle = 0.6;   // and out
-    c[3].angle = 1.6;   // while flexing the elbow
+    c[0].angle = 1.9;  // a big, fast reach: shoulder pitch forward
+    c[1].angle = 0.6;  // and out
+    c[3].angle = 1.6;  // while flexing the elbow
     double peak = 0.0;
     Vec3 last = r.handPose(body::Side::right).translation();
     for (int i = 0; i < 250; ++i) {
@@ -243,8 +241,8 @@ TEST(SimDsp, HicSpeedLimitKeepsTheHandBelow084MetresPerSecond) {
     return peak;
   };
   const double limited = peakHandSpeed(true), unlimited = peakHandSpeed(false);
-  EXPECT_GT(unlimited, 0.9);           // the nominal joint limits alone allow more
-  EXPECT_LT(limited, 0.84 * 1.1);      // the HIC limit holds (the reference is limited; tracking adds a little)
+  EXPECT_GT(unlimited, 0.9);       // the nominal joint limits alone allow more
+  EXPECT_LT(limited, 0.84 * 1.1);  // the HIC limit holds (the reference is limited; tracking adds a little)
 }
 
 TEST(SimRobotInterface, StateCommandsAndRejections) {
@@ -290,7 +288,7 @@ TEST(SimRobotInterface, HeadGyroMeasuresTheHeadsAngularVelocity) {
     worst = std::max(worst, std::abs(st.head_gyro.z() - pan_rate));
     peak = std::max(peak, std::abs(st.head_gyro.z()));
   }
-  EXPECT_GT(peak, 1.0);        // the neck pans at up to its 3 rad/s limit
+  EXPECT_GT(peak, 1.0);  // the neck pans at up to its 3 rad/s limit
   EXPECT_LT(worst, 0.05 * peak);
 }
 

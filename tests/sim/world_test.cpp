@@ -31,7 +31,8 @@ void graspInRightHand(SimRobot& r, const std::string& object, JointArray<JointCo
   T.translation() = r.graspPoint(body::Side::right, 0.03);
   r.setObjectPose(object, T);
   r.fixObjectToPalm(object, body::Side::right, true);
-  for (std::size_t k = 0; k < 3; ++k) c[body::handBegin(body::Side::right) + k] = JointCommand{1.4, 1.0, 0.3, JointMode::angle};
+  for (std::size_t k = 0; k < 3; ++k)
+    c[body::handBegin(body::Side::right) + k] = JointCommand{1.4, 1.0, 0.3, JointMode::angle};
   runWith(r, c, 1.0);
   r.fixObjectToPalm(object, body::Side::right, false);
   runWith(r, c, 0.3);
@@ -42,22 +43,24 @@ void graspInRightHand(SimRobot& r, const std::string& object, JointArray<JointCo
 TEST(SimWorld, EveryObjectKindRestsOnTheTable) {
   // The objects of the thesis, dropped 5 mm above the table: they settle and stay.
   std::string objects;
-  const char* kinds[] = {"bottle", "paper_cup", "bowl", "mug", "jar", "mixing_spoon", "small_spoon", "paint_brush",
-                         "paint_roller", "hose", "box", "cracker_box"};
+  const char* kinds[] = {"bottle",      "paper_cup",   "bowl",         "mug",  "jar", "mixing_spoon",
+                         "small_spoon", "paint_brush", "paint_roller", "hose", "box", "cracker_box"};
   for (int i = 0; i < 12; ++i) {
     const ObjectSpec d = objectDefaults(*objectKindFromString(kinds[i]));
-    const bool lying = std::string(kinds[i]).find("spoon") != std::string::npos || std::string(kinds[i]).find("paint") == 0 ||
-                       std::string(kinds[i]) == "hose";
+    const bool lying = std::string(kinds[i]).find("spoon") != std::string::npos ||
+                       std::string(kinds[i]).find("paint") == 0 || std::string(kinds[i]) == "hose";
     const double half = d.kind == ObjectKind::box || d.kind == ObjectKind::cracker_box ? 0.5 * d.size.z()
                         : lying ? 0.5 * std::max(d.diameter, 0.05)
                                 : 0.5 * d.length;
     const double x = 0.6 + 0.18 * (i % 3), y = -0.55 + 0.33 * (i / 3);
     objects += std::string(i ? "," : "") + "{\"name\":\"o" + std::to_string(i) + "\",\"kind\":\"" + kinds[i] +
-               "\",\"position\":[" + std::to_string(x) + "," + std::to_string(y) + "," + std::to_string(-0.15 + half + 0.005) +
-               "]" + (lying ? ",\"rpy\":[1.5708,0,0]" : "") + "}";
+               "\",\"position\":[" + std::to_string(x) + "," + std::to_string(y) + "," +
+               std::to_string(-0.15 + half + 0.005) + "]" + (lying ? ",\"rpy\":[1.5708,0,0]" : "") + "}";
   }
-  const Scenario s = parseScenario("{\"table\": {\"position\": [0.78, 0, -0.15], \"size\": [0.7, 1.4]}, \"shelf\": "
-                                   "{\"enabled\": false}, \"objects\": [" + objects + "]}");
+  const Scenario s = parseScenario(
+      "{\"table\": {\"position\": [0.78, 0, -0.15], \"size\": [0.7, 1.4]}, \"shelf\": "
+      "{\"enabled\": false}, \"objects\": [" +
+      objects + "]}");
   SimRobot r(s, physicsOnly());
   r.run(1.5);
   for (int i = 0; i < 12; ++i) {
@@ -79,8 +82,8 @@ TEST(SimWorld, ContainersHaveARealOpening) {
   r.run(1.0);
   const Vec3 cup = r.objectPose("cup").translation();
   const Vec3 ball = r.objectPose("ball").translation();
-  EXPECT_LT(ball.z(), cup.z());                                  // fell in, below the centre of the jar
-  EXPECT_LT((ball - cup).head<2>().norm(), 0.045);               // inside the wall (radius 45 mm)
+  EXPECT_LT(ball.z(), cup.z());                                        // fell in, below the centre of the jar
+  EXPECT_LT((ball - cup).head<2>().norm(), 0.045);                     // inside the wall (radius 45 mm)
   EXPECT_NEAR(r.objectFeaturePoint("cup").z() - cup.z(), 0.06, 1e-9);  // the opening is at the top
 }
 
@@ -127,10 +130,10 @@ TEST(SimPerson, SpeaksOnTheTextChannelAndIntoTheMicrophone) {
   EXPECT_TRUE(r.takeUtterances().empty());  // reported once
   if (!r.speechAudioEnabled()) GTEST_SKIP() << "built without espeak-ng (DOMO_WITH_SPEECH off)";
   drain(loud, loud_n);
-  ASSERT_GT(quiet_n, 3000u);       // 0.2 s at 16 kHz of the noise floor
-  ASSERT_GT(loud_n, 15000u);       // 1 s with the utterance in it
+  ASSERT_GT(quiet_n, 3000u);  // 0.2 s at 16 kHz of the noise floor
+  ASSERT_GT(loud_n, 15000u);  // 1 s with the utterance in it
   const double rms_quiet = std::sqrt(quiet / quiet_n), rms_loud = std::sqrt(loud / loud_n);
-  EXPECT_GT(rms_quiet, 10.0);      // dithered: never digital silence (docs/sim.md, "Measured settings")
+  EXPECT_GT(rms_quiet, 10.0);  // dithered: never digital silence (docs/sim.md, "Measured settings")
   EXPECT_GT(rms_loud, 5.0 * rms_quiet);
 }
 
@@ -159,7 +162,7 @@ TEST(SimPerson, PushesTheArmOfACompliantRobot) {
   const JointArray<double> q = reachPosture();
   r.setPosture(q);
   const JointArray<JointCommand> c = hold(q, 0.15);  // low stiffness: the arm yields (§7.1)
-  runWith(r, c, 0.8);  // the person's hand reaches the forearm
+  runWith(r, c, 0.8);                                // the person's hand reaches the forearm
   const Vec3 start = r.bodyPose("right_forearm").translation();
   double most = 0.0;
   for (int i = 0; i < 100; ++i) {
@@ -174,7 +177,8 @@ TEST(SimPerson, PushesTheArmOfACompliantRobot) {
 
 TEST(SimPerson, GrabsTheArmAndHoldsItWhereItWas) {
   auto wristTravel = [](bool grab) {
-    const std::string script = grab ? R"([{"action": "grab_arm", "side": "right", "stiffness": 800, "duration": 3.0}])" : "[]";
+    const std::string script =
+        grab ? R"([{"action": "grab_arm", "side": "right", "stiffness": 800, "duration": 3.0}])" : "[]";
     const Scenario s = parseScenario("{\"person\": {\"position\": [1.0, -0.2, 0], \"script\": " + script + "}}");
     SimRobot r(s, physicsOnly());
     const JointArray<double> q = reachPosture();
@@ -231,7 +235,8 @@ TEST(SimPerson, TakesAnObjectBackWhenTheRobotOffersIt) {
   }
   ASSERT_GT(gripped_at, 0.0);
   EXPECT_TRUE(r.objectInHand("bottle", body::Side::right));
-  for (std::size_t k = 0; k < 3; ++k) c[body::handBegin(body::Side::right) + k] = JointCommand{0.0, 1.0, 0.0, JointMode::angle};
+  for (std::size_t k = 0; k < 3; ++k)
+    c[body::handBegin(body::Side::right) + k] = JointCommand{0.0, 1.0, 0.0, JointMode::angle};
   runWith(r, c, 2.5);
   EXPECT_EQ(r.person().holding(0), "bottle");
   EXPECT_GT((r.objectPose("bottle").translation() - r.graspPoint(body::Side::right)).norm(), 0.15);

@@ -90,7 +90,7 @@ TEST(SkinModel, LearnsTheFacePatchAndScoresSkinAboveBackground) {
   const cv::Mat img = skinScene(cv::Scalar(120, 150, 205), 1);
   m.setImage(img);
   EXPECT_EQ(m.probability(cv::Rect(40, 30, 40, 40)), 0.0);  // nothing learned yet
-  m.learn(cv::Rect(40, 30, 40, 40));  // the "face box": the skin rectangle
+  m.learn(cv::Rect(40, 30, 40, 40));                        // the "face box": the skin rectangle
   m.step();
   EXPECT_TRUE(m.trained());
   // p(K|skin) = mean p(k|skin): high inside, ~0 on the background.
@@ -161,7 +161,8 @@ TEST(JointTrajectory, MinimumJerkMoveRespectsTheSpeedLimitAndEndsAtTheGoal) {
   EXPECT_TRUE(tr.at(100.0).isApprox(q1));
   EXPECT_TRUE(tr.at(2.0 + 0.5 * tr.duration()).isApprox(0.5 * (q0 + q1)));  // symmetric profile
   double peak = 0.0;
-  for (double t = 2.0; t < 2.0 + tr.duration(); t += 0.001) peak = std::max(peak, ((tr.at(t + 0.001) - tr.at(t)) / 0.001).cwiseAbs().maxCoeff());
+  for (double t = 2.0; t < 2.0 + tr.duration(); t += 0.001)
+    peak = std::max(peak, ((tr.at(t + 0.001) - tr.at(t)) / 0.001).cwiseAbs().maxCoeff());
   EXPECT_NEAR(peak, 0.8, 0.01);
   EXPECT_FALSE(tr.finished(2.5));
   EXPECT_TRUE(tr.finished(2.0 + tr.duration()));

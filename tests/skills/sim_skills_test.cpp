@@ -42,7 +42,8 @@ PersonDetectorParams detectorParams(const body::RobotModel& model) {
 class HoldAtStart final : public slate::Module {
  public:
   HoldAtStart(slate::Process& p, robot::RobotBridge& bridge, const PowerGrasp& grasp)
-      : Module(p, "HoldAtStart"), bridge_(bridge),
+      : Module(p, "HoldAtStart"),
+        bridge_(bridge),
         grasp_(raises(bridge.arbitrator(robot::Resource::right_hand), grasp, 5.0, "hold the placed object")) {
     addThread("hold", 10, [this] {
       if (now() < 1.0) grasp_.raise();
@@ -127,10 +128,10 @@ TEST(SimSkills, PersonDetectFindsTheFaceAndTheWavingHandAndPersonSeekLooksAtThem
   ASSERT_TRUE(p.face.ok()) << "no face after 2.5 s";
   EXPECT_LT(rig.angleTo(p.face.value, head), 3.0 * M_PI / 180.0);  // the direction of the face
   const double distance = (head - egoSphereOrigin(rig.robot.robotModel())).norm();
-  EXPECT_NEAR(p.face.value.r, distance, 0.25 * distance);          // its depth from the box width
+  EXPECT_NEAR(p.face.value.r, distance, 0.25 * distance);  // its depth from the box width
   EXPECT_TRUE(rig.detector.skinModel().trained());
   EXPECT_GT(rig.detector.faceDistribution().detections(), 10u);
-  EXPECT_FALSE(p.waving.ok());                                     // standing still: no waving
+  EXPECT_FALSE(p.waving.ok());  // standing still: no waving
   // PersonSeek fixates the face: it projects near the image centre.
   EXPECT_EQ(rig.s.person_seek->mode(), SeekMode::track_face);
   const vision::PinholeCamera eye(rig.robot.eyeIntrinsics());
@@ -138,7 +139,8 @@ TEST(SimSkills, PersonDetectFindsTheFaceAndTheWavingHandAndPersonSeekLooksAtThem
   ASSERT_TRUE(px.has_value());
   EXPECT_LT((*px - Vec2(eye.intrinsics().uc, eye.intrinsics().vc)).norm(), 25.0) << px->transpose();
   // The person waves (from t = 3 s): waving is detected where the hand is, and PersonSeek looks there.
-  ASSERT_TRUE(rig.runUntil([&] { return rig.s.person_detect->output().value().waving.ok(); }, 4.5)) << "no waving detected";
+  ASSERT_TRUE(rig.runUntil([&] { return rig.s.person_detect->output().value().waving.ok(); }, 4.5))
+      << "no waving detected";
   EXPECT_GT(rig.process->now(), 3.0);
   rig.run(1.0);  // the evidence accumulates at the waving location
   const PersonState& q = rig.s.person_detect->output().value();
@@ -151,7 +153,8 @@ TEST(SimSkills, AssistedGraspTakesTheBottleThePersonHandsOver) {
   SimRig rig("handover_short.json");
   rig.take->set(true);
   ASSERT_TRUE(rig.runUntil([&] { return rig.s.assisted_grasp->successes() > 0; }, 14.0))
-      << "stage " << slate::toString(rig.s.assisted_grasp->stage()) << ", person " << rig.robot.person().currentAction();
+      << "stage " << slate::toString(rig.s.assisted_grasp->stage()) << ", person "
+      << rig.robot.person().currentAction();
   EXPECT_EQ(rig.s.assisted_grasp->failures(), 0u);
   EXPECT_TRUE(rig.robot.person().holding(0).empty());  // the person let go
   const GraspPercept& g = rig.s.grasp->output().value();
@@ -187,7 +190,8 @@ TEST(SimSkills, EveryRaiseOfASimulatedAssistedGraspIsDeclaredInTheWiring) {
   }
   for (const std::string& r : rig.raised) EXPECT_EQ(declared.count(r), 1u) << "undeclared raise: " << r;
   // The raises that make the hand-over (Fig. 8-8): the request, the offer, the grasp and the hold.
-  for (const char* r : {"RightArmTask AssistedGrasp.right", "RightArm PersonReach.right", "RightHand PowerGrasp.right"}) {
+  for (const char* r :
+       {"RightArmTask AssistedGrasp.right", "RightArm PersonReach.right", "RightHand PowerGrasp.right"}) {
     EXPECT_EQ(rig.raised.count(r), 1u) << "not performed: " << r;
   }
 }
@@ -234,7 +238,8 @@ TEST(SimSkills, AssistedGiveHandsTheBottleToThePerson) {
   ASSERT_TRUE(rig.runUntil([&] { return rig.s.assisted_give->successes() > 0; }, 14.0))
       << "stage " << slate::toString(rig.s.assisted_give->stage()) << ", person " << rig.robot.person().currentAction();
   EXPECT_EQ(rig.s.assisted_give->failures(), 0u);
-  ASSERT_TRUE(rig.runUntil([&] { return rig.robot.person().idle() || rig.robot.person().currentAction() == "wait"; }, 4.0));
+  ASSERT_TRUE(
+      rig.runUntil([&] { return rig.robot.person().idle() || rig.robot.person().currentAction() == "wait"; }, 4.0));
   EXPECT_EQ(rig.robot.person().holding(0), "bottle");  // the person has it
   EXPECT_FALSE(rig.robot.objectInHand("bottle", body::Side::right));
   rig.run(1.0);

@@ -28,7 +28,8 @@ std::array<Vec2, 2> truthPixels(const robot::CameraFrame& frame, const std::arra
   return px;
 }
 
-std::array<Vec3, 2> sortedLike(const std::array<Vec2, 2>& px_truth, const robot::CameraFrame& frame, std::array<Vec3, 2> f) {
+std::array<Vec3, 2> sortedLike(const std::array<Vec2, 2>& px_truth, const robot::CameraFrame& frame,
+                               std::array<Vec3, 2> f) {
   const vision::PinholeCamera cam(frame.intrinsics);
   if ((*cam.project(frame.T_W_C, f[0]) - px_truth[0]).norm() > 1e-6) std::swap(f[0], f[1]);
   return f;
@@ -83,13 +84,13 @@ TEST(ShelfDetectSim, FindsTheTwoFiducialsInTheRenderedEye) {
       const auto px = truthPixels(frame, robot.fiducialPositions());
       const double tol_px = size.first == 320 ? 1.5 : 1.0;
       for (std::size_t k = 0; k < 2; ++k) {
-        EXPECT_LT((s.pixel[k] - px[k]).norm(), tol_px) << size.first << " sticker " << k << ": " << s.pixel[k].transpose()
-                                                       << " vs " << px[k].transpose();
+        EXPECT_LT((s.pixel[k] - px[k]).norm(), tol_px)
+            << size.first << " sticker " << k << ": " << s.pixel[k].transpose() << " vs " << px[k].transpose();
       }
       const auto f = sortedLike(px, frame, robot.fiducialPositions());
       for (std::size_t k = 0; k < 2; ++k) {
-        EXPECT_LT((s.fiducial_W[k] - f[k]).norm(), 0.03) << size.first << " sticker " << k << ": "
-                                                         << s.fiducial_W[k].transpose() << " vs " << f[k].transpose();
+        EXPECT_LT((s.fiducial_W[k] - f[k]).norm(), 0.03)
+            << size.first << " sticker " << k << ": " << s.fiducial_W[k].transpose() << " vs " << f[k].transpose();
       }
       EXPECT_LT((s.edge_mid_W - truthMid(robot)).norm(), 0.025);
       EXPECT_NEAR(std::abs(s.edge_dir_W.dot(Vec3::UnitY())), 1.0, 0.01);  // the edge runs along y (yaw 0)

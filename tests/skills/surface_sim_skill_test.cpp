@@ -71,14 +71,17 @@ struct SurfaceRig {
         const ArmVec q = bridge->state().angle.head<6>();
         const body::ArmModel arm(robot.robotModel(), body::Side::right);
         const auto& r = s.surface_test->lastReach();
-        std::printf("tilt %.0f t %.2f place %s stage %s hand %s target %s depth %.3f lag %.3f cam %s owner %s rej %d j %d %s cmd %s\n", std::acos(robot.objectPose("bottle").linear()(2, 2)) * 57.3, process->now(),
-                    std::string(slate::toString(s.surface_place->stage())).c_str(),
-                    std::string(slate::toString(s.surface_test->stage())).c_str(),
-                    fmt(arm.handPose(q).translation()).c_str(), fmt(r.target).c_str(), r.depth, s.surface_test->lastLag(),
-                    fmt(robot.cameraPose(robot::Eye::right).translation()).c_str(), owner(robot::Resource::right_arm).c_str(),
-                    int(bridge->rejected(robot::Resource::right_arm)), bridge->lastRejection(robot::Resource::right_arm).joint,
-                    std::string(bridge->lastRejection(robot::Resource::right_arm).problem).c_str(),
-                    fmt(arm.handPose(cmdq(r.command)).translation()).c_str());
+        std::printf(
+            "tilt %.0f t %.2f place %s stage %s hand %s target %s depth %.3f lag %.3f cam %s owner %s rej %d j %d %s "
+            "cmd %s\n",
+            std::acos(robot.objectPose("bottle").linear()(2, 2)) * 57.3, process->now(),
+            std::string(slate::toString(s.surface_place->stage())).c_str(),
+            std::string(slate::toString(s.surface_test->stage())).c_str(), fmt(arm.handPose(q).translation()).c_str(),
+            fmt(r.target).c_str(), r.depth, s.surface_test->lastLag(),
+            fmt(robot.cameraPose(robot::Eye::right).translation()).c_str(), owner(robot::Resource::right_arm).c_str(),
+            int(bridge->rejected(robot::Resource::right_arm)), bridge->lastRejection(robot::Resource::right_arm).joint,
+            std::string(bridge->lastRejection(robot::Resource::right_arm).problem).c_str(),
+            fmt(arm.handPose(cmdq(r.command)).translation()).c_str());
       }
       if (pred()) return true;
     }
@@ -104,14 +107,15 @@ TEST(SurfaceSim, SurfaceTestTouchesTheShelfAndMeasuresItsHeight) {
   ASSERT_TRUE(rig.runUntil([&] { return finished(*rig.s.surface_test); }, 25.0))
       << "stage " << slate::toString(rig.s.surface_test->stage());
   const SurfaceModel& m = rig.s.surface_test->model();
-  ASSERT_EQ(rig.s.surface_test->successes(), 1u) << toString(m.outcome) << " descent " << rig.s.surface_test->lastDescent()
-      << " depth " << m.reach_depth << " above " << m.hand_above_W.transpose() << " edge " << m.edge_mid_W.transpose()
-      << " t " << rig.process->now() << " reach phase " << int(rig.s.surface_test->lastReach().phase)
-      << " premature " << m.premature_contact;
+  ASSERT_EQ(rig.s.surface_test->successes(), 1u)
+      << toString(m.outcome) << " descent " << rig.s.surface_test->lastDescent() << " depth " << m.reach_depth
+      << " above " << m.hand_above_W.transpose() << " edge " << m.edge_mid_W.transpose() << " t " << rig.process->now()
+      << " reach phase " << int(rig.s.surface_test->lastReach().phase) << " premature " << m.premature_contact;
   EXPECT_EQ(m.outcome, SurfaceOutcome::found);
   ASSERT_TRUE(m.height.ok());
   EXPECT_NEAR(m.height.value, sc.shelf.position.z(), 0.02) << "hand at " << m.hand_contact_W.transpose();
-  RecordProperty("surface_height_error_mm", static_cast<int>(std::lround(1000.0 * (m.height.value - sc.shelf.position.z()))));
+  RecordProperty("surface_height_error_mm",
+                 static_cast<int>(std::lround(1000.0 * (m.height.value - sc.shelf.position.z()))));
   // The hand came to rest on the board (in front of the edge, within the board's width).
   const Vec3 e = sc.shelf.position;
   EXPECT_GT(m.hand_contact_W.x(), e.x() - 0.05);
@@ -167,8 +171,9 @@ TEST(SurfaceSim, SurfacePlacePutsTheBottleUprightOnTheShelf) {
   const SurfacePlace& place = *rig.s.surface_place;
   ASSERT_TRUE(rig.runUntil([&] { return place.successes() + place.failures() > 0; }, 20.0))
       << "stage " << slate::toString(place.stage());
-  ASSERT_EQ(place.successes(), 1u) << "failed in " << slate::toString(place.failedIn()) << ", planned " << place.planned()
-                                   << ", decision " << int(place.decision().status) << ", alignment " << place.alignmentError();
+  ASSERT_EQ(place.successes(), 1u) << "failed in " << slate::toString(place.failedIn()) << ", planned "
+                                   << place.planned() << ", decision " << int(place.decision().status) << ", alignment "
+                                   << place.alignmentError();
   EXPECT_EQ(place.decision().placement, Placement::upright);
   const PlacementDecision& d = place.decision();
   EXPECT_NEAR(d.axis_length, (rig.feed->tip_H - place.params().palm_point_H).norm(), 1e-12);

@@ -28,4 +28,3 @@ TEST(Placement, StabilityIsApertureOverAxisLength) {
   EXPECT_EQ(choosePlacement(0.05, Vec3::Zero()).status, Status::invalid_input);
   EXPECT_EQ(choosePlacement(-0.01, Vec3(0, 0, 0.1)).status, Status::invalid_input);
 }
-

@@ -46,7 +46,8 @@ inline void lookAt(sim::SimRobot& r, const Vec3& target_W, double seconds) {
   }
   for (int i = 0; i < static_cast<int>(seconds * 100); ++i) {
     kinematics::HeadVec q;
-    for (std::size_t k = 0; k < body::kHeadDof; ++k) q[static_cast<Eigen::Index>(k)] = r.measurements()[body::kHeadBegin + k].angle;
+    for (std::size_t k = 0; k < body::kHeadDof; ++k)
+      q[static_cast<Eigen::Index>(k)] = r.measurements()[body::kHeadBegin + k].angle;
     const kinematics::GazeCommand g = head.step(q, target_W, 0.01);
     for (std::size_t k = 0; k < body::kHeadDof; ++k) {
       double a = g.ok() && g.commanded[k] ? g.angle[static_cast<Eigen::Index>(k)] : q[static_cast<Eigen::Index>(k)];

@@ -22,7 +22,7 @@ struct Fixture {
   Arbitrator* arb = nullptr;
   Open* high = nullptr;
   Open* low = nullptr;
-  std::vector<ModuleId> owners;  // owner after each cycle
+  std::vector<ModuleId> owners;   // owner after each cycle
   std::vector<double> low_boost;  // increment given to Low in cycle k (by index)
 
   explicit Fixture(int hysteresis_ms, double high_priority = 2.0, double low_priority = 1.0) {
@@ -85,8 +85,12 @@ TEST(Arbitrator, IncrementsWithinACycleAddUp) {
   lo.competes(a, 1.0);
   int boosts = 0;  // increments of 0.6 given to Low by two threads in the same cycle
   const Raise raise_low = hi.raises(a, lo, 0.6);
-  hi.addThread("boost1", 10, [&] { if (boosts >= 1) raise_low.raise(); });
-  hi.addThread("boost2", 10, [&] { if (boosts >= 2) raise_low.raise(); });
+  hi.addThread("boost1", 10, [&] {
+    if (boosts >= 1) raise_low.raise();
+  });
+  hi.addThread("boost2", 10, [&] {
+    if (boosts >= 2) raise_low.raise();
+  });
   p.start();
   hi.request(a);
   lo.request(a);

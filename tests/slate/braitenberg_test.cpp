@@ -62,7 +62,7 @@ TEST(Braitenberg, SeekLightByDefaultAvoidLightForAtLeastOneSecond) {
     ADD_FAILURE() << "no drive at cycle " << cycle;
     return Motors{};
   };
-  EXPECT_EQ(driveAt(0), (Motors{0.0, 0.0}));     // the wire's initial value
+  EXPECT_EQ(driveAt(0), (Motors{0.0, 0.0}));      // the wire's initial value
   EXPECT_EQ(driveAt(100), (Motors{20.0, 30.0}));  // SeekLight, crossed
   EXPECT_EQ(driveAt(200), (Motors{20.0, 30.0}));  // the value published before the switch
   EXPECT_EQ(driveAt(210), (Motors{80.0, 60.0}));  // AvoidLight, uncrossed, bright

@@ -99,8 +99,7 @@ class Skill : public ManualSkill {
 };
 
 struct BusyProcess {
-  explicit BusyProcess(std::uint64_t seed, Clock& clock, ProcessParams params = {})
-      : rng(seed), p(clock, params) {
+  explicit BusyProcess(std::uint64_t seed, Clock& clock, ProcessParams params = {}) : rng(seed), p(clock, params) {
     Arbitrator& arb = p.arbitrator("ArmArb", 50);
     Wire<std::array<double, 3>>& cmd = p.wire<std::array<double, 3>>("ArmCommand", arb);
     Monostable& seen = p.monostable("Seen", 200);

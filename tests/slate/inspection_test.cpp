@@ -30,7 +30,7 @@ TEST(Inspection, DumpShowsModulesFsasWiresAndArbitration) {
   f.setIdle(idle);
   Monostable& mono = p.monostable("Recent", 200);
   m.addThread("poke", 100, [&mono] { mono.trigger(); });  // last triggered in cycle 30
-  p.runCycles(37);  // t = 0.36 s at the last cycle; Look entered in cycle 0
+  p.runCycles(37);                                        // t = 0.36 s at the last cycle; Look entered in cycle 0
   const std::string d = p.dump();
   EXPECT_TRUE(contains(d, "process braitenberg: cycle 36, t = 0.360 s, quantum 10 ms, stepped clock")) << d;
   EXPECT_TRUE(contains(d, "module SeekLight\n  thread motor_thread  period 100 ms  runs 4")) << d;
@@ -55,11 +55,13 @@ TEST(Inspection, WiringListsTheDeclarationsAndChecksThem) {
   p.wire<int>("Orphan");
   p.arbitrator("Unused");
   const std::string w = p.wiring();
-  EXPECT_TRUE(contains(w, "module SeekLight\n  thread motor_thread every 100 ms\n  writes Wire:Motors "
-                          "<std::array<double, 2ul>> via MotorArb\n  priority 2 on MotorArb\n"))
+  EXPECT_TRUE(contains(w,
+                       "module SeekLight\n  thread motor_thread every 100 ms\n  writes Wire:Motors "
+                       "<std::array<double, 2ul>> via MotorArb\n  priority 2 on MotorArb\n"))
       << w;
-  EXPECT_TRUE(contains(w, "module MotorWriter\n  thread output_thread every 100 ms\n  thread inhibit_thread every "
-                          "500 ms\n  reads Wire:Motors"))
+  EXPECT_TRUE(contains(w,
+                       "module MotorWriter\n  thread output_thread every 100 ms\n  thread inhibit_thread every "
+                       "500 ms\n  reads Wire:Motors"))
       << w;
   EXPECT_TRUE(contains(w, "arbitrator MotorArb (hysteresis 1000 ms) governs Wire:Motors")) << w;
   const auto issues = p.checkWiring();

@@ -92,20 +92,19 @@ TEST(ManualSkill, RunsTheStagesInOrderAndRelinquishesOnSuccess) {
   World w;
   w.run(14, [&](std::int64_t k) { w.skill->is_ready = k >= 3; });
   using S = Stage;
-  const std::vector<Stage> expected = {
-      S::ready,         // 0: Wait -> Ready (activated)
-      S::ready,         // 1: not ready: seek readiness
-      S::ready,         // 2
-      S::ready,         // 3: ready: request the arm; granted at the end of the cycle
-      S::compensatory,  // 4: owns the arm
-      S::precondition,  // 5
-      S::detect,        // 6
-      S::control,       // 7
-      S::control,       // 8
-      S::control,       // 9
-      S::success,       // 10: third control call done
-      S::wait,          // 11: success: release, finished
-      S::wait, S::wait};
+  const std::vector<Stage> expected = {S::ready,         // 0: Wait -> Ready (activated)
+                                       S::ready,         // 1: not ready: seek readiness
+                                       S::ready,         // 2
+                                       S::ready,         // 3: ready: request the arm; granted at the end of the cycle
+                                       S::compensatory,  // 4: owns the arm
+                                       S::precondition,  // 5
+                                       S::detect,        // 6
+                                       S::control,       // 7
+                                       S::control,       // 8
+                                       S::control,       // 9
+                                       S::success,       // 10: third control call done
+                                       S::wait,          // 11: success: release, finished
+                                       S::wait,         S::wait};
   EXPECT_EQ(w.stages, expected);
   EXPECT_EQ(w.skill->seeks, 2);  // Ready, not ready, in cycles 1 and 2
   EXPECT_EQ(w.skill->successes(), 1u);
@@ -118,8 +117,8 @@ TEST(ManualSkill, RunsTheStagesInOrderAndRelinquishesOnSuccess) {
     EXPECT_EQ(w.owners[static_cast<std::size_t>(k)], expected_owner) << "cycle " << k;
   }
   EXPECT_EQ(w.arm_wire.value(), 1);  // Holder's command again
-  const std::vector<Stage> entered = {S::wait,    S::ready,   S::compensatory, S::precondition,
-                                      S::detect,  S::control, S::success,      S::wait};
+  const std::vector<Stage> entered = {S::wait,   S::ready,   S::compensatory, S::precondition,
+                                      S::detect, S::control, S::success,      S::wait};
   EXPECT_EQ(w.skill->entered, entered);
 }
 
@@ -153,7 +152,7 @@ TEST(ManualSkill, DeclaredRegressionStageKeepsTheArm) {
   w.skill->control_needs = 1000;
   w.run(20, [&](std::int64_t k) { w.skill->is_ready = k < 10 || k > 10; });
   EXPECT_EQ(w.stages[9], Stage::control);
-  EXPECT_EQ(w.stages[10], Stage::detect);  // cycle 10: not ready -> back to Detect
+  EXPECT_EQ(w.stages[10], Stage::detect);   // cycle 10: not ready -> back to Detect
   EXPECT_EQ(w.stages[11], Stage::control);  // Detect succeeds at once
   for (int k = 3; k < 20; ++k) EXPECT_EQ(w.owners[static_cast<std::size_t>(k)], w.skill->id()) << k;
 }

@@ -47,11 +47,11 @@ TEST(Raise, TheDeclaredIncrementRaisesTheTargetForOneCycleAndIsCounted) {
   EXPECT_EQ(a.owner(), hi.id());
   on = true;
   p.runCycles(1);
-  EXPECT_EQ(a.owner(), lo.id());            // 1 + 2 = 3 > 2
+  EXPECT_EQ(a.owner(), lo.id());  // 1 + 2 = 3 > 2
   EXPECT_DOUBLE_EQ(a.lastPriority(lo.id()), 3.0);
   on = false;
   p.runCycles(1);
-  EXPECT_EQ(a.owner(), hi.id());            // reverted
+  EXPECT_EQ(a.owner(), hi.id());  // reverted
   ASSERT_EQ(raiser.raiseDeclarations().size(), 1u);
   EXPECT_EQ(raiser.raiseDeclarations()[0]->performed, 1u);
   EXPECT_EQ(raiser.raiseDeclarations()[0]->target, lo.id());
@@ -93,7 +93,8 @@ TEST(Raise, TheWiringTheDotGraphAndThePriorityTableShowEveryRaise) {
   const bool on = false;
   p.add<Raiser>(a, lo, on);
   const std::string w = p.wiring();
-  EXPECT_NE(w.find("module Raiser\n  thread raise every 10 ms\n  raises Low by 2 on Arb (test)\n"), std::string::npos) << w;
+  EXPECT_NE(w.find("module Raiser\n  thread raise every 10 ms\n  raises Low by 2 on Arb (test)\n"), std::string::npos)
+      << w;
   const std::string dot = p.wiringDot();
   EXPECT_NE(dot.find("\"m:Raiser\" -> \"m:Low\" [style=dashed"), std::string::npos) << dot;
   EXPECT_NE(dot.find("label=\"+2 on Arb\""), std::string::npos) << dot;

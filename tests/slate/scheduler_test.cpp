@@ -24,9 +24,9 @@ TEST(Scheduler, RunsEachObjectAtItsPeriodInDeclarationOrder) {
   m.addThread("b", 30, [&] { log.emplace_back('b', p.cycle().index); });
   m.addThread("c", 20, [&] { log.emplace_back('c', p.cycle().index); });
   p.runCycles(7);
-  const std::vector<std::pair<char, std::int64_t>> expected = {
-      {'a', 0}, {'b', 0}, {'c', 0}, {'a', 1}, {'a', 2}, {'c', 2}, {'a', 3}, {'b', 3},
-      {'a', 4}, {'c', 4}, {'a', 5}, {'a', 6}, {'b', 6}, {'c', 6}};
+  const std::vector<std::pair<char, std::int64_t>> expected = {{'a', 0}, {'b', 0}, {'c', 0}, {'a', 1}, {'a', 2},
+                                                               {'c', 2}, {'a', 3}, {'b', 3}, {'a', 4}, {'c', 4},
+                                                               {'a', 5}, {'a', 6}, {'b', 6}, {'c', 6}};
   EXPECT_EQ(log, expected);
   const Scheduler& s = p.scheduler();
   EXPECT_EQ(s.stats(0).runs, 7u);
@@ -105,12 +105,12 @@ TEST(Scheduler, SkipsWholeQuantaAndCountsMissedRuns) {
   EXPECT_EQ(cycles, (std::vector<std::int64_t>{0, 1, 4}));
   const Scheduler& s = p.scheduler();
   EXPECT_EQ(s.cycleStats().skipped_quanta, 2u);
-  EXPECT_EQ(s.cycleStats().max_overrun_ns, msToNs(22));   // cycle 1: ended at 42 ms, deadline 20 ms
-  EXPECT_EQ(s.cycleStats().last_overrun_ns, msToNs(-8));  // cycle 4: ended at 42 ms, deadline 50 ms
-  EXPECT_EQ(s.cycleStats().last_start_lag_ns, msToNs(2)); // quantum 4 starts at 40 ms nominal
-  EXPECT_EQ(s.stats(0).missed, 2u);  // due at quanta 2, 3 and 4, ran once (at 4)
-  EXPECT_EQ(s.stats(0).last_lag_ns, msToNs(42 - 20));  // due at quantum 2 (20 ms), started at 42 ms
-  EXPECT_EQ(s.stats(1).missed, 1u);  // period 2 quanta: due at 2 and 4, ran once; next due at 6
+  EXPECT_EQ(s.cycleStats().max_overrun_ns, msToNs(22));    // cycle 1: ended at 42 ms, deadline 20 ms
+  EXPECT_EQ(s.cycleStats().last_overrun_ns, msToNs(-8));   // cycle 4: ended at 42 ms, deadline 50 ms
+  EXPECT_EQ(s.cycleStats().last_start_lag_ns, msToNs(2));  // quantum 4 starts at 40 ms nominal
+  EXPECT_EQ(s.stats(0).missed, 2u);                        // due at quanta 2, 3 and 4, ran once (at 4)
+  EXPECT_EQ(s.stats(0).last_lag_ns, msToNs(42 - 20));      // due at quantum 2 (20 ms), started at 42 ms
+  EXPECT_EQ(s.stats(1).missed, 1u);                        // period 2 quanta: due at 2 and 4, ran once; next due at 6
   EXPECT_EQ(s.stats(1).runs, 2u);
 }
 
@@ -135,8 +135,8 @@ TEST(Scheduler, RunUntilStopsWhenThePredicateHolds) {
   int n = 0;
   m.addThread("t", 30, [&] { ++n; });
   EXPECT_TRUE(p.runUntil([&] { return n == 4; }, 1000));
-  EXPECT_EQ(p.cycle().index, 9);           // runs at cycles 0, 3, 6, 9
-  EXPECT_EQ(clock.nowNs(), msToNs(100));   // and time was stepped to the next quantum
+  EXPECT_EQ(p.cycle().index, 9);          // runs at cycles 0, 3, 6, 9
+  EXPECT_EQ(clock.nowNs(), msToNs(100));  // and time was stepped to the next quantum
   EXPECT_FALSE(p.runUntil([] { return false; }, 5));
   EXPECT_EQ(p.cycle().index, 14);
 }

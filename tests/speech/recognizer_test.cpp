@@ -28,10 +28,10 @@ const char* const kVoices[] = {"en-us", "en-us+m3"};
 constexpr double kMicrophoneSnrDb = 30.0;  // the simulator's default microphone noise floor
 
 // The twelve non-addressed sentences of the recogniser set-up (docs/speech.md "Set-up").
-const char* const kNotAddressed[] = {"take the cup",       "give me the ball", "hold this for me",
-                                     "stop it",            "help me please",   "put it on the shelf",
-                                     "hello robot",        "what time is it",  "tomorrow",
-                                     "do more stuff",      "the cup is on the shelf", "take it"};
+const char* const kNotAddressed[] = {"take the cup",  "give me the ball",        "hold this for me",
+                                     "stop it",       "help me please",          "put it on the shelf",
+                                     "hello robot",   "what time is it",         "tomorrow",
+                                     "do more stuff", "the cup is on the shelf", "take it"};
 
 class Recognizer : public ::testing::Test {
  protected:
@@ -105,7 +105,8 @@ TEST_F(Recognizer, SpeechNotAddressedToDomoIsRejected) {
       ++total;
       if (r.ok()) {
         ++accepted;
-        std::printf("  false accept (%s): '%s' -> '%s'\n", voice, kNotAddressed[i], std::string(r.value.words.view()).c_str());
+        std::printf("  false accept (%s): '%s' -> '%s'\n", voice, kNotAddressed[i],
+                    std::string(r.value.words.view()).c_str());
       } else {
         EXPECT_EQ(r.status, Status::no_estimate);
         EXPECT_NE(r.value.rejection, Rejection::no_speech) << kNotAddressed[i];  // it is speech
@@ -244,8 +245,8 @@ TEST_F(Recognizer, GrammarHasTheThreeBranches) {
   const std::string& g = rec().grammar();
   EXPECT_EQ(g.rfind("FSG_BEGIN domo\n", 0), 0u);
   EXPECT_NE(g.find("TRANSITION 0 2 1 domo\n"), std::string::npos);  // the prefix
-  EXPECT_NE(g.find(" 0.03 ph_aa\n"), std::string::npos);             // the not-addressed phone loop
-  EXPECT_NE(g.find(" 0.003 ph_zh\n"), std::string::npos);            // the "domo <phones>" branch
+  EXPECT_NE(g.find(" 0.03 ph_aa\n"), std::string::npos);            // the not-addressed phone loop
+  EXPECT_NE(g.find(" 0.003 ph_zh\n"), std::string::npos);           // the "domo <phones>" branch
   std::size_t arcs = 0;
   for (std::size_t p = g.find("TRANSITION"); p != std::string::npos; p = g.find("TRANSITION", p + 1)) ++arcs;
   // The prefix, the phrase trie, 39 * (min_phones + 1) prefix-garbage arcs + 1, 78 + 1 garbage arcs.
@@ -274,7 +275,8 @@ TEST(RecognizerSetup, MissingFilesAndWordsAreNamed) {
     CommandRecognizer r(p);
     ADD_FAILURE() << "a word missing from the dictionary was accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(vocab + ": word 'banana' is not in the dictionary"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(vocab + ": word 'banana' is not in the dictionary"), std::string::npos)
+        << e.what();
   }
   p = {};
   p.acoustic_model = (dir / "no-model").string();

@@ -51,7 +51,8 @@ TEST(Vocabulary, CommandNamesRoundTrip) {
 }
 
 TEST(Vocabulary, ParsesCommandsAndAlternatives) {
-  const Vocabulary v = Vocabulary::parse("# comment\nprefix domo\n\ntake  take | take it   # trailing comment\nstop stop\n");
+  const Vocabulary v =
+      Vocabulary::parse("# comment\nprefix domo\n\ntake  take | take it   # trailing comment\nstop stop\n");
   ASSERT_EQ(v.phrases().size(), 3u);
   EXPECT_EQ(v.phrases()[1].text, "take it");
   EXPECT_EQ(v.phrases()[1].command, Command::take);
@@ -94,9 +95,9 @@ TEST(Vocabulary, TextChannelRules) {
       {"Domo, stop!", Rejection::none, Command::stop},
       {"domo lower the box", Rejection::none, Command::lower},
       {"domo help me make a drink", Rejection::none, Command::stir},
-      {"take the cup", Rejection::not_addressed, Command::none},        // no prefix (§8.1.4)
+      {"take the cup", Rejection::not_addressed, Command::none},  // no prefix (§8.1.4)
       {"put it on the shelf", Rejection::not_addressed, Command::none},
-      {"hey domo take", Rejection::not_addressed, Command::none},       // the prefix comes first
+      {"hey domo take", Rejection::not_addressed, Command::none},  // the prefix comes first
       {"domino take", Rejection::not_addressed, Command::none},
       {"domo do the dishes", Rejection::not_in_vocabulary, Command::none},
       {"domo take it please", Rejection::not_in_vocabulary, Command::none},

@@ -216,9 +216,11 @@ TEST(VocalRequest, BindsTheDefaultSkillsByName) {
   auto& vocal = p.add<VocalRequest>(bridge, robot, Rig::textOnly());
   clock.attach(robot);
   EXPECT_EQ(vocal.bindDefaults(), 5u);  // take, hold, help -> AssistedGrasp.right; give; shelf
-  const std::pair<const char*, const ArmHolder*> cases[] = {
-      {"domo take", &grasp}, {"domo give it", &give}, {"domo put this on the shelf", &place},
-      {"domo help me with this", &grasp}, {"domo stop", &rest}};
+  const std::pair<const char*, const ArmHolder*> cases[] = {{"domo take", &grasp},
+                                                            {"domo give it", &give},
+                                                            {"domo put this on the shelf", &place},
+                                                            {"domo help me with this", &grasp},
+                                                            {"domo stop", &rest}};
   for (const auto& [text, module] : cases) {
     vocal.hear(text);
     p.runCycles(1);

@@ -17,7 +17,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 // Background noise of RMS 100 with tone bursts (1 kHz, RMS 3000) at [start, end) seconds.
-std::vector<std::int16_t> bursts(double total_s, const std::vector<std::pair<double, double>>& on, std::uint64_t seed = 3) {
+std::vector<std::int16_t> bursts(double total_s, const std::vector<std::pair<double, double>>& on,
+                                 std::uint64_t seed = 3) {
   auto x = testutil::whiteNoise(static_cast<std::size_t>(total_s * 16000), 100.0, seed);
   for (const auto& [a, b] : on) {
     for (auto i = static_cast<std::size_t>(a * 16000); i < static_cast<std::size_t>(b * 16000) && i < x.size(); ++i) {

@@ -19,11 +19,11 @@ TEST(PositionPrior, UniformWithinHalfAMetreOfTheHand) {
 TEST(PositionPrior, ApproximatelyZeroInsideTheBody) {
   PositionPriorParams p;
   p.softness = 1e-3;
-  p.body.push_back({Vec3(0, 0, 0), Vec3(0.1, 0, 0), 0.04});  // a palm capsule along x
-  EXPECT_EQ(logPositionPrior(p, Vec3(0.05, 0.05, 0.0)), 0.0);         // 1 cm outside
+  p.body.push_back({Vec3(0, 0, 0), Vec3(0.1, 0, 0), 0.04});              // a palm capsule along x
+  EXPECT_EQ(logPositionPrior(p, Vec3(0.05, 0.05, 0.0)), 0.0);            // 1 cm outside
   EXPECT_NEAR(supportViolation(p, Vec3(0.05, 0.03, 0.0)), 0.01, 1e-12);  // 1 cm deep
   EXPECT_NEAR(logPositionPrior(p, Vec3(0.05, 0.03, 0.0)), -50.0, 1e-9);
-  EXPECT_NEAR(supportViolation(p, Vec3(0.12, 0.0, 0.0)), 0.02, 1e-12);   // beyond the end cap
+  EXPECT_NEAR(supportViolation(p, Vec3(0.12, 0.0, 0.0)), 0.02, 1e-12);  // beyond the end cap
   // Two violated constraints add in quadrature.
   p.body.push_back({Vec3(0.05, 0.0, 0.0), Vec3(0.05, 0.0, 0.0), 0.035});
   EXPECT_NEAR(supportViolation(p, Vec3(0.05, 0.03, 0.0)), std::sqrt(0.01 * 0.01 + 0.005 * 0.005), 1e-12);

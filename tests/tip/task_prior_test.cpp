@@ -57,7 +57,8 @@ std::vector<TipObservation> detections(const synthetic::WristRig& rig, const std
   Rng rng(seed);
   std::vector<TipObservation> obs;
   int k = 0;
-  for (const auto& s : rig.ramp(n, rng)) obs.push_back(synthetic::detectTip(rig, s, points[k++ % points.size()], {5.0, 0.0}, rng));
+  for (const auto& s : rig.ramp(n, rng))
+    obs.push_back(synthetic::detectTip(rig, s, points[k++ % points.size()], {5.0, 0.0}, rng));
   return obs;
 }
 
@@ -121,7 +122,8 @@ double priorError(const synthetic::WristRig& rig, const synthetic::TaskCategory&
   for (std::size_t k = 0; k < cat.objects.size(); ++k) {
     Rng rng(1000 * trial + 10 * k + 7);
     std::vector<TipObservation> obs;
-    for (const auto& s : rig.ramp(50, rng)) obs.push_back(synthetic::detectForPrior(rig, s, cat.objects[k].tip, {}, rng));
+    for (const auto& s : rig.ramp(50, rng))
+      obs.push_back(synthetic::detectForPrior(rig, s, cat.objects[k].tip, {}, rng));
     objects.push_back(obs);
   }
   TaskPriorParams p;

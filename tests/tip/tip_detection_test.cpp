@@ -9,7 +9,7 @@ namespace {
 TEST(TipDetection, PicksTheFastestEdgeRelativeToTheBackground) {
   std::vector<MotionEdge> edges = {
       {Vec2(10, 10), Vec2(1, 0), 1.0},
-      {Vec2(50, 60), Vec2(6, 8), 1.0},    // 10 px: the tip
+      {Vec2(50, 60), Vec2(6, 8), 1.0},  // 10 px: the tip
       {Vec2(80, 20), Vec2(0, 4), 1.0},
   };
   auto d = detectFastestPoint(edges, stillBackground(), {}, 0.5);

@@ -69,7 +69,8 @@ TEST(TipLikelihood, FarDetectionsStayFiniteAndExact) {
   const Vec2 far(160.0 + 8000.0, 120.0);
   const double a = std::log(0.5) - 64e6 / 50.0 - std::log(2 * M_PI * 25.0);
   const double b = std::log(0.5) - 64e6 / (2 * 22500.0) - std::log(2 * M_PI * 22500.0);
-  EXPECT_NEAR(mixed.logLikelihood(far, Vec3::Zero(), T), std::max(a, b) + std::log1p(std::exp(std::min(a, b) - std::max(a, b))), 1e-9);
+  EXPECT_NEAR(mixed.logLikelihood(far, Vec3::Zero(), T),
+              std::max(a, b) + std::log1p(std::exp(std::min(a, b) - std::max(a, b))), 1e-9);
   EXPECT_TRUE(std::isfinite(mixed.logLikelihood(far, Vec3::Zero(), T)));
 }
 

@@ -66,10 +66,11 @@ TEST(AffineMotionModel, RecoversBackgroundAffineAndWeightsForeground) {
     // The object's region: prev edges it covers or is about to cover.
     const cv::Mat fg = test::objectRegionInPrev(pair.disc_prev[0], pair.disc_next[0], syn::homography(c.A));
     const auto s = test::scoreSaliency(est, fg, model.params().salient_threshold);
-    std::printf("[ %-11s ] edges %zu matched %d inliers %d fits %d | EPE %.3f px | top-%d precision %.2f, "
-                "fg recall %.2f, bg false rate %.3f, mean weight fg %.2f bg %.2f px\n",
-                c.name, est.edges.size(), est.matched, est.inliers, est.iterations, epe, s.salient, s.precision,
-                s.recall, s.false_rate, s.mean_inside, s.mean_outside);
+    std::printf(
+        "[ %-11s ] edges %zu matched %d inliers %d fits %d | EPE %.3f px | top-%d precision %.2f, "
+        "fg recall %.2f, bg false rate %.3f, mean weight fg %.2f bg %.2f px\n",
+        c.name, est.edges.size(), est.matched, est.inliers, est.iterations, epe, s.salient, s.precision, s.recall,
+        s.false_rate, s.mean_inside, s.mean_outside);
     EXPECT_LT(epe, 0.2) << c.name;
     EXPECT_EQ(s.salient, model.params().top_n) << c.name;
     EXPECT_GE(s.precision, 0.9) << c.name;
@@ -114,10 +115,10 @@ void checkPan(const CameraIntrinsics& cam, const char* name, bool narrow) {
   const double best_epe = test::endpointErrorToHomography(best, H, cam.width, cam.height);
   const double with_epe = test::endpointErrorToHomography(with.A, H, cam.width, cam.height);
   const double ego_epe = test::endpointErrorToHomography(A_ego, H, cam.width, cam.height);
-  std::printf("[ pan %-6s] without prediction: EPE %.2f px, person precision %.2f | A_ego alone: EPE %.2f px | "
-              "with A_ego: EPE %.3f px (best affine %.3f), matched %d, lost %d, person precision %.2f, recall %.2f\n",
-              name, epe_without, s0.precision, ego_epe, with_epe, best_epe, with.matched, with.lost, s1.precision,
-              s1.recall);
+  std::printf(
+      "[ pan %-6s] without prediction: EPE %.2f px, person precision %.2f | A_ego alone: EPE %.2f px | "
+      "with A_ego: EPE %.3f px (best affine %.3f), matched %d, lost %d, person precision %.2f, recall %.2f\n",
+      name, epe_without, s0.precision, ego_epe, with_epe, best_epe, with.matched, with.lost, s1.precision, s1.recall);
   EXPECT_TRUE(without.status != Status::ok || epe_without > 10.0) << name;
   EXPECT_LT(s0.precision, 0.5) << name;
   EXPECT_LT(with_epe, best_epe + 0.3) << name;
@@ -158,10 +159,11 @@ TEST(AffineMotionModel, HandPredictionSelectsTheHandOverAnotherMovingObject) {
   ASSERT_EQ(est.status, Status::ok) << est.message;
   const auto h = test::scoreSaliency(est, hand_mask, model.params().salient_threshold);
   const auto o = test::scoreSaliency(est, other_mask, model.params().salient_threshold);
-  std::printf("[ hand      ] no prediction: top-n on hand %.2f, on other %.2f | A_hand: top-n on hand %.2f, on other "
-              "%.2f; mean weight hand %.2f, other %.2f (k = %.1f)\n",
-              p_hand.precision, p_other.precision, h.precision, o.precision, h.mean_inside, o.mean_inside,
-              model.params().hand_k);
+  std::printf(
+      "[ hand      ] no prediction: top-n on hand %.2f, on other %.2f | A_hand: top-n on hand %.2f, on other "
+      "%.2f; mean weight hand %.2f, other %.2f (k = %.1f)\n",
+      p_hand.precision, p_other.precision, h.precision, o.precision, h.mean_inside, o.mean_inside,
+      model.params().hand_k);
   EXPECT_GT(p_other.precision, 0.0);  // without the prediction both objects compete
   EXPECT_GT(p_hand.precision, 0.0);
   EXPECT_GE(h.precision, 0.9);
@@ -193,8 +195,10 @@ TEST(AffineMotionModel, CovarianceFollowsTheApertureProblem) {
     const WeightedEdge& e = est.edges[i];
     const EdgeMotion& m = est.motion[i];
     if (!m.matched) continue;
-    const bool on_vertical_side = std::abs(e.v - 45.0f) < 20 && (std::abs(e.u - 20.0f) < 3 || std::abs(e.u - 100.0f) < 3);
-    const bool on_horizontal_side = std::abs(e.u - 60.0f) < 30 && (std::abs(e.v - 15.0f) < 3 || std::abs(e.v - 75.0f) < 3);
+    const bool on_vertical_side =
+        std::abs(e.v - 45.0f) < 20 && (std::abs(e.u - 20.0f) < 3 || std::abs(e.u - 100.0f) < 3);
+    const bool on_horizontal_side =
+        std::abs(e.u - 60.0f) < 30 && (std::abs(e.v - 15.0f) < 3 || std::abs(e.v - 75.0f) < 3);
     if (on_vertical_side) {
       ++vertical;
       EXPECT_GT(m.cov_vv, 10.0f * m.cov_uu);
@@ -219,7 +223,8 @@ TEST(AffineMotionModel, ASingleStraightEdgeIsIndeterminate) {
   T(0, 2) = 40;
   T(1, 2) = 30;
   const cv::Mat prev = syn::render({syn::Layer{tex, cv::Mat(), T}}, size);
-  const cv::Mat next = syn::render({syn::Layer{tex, cv::Mat(), T * syn::homography(translation(0.5, 0)).inverse()}}, size);
+  const cv::Mat next =
+      syn::render({syn::Layer{tex, cv::Mat(), T * syn::homography(translation(0.5, 0)).inverse()}}, size);
   AffineMotionModel model;
   const MotionEstimate& est = model.estimate(prev, next);
   EXPECT_EQ(est.status, Status::indeterminate);

@@ -105,9 +105,9 @@ TEST(EdgeOrientation, FastAtan2IsAccurateEverywhere) {
 
 TEST(EdgeOrientation, IsTheGradientAngleTurnedByNinetyDegrees) {
   // §6.2: θ is the direction of the edge's length, in [-π/2, π/2).
-  EXPECT_NEAR(edgeOrientation(0.0f, 1.0f), 0.0f, 1e-6);           // horizontal edge
-  EXPECT_NEAR(edgeOrientation(0.0f, -1.0f), 0.0f, 1e-6);          // same edge, opposite contrast
-  EXPECT_NEAR(edgeOrientation(1.0f, 1.0f), -M_PI / 4, 2e-5);       // gradient at 45°: edge at −45°
+  EXPECT_NEAR(edgeOrientation(0.0f, 1.0f), 0.0f, 1e-6);       // horizontal edge
+  EXPECT_NEAR(edgeOrientation(0.0f, -1.0f), 0.0f, 1e-6);      // same edge, opposite contrast
+  EXPECT_NEAR(edgeOrientation(1.0f, 1.0f), -M_PI / 4, 2e-5);  // gradient at 45°: edge at −45°
   EXPECT_NEAR(edgeOrientation(-1.0f, 1.0f), M_PI / 4, 2e-5);
   for (int k = 0; k < 360; ++k) {
     const float a = float(k * M_PI / 180);

@@ -20,7 +20,7 @@ TEST(InterestRegions, ScalesAndBinLengthsFollowTheThesis) {
   InterestRegions ir;
   ir.detect(std::vector<WeightedEdge>{}, cv::Size(160, 120));
   ASSERT_EQ(ir.scaleCount(), 8);
-  EXPECT_NEAR(ir.radius(0), 2.0, 1e-12);   // 8 scales from 2 to 30 px at 160×120 (§6.2)
+  EXPECT_NEAR(ir.radius(0), 2.0, 1e-12);  // 8 scales from 2 to 30 px at 160×120 (§6.2)
   EXPECT_NEAR(ir.radius(7), 30.0, 1e-12);
   for (int s = 1; s < 8; ++s) EXPECT_NEAR(ir.radius(s) / ir.radius(s - 1), std::pow(15.0, 1.0 / 7), 1e-12);
   for (int s = 0; s < 8; ++s) EXPECT_EQ(ir.binLength(s), std::max(1, int(std::lround(ir.radius(s) / 4))));
@@ -128,10 +128,11 @@ void checkRecall(cv::Size size) {
   }
   const double recall = double(total.found) / total.circles;
   const double small = double(total.small_found) / total.small;
-  std::printf("[ %dx%d ] %d circles of r = %.0f-%.0f px over clutter, top 10 regions: recall %.2f (r <= %.0f px: %.2f), "
-              "mean centre error %.2f px, mean radius error %.0f%%\n",
-              size.width, size.height, total.circles, 2 * k, 22 * k, recall, 10 * k, small,
-              total.centre_error / total.found, 100 * total.radius_error / total.found);
+  std::printf(
+      "[ %dx%d ] %d circles of r = %.0f-%.0f px over clutter, top 10 regions: recall %.2f (r <= %.0f px: %.2f), "
+      "mean centre error %.2f px, mean radius error %.0f%%\n",
+      size.width, size.height, total.circles, 2 * k, 22 * k, recall, 10 * k, small, total.centre_error / total.found,
+      100 * total.radius_error / total.found);
   EXPECT_GE(recall, 0.8);
   EXPECT_GE(small, 0.7);
   EXPECT_LT(total.centre_error / total.found, 1.0 * k);
@@ -183,8 +184,10 @@ TEST(InterestRegions, AMovingCircleOutranksStaticClutterWithMotionWeights) {
     G(1, 2) = (size.height * ss / 2.0) - ss * c.y();
     return G;
   };
-  std::vector<syn::Layer> l1{syn::Layer{scene.image, cv::Mat(), Mat3::Identity()}, syn::Layer{disc_tex, alpha, discMap(c1)}};
-  std::vector<syn::Layer> l2{syn::Layer{scene.image, cv::Mat(), Mat3::Identity()}, syn::Layer{disc_tex, alpha, discMap(c2)}};
+  std::vector<syn::Layer> l1{syn::Layer{scene.image, cv::Mat(), Mat3::Identity()},
+                             syn::Layer{disc_tex, alpha, discMap(c1)}};
+  std::vector<syn::Layer> l2{syn::Layer{scene.image, cv::Mat(), Mat3::Identity()},
+                             syn::Layer{disc_tex, alpha, discMap(c2)}};
   cv::Mat prev = syn::render(l1, size), next = syn::render(l2, size);
   Rng rng(6);
   syn::addNoise(prev, 1.5, rng);
@@ -209,9 +212,10 @@ TEST(InterestRegions, AMovingCircleOutranksStaticClutterWithMotionWeights) {
   const auto& weighted2 = ir.detect(est.edges, size);
   const int static_weighted =
       int(std::count_if(weighted2.begin(), weighted2.end(), [&](const auto& r) { return !onDisc(r); }));
-  std::printf("[ motion weights ] moving disc: rank %d with w = 1 (%d of the top 10 elsewhere), rank %d with motion "
-              "weights (%d of the top 10 elsewhere)\n",
-              unweighted, static_plain, rank, static_weighted);
+  std::printf(
+      "[ motion weights ] moving disc: rank %d with w = 1 (%d of the top 10 elsewhere), rank %d with motion "
+      "weights (%d of the top 10 elsewhere)\n",
+      unweighted, static_plain, rank, static_weighted);
   EXPECT_GE(static_plain, 5);  // with w = 1 the static circles and clutter compete
   EXPECT_EQ(rank, 0);          // with motion weights the moving disc is the strongest region
   EXPECT_EQ(static_weighted, 0);
@@ -224,8 +228,8 @@ TEST(InterestRegions, BadInputGivesNoRegions) {
   EXPECT_TRUE(ir.detect(cv::Mat(120, 160, CV_32FC1, cv::Scalar(0))).empty());
   EXPECT_TRUE(ir.detect(std::vector<WeightedEdge>{{1, 1, 0, 1}}, cv::Size(0, 0)).empty());
   // Edges outside the image, with NaN or non-positive weights, do not vote.
-  const std::vector<WeightedEdge> junk{{-5, 10, 0, 1}, {10, 500, 0, 1}, {50, 50, NAN, 1}, {50, 50, 0, NAN},
-                                       {50, 50, 0, -1}, {50, 50, 0, 0}};
+  const std::vector<WeightedEdge> junk{{-5, 10, 0, 1},   {10, 500, 0, 1}, {50, 50, NAN, 1},
+                                       {50, 50, 0, NAN}, {50, 50, 0, -1}, {50, 50, 0, 0}};
   EXPECT_TRUE(ir.detect(junk, cv::Size(160, 120)).empty());
   EXPECT_TRUE(ir.detect(cv::Mat(120, 160, CV_8UC1, cv::Scalar(77))).empty());  // no edges
 }

@@ -80,14 +80,10 @@ Means compareAt(cv::Size size) {
     Vec2 t;  // at 160×120; ×k
   };
   const Motion motions[] = {
-      {"translation", 0.0, 1.0, 0.0, Vec2(2.3, -1.6)},
-      {"translation2", 0.0, 1.0, 0.0, Vec2(-3.4, 2.1)},
-      {"rotation", 2.0, 1.0, 0.0, Vec2(0.4, 0.3)},
-      {"rotation-", -1.5, 1.0, 0.0, Vec2(-0.6, 0.5)},
-      {"scale", 0.0, 1.03, 0.0, Vec2(-0.5, 0.2)},
-      {"shrink", 0.0, 0.975, 0.0, Vec2(0.8, 0.6)},
-      {"shear", 0.0, 1.0, 0.03, Vec2(0.7, -0.4)},
-      {"combined", 1.5, 1.01, 0.0, Vec2(1.7, -1.2)},
+      {"translation", 0.0, 1.0, 0.0, Vec2(2.3, -1.6)}, {"translation2", 0.0, 1.0, 0.0, Vec2(-3.4, 2.1)},
+      {"rotation", 2.0, 1.0, 0.0, Vec2(0.4, 0.3)},     {"rotation-", -1.5, 1.0, 0.0, Vec2(-0.6, 0.5)},
+      {"scale", 0.0, 1.03, 0.0, Vec2(-0.5, 0.2)},      {"shrink", 0.0, 0.975, 0.0, Vec2(0.8, 0.6)},
+      {"shear", 0.0, 1.0, 0.03, Vec2(0.7, -0.4)},      {"combined", 1.5, 1.01, 0.0, Vec2(1.7, -1.2)},
   };
   AffineMotionModel model;
   Means m;
@@ -175,8 +171,8 @@ TEST(MotionAccuracy, UnbiasedOnExactlyMovedFrames) {
     d.x = rng.uniform(-10.0, 330.0);
     d.y = rng.uniform(-10.0, 250.0);
     d.r = std::exp(rng.uniform(std::log(1.5), std::log(40.0)));  // radius, px
-    d.contrast = rng.uniform(-60.0, 60.0);                         // grey levels
-    d.softness = rng.uniform(0.6, 1.2);                            // σ of the edge profile, px
+    d.contrast = rng.uniform(-60.0, 60.0);                       // grey levels
+    d.softness = rng.uniform(0.6, 1.2);                          // σ of the edge profile, px
     discs.push_back(d);
   }
   const cv::Mat prev = renderDiscs(size, discs, identityAffine(), 1.5, rng);

@@ -11,7 +11,7 @@ namespace domo::vision {
 namespace {
 
 CameraIntrinsics distorted() {
-  CameraIntrinsics cam;  // 320×240, f = 277.1
+  CameraIntrinsics cam;                                    // 320×240, f = 277.1
   cam.distortion = {-0.28, 0.09, 0.0012, -0.0008, -0.01};  // a wide-angle webcam lens
   return cam;
 }
@@ -76,7 +76,9 @@ TEST(Undistort, RestoresThePinholeImage) {
   cv::Mat out;
   und.apply(raw, out);
   const cv::Rect inner(30, 30, cam.width - 60, cam.height - 60);
-  auto mad = [&](const cv::Mat& a, const cv::Mat& b) { return cv::norm(a(inner), b(inner), cv::NORM_L1) / inner.area(); };
+  auto mad = [&](const cv::Mat& a, const cv::Mat& b) {
+    return cv::norm(a(inner), b(inner), cv::NORM_L1) / inner.area();
+  };
   EXPECT_GT(mad(raw, ideal), 10.0);  // the lens matters
   EXPECT_LT(mad(out, ideal), 3.0);   // and is undone
   EXPECT_LT(mad(undistortImage(raw, cam), out), 1.0);

@@ -24,22 +24,20 @@ constexpr double bound(double k, double e) noexcept { return e > k ? k : (e < -k
 
 /// Gains of Eq. 4.4 for one joint (values per joint group: docs/actuation.md; the thesis gives none).
 struct AngleGains {
-  double kpp = 20.0;   // Kpp [N m/rad] proportional gain at Kps = 1
-  double kbp = 0.5;    // Kbp [rad] bound on the angle error Ep
-  double kpi = 10.0;   // Kpi [N m/(rad s)] integral gain at Kps = 1
-  double kbi = 0.2;    // Kbi [rad s] bound on ∫Ep dt (and on the integrator state)
-  double kpd = 1.0;    // Kpd [N m s/rad] joint damping on −θ̇ at Kps = 1 (ours; 0 = Eq. 4.4 exactly)
+  double kpp = 20.0;  // Kpp [N m/rad] proportional gain at Kps = 1
+  double kbp = 0.5;   // Kbp [rad] bound on the angle error Ep
+  double kpi = 10.0;  // Kpi [N m/(rad s)] integral gain at Kps = 1
+  double kbi = 0.2;   // Kbi [rad s] bound on ∫Ep dt (and on the integrator state)
+  double kpd = 1.0;   // Kpd [N m s/rad] joint damping on −θ̇ at Kps = 1 (ours; 0 = Eq. 4.4 exactly)
 };
 
 /// Eq. 4.4 as a pure function of its terms (no state): the integral is passed in. gravity_torque
 /// is the holding torque G(Θ) (gravity_compensation.hpp).
-constexpr double boundedAngleTorque(const AngleGains& g, double kps, double angle_error,
-                                    double error_integral, double velocity,
-                                    double gravity_torque, double bias_torque) noexcept {
+constexpr double boundedAngleTorque(const AngleGains& g, double kps, double angle_error, double error_integral,
+                                    double velocity, double gravity_torque, double bias_torque) noexcept {
   // Eq. 4.4 (§4.3.2): Kps (Kpp B(Kbp, Ep) + Kpi B(Kbi, ∫Ep)) + G + τ_bias; + G is the thesis's − G_thesis.
   // Eq. 4.3 (§4.3.2): its damping term, as −Kps Kpd θ̇ on the measured velocity (Kpd = 0: Eq. 4.4 exactly).
-  return kps * (g.kpp * bound(g.kbp, angle_error) + g.kpi * bound(g.kbi, error_integral) -
-                g.kpd * velocity) +
+  return kps * (g.kpp * bound(g.kbp, angle_error) + g.kpi * bound(g.kbi, error_integral) - g.kpd * velocity) +
          gravity_torque + bias_torque;
 }
 

@@ -51,14 +51,14 @@ struct JointMeasurement {
 struct JointStatus {
   enum Bits : std::uint16_t {
     ok = 0,
-    invalid_command = 1u << 0,     // NaN/Inf in the command, Kps outside [0, 1] or an unknown mode → zero force
-    invalid_state = 1u << 1,       // NaN/Inf angle or velocity → zero force; NaN spring torque → motor off
-    invalid_gravity = 1u << 2,     // NaN/Inf G(Θ) → the last finite G of this joint is used
-    invalid_output = 1u << 3,      // a non-finite result (cannot happen with valid params) → motor off
-    angle_clamped = 1u << 4,       // θ_desired was outside the joint limits and was clamped
-    speed_limited = 1u << 5,       // the reference moved at the joint speed limit this tick
-    torque_saturated = 1u << 6,    // τ_desired was clamped to ±max_torque
-    force_saturated = 1u << 7,     // the SEA motor command was clamped to ±max_force
+    invalid_command = 1u << 0,   // NaN/Inf in the command, Kps outside [0, 1] or an unknown mode → zero force
+    invalid_state = 1u << 1,     // NaN/Inf angle or velocity → zero force; NaN spring torque → motor off
+    invalid_gravity = 1u << 2,   // NaN/Inf G(Θ) → the last finite G of this joint is used
+    invalid_output = 1u << 3,    // a non-finite result (cannot happen with valid params) → motor off
+    angle_clamped = 1u << 4,     // θ_desired was outside the joint limits and was clamped
+    speed_limited = 1u << 5,     // the reference moved at the joint speed limit this tick
+    torque_saturated = 1u << 6,  // τ_desired was clamped to ±max_torque
+    force_saturated = 1u << 7,   // the SEA motor command was clamped to ±max_force
   };
   std::uint16_t bits = ok;
 
@@ -81,19 +81,19 @@ struct JointOutput {
 
 /// Parameters of one joint: SEA (if any), the Eq. 4.4 gains, the Eq. 4.2 gains, limits.
 struct JointParams {
-  bool is_sea = true;            // SEA joint (force loop of Eq. 4.2) or stiff motor (torque applied directly)
-  SeaParams sea{};               // SEA mechanics (used when is_sea)
-  ForceGains force{};            // Eq. 4.2 gains (used when is_sea)
-  AngleGains angle{};            // Eq. 4.4 gains
-  double max_speed = 1.0;        // [rad/s] joint speed limit applied to the reference (§4.6.1: limited on the DSP)
-  double max_torque = 20.0;      // [N m] bound on τ_desired (for SEA joints at most r · max_force)
-  double min_angle = -M_PI;      // [rad] lower joint limit; θ_desired is clamped into [min, max] (−inf: none)
-  double max_angle = M_PI;       // [rad] upper joint limit (+inf: none, e.g. a continuous joint)
+  bool is_sea = true;        // SEA joint (force loop of Eq. 4.2) or stiff motor (torque applied directly)
+  SeaParams sea{};           // SEA mechanics (used when is_sea)
+  ForceGains force{};        // Eq. 4.2 gains (used when is_sea)
+  AngleGains angle{};        // Eq. 4.4 gains
+  double max_speed = 1.0;    // [rad/s] joint speed limit applied to the reference (§4.6.1: limited on the DSP)
+  double max_torque = 20.0;  // [N m] bound on τ_desired (for SEA joints at most r · max_force)
+  double min_angle = -M_PI;  // [rad] lower joint limit; θ_desired is clamped into [min, max] (−inf: none)
+  double max_angle = M_PI;   // [rad] upper joint limit (+inf: none, e.g. a continuous joint)
 };
 
 struct JointControllerParams {
-  double rate_hz = 1000.0;        // [Hz] DSP loop rate (§5.1: 1 kHz)
-  JointArray<JointParams> joints; // per joint, in body::Joint order
+  double rate_hz = 1000.0;         // [Hz] DSP loop rate (§5.1: 1 kHz)
+  JointArray<JointParams> joints;  // per joint, in body::Joint order
 };
 
 /// Domo's per-joint parameters (thesis values where given, ours otherwise; table in docs/actuation.md).
@@ -107,9 +107,8 @@ void validate(const JointControllerParams& params);
 /// Copies a robot model's joint limits (in body::Joint order, e.g. body::RobotModel's lower, upper,
 /// velocity and effort limits from data/domo.urdf) into params: min/max angle, max_speed, and
 /// max_torque = min(max_torque, effort). Call validate() (or construct a JointController) afterwards.
-void applyModelLimits(JointControllerParams& params, const JointArray<double>& lower,
-                      const JointArray<double>& upper, const JointArray<double>& velocity,
-                      const JointArray<double>& effort);
+void applyModelLimits(JointControllerParams& params, const JointArray<double>& lower, const JointArray<double>& upper,
+                      const JointArray<double>& velocity, const JointArray<double>& effort);
 
 class JointController {
  public:
@@ -147,9 +146,8 @@ class JointController {
 
 /// One joint's step, the same code JointController::step runs per joint (exposed for the single-SEA
 /// test rig and benchmarks). State is the joint's angle controller, force loop and last finite G.
-JointOutput stepJoint(const JointParams& params, const JointCommand& command,
-                      const JointMeasurement& state, double gravity_torque,
-                      JointAngleController& angle, SeaForceLoop& force,
+JointOutput stepJoint(const JointParams& params, const JointCommand& command, const JointMeasurement& state,
+                      double gravity_torque, JointAngleController& angle, SeaForceLoop& force,
                       double& last_gravity) noexcept;
 
 }  // namespace domo::actuation

@@ -20,10 +20,10 @@
 namespace domo::attention {
 
 struct BlockTrackerParams {
-  int block_size = 4;                 // side of the tracked block, pixels (§8.1.2)
-  int search_radius = 3;              // largest displacement searched per frame, pixels (6×6 window)
-  double confidence_threshold = 0.85; // frames below this confidence count towards losing the track
-  int lost_after_frames = 60;         // lost after more than this many low-confidence frames (§8.1.2)
+  int block_size = 4;                  // side of the tracked block, pixels (§8.1.2)
+  int search_radius = 3;               // largest displacement searched per frame, pixels (6×6 window)
+  double confidence_threshold = 0.85;  // frames below this confidence count towards losing the track
+  int lost_after_frames = 60;          // lost after more than this many low-confidence frames (§8.1.2)
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;

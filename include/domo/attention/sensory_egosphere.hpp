@@ -31,12 +31,12 @@
 namespace domo::attention {
 
 struct EgoSphereParams {
-  Vec3 origin_W = Vec3::Zero();     // t_SW_org: eye midpoint in {W} with the head straight ahead, m
+  Vec3 origin_W = Vec3::Zero();       // t_SW_org: eye midpoint in {W} with the head straight ahead, m
   double unknown_depth_radius = 0.5;  // radius of the sphere pixels of unknown depth lie on, m (§6.3)
-  double feature_timeout = 1.0;     // monostable timeout of a feature, s (§6.3.1)
+  double feature_timeout = 1.0;       // monostable timeout of a feature, s (§6.3.1)
   double filter_time_constant = 0.1;  // low-pass filter of feature locations, s (not in the thesis)
-  int max_features = 32;            // features that can be registered
-  GazeArbiterParams gaze{};         // arbitration of the gaze target among writers
+  int max_features = 32;              // features that can be registered
+  GazeArbiterParams gaze{};           // arbitration of the gaze target among writers
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -59,7 +59,8 @@ class EgoSphereFrame {
   std::optional<SesPoint> fromPixel(const Vec2& pixel, const vision::PinholeCamera& camera, const Iso3& T_W_C,
                                     double radius) const noexcept;
   /// The pixel at which the camera at T_W_C sees x_S; nullopt if behind the camera.
-  std::optional<Vec2> toPixel(const SesPoint& x_S, const vision::PinholeCamera& camera, const Iso3& T_W_C) const noexcept;
+  std::optional<Vec2> toPixel(const SesPoint& x_S, const vision::PinholeCamera& camera,
+                              const Iso3& T_W_C) const noexcept;
 
  private:
   Vec3 origin_W_;

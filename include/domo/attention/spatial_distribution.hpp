@@ -16,11 +16,11 @@
 namespace domo::attention {
 
 struct SpatialDistributionParams {
-  int bins = 100;                  // bins along θ and along φ (§6.3.2)
-  double decay_per_second = 0.1;   // Δw_f, weight lost per second (Δw_hand = 0.1, §8.1.2); 0 = no decay
-  double min_weight = 0.01;        // detections below this weight are removed (§6.3.2)
-  std::size_t capacity = 1u << 16; // live detections kept (the oldest-expiring is dropped when full)
-  double radius = 0.5;             // r reported by argmax() and sample(), m (the SES sphere, §6.3)
+  int bins = 100;                   // bins along θ and along φ (§6.3.2)
+  double decay_per_second = 0.1;    // Δw_f, weight lost per second (Δw_hand = 0.1, §8.1.2); 0 = no decay
+  double min_weight = 0.01;         // detections below this weight are removed (§6.3.2)
+  std::size_t capacity = 1u << 16;  // live detections kept (the oldest-expiring is dropped when full)
+  double radius = 0.5;              // r reported by argmax() and sample(), m (the SES sphere, §6.3)
 };
 
 class SpatialDistribution {

@@ -27,10 +27,10 @@ class ArmModel {
 
   /// Per-call kinematic results (all in {W}).
   struct Kinematics {
-    Iso3 T_W_H = Iso3::Identity();        // hand frame {H}
-    std::array<Vec3, 6> origins{};        // a point on each joint axis (the joint frame origin)
-    std::array<Vec3, 6> axes{};           // each joint's unit axis
-    std::array<Mat3, 6> rotations{};      // orientation of each of the six arm links
+    Iso3 T_W_H = Iso3::Identity();    // hand frame {H}
+    std::array<Vec3, 6> origins{};    // a point on each joint axis (the joint frame origin)
+    std::array<Vec3, 6> axes{};       // each joint's unit axis
+    std::array<Mat3, 6> rotations{};  // orientation of each of the six arm links
   };
 
   /// Throws std::invalid_argument if the model's arm chain is not six revolute joints.
@@ -134,9 +134,9 @@ class ArmModel {
   }
 
   // Geometry for the swivel-angle IK (Tolani et al. 2000, thesis §4.3.3, Fig. 4-7).
-  const Vec3& shoulderCentre() const noexcept { return shoulder_; }   ///< in {W}: pitch, roll, yaw axes meet here
-  double upperArmLength() const noexcept { return l1_; }              ///< l1: shoulder centre → elbow (m)
-  double forearmLength() const noexcept { return l2_; }               ///< l2: elbow → wrist centre (m)
+  const Vec3& shoulderCentre() const noexcept { return shoulder_; }  ///< in {W}: pitch, roll, yaw axes meet here
+  double upperArmLength() const noexcept { return l1_; }             ///< l1: shoulder centre → elbow (m)
+  double forearmLength() const noexcept { return l2_; }              ///< l2: elbow → wrist centre (m)
   /// Elbow point (on the elbow axis) and wrist centre (wrist roll ∩ pitch) from kinematics.
   static const Vec3& elbow(const Kinematics& k) noexcept { return k.origins[3]; }
   static const Vec3& wristCentre(const Kinematics& k) noexcept { return k.origins[4]; }

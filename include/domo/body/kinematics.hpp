@@ -18,19 +18,19 @@ using Matrix6X = Eigen::Matrix<double, 6, Eigen::Dynamic>;  // a Jacobian, rows 
 struct RobotData {
   explicit RobotData(const RobotModel& model);
 
-  VecX q;                         // the 29 actuated positions of the last forwardKinematics()
-  VecX joint_positions;           // every URDF joint (mimics evaluated, 0 for fixed joints)
-  std::vector<Iso3> link_poses;   // T_W_link for every link
-  std::vector<Vec3> joint_axes;   // each joint's axis in {W}
-  VecX gravity_torques;           // G(Θ), 29 (computeGravityTorques)
-  MatX mass_matrix;               // M(Θ), 29×29 (computeMassMatrix)
-  VecX tau;                       // M(Θ)Θ̈ + G(Θ), 29 (inverseDynamics)
+  VecX q;                        // the 29 actuated positions of the last forwardKinematics()
+  VecX joint_positions;          // every URDF joint (mimics evaluated, 0 for fixed joints)
+  std::vector<Iso3> link_poses;  // T_W_link for every link
+  std::vector<Vec3> joint_axes;  // each joint's axis in {W}
+  VecX gravity_torques;          // G(Θ), 29 (computeGravityTorques)
+  MatX mass_matrix;              // M(Θ), 29×29 (computeMassMatrix)
+  VecX tau;                      // M(Θ)Θ̈ + G(Θ), 29 (inverseDynamics)
   // workspaces
-  std::vector<Vec3> subtree_moment;            // Σ m c over each link's subtree (kg m)
-  std::vector<double> subtree_mass;            // kg
+  std::vector<Vec3> subtree_moment;                                     // Σ m c over each link's subtree (kg m)
+  std::vector<double> subtree_mass;                                     // kg
   std::vector<Mat6, Eigen::aligned_allocator<Mat6>> composite_inertia;  // spatial, about the {W} origin
   std::vector<Vec6, Eigen::aligned_allocator<Vec6>> motion;             // each joint's unit twist in {W}
-  MatX expanded_mass;             // M over every URDF joint before mimic contraction
+  MatX expanded_mass;  // M over every URDF joint before mimic contraction
 };
 
 /// Places every link for the 29 actuated joint positions q (joints.hpp order); mimic joints are

@@ -49,10 +49,10 @@ struct JointInfo {
   Iso3 origin = Iso3::Identity();  // T_parent_child at zero joint position
   Vec3 axis = Vec3::UnitZ();       // unit axis in the child frame (unused for fixed joints)
   JointLimits limits;
-  int actuated = -1;               // index in joints.hpp order (0..28), or −1
-  int master = -1;                 // actuated index that drives this joint (itself if actuated), −1 if fixed
-  double multiplier = 0.0;         // q_joint = multiplier * q[master] + offset (1 for actuated joints)
-  double offset = 0.0;             // rad (m)
+  int actuated = -1;        // index in joints.hpp order (0..28), or −1
+  int master = -1;          // actuated index that drives this joint (itself if actuated), −1 if fixed
+  double multiplier = 0.0;  // q_joint = multiplier * q[master] + offset (1 for actuated joints)
+  double offset = 0.0;      // rad (m)
   bool isMovable() const noexcept { return type != JointType::fixed; }
   bool isMimic() const noexcept { return isMovable() && actuated < 0; }
 };
@@ -61,17 +61,18 @@ struct JointInfo {
 struct CollisionShape {
   enum class Type { box, cylinder, sphere };
   Type type = Type::sphere;
-  Vec3 size = Vec3::Zero();        // box: x, y, z side lengths; cylinder: radius, length (along local z), 0; sphere: radius, 0, 0 (m)
+  Vec3 size =
+      Vec3::Zero();  // box: x, y, z side lengths; cylinder: radius, length (along local z), 0; sphere: radius, 0, 0 (m)
   Iso3 origin = Iso3::Identity();  // T_link_shape
 };
 
 struct LinkInfo {
   std::string name;
-  int parent_joint = -1;           // joint whose child this is (−1 for the root)
-  int parent_link = -1;            // −1 for the root
-  double mass = 0.0;               // kg, ≥ 0
-  Vec3 com = Vec3::Zero();         // centre of mass in the link frame (m)
-  Mat3 inertia = Mat3::Zero();     // rotational inertia about the COM, in link axes (kg m²)
+  int parent_joint = -1;        // joint whose child this is (−1 for the root)
+  int parent_link = -1;         // −1 for the root
+  double mass = 0.0;            // kg, ≥ 0
+  Vec3 com = Vec3::Zero();      // centre of mass in the link frame (m)
+  Mat3 inertia = Mat3::Zero();  // rotational inertia about the COM, in link axes (kg m²)
   std::vector<CollisionShape> collisions;
 };
 
@@ -91,8 +92,8 @@ inline constexpr std::string_view kHeadRightCameraChain = "head_right_camera";  
 inline constexpr std::string_view kHeadLeftCameraChain = "head_left_camera";    // torso → left_camera {C}
 
 struct RobotModelOptions {
-  CableCouplingParams cable_coupling;   // elbow–wrist cable coupling, thesis §4.3.1
-  Vec3 gravity{0.0, 0.0, -9.81};        // gravity in {W} (m/s²); {W} is z up
+  CableCouplingParams cable_coupling;  // elbow–wrist cable coupling, thesis §4.3.1
+  Vec3 gravity{0.0, 0.0, -9.81};       // gravity in {W} (m/s²); {W} is z up
 };
 
 class RobotModel {

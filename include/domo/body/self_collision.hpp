@@ -14,10 +14,10 @@
 namespace domo::body {
 
 struct SelfCollisionParams {
-  bool arm_vs_body = true;        // check each arm's links against the torso, neck and head
-  bool arm_vs_arm = true;         // check the right arm's links against the left arm's
-  bool compute_distance = true;   // also compute the minimum distance over all checked pairs
-  double contact_margin = 0.0;    // m; shapes closer than this count as colliding (≥ 0)
+  bool arm_vs_body = true;       // check each arm's links against the torso, neck and head
+  bool arm_vs_arm = true;        // check the right arm's links against the left arm's
+  bool compute_distance = true;  // also compute the minimum distance over all checked pairs
+  double contact_margin = 0.0;   // m; shapes closer than this count as colliding (≥ 0)
 };
 
 /// A checked pair of links (indices into RobotModel::links()).
@@ -29,9 +29,10 @@ struct LinkPair {
 };
 
 struct SelfCollisionResult {
-  std::vector<LinkPair> colliding;   // pairs in contact (or closer than contact_margin)
-  double min_distance = 0.0;         // m over all checked pairs; ≤ 0 when colliding; +inf if distances are off and nothing touches
-  LinkPair closest;                  // the pair at min_distance
+  std::vector<LinkPair> colliding;  // pairs in contact (or closer than contact_margin)
+  double min_distance =
+      0.0;           // m over all checked pairs; ≤ 0 when colliding; +inf if distances are off and nothing touches
+  LinkPair closest;  // the pair at min_distance
   bool inCollision() const noexcept { return !colliding.empty(); }
 };
 

@@ -132,8 +132,8 @@ class BimanualServo {
   void reset() noexcept;
 
  private:
-  ArmResult arm(std::size_t s, const ArmVec& q, const Vec3& palm_target, const Vec3& palm_normal_dir,
-                const Vec3& force, double dt) noexcept;
+  ArmResult arm(std::size_t s, const ArmVec& q, const Vec3& palm_target, const Vec3& palm_normal_dir, const Vec3& force,
+                double dt) noexcept;
 
   std::array<const kinematics::SwivelIK*, 2> ik_;
   std::array<kinematics::CanonicalSwivel, 2> swivel_;

@@ -30,19 +30,19 @@ struct CameraReachParams {
 class CameraReach {
  public:
   enum class Phase {
-    idle,        // not started
-    reaching,    // the target advances along the ray
-    reached,     // the target is at z_end
-    out_of_reach,// the ray leaves the arm's workspace before z_end: holding the last reachable target
-    retracted,   // pulled back after contact; holding
+    idle,          // not started
+    reaching,      // the target advances along the ray
+    reached,       // the target is at z_end
+    out_of_reach,  // the ray leaves the arm's workspace before z_end: holding the last reachable target
+    retracted,     // pulled back after contact; holding
   };
   struct Result {
     Status status = Status::invalid_input;  // ok, or invalid_input / no_estimate (no canonical posture)
     Phase phase = Phase::idle;
-    ArmCommand command{};                   // angle from the IK, the reach stiffness, no bias
-    double depth = 0.0;                     // z of the target along the ray (m)
-    Vec3 target = Vec3::Zero();             // hand target ({W})
-    kinematics::IkSolution ik;              // the solve behind the command
+    ArmCommand command{};        // angle from the IK, the reach stiffness, no bias
+    double depth = 0.0;          // z of the target along the ray (m)
+    Vec3 target = Vec3::Zero();  // hand target ({W})
+    kinematics::IkSolution ik;   // the solve behind the command
     bool ok() const noexcept { return status == Status::ok; }
   };
 
@@ -71,8 +71,8 @@ class CameraReach {
   kinematics::CanonicalSwivel swivel_;
   CameraReachParams p_;
   Phase phase_ = Phase::idle;
-  Vec3 origin_ = Vec3::Zero();    // camera focal point ({W})
-  Vec3 direction_ = Vec3::UnitX();// unit ray direction ({W})
+  Vec3 origin_ = Vec3::Zero();      // camera focal point ({W})
+  Vec3 direction_ = Vec3::UnitX();  // unit ray direction ({W})
   double z_ = 0.0;
   Vec2 wrist_ = Vec2::Zero();
   ArmVec last_q_ = ArmVec::Zero();

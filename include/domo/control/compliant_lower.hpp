@@ -27,16 +27,16 @@ struct CompliantLowerParams {
 class CompliantLower {
  public:
   enum class Phase {
-    idle,         // start() not called
-    lowering,     // descending, within max_descent
-    no_surface,   // descended more than max_descent
+    idle,        // start() not called
+    lowering,    // descending, within max_descent
+    no_surface,  // descended more than max_descent
   };
   struct Result {
     Status status = Status::invalid_input;  // ok, or invalid_input (the command then is zero force everywhere)
     Phase phase = Phase::idle;
-    ArmCommand command{};                   // Kps = 0, angle = q, τ_bias = Jᵀ[0,0,−f_z,0,0,0]
-    double descent = 0.0;                   // m the hand is below its start height
-    Vec3 hand = Vec3::Zero();               // {H} origin ({W})
+    ArmCommand command{};      // Kps = 0, angle = q, τ_bias = Jᵀ[0,0,−f_z,0,0,0]
+    double descent = 0.0;      // m the hand is below its start height
+    Vec3 hand = Vec3::Zero();  // {H} origin ({W})
     bool ok() const noexcept { return status == Status::ok; }
   };
 
@@ -66,8 +66,8 @@ class CompliantLower {
     arm_->handPoseAndJacobian(q, T_W_H, J);
     Vec6 w;
     w << 0.0, 0.0, -p_.force, 0.0, 0.0, 0.0;
-    const ArmVec tau = J.transpose() * w;  // τ_bias = Jᵀ[0,0,−f_z,0,0,0], §7.4
-    r.command = makeArmCommand(q, 0.0, tau); // Kps = 0: zero-gravity mode (Eq. 4.4)
+    const ArmVec tau = J.transpose() * w;     // τ_bias = Jᵀ[0,0,−f_z,0,0,0], §7.4
+    r.command = makeArmCommand(q, 0.0, tau);  // Kps = 0: zero-gravity mode (Eq. 4.4)
     r.hand = T_W_H.translation();
     r.descent = start_.z() - r.hand.z();
     if (r.descent > p_.max_descent) phase_ = Phase::no_surface;

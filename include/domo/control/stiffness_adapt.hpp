@@ -61,7 +61,8 @@ class StiffnessAdapt final : public slate::Module {
  public:
   /// Declares the module "StiffnessAdapt", its thread (every period_ms) and its output wire
   /// "JointStiffness" (joints outside every group keep Kps = 1).
-  StiffnessAdapt(slate::Process& p, const StiffnessWires& wires, const StiffnessParams& params = {}, int period_ms = 10);
+  StiffnessAdapt(slate::Process& p, const StiffnessWires& wires, const StiffnessParams& params = {},
+                 int period_ms = 10);
 
   slate::Wire<JointStiffness>& output() noexcept { return *output_wire_; }
   /// The last resolution (winner module id per group, or StiffnessArbiter::kNoRequester).

@@ -28,8 +28,8 @@ enum class JointGroup : std::uint8_t { right_arm, right_wrist, left_arm, left_wr
 inline constexpr std::size_t kJointGroupCount = 7;
 
 inline constexpr std::string_view toString(JointGroup g) noexcept {
-  constexpr std::array<std::string_view, kJointGroupCount> names = {"right_arm", "right_wrist", "left_arm", "left_wrist",
-                                                                    "right_hand", "left_hand", "neck"};
+  constexpr std::array<std::string_view, kJointGroupCount> names = {
+      "right_arm", "right_wrist", "left_arm", "left_wrist", "right_hand", "left_hand", "neck"};
   return names[static_cast<std::size_t>(g)];
 }
 
@@ -40,22 +40,29 @@ struct GroupJoints {
 };
 inline constexpr GroupJoints jointsOf(JointGroup g) noexcept {
   switch (g) {
-    case JointGroup::right_arm: return {body::armBegin(body::Side::right), 4};      // shoulder pitch, roll, yaw, elbow
-    case JointGroup::right_wrist: return {body::armBegin(body::Side::right) + 4, 2};// wrist roll, pitch
+    case JointGroup::right_arm: return {body::armBegin(body::Side::right), 4};  // shoulder pitch, roll, yaw, elbow
+    case JointGroup::right_wrist: return {body::armBegin(body::Side::right) + 4, 2};  // wrist roll, pitch
     case JointGroup::left_arm: return {body::armBegin(body::Side::left), 4};
     case JointGroup::left_wrist: return {body::armBegin(body::Side::left) + 4, 2};
     case JointGroup::right_hand: return {body::handBegin(body::Side::right), 4};
     case JointGroup::left_hand: return {body::handBegin(body::Side::left), 4};
-    case JointGroup::neck: return {body::index(body::Joint::neck_pitch), 2};        // the neck's SEA universal joint
+    case JointGroup::neck: return {body::index(body::Joint::neck_pitch), 2};  // the neck's SEA universal joint
   }
   return {0, 0};
 }
-inline constexpr JointGroup armGroup(body::Side s) noexcept { return s == body::Side::right ? JointGroup::right_arm : JointGroup::left_arm; }
-inline constexpr JointGroup wristGroup(body::Side s) noexcept { return s == body::Side::right ? JointGroup::right_wrist : JointGroup::left_wrist; }
-inline constexpr JointGroup handGroup(body::Side s) noexcept { return s == body::Side::right ? JointGroup::right_hand : JointGroup::left_hand; }
+inline constexpr JointGroup armGroup(body::Side s) noexcept {
+  return s == body::Side::right ? JointGroup::right_arm : JointGroup::left_arm;
+}
+inline constexpr JointGroup wristGroup(body::Side s) noexcept {
+  return s == body::Side::right ? JointGroup::right_wrist : JointGroup::left_wrist;
+}
+inline constexpr JointGroup handGroup(body::Side s) noexcept {
+  return s == body::Side::right ? JointGroup::right_hand : JointGroup::left_hand;
+}
 
 struct StiffnessParams {
-  std::array<double, kJointGroupCount> default_stiffness{1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0};  // Kps of a group without requests (Eq. 4.4: 1 = full stiffness)
+  std::array<double, kJointGroupCount> default_stiffness{
+      1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0};  // Kps of a group without requests (Eq. 4.4: 1 = full stiffness)
 };
 
 class StiffnessArbiter {
@@ -67,13 +74,15 @@ class StiffnessArbiter {
     for (double d : p_.default_stiffness) {
       if (!(d >= 0.0 && d <= 1.0)) throw std::invalid_argument("StiffnessParams: default stiffness must be in [0, 1]");
     }
-    for (std::size_t g = 0; g < kJointGroupCount; ++g) granted_[g] = {p_.default_stiffness[g], kNoRequester, -INFINITY, false};
+    for (std::size_t g = 0; g < kJointGroupCount; ++g)
+      granted_[g] = {p_.default_stiffness[g], kNoRequester, -INFINITY, false};
   }
 
   /// Posts a request for this cycle. Rejects (Status::invalid_input) a stiffness outside [0, 1] or a
   /// non-finite priority; the rejection is counted.
   Status request(JointGroup g, double priority, double stiffness, int requester = kNoRequester) noexcept {
-    if (!std::isfinite(priority) || !(stiffness >= 0.0 && stiffness <= 1.0) || static_cast<std::size_t>(g) >= kJointGroupCount) {
+    if (!std::isfinite(priority) || !(stiffness >= 0.0 && stiffness <= 1.0) ||
+        static_cast<std::size_t>(g) >= kJointGroupCount) {
       ++rejected_;
       return Status::invalid_input;
     }
@@ -110,7 +119,8 @@ class StiffnessArbiter {
   void fill(JointVector& kps) const noexcept {
     for (std::size_t g = 0; g < kJointGroupCount; ++g) {
       const GroupJoints j = jointsOf(static_cast<JointGroup>(g));
-      for (std::size_t i = j.first; i < j.first + j.count; ++i) kps[static_cast<Eigen::Index>(i)] = granted_[g].stiffness;
+      for (std::size_t i = j.first; i < j.first + j.count; ++i)
+        kps[static_cast<Eigen::Index>(i)] = granted_[g].stiffness;
     }
   }
 

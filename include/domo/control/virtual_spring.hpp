@@ -47,8 +47,8 @@ inline ArmVec jacobianTransposeStep(const Mat6& J, const Vec6& f_W, double sigma
 
 /// One virtual spring on a point of the hand (Fig. 9-8).
 struct VirtualSpring {
-  Vec3 point_H = Vec3::Zero();            // the sprung point in {H} (m), e.g. the tool tip x̂_t or the palm p_t
-  Vec6 stiffness = Vec6::Constant(100.0); // K: diagonal gain, forces then moments (N/m; ours)
+  Vec3 point_H = Vec3::Zero();             // the sprung point in {H} (m), e.g. the tool tip x̂_t or the palm p_t
+  Vec6 stiffness = Vec6::Constant(100.0);  // K: diagonal gain, forces then moments (N/m; ours)
 
   /// Eq. 9.8 with the target given in {W}: the wrench at the {H} origin, in {H}.
   Vec6 wrench(const Iso3& T_W_H, const Vec3& target_W) const noexcept {
@@ -65,10 +65,10 @@ struct TipPoseParams {
 
 /// What the springs act on: points of the hand (in {H}) and their targets (in {W}).
 struct TipPoseTargets {
-  Vec3 tip_H = Vec3::Zero();        // x̂_t: the tool tip in {H} (e.g. from the tip estimator, §9.1)
-  Vec3 tip_target_W = Vec3::Zero(); // x_d
-  Vec3 palm_H = Vec3::Zero();       // p_t: the palm point in {H}
-  Vec3 palm_target_W = Vec3::Zero();// p_d
+  Vec3 tip_H = Vec3::Zero();          // x̂_t: the tool tip in {H} (e.g. from the tip estimator, §9.1)
+  Vec3 tip_target_W = Vec3::Zero();   // x_d
+  Vec3 palm_H = Vec3::Zero();         // p_t: the palm point in {H}
+  Vec3 palm_target_W = Vec3::Zero();  // p_d
 };
 
 struct TipPoseResult {
@@ -113,10 +113,10 @@ class TipPose {
     const Vec3 palm_target_H = T_H_W * t.palm_target_W;
     r.tip_error = (tip_target_H - t.tip_H).norm();
     r.palm_error = (palm_target_H - t.palm_H).norm();
-    r.tip_wrench_H = springWrench(p_.tip_stiffness, t.tip_H, tip_target_H);      // Eq. 9.8 (§9.2.1)
-    r.palm_wrench_H = springWrench(p_.palm_stiffness, t.palm_H, palm_target_H);  // Eq. 9.9 (§9.2.1)
+    r.tip_wrench_H = springWrench(p_.tip_stiffness, t.tip_H, tip_target_H);            // Eq. 9.8 (§9.2.1)
+    r.palm_wrench_H = springWrench(p_.palm_stiffness, t.palm_H, palm_target_H);        // Eq. 9.9 (§9.2.1)
     r.wrench_W = handWrenchInWorld(T_W_H.linear(), r.tip_wrench_H + r.palm_wrench_H);  // Eq. 9.10 (§9.2.1)
-    ArmVec d = jacobianTransposeStep(J, r.wrench_W, p_.sigma);  // Δθ = σ Jᵀ f^W
+    ArmVec d = jacobianTransposeStep(J, r.wrench_W, p_.sigma);                         // Δθ = σ Jᵀ f^W
     const double m = d.cwiseAbs().maxCoeff();
     if (m > p_.max_step) {
       d *= p_.max_step / m;  // keep the direction

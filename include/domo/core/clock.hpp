@@ -43,8 +43,7 @@ class WallClock final : public Clock {
   WallClock() noexcept : epoch_(std::chrono::steady_clock::now()) {}
 
   std::int64_t nowNs() const noexcept override {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - epoch_)
-        .count();
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - epoch_).count();
   }
   void sleepUntilNs(std::int64_t t_ns) noexcept override {
     std::this_thread::sleep_until(epoch_ + std::chrono::nanoseconds(t_ns));

@@ -38,11 +38,11 @@ class DecayingHistogram {
   };
 
   struct Params {
-    std::array<Axis, N> axes{};          // range and bin count per dimension
-    double decay_per_second = 0.0;       // Δw_f: weight lost per second by each detection (§6.3.2)
-    double min_weight = 0.01;            // detections below this weight are removed (§6.3.2)
-    std::size_t capacity = 1u << 16;     // live detections kept when decaying; when full the one
-                                         // closest to expiry is dropped
+    std::array<Axis, N> axes{};       // range and bin count per dimension
+    double decay_per_second = 0.0;    // Δw_f: weight lost per second by each detection (§6.3.2)
+    double min_weight = 0.01;         // detections below this weight are removed (§6.3.2)
+    std::size_t capacity = 1u << 16;  // live detections kept when decaying; when full the one
+                                      // closest to expiry is dropped
   };
 
   explicit DecayingHistogram(const Params& p) : p_(p) {
@@ -143,7 +143,10 @@ class DecayingHistogram {
     for (std::size_t i = 0; i < bins_.size(); ++i) {
       if (bins_[i].n == 0) continue;
       const double w = weightOf(bins_[i]);
-      if (w > best) { best = w; bi = i; }
+      if (w > best) {
+        best = w;
+        bi = i;
+      }
     }
     if (bi == bins_.size()) return std::nullopt;
     return unlinear(bi);
@@ -268,12 +271,12 @@ class DecayingHistogram {
 
  private:
   struct Bin {
-    long n = 0;        // live detections in the bin
-    double w0 = 0.0;   // Σ initial weights
-    double t = 0.0;    // Σ detection times
+    long n = 0;       // live detections in the bin
+    double w0 = 0.0;  // Σ initial weights
+    double t = 0.0;   // Σ detection times
   };
   struct Live {
-    double expiry;     // time at which the weight reaches min_weight
+    double expiry;  // time at which the weight reaches min_weight
     std::size_t bin;
     double w0;
     double t;
@@ -288,8 +291,12 @@ class DecayingHistogram {
     return std::max(0.0, w);
   }
   void insert(std::size_t b, double w0, double t) noexcept {
-    bins_[b].n += 1; bins_[b].w0 += w0; bins_[b].t += t;
-    total_.n += 1; total_.w0 += w0; total_.t += t;
+    bins_[b].n += 1;
+    bins_[b].w0 += w0;
+    bins_[b].t += t;
+    total_.n += 1;
+    total_.w0 += w0;
+    total_.t += t;
     ++count_;
   }
   void popExpiring() noexcept {
@@ -297,8 +304,12 @@ class DecayingHistogram {
     const Live l = heap_.back();
     heap_.pop_back();
     Bin& b = bins_[l.bin];
-    b.n -= 1; b.w0 -= l.w0; b.t -= l.t;
-    total_.n -= 1; total_.w0 -= l.w0; total_.t -= l.t;
+    b.n -= 1;
+    b.w0 -= l.w0;
+    b.t -= l.t;
+    total_.n -= 1;
+    total_.w0 -= l.w0;
+    total_.t -= l.t;
     if (b.n == 0) b = Bin{};
     if (total_.n == 0) total_ = Bin{};
     --count_;

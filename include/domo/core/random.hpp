@@ -15,9 +15,7 @@ class Rng {
   std::uint64_t seed() const noexcept { return seed_; }
 
   /// Uniform in [lo, hi).
-  double uniform(double lo = 0.0, double hi = 1.0) {
-    return std::uniform_real_distribution<double>(lo, hi)(engine_);
-  }
+  double uniform(double lo = 0.0, double hi = 1.0) { return std::uniform_real_distribution<double>(lo, hi)(engine_); }
   /// Uniform integer in [lo, hi] (inclusive).
   int uniformInt(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(engine_); }
   /// Normal with the given mean and standard deviation.
@@ -33,7 +31,9 @@ class Rng {
   /// A uniformly distributed unit vector.
   Vec3 unitVector() {
     Vec3 v;
-    do { v = normal3(1.0); } while (v.norm() < 1e-9);
+    do {
+      v = normal3(1.0);
+    } while (v.norm() < 1e-9);
     return v.normalized();
   }
 

@@ -11,9 +11,7 @@ namespace domo {
 /// Cross-product operator P(t): P(t) v = t × v. Eq. 9.7, thesis §9.2.1.
 inline Mat3 crossMatrix(const Vec3& t) noexcept {
   Mat3 P;
-  P << 0.0, -t.z(), t.y(),
-       t.z(), 0.0, -t.x(),
-      -t.y(), t.x(), 0.0;
+  P << 0.0, -t.z(), t.y(), t.z(), 0.0, -t.x(), -t.y(), t.x(), 0.0;
   return P;
 }
 

@@ -23,13 +23,13 @@ namespace domo::kinematics {
 
 /// One canonical posture and what the lookup needs of it.
 struct CanonicalPosture {
-  ArmVec q = ArmVec::Zero();     // joint angles (rad, arm order)
-  Vec3 hand = Vec3::Zero();      // {H} origin = wrist centre ({W}, m)
-  Vec3 elbow = Vec3::Zero();     // elbow point ({W}, m)
-  double phi = 0.0;              // swivel angle of the posture (rad), SwivelIK's convention
-  double clearance = 0.0;        // m: smallest distance between the arm and the body (≤ 0 in contact)
-  bool collision_free = false;   // clearance above CanonicalPosturesParams::collision_margin
-  bool within_limits = false;    // every joint inside its limits
+  ArmVec q = ArmVec::Zero();    // joint angles (rad, arm order)
+  Vec3 hand = Vec3::Zero();     // {H} origin = wrist centre ({W}, m)
+  Vec3 elbow = Vec3::Zero();    // elbow point ({W}, m)
+  double phi = 0.0;             // swivel angle of the posture (rad), SwivelIK's convention
+  double clearance = 0.0;       // m: smallest distance between the arm and the body (≤ 0 in contact)
+  bool collision_free = false;  // clearance above CanonicalPosturesParams::collision_margin
+  bool within_limits = false;   // every joint inside its limits
   bool usable() const noexcept { return collision_free && within_limits; }
 };
 
@@ -39,10 +39,11 @@ struct CanonicalPosturesParams {
 
 /// k-means over arm postures (Duda et al. 2000; thesis §4.3.3 uses k = 100).
 struct PostureClusteringParams {
-  int k = 100;                 // number of canonical postures (thesis §4.3.3)
-  int dimensions = 4;          // joints that enter the distance: shoulder pitch, roll, yaw, elbow (the wrist does not move the elbow)
-  int max_iterations = 300;    // Lloyd iterations at most
-  std::uint64_t seed = 2007;   // k-means++ seeding
+  int k = 100;  // number of canonical postures (thesis §4.3.3)
+  int dimensions =
+      4;  // joints that enter the distance: shoulder pitch, roll, yaw, elbow (the wrist does not move the elbow)
+  int max_iterations = 300;   // Lloyd iterations at most
+  std::uint64_t seed = 2007;  // k-means++ seeding
 };
 
 /// The k cluster centres (means of all six joints; distances over the first `dimensions`).
@@ -72,8 +73,8 @@ class CanonicalPostures {
   CanonicalPostures(const SwivelIK& ik, const body::RobotModel& model, const std::vector<ArmVec>& postures,
                     const CanonicalPosturesParams& params = {});
   /// k-means over recorded samples, then as above.
-  static CanonicalPostures learn(const SwivelIK& ik, const body::RobotModel& model,
-                                 const std::vector<ArmVec>& samples, const PostureClusteringParams& clustering = {},
+  static CanonicalPostures learn(const SwivelIK& ik, const body::RobotModel& model, const std::vector<ArmVec>& samples,
+                                 const PostureClusteringParams& clustering = {},
                                  const CanonicalPosturesParams& params = {});
   /// From a posture file of canonical postures.
   static CanonicalPostures load(const SwivelIK& ik, const body::RobotModel& model, const std::string& path,
@@ -81,8 +82,8 @@ class CanonicalPostures {
   /// The shipped set, data/postures/<side>_arm_canonical.csv.
   static CanonicalPostures loadDefault(const SwivelIK& ik, const body::RobotModel& model,
                                        const CanonicalPosturesParams& params = {});
-  static std::string defaultFile(body::Side side);   ///< "postures/right_arm_canonical.csv", relative to data/
-  static std::string samplesFile(body::Side side);   ///< "postures/right_arm_samples.csv"
+  static std::string defaultFile(body::Side side);  ///< "postures/right_arm_canonical.csv", relative to data/
+  static std::string samplesFile(body::Side side);  ///< "postures/right_arm_samples.csv"
 
   /// The usable canonical posture whose hand is nearest x (§4.3.3 look-up table; linear in k).
   CanonicalMatch nearest(const Vec3& x) const noexcept;

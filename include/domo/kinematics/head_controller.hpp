@@ -28,15 +28,16 @@ namespace domo::kinematics {
 using HeadVec = Eigen::Matrix<double, 9, 1>;
 
 struct HeadControllerParams {
-  double eye_gain = 0.03;           // Kp [rad/s per px] of θ̇ = −Kp u for the eye pans and tilt (§4.5.2; ours: 50 px → 1.5 rad/s, smooth-pursuit speed)
-  double max_pixel_error = 50.0;    // px, the error limit at reference_width (§4.5.2)
-  double reference_width = 320.0;   // px, the image width the limit is stated for (§4.5.2: 320×240)
-  double focal_length = 277.1;      // px, f of the images the errors are measured in (CameraIntrinsics default, 320×240)
-  double image_width = 320.0;       // px, width of those images (scales the error limit)
-  double min_depth = 0.2;           // m, the nearest the eyes verge (§4.5.2: 200 mm)
-  double neck_pan_gain = 2.0;       // 1/s: Kc = gain·dt in θ_d = θ_n + Kc θ_e for the neck pan (§4.5.2; ours)
-  double neck_pitch_gain = 0.8;     // 1/s: the same for the neck pitch helping the eye tilt (ours)
-  double head_pitch_gain = 1.2;     // 1/s: the same for the head pitch helping the eye tilt (ours)
+  double eye_gain =
+      0.03;  // Kp [rad/s per px] of θ̇ = −Kp u for the eye pans and tilt (§4.5.2; ours: 50 px → 1.5 rad/s, smooth-pursuit speed)
+  double max_pixel_error = 50.0;   // px, the error limit at reference_width (§4.5.2)
+  double reference_width = 320.0;  // px, the image width the limit is stated for (§4.5.2: 320×240)
+  double focal_length = 277.1;   // px, f of the images the errors are measured in (CameraIntrinsics default, 320×240)
+  double image_width = 320.0;    // px, width of those images (scales the error limit)
+  double min_depth = 0.2;        // m, the nearest the eyes verge (§4.5.2: 200 mm)
+  double neck_pan_gain = 2.0;    // 1/s: Kc = gain·dt in θ_d = θ_n + Kc θ_e for the neck pan (§4.5.2; ours)
+  double neck_pitch_gain = 0.8;  // 1/s: the same for the neck pitch helping the eye tilt (ours)
+  double head_pitch_gain = 1.2;  // 1/s: the same for the head pitch helping the eye tilt (ours)
 };
 
 struct GazeCommand {
@@ -86,11 +87,11 @@ class HeadController {
   VecX q29_;
   std::array<int, 2> camera_link_{};
   HeadVec lower_, upper_, vmax_;
-  double pan_sign_ = 1.0;      // sign of ∂u/∂θ_eye_pan
-  double tilt_sign_ = -1.0;    // sign of ∂v/∂θ_eye_tilt
-  double neck_pan_sign_ = 1.0;     // +1 if neck pan and eye pan turn the gaze the same way
-  double neck_pitch_sign_ = 1.0;   // +1 if neck pitch and eye tilt do
-  double head_pitch_sign_ = 1.0;   // +1 if head pitch and eye tilt do
+  double pan_sign_ = 1.0;         // sign of ∂u/∂θ_eye_pan
+  double tilt_sign_ = -1.0;       // sign of ∂v/∂θ_eye_tilt
+  double neck_pan_sign_ = 1.0;    // +1 if neck pan and eye pan turn the gaze the same way
+  double neck_pitch_sign_ = 1.0;  // +1 if neck pitch and eye tilt do
+  double head_pitch_sign_ = 1.0;  // +1 if head pitch and eye tilt do
 };
 
 }  // namespace domo::kinematics

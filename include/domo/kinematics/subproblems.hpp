@@ -13,9 +13,7 @@
 namespace domo::kinematics {
 
 /// Rotation by `angle` about the unit axis w (Rodrigues).
-inline Mat3 axisAngle(const Vec3& w, double angle) noexcept {
-  return Eigen::AngleAxisd(angle, w).toRotationMatrix();
-}
+inline Mat3 axisAngle(const Vec3& w, double angle) noexcept { return Eigen::AngleAxisd(angle, w).toRotationMatrix(); }
 
 /// Rot(w, θ) v for a unit axis w, from cos θ and sin θ (Rodrigues on a vector).
 inline Vec3 rotateAbout(const Vec3& w, double c, double s, const Vec3& v) noexcept {
@@ -43,8 +41,7 @@ struct TwoAxisSolution {
 
 /// Subproblem 2 for intersecting, non-parallel unit axes w1, w2 and ‖p‖ = ‖q‖. When no exact
 /// solution exists (γ² < 0) both returned pairs are the one with γ = 0, the closest approach.
-inline TwoAxisSolution rotationAnglesAbout(const Vec3& w1, const Vec3& w2, const Vec3& p,
-                                           const Vec3& q) noexcept {
+inline TwoAxisSolution rotationAnglesAbout(const Vec3& w1, const Vec3& w2, const Vec3& p, const Vec3& q) noexcept {
   TwoAxisSolution s;
   const double c = w1.dot(w2);
   const double den = c * c - 1.0;  // < 0 for non-parallel axes
@@ -71,12 +68,12 @@ inline TwoAxisSolution rotationAnglesAbout(const Vec3& w1, const Vec3& w2, const
 /// elbow e lies on a circle of centre c and radius r about the shoulder–wrist axis n; u and v span
 /// the circle's plane, and e(φ) = c + r(cos φ u + sin φ v).
 struct SwivelCircle {
-  Vec3 centre = Vec3::Zero();  // c (m, {W})
-  Vec3 normal = Vec3::UnitX(); // n = (x − s)/‖x − s‖, unit
-  Vec3 u = Vec3::UnitY();      // unit, ⊥ n: the direction of the elbow at φ = 0
-  Vec3 v = Vec3::UnitZ();      // unit, ⊥ n and u: the direction of the elbow at φ = π/2
-  double radius = 0.0;         // r (m)
-  double distance = 0.0;       // ‖x − s‖ (m)
+  Vec3 centre = Vec3::Zero();   // c (m, {W})
+  Vec3 normal = Vec3::UnitX();  // n = (x − s)/‖x − s‖, unit
+  Vec3 u = Vec3::UnitY();       // unit, ⊥ n: the direction of the elbow at φ = 0
+  Vec3 v = Vec3::UnitZ();       // unit, ⊥ n and u: the direction of the elbow at φ = π/2
+  double radius = 0.0;          // r (m)
+  double distance = 0.0;        // ‖x − s‖ (m)
 
   /// e(φ) = c + r(cos φ u + sin φ v). Fig. 4-7.
   Vec3 elbow(double phi) const noexcept { return centre + radius * (std::cos(phi) * u + std::sin(phi) * v); }

@@ -53,12 +53,12 @@ struct SwivelIkParams {
 /// The result of one solve. q is never clamped: joints past their limits are reported, not moved.
 struct IkSolution {
   IkStatus status = IkStatus::invalid_input;
-  ArmVec q = ArmVec::Zero();          // the six arm joints (rad), arm order; q[4], q[5] = the given wrist angles
-  Vec3 target = Vec3::Zero();         // the requested wrist position x ({W}, m)
-  Vec3 reached = Vec3::Zero();        // where q puts the wrist: x, or the nearest reachable point
-  Vec3 elbow = Vec3::Zero();          // e(φ) ({W}, m)
-  double phi = 0.0;                   // swivel angle used (rad)
-  std::uint8_t limit_violations = 0;  // bit i set: joint i is outside [lower, upper]
+  ArmVec q = ArmVec::Zero();             // the six arm joints (rad), arm order; q[4], q[5] = the given wrist angles
+  Vec3 target = Vec3::Zero();            // the requested wrist position x ({W}, m)
+  Vec3 reached = Vec3::Zero();           // where q puts the wrist: x, or the nearest reachable point
+  Vec3 elbow = Vec3::Zero();             // e(φ) ({W}, m)
+  double phi = 0.0;                      // swivel angle used (rad)
+  std::uint8_t limit_violations = 0;     // bit i set: joint i is outside [lower, upper]
   ArmVec limit_excess = ArmVec::Zero();  // rad past the violated limit (q − upper > 0 or q − lower < 0), else 0
 
   bool ok() const noexcept { return status == IkStatus::ok; }
@@ -116,17 +116,17 @@ class SwivelIK {
 
   const body::ArmModel* arm_;  // not owned: the shared arm model (e.g. a kinematics::ArmKit's)
   SwivelIkParams params_;
-  Vec3 s_ = Vec3::Zero();                 // shoulder centre ({W})
-  std::array<Vec3, 4> w_{};               // shoulder pitch, roll, yaw and elbow axes at the zero posture ({W})
-  Vec3 yaw_ref_ = Vec3::UnitX();          // unit vector ⊥ the yaw axis, for its subproblem 1
-  Vec3 a_ = Vec3::Zero();                 // e0 − s at the zero posture
-  Vec3 b_ = Vec3::Zero();                 // w0 − e0 at the zero posture
+  Vec3 s_ = Vec3::Zero();         // shoulder centre ({W})
+  std::array<Vec3, 4> w_{};       // shoulder pitch, roll, yaw and elbow axes at the zero posture ({W})
+  Vec3 yaw_ref_ = Vec3::UnitX();  // unit vector ⊥ the yaw axis, for its subproblem 1
+  Vec3 a_ = Vec3::Zero();         // e0 − s at the zero posture
+  Vec3 b_ = Vec3::Zero();         // w0 − e0 at the zero posture
   Vec3 a_hat_ = Vec3::UnitZ();
   double l1_ = 0.0, l2_ = 0.0;
-  double ea_ = 0.0, eb_ = 0.0, ec_ = 0.0;  // a·Rot(q)b = ea cos q + eb sin q + ec
+  double ea_ = 0.0, eb_ = 0.0, ec_ = 0.0;             // a·Rot(q)b = ea cos q + eb sin q + ec
   double elbow_amplitude_ = 0.0, elbow_phase_ = 0.0;  // ea cos q + eb sin q = amplitude cos(q − phase)
   double d_min_ = 0.0, d_max_ = 0.0;
-  double normal_sign_ = 1.0;              // sign of (a × w0)·ω_elbow inside the elbow's range
+  double normal_sign_ = 1.0;                  // sign of (a × w0)·ω_elbow inside the elbow's range
   bool single_branch_within_limits_ = false;  // at most one shoulder branch can be inside the limits
   Vec3 singular_ = Vec3::UnitY();
   Vec3 down_ = -Vec3::UnitZ();

@@ -43,8 +43,8 @@ class WristAim {
                      const Vec2& current) const noexcept {
     WristAimResult r;
     const double len = direction_W.norm();
-    if (!q.allFinite() || !axis_H.allFinite() || !direction_W.allFinite() || !current.allFinite() ||
-        !(len > 1e-12) || !(axis_H.norm() > 1e-12)) {
+    if (!q.allFinite() || !axis_H.allFinite() || !direction_W.allFinite() || !current.allFinite() || !(len > 1e-12) ||
+        !(axis_H.norm() > 1e-12)) {
       return r;
     }
     const Vec3 d = direction_W / len;

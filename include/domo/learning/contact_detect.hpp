@@ -41,8 +41,8 @@ double handSpeed(const body::ArmModel& arm, const ArmVec& q, const ArmVec& qd) n
 // --- the motion detector (§7.2.1) ----------------------------------------------------------------
 
 struct ContactMotionParams {
-  double threshold = 0.04;      // m/s: contact when ‖JΘ̇‖ − g_v(Kps) exceeds this (ours; the thesis gives no value)
-  double max_stiffness = 0.5;   // detections are ignored for Kps above this (§7.2.1)
+  double threshold = 0.04;  // m/s: contact when ‖JΘ̇‖ − g_v(Kps) exceeds this (ours; the thesis gives no value)
+  double max_stiffness = 0.5;  // detections are ignored for Kps above this (§7.2.1)
 };
 
 struct ContactMotionResult {
@@ -78,9 +78,9 @@ class ContactMotionDetector {
 
 /// A histogram of torque-prediction errors e = τ_dyn − τ_sense of one joint (Fig. 7-4).
 struct ErrorHistogram {
-  double min = -3.0;            // N m, lower edge of the first bin
-  double max = 3.0;             // N m, upper edge of the last bin (errors beyond go into the end bins)
-  std::vector<double> counts;   // samples per bin
+  double min = -3.0;           // N m, lower edge of the first bin
+  double max = 3.0;            // N m, upper edge of the last bin (errors beyond go into the end bins)
+  std::vector<double> counts;  // samples per bin
 
   ErrorHistogram() = default;
   ErrorHistogram(double lo, double hi, int bins) : min(lo), max(hi), counts(static_cast<std::size_t>(bins), 0.0) {}
@@ -95,8 +95,8 @@ struct ErrorHistogram {
 /// The learned part of the force detector: per arm joint (arm order) the histograms of free and
 /// contact reaching, which joints may signal, and the error magnitude each needs.
 struct ContactForceModel {
-  std::array<ErrorHistogram, 6> free;             // non-contact reaching (Fig. 7-4 left)
-  std::array<ErrorHistogram, 6> contact;          // reaching with contact disturbances (Fig. 7-4 right)
+  std::array<ErrorHistogram, 6> free;     // non-contact reaching (Fig. 7-4 left)
+  std::array<ErrorHistogram, 6> contact;  // reaching with contact disturbances (Fig. 7-4 right)
   std::array<bool, 6> signals{true, false, true, false, false, false};  // shoulder pitch and yaw only (§7.2.2)
   std::array<double, 6> threshold{0.5, 0.5, 0.5, 0.5, 0.5, 0.5};        // N m: |e| above this may signal (ours)
   ModelProvenance provenance;
@@ -109,24 +109,27 @@ struct ContactForceModel {
 };
 
 struct ContactForceParams {
-  double acceleration_time_constant = 0.03;  // s: low-pass on the finite-difference Θ̈ (ours; the thesis notes Θ̈ is hard to measure)
-  double error_time_constant = 0.02;         // s: low-pass on e (ours)
-  double max_contact_posterior_free = 0.5;   // a joint signals when p(free | e) with equal priors is below this (ours)
+  double acceleration_time_constant =
+      0.03;  // s: low-pass on the finite-difference Θ̈ (ours; the thesis notes Θ̈ is hard to measure)
+  double error_time_constant = 0.02;        // s: low-pass on e (ours)
+  double max_contact_posterior_free = 0.5;  // a joint signals when p(free | e) with equal priors is below this (ours)
 };
 
 struct ContactForceResult {
   Status status = Status::no_estimate;  // ok; no_estimate before two samples; invalid_input for bad input
   ArmVec error = ArmVec::Zero();        // e = τ_dyn − τ_sense (filtered, tare removed), N m
   ArmVec tau_dyn = ArmVec::Zero();      // M(Θ)Θ̈ + G(Θ), N m
-  std::array<bool, 6> joint_contact{};  // per joint: signalling, |e| above its threshold and unlikely as reaching dynamics
-  bool contact = false;                 // any joint
+  std::array<bool, 6>
+      joint_contact{};   // per joint: signalling, |e| above its threshold and unlikely as reaching dynamics
+  bool contact = false;  // any joint
 };
 
 class ContactForceDetector {
  public:
   /// `arm` is copied. Throws std::invalid_argument for histograms without bins or bad params.
   ContactForceDetector(const body::ArmModel& arm, ContactForceModel model, const ContactForceParams& params = {});
-  ContactForceDetector(const body::ArmModel&&, ContactForceModel, const ContactForceParams& = {}) = delete;  // referenced
+  ContactForceDetector(const body::ArmModel&&, ContactForceModel,
+                       const ContactForceParams& = {}) = delete;  // referenced
 
   /// One sample at time t (s): joint angles, rates and sensed SEA torques of the arm.
   ContactForceResult update(const ArmVec& q, const ArmVec& qd, const ArmVec& tau_sensed, double t) noexcept;
@@ -176,7 +179,8 @@ class ContactDetect {
  public:
   ContactDetect(const body::ArmModel& arm, ContactMotionDetector motion, ContactForceDetector force,
                 const ContactDetectParams& params = {});
-  ContactDetect(const body::ArmModel&&, ContactMotionDetector, ContactForceDetector, const ContactDetectParams& = {}) = delete;
+  ContactDetect(const body::ArmModel&&, ContactMotionDetector, ContactForceDetector,
+                const ContactDetectParams& = {}) = delete;
   /// The shipped models for one arm (the arm model is referenced: it must outlive the detector).
   static ContactDetect loadDefault(const body::ArmModel& arm, const ContactDetectParams& params = {});
   static ContactDetect loadDefault(const body::ArmModel&&, const ContactDetectParams& = {}) = delete;  // referenced

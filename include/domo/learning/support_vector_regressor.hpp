@@ -35,12 +35,12 @@ class ModelError : public std::runtime_error {
 };
 
 struct SvrParams {
-  double C = 10.0;             // penalty on errors outside the ε tube (LIBSVM's C), [-]
-  double epsilon = 0.01;       // half-width of the insensitive tube (LIBSVM's p), in output units
-  double gamma = 1.0;          // RBF kernel exp(−γ‖s − s'‖²) on standardised inputs, [-]
-  bool standardize = true;     // scale every input to zero mean and unit deviation before the kernel
-  int max_iterations = 200000; // solver iteration limit
-  double tolerance = 1e-5;     // solver stopping tolerance
+  double C = 10.0;              // penalty on errors outside the ε tube (LIBSVM's C), [-]
+  double epsilon = 0.01;        // half-width of the insensitive tube (LIBSVM's p), in output units
+  double gamma = 1.0;           // RBF kernel exp(−γ‖s − s'‖²) on standardised inputs, [-]
+  bool standardize = true;      // scale every input to zero mean and unit deviation before the kernel
+  int max_iterations = 200000;  // solver iteration limit
+  double tolerance = 1e-5;      // solver stopping tolerance
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -48,11 +48,11 @@ struct SvrParams {
 
 /// What a model file records about how it was made (free text and numbers, kept verbatim).
 struct ModelProvenance {
-  std::string program;          // the program that trained it, e.g. "domo_train_contact"
-  std::uint64_t seed = 0;       // its seed
-  std::string description;      // what the data were
-  double train_rmse = 0.0;      // root mean square training error, output units
-  std::size_t samples = 0;      // training samples
+  std::string program;      // the program that trained it, e.g. "domo_train_contact"
+  std::uint64_t seed = 0;   // its seed
+  std::string description;  // what the data were
+  double train_rmse = 0.0;  // root mean square training error, output units
+  std::size_t samples = 0;  // training samples
 };
 
 class SupportVectorRegressor {
@@ -79,7 +79,7 @@ class SupportVectorRegressor {
   int inputDimension() const noexcept { return static_cast<int>(input_mean_.size()); }
   int supportVectorCount() const noexcept { return static_cast<int>(support_vectors_.rows()); }
   const MatX& supportVectors() const noexcept { return support_vectors_; }  ///< standardised, one per row
-  const VecX& coefficients() const noexcept { return coefficients_; }      ///< α_i
+  const VecX& coefficients() const noexcept { return coefficients_; }       ///< α_i
   double rho() const noexcept { return rho_; }
   double gamma() const noexcept { return gamma_; }
   const VecX& inputMean() const noexcept { return input_mean_; }

@@ -21,14 +21,14 @@
 namespace domo::robot {
 
 struct KinematicRobotParams {
-  CommandLimits limits{};                         // command limits (the interface layer's checks)
+  CommandLimits limits{};                           // command limits (the interface layer's checks)
   JointVector initial_angle = JointVector::Zero();  // joint angles at t = 0, rad
-  vision::CameraIntrinsics camera{};              // intrinsics of both eyes
-  double eye_baseline = 0.07;                     // distance between the eyes, m (ours)
-  Vec3 head_position = Vec3(0.0, 0.0, 1.3);       // midpoint of the eyes in {W} for the default camera poses, m (ours)
-  double camera_rate = 30.0;                      // frames per second (§5.1: 30 Hz pairs)
-  int audio_sample_rate = 16000;                  // microphone sample rate, Hz
-  std::size_t spoken_capacity = 256;              // utterances remembered for inspection
+  vision::CameraIntrinsics camera{};                // intrinsics of both eyes
+  double eye_baseline = 0.07;                       // distance between the eyes, m (ours)
+  Vec3 head_position = Vec3(0.0, 0.0, 1.3);  // midpoint of the eyes in {W} for the default camera poses, m (ours)
+  double camera_rate = 30.0;                 // frames per second (§5.1: 30 Hz pairs)
+  int audio_sample_rate = 16000;             // microphone sample rate, Hz
+  std::size_t spoken_capacity = 256;         // utterances remembered for inspection
 };
 
 class KinematicRobot final : public Robot, public Steppable {

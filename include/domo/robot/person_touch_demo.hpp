@@ -33,13 +33,13 @@ namespace domo::robot::demo {
 /// The scripted person: where and when a person stands in front of the robot.
 struct PersonScript {
   struct Visit {
-    double from = 0.0;            // arrives, s
-    double to = 1e9;              // leaves, s
-    bool touches = true;          // touches the offered hand
+    double from = 0.0;    // arrives, s
+    double to = 1e9;      // leaves, s
+    bool touches = true;  // touches the offered hand
   };
   std::vector<Visit> visits{{2.0, 3.0, false}, {5.0, 1e9, true}};  // hides during the first reach
-  double azimuth = -0.6;          // direction of the person, as a neck pan angle, rad
-  double touch_delay = 0.5;       // the person touches a hand held out this long, s
+  double azimuth = -0.6;                                           // direction of the person, as a neck pan angle, rad
+  double touch_delay = 0.5;                                        // the person touches a hand held out this long, s
 
   /// The visit in progress at time t (nullptr: nobody there).
   const Visit* visitAt(double t) const noexcept {
@@ -51,24 +51,25 @@ struct PersonScript {
 };
 
 struct PersonTouchParams {
-  double fov_half_angle = 0.35;      // PersonDetect sees a person within this angle of the gaze, rad (ours)
-  double scan_amplitude = 1.2;       // PersonSeek scan amplitude of the neck pan, rad (ours)
-  double scan_frequency = 0.25;      // PersonSeek scan frequency, Hz (§8.1.3: gaze redirected at 0.25 Hz)
-  double head_speed = 2.0;           // largest neck pan speed commanded, rad/s (ours)
-  double seek_boost = 1.0;           // PersonTouch's increment to PersonSeek's head priority (§5.3.1 step 2)
-  double reach_speed = 1.0;          // PersonReach joint speed, rad/s (ours)
-  double reach_stiffness = 0.4;      // Kps while reaching: lowered for a safe touch (§8.2)
-  double reach_tolerance = 0.02;     // reach complete when every arm joint is this close, rad
-  double contact_torque = 1.5;       // ContactDetect threshold on |τ| of the shoulder pitch SEA, N m (ours)
-  int contact_timeout_ms = 4000;     // Success stage: no contact within this time fails the skill (ours)
-  std::array<double, 6> reach_posture{-1.0, 0.0, 0.0, 0.5, 0.0, 0.0};  // right arm held out; yaw set from the person, rad
-  std::array<double, 6> rest_posture{};                                 // right arm at the side, rad
+  double fov_half_angle = 0.35;   // PersonDetect sees a person within this angle of the gaze, rad (ours)
+  double scan_amplitude = 1.2;    // PersonSeek scan amplitude of the neck pan, rad (ours)
+  double scan_frequency = 0.25;   // PersonSeek scan frequency, Hz (§8.1.3: gaze redirected at 0.25 Hz)
+  double head_speed = 2.0;        // largest neck pan speed commanded, rad/s (ours)
+  double seek_boost = 1.0;        // PersonTouch's increment to PersonSeek's head priority (§5.3.1 step 2)
+  double reach_speed = 1.0;       // PersonReach joint speed, rad/s (ours)
+  double reach_stiffness = 0.4;   // Kps while reaching: lowered for a safe touch (§8.2)
+  double reach_tolerance = 0.02;  // reach complete when every arm joint is this close, rad
+  double contact_torque = 1.5;    // ContactDetect threshold on |τ| of the shoulder pitch SEA, N m (ours)
+  int contact_timeout_ms = 4000;  // Success stage: no contact within this time fails the skill (ours)
+  std::array<double, 6> reach_posture{-1.0, 0.0, 0.0,
+                                      0.5,  0.0, 0.0};  // right arm held out; yaw set from the person, rad
+  std::array<double, 6> rest_posture{};                 // right arm at the side, rad
 };
 
 /// What PersonDetect reports.
 struct Face {
   bool present = false;
-  double azimuth = 0.0;   // rad, neck pan angle that centres the face
+  double azimuth = 0.0;  // rad, neck pan angle that centres the face
 };
 
 /// The process-level wiring of the demonstration (resources from a RobotBridge).

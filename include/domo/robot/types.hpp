@@ -39,13 +39,13 @@ using JointVector = Eigen::Matrix<double, static_cast<int>(kJointCount), 1>;
 /// The time-stamped proprioceptive state (thesis §5.1: "a coherent snapshot of the proprioceptive
 /// data coming from the DSPs").
 struct RobotState {
-  double stamp = 0.0;                           // capture time on the robot clock, s
-  std::uint64_t sequence = 0;                   // increments with every new snapshot
-  JointVector angle = JointVector::Zero();      // θ per joint, rad
-  JointVector velocity = JointVector::Zero();   // θ̇ per joint, rad/s
-  JointVector torque = JointVector::Zero();     // SEA spring torque per joint, N m (0 for the 7 stiff head joints)
-  Vec3 head_gyro = Vec3::Zero();                // head angular velocity in the head frame, rad/s (§4.5.1)
-  bool zero_force_watchdog = false;             // true while the DSPs hold the arms in zero-force mode (§5.1)
+  double stamp = 0.0;                          // capture time on the robot clock, s
+  std::uint64_t sequence = 0;                  // increments with every new snapshot
+  JointVector angle = JointVector::Zero();     // θ per joint, rad
+  JointVector velocity = JointVector::Zero();  // θ̇ per joint, rad/s
+  JointVector torque = JointVector::Zero();    // SEA spring torque per joint, N m (0 for the 7 stiff head joints)
+  Vec3 head_gyro = Vec3::Zero();               // head angular velocity in the head frame, rad/s (§4.5.1)
+  bool zero_force_watchdog = false;            // true while the DSPs hold the arms in zero-force mode (§5.1)
 };
 
 /// Commands for some joints: joints whose bit is set in `mask` are commanded; the others keep
@@ -65,9 +65,9 @@ static_assert(kJointCount <= 32, "RobotCommand::mask holds one bit per joint");
 
 /// Limits against which every command is checked before it reaches a robot.
 struct CommandLimits {
-  JointVector angle_min = JointVector::Constant(-kPi);     // lowest commandable angle per joint, rad
-  JointVector angle_max = JointVector::Constant(kPi);      // highest commandable angle per joint, rad
-  JointVector max_bias_torque = defaultMaxBiasTorque();     // largest |τ_bias| per joint, N m
+  JointVector angle_min = JointVector::Constant(-kPi);   // lowest commandable angle per joint, rad
+  JointVector angle_max = JointVector::Constant(kPi);    // highest commandable angle per joint, rad
+  JointVector max_bias_torque = defaultMaxBiasTorque();  // largest |τ_bias| per joint, N m
 
   /// ±π for every joint and max |τ_bias| of 20 N m (arms), 2 N m (hands), 5 N m (head) (ours: the
   /// thesis gives no torque limits).
@@ -87,9 +87,9 @@ struct CommandLimits {
 
 /// Why a command was rejected.
 struct CommandCheck {
-  Status status = Status::ok;   // ok, or invalid_input
-  int joint = -1;               // first offending joint (joints.hpp index), -1 if none
-  std::string_view problem{};   // what was wrong (static text)
+  Status status = Status::ok;  // ok, or invalid_input
+  int joint = -1;              // first offending joint (joints.hpp index), -1 if none
+  std::string_view problem{};  // what was wrong (static text)
   bool ok() const noexcept { return status == Status::ok; }
 };
 
@@ -104,13 +104,16 @@ CommandCheck checkCommand(const RobotCommand& cmd, const CommandLimits& limits) 
 /// What Slate arbitrates: two modules can never command one arm in one cycle (docs/robot-interface.md).
 enum class Resource : std::uint8_t { right_arm, left_arm, right_hand, left_hand, head, voice };
 inline constexpr std::size_t kResourceCount = 6;
-inline constexpr std::array<Resource, kResourceCount> kResources = {
-    Resource::right_arm, Resource::left_arm, Resource::right_hand, Resource::left_hand, Resource::head, Resource::voice};
+inline constexpr std::array<Resource, kResourceCount> kResources = {Resource::right_arm,  Resource::left_arm,
+                                                                    Resource::right_hand, Resource::left_hand,
+                                                                    Resource::head,       Resource::voice};
 
 /// "RightArm", "LeftArm", "RightHand", "LeftHand", "Head", "Voice" (arbitrator names).
 std::string_view name(Resource r) noexcept;
 inline constexpr Resource arm(Side s) noexcept { return s == Side::right ? Resource::right_arm : Resource::left_arm; }
-inline constexpr Resource hand(Side s) noexcept { return s == Side::right ? Resource::right_hand : Resource::left_hand; }
+inline constexpr Resource hand(Side s) noexcept {
+  return s == Side::right ? Resource::right_hand : Resource::left_hand;
+}
 
 /// The joints a resource commands: [first, first + count) in joints.hpp order (count 0: voice).
 struct JointRange {
@@ -136,13 +139,14 @@ struct GroupCommand {
 };
 using ArmCommand = GroupCommand<body::kArmDof>;    // shoulder pitch, roll, yaw, elbow, wrist roll, pitch
 using HandCommand = GroupCommand<body::kHandDof>;  // finger0..2, spread
-using HeadCommand = GroupCommand<body::kHeadDof>;  // neck pan, pitch, roll, head roll, pitch, eye tilt, eye pans, eyelids
+using HeadCommand =
+    GroupCommand<body::kHeadDof>;  // neck pan, pitch, roll, head roll, pitch, eye tilt, eye pans, eyelids
 
 /// A phrase for the voice resource; a new sequence number is a new utterance.
 struct Utterance {
   static constexpr std::size_t kCapacity = 128;
-  std::uint32_t sequence = 0;            // 0: nothing to say
-  std::array<char, kCapacity> text{};    // NUL-terminated
+  std::uint32_t sequence = 0;          // 0: nothing to say
+  std::array<char, kCapacity> text{};  // NUL-terminated
 
   /// Set the text and advance the sequence; false (unchanged) if it does not fit.
   bool say(std::string_view s) noexcept {

@@ -17,14 +17,14 @@ namespace domo::safety {
 
 /// Parameters of one manipulator configuration. Defaults: Domo, Fig. 4-13 caption.
 struct HicParams {
-  double covering_stiffness = 25.0e3;   // Kcov [N/m] stiffness of the arm covering
-  double operator_mass = 4.0;           // Moper [kg] mass of the operator's head
-  double drive_stiffness = 120.0e3;     // Ks [N/m] drivetrain stiffness (+inf: stiff drive, "non-SEA")
-  double joint_stiffness = 3000.0e3;    // γ [N/m] rigid joint stiffness
-  double rotor_mass = 12.0;             // Mrot [kg] reflected rotor mass
-  double link_mass = 2.8;               // Mlink [kg] link mass (Domo's cable drive; 4.6 kg without)
-  double robot_mass_override = 0.0;     // [kg] if > 0, Mrob directly (e.g. Puma 560 ≈ 25 kg) and the
-                                        // Ks, γ, Mrot, Mlink fields are not used
+  double covering_stiffness = 25.0e3;  // Kcov [N/m] stiffness of the arm covering
+  double operator_mass = 4.0;          // Moper [kg] mass of the operator's head
+  double drive_stiffness = 120.0e3;    // Ks [N/m] drivetrain stiffness (+inf: stiff drive, "non-SEA")
+  double joint_stiffness = 3000.0e3;   // γ [N/m] rigid joint stiffness
+  double rotor_mass = 12.0;            // Mrot [kg] reflected rotor mass
+  double link_mass = 2.8;              // Mlink [kg] link mass (Domo's cable drive; 4.6 kg without)
+  double robot_mass_override = 0.0;    // [kg] if > 0, Mrob directly (e.g. Puma 560 ≈ 25 kg) and the
+                                       // Ks, γ, Mrot, Mlink fields are not used
 };
 
 /// Ks / (Ks + γ): the fraction of the rotor mass the drivetrain couples to the link (1 when Ks = ∞).
@@ -46,8 +46,7 @@ inline double hicScale(double covering_stiffness, double operator_mass) noexcept
 
 /// HIC / v^{5/2}: everything in the formula except the speed.
 inline double hicPerSpeed(double robot_mass, double covering_stiffness, double operator_mass) noexcept {
-  return hicScale(covering_stiffness, operator_mass) *
-         std::pow(robot_mass / (robot_mass + operator_mass), 1.75);
+  return hicScale(covering_stiffness, operator_mass) * std::pow(robot_mass / (robot_mass + operator_mass), 1.75);
 }
 
 /// HIC at impact speed v [m/s] (§4.6.1).

@@ -19,8 +19,9 @@ namespace domo::safety {
 actuation::JointArray<bool> armJointMask() noexcept;
 
 struct SafetyMonitorParams {
-  double hand_speed_limit = 0.84;   // [m/s] DSP-limited hand speed that keeps Domo's HIC near 100 (§4.6.1)
-  double command_timeout = 0.1;     // [s] no command for longer than this → zero-force mode (ours: 10 missed 100 Hz cycles)
+  double hand_speed_limit = 0.84;  // [m/s] DSP-limited hand speed that keeps Domo's HIC near 100 (§4.6.1)
+  double command_timeout =
+      0.1;  // [s] no command for longer than this → zero-force mode (ours: 10 missed 100 Hz cycles)
   actuation::JointArray<bool> zero_force_on_timeout = armJointMask();  // joints made limp on timeout
 
   /// The same parameters with the hand speed limit computed from an HIC target with the HIC model
@@ -56,8 +57,9 @@ class SafetyMonitor {
                                   actuation::JointController& controller) noexcept;
 
   /// True when the measured hand speed ‖J Θ̇‖ exceeds the limit.
-  bool handSpeedExceeded(const ArmJacobian& jacobian,
-                         const Eigen::Matrix<double, static_cast<int>(body::kArmDof), 1>& joint_velocity) const noexcept {
+  bool handSpeedExceeded(
+      const ArmJacobian& jacobian,
+      const Eigen::Matrix<double, static_cast<int>(body::kArmDof), 1>& joint_velocity) const noexcept {
     return handSpeed(jacobian, joint_velocity) > params_.hand_speed_limit;
   }
 

@@ -12,12 +12,12 @@
 namespace domo::sim {
 
 struct FaceDrawingParams {
-  int width = 200;                           // [px] canvas width (the measured 200×240 canvas)
-  int height = 240;                          // [px]
-  Vec3 skin_rgb = Vec3(0.80, 0.59, 0.47);    // base skin colour, RGB in [0, 1] (BGR 120,150,205)
-  Vec3 hair_rgb = Vec3(0.18, 0.13, 0.10);    // hair colour, also the canvas surround
-  double tint_variation = 0.05;              // [-] amplitude of the low-frequency skin tint (±5 %)
-  double blur_sigma = 2.5;                   // [px] final Gaussian blur
+  int width = 200;                         // [px] canvas width (the measured 200×240 canvas)
+  int height = 240;                        // [px]
+  Vec3 skin_rgb = Vec3(0.80, 0.59, 0.47);  // base skin colour, RGB in [0, 1] (BGR 120,150,205)
+  Vec3 hair_rgb = Vec3(0.18, 0.13, 0.10);  // hair colour, also the canvas surround
+  double tint_variation = 0.05;            // [-] amplitude of the low-frequency skin tint (±5 %)
+  double blur_sigma = 2.5;                 // [px] final Gaussian blur
 };
 
 /// Draws a face (BGR, CV_8UC3, width×height). The seed varies the skin tint pattern only.

@@ -15,12 +15,12 @@ namespace domo::sim {
 class SimRobot;
 
 struct RobotScriptParams {
-  double period = 0.01;            // [s] update period (the 100 Hz sensorimotor layer)
-  double arm_stiffness = 0.6;      // Kps of the arms before any posture action
-  double head_stiffness = 1.0;     // Kps of the neck, head and eyes
-  double hand_stiffness = 1.0;     // Kps of the fingers
-  double grasp_distance = 0.045;   // [m] wait_grasp: an object centre this close to the grasp point
-  double grasp_speed = 0.08;       // [m/s] ... and moving slower than this
+  double period = 0.01;           // [s] update period (the 100 Hz sensorimotor layer)
+  double arm_stiffness = 0.6;     // Kps of the arms before any posture action
+  double head_stiffness = 1.0;    // Kps of the neck, head and eyes
+  double hand_stiffness = 1.0;    // Kps of the fingers
+  double grasp_distance = 0.045;  // [m] wait_grasp: an object centre this close to the grasp point
+  double grasp_speed = 0.08;      // [m/s] ... and moving slower than this
 };
 
 class RobotScript {

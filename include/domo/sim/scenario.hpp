@@ -55,7 +55,7 @@ bool isContainer(ObjectKind kind) noexcept;
 
 /// One free object. Dimensions not given in the file take the kind's defaults (objectDefaults()).
 struct ObjectSpec {
-  std::string name;                   // unique name (MuJoCo body name)
+  std::string name;  // unique name (MuJoCo body name)
   ObjectKind kind = ObjectKind::bottle;
   Vec3 position = Vec3::Zero();       // [m] initial position of the object frame in {W}
   Vec3 rpy = Vec3::Zero();            // [rad] initial roll, pitch, yaw (extrinsic x, y, z)
@@ -74,17 +74,18 @@ ObjectSpec objectDefaults(ObjectKind kind);
 /// A static coloured sphere (no collision): a calibration target or a visual landmark.
 struct MarkerSpec {
   std::string name;
-  Vec3 position = Vec3::Zero();     // [m] centre in {W}
-  double radius = 0.01;             // [m]
-  Vec3 color = Vec3(1.0, 0.0, 0.0); // RGB
+  Vec3 position = Vec3::Zero();      // [m] centre in {W}
+  double radius = 0.01;              // [m]
+  Vec3 color = Vec3(1.0, 0.0, 0.0);  // RGB
 };
 
 struct TableSpec {
   bool enabled = true;
-  Vec3 position = Vec3(0.8, 0.0, -0.15);   // [m] centre of the table top surface in {W} (near edge clear of the swinging arms)
-  Vec2 size = Vec2(0.6, 1.4);              // [m] top extent along x and y
-  double friction = 0.6;                   // [-]
-  Vec3 color = Vec3(0.55, 0.38, 0.22);     // RGB of the top
+  Vec3 position =
+      Vec3(0.8, 0.0, -0.15);   // [m] centre of the table top surface in {W} (near edge clear of the swinging arms)
+  Vec2 size = Vec2(0.6, 1.4);  // [m] top extent along x and y
+  double friction = 0.6;       // [-]
+  Vec3 color = Vec3(0.55, 0.38, 0.22);  // RGB of the top
 };
 
 /// A movement of the shelf during the run (the robot must re-detect it, §10.4).
@@ -98,15 +99,15 @@ struct ShelfMove {
 struct ShelfSpec {
   bool enabled = true;
   Vec3 position = Vec3(0.45, 0.45, 0.08);  // [m] centre of the top of the leading edge in {W}
-  double yaw = -0.6;                       // [rad] heading of the board's inward normal (board extends from the edge along this heading)
-  double width = 0.5;                      // [m] along the leading edge
-  double depth = 0.3;                      // [m] from the leading edge back
-  double thickness = 0.02;                 // [m] board thickness
-  double fiducial_spacing = 0.3;           // [m] between the two sticker centres along the edge
-  double fiducial_size = 0.03;             // [m] square sticker side
+  double yaw = -0.6;   // [rad] heading of the board's inward normal (board extends from the edge along this heading)
+  double width = 0.5;  // [m] along the leading edge
+  double depth = 0.3;  // [m] from the leading edge back
+  double thickness = 0.02;                      // [m] board thickness
+  double fiducial_spacing = 0.3;                // [m] between the two sticker centres along the edge
+  double fiducial_size = 0.03;                  // [m] square sticker side
   Vec3 fiducial_color = Vec3(0.1, 0.85, 0.15);  // RGB of the stickers (saturated green)
-  Vec3 color = Vec3(0.85, 0.85, 0.8);      // RGB of the board
-  std::vector<ShelfMove> moves;            // scripted moves, sorted by time
+  Vec3 color = Vec3(0.85, 0.85, 0.8);           // RGB of the board
+  std::vector<ShelfMove> moves;                 // scripted moves, sorted by time
 };
 
 enum class LightingPreset { day, night };
@@ -117,9 +118,9 @@ struct LightingSpec {
 };
 
 struct BackgroundSpec {
-  bool clutter = true;                // cluttered, textured walls (books, posters, shelves)
-  std::uint64_t seed = 1;             // texture seed
-  double wall_distance = 2.2;         // [m] front wall distance from the robot along x
+  bool clutter = true;         // cluttered, textured walls (books, posters, shelves)
+  std::uint64_t seed = 1;      // texture seed
+  double wall_distance = 2.2;  // [m] front wall distance from the robot along x
 };
 
 /// The external viewpoint camera (videos, documentation images).
@@ -177,37 +178,37 @@ struct PersonSpec {
   Vec3 skin_rgb = Vec3(0.80, 0.59, 0.47);  // RGB base skin tone; the textures add tone variation
   Vec3 shirt_rgb = Vec3(0.25, 0.3, 0.55);
   Vec3 hair_rgb = Vec3(0.18, 0.13, 0.10);
-  double speech_noise_db = 30.0;        // [dB] SNR of the microphone noise floor added to spoken audio
+  double speech_noise_db = 30.0;  // [dB] SNR of the microphone noise floor added to spoken audio
   std::vector<PersonAction> script;
 };
 
 /// A scripted motion of the robot for demonstrations (used when no skill drives it).
 struct RobotAction {
   enum class Type {
-    posture,    // joints (name → angle), stiffness, duration: minimum-jerk move in joint space
-    hand,       // side, grip ("open" | "close"), torque
-    wait,       // duration
-    wait_grasp, // side, timeout: until an object is between the fingers, then continue
-    look_at,    // position: point the head and eyes at a world point
+    posture,     // joints (name → angle), stiffness, duration: minimum-jerk move in joint space
+    hand,        // side, grip ("open" | "close"), torque
+    wait,        // duration
+    wait_grasp,  // side, timeout: until an object is between the fingers, then continue
+    look_at,     // position: point the head and eyes at a world point
   };
   Type type = Type::wait;
-  std::optional<double> at;             // [s] earliest start
-  double duration = 1.0;                // [s]
-  std::map<std::string, double> joints; // posture targets [rad] by joint name (joints.hpp)
-  double stiffness = 0.6;               // Kps in [0, 1]
+  std::optional<double> at;              // [s] earliest start
+  double duration = 1.0;                 // [s]
+  std::map<std::string, double> joints;  // posture targets [rad] by joint name (joints.hpp)
+  double stiffness = 0.6;                // Kps in [0, 1]
   std::string side = "right";
   std::string grip = "open";
-  double torque = 0.3;                  // [N m] grip bias torque per finger
-  double timeout = 10.0;                // [s]
-  Vec3 position = Vec3::Zero();         // look_at target in {W}
+  double torque = 0.3;           // [N m] grip bias torque per finger
+  double timeout = 10.0;         // [s]
+  Vec3 position = Vec3::Zero();  // look_at target in {W}
 };
 
 std::string toString(RobotAction::Type t);
 
 struct RobotSpec {
-  double base_height = 0.9;                     // [m] height of the torso base {W} above the floor
-  std::map<std::string, double> initial_posture; // joint name → angle [rad]; others 0
-  std::vector<RobotAction> script;              // optional scripted motion
+  double base_height = 0.9;                       // [m] height of the torso base {W} above the floor
+  std::map<std::string, double> initial_posture;  // joint name → angle [rad]; others 0
+  std::vector<RobotAction> script;                // optional scripted motion
 };
 
 struct Scenario {

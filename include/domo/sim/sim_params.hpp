@@ -19,53 +19,53 @@ struct DriveFriction {
 
 /// Passive joint-side properties added to the URDF model (the URDF has none).
 struct JointDynamics {
-  double arm_damping = 0.05;        // [N m s/rad] joint-side viscous friction of the arm joints
-  double hand_damping = 0.0005;     // [N m s/rad] finger and spread joints
-  double head_damping = 0.02;       // [N m s/rad] neck and head joints
-  double eye_damping = 0.0002;      // [N m s/rad] eye and eyelid joints
+  double arm_damping = 0.05;           // [N m s/rad] joint-side viscous friction of the arm joints
+  double hand_damping = 0.0005;        // [N m s/rad] finger and spread joints
+  double head_damping = 0.02;          // [N m s/rad] neck and head joints
+  double eye_damping = 0.0002;         // [N m s/rad] eye and eyelid joints
   double stiff_motor_armature = 2e-3;  // [kg m²] reflected rotor inertia of the stiff neck-pan/head motors
-  double eye_armature = 2e-5;       // [kg m²] reflected rotor inertia of the eye and eyelid motors
+  double eye_armature = 2e-5;          // [kg m²] reflected rotor inertia of the eye and eyelid motors
   double fingertip_compliance = 0.03;  // [s] time constant of the spring-loaded fingertip coupling (soft equality)
-  double knuckle_coupling = 0.004;  // [s] time constant of the rigid second-knuckle cable coupling
+  double knuckle_coupling = 0.004;     // [s] time constant of the rigid second-knuckle cable coupling
 };
 
 /// Contact model (elliptic + impratio 10 + noslip 10 holds a grasp with < 0.05 mm creep; docs/sim.md, "Measured settings").
 struct ContactParams {
-  bool elliptic_cone = true;      // elliptic friction cones (false: pyramidal)
-  double impratio = 10.0;         // [-] frictional-to-normal impedance ratio
-  int noslip_iterations = 10;     // [-] no-slip solver iterations (0 disables)
-  bool multiccd = false;          // several contacts for convex pairs (45 % slower)
-  double finger_friction = 1.0;   // [-] sliding friction of the rubber finger and palm pads
+  bool elliptic_cone = true;              // elliptic friction cones (false: pyramidal)
+  double impratio = 10.0;                 // [-] frictional-to-normal impedance ratio
+  int noslip_iterations = 10;             // [-] no-slip solver iterations (0 disables)
+  bool multiccd = false;                  // several contacts for convex pairs (45 % slower)
+  double finger_friction = 1.0;           // [-] sliding friction of the rubber finger and palm pads
   double finger_solref_timeconst = 0.01;  // [s] contact time constant of the compliant finger/palm surfaces
   double finger_solimp_width = 0.004;     // [m] penetration over which the pad stiffens (compliant surface)
-  int max_contacts = 400;         // nconmax
-  int max_constraint_rows = 1500; // njmax
-  int stack_size = 3000000;       // nstack [mjtNum]: MuJoCo's per-step arena (24 MB; the automatic size is 260 MB)
+  int max_contacts = 400;                 // nconmax
+  int max_constraint_rows = 1500;         // njmax
+  int stack_size = 3000000;  // nstack [mjtNum]: MuJoCo's per-step arena (24 MB; the automatic size is 260 MB)
 };
 
 struct SimParams {
-  double physics_rate_hz = 1000.0;   // [Hz] physical and DSP layer rate (§5.1: 1 kHz)
+  double physics_rate_hz = 1000.0;  // [Hz] physical and DSP layer rate (§5.1: 1 kHz)
   // Eye cameras (§4.1.1): rendered offscreen with OSMesa.
-  bool render_eyes = true;           // render the two eye cameras at camera_rate_hz
-  double camera_rate_hz = 30.0;      // [Hz] eye camera frame rate
-  int image_width = 320;             // [px] eye image width (320×240 or 160×120)
-  int image_height = 240;            // [px]
+  bool render_eyes = true;                    // render the two eye cameras at camera_rate_hz
+  double camera_rate_hz = 30.0;               // [Hz] eye camera frame rate
+  int image_width = 320;                      // [px] eye image width (320×240 or 160×120)
+  int image_height = 240;                     // [px]
   vision::CameraIntrinsics eye_intrinsics{};  // at 320×240; scaled to image_width (square pixels)
   // External viewpoint camera for videos (rendered on request; its pose is Scenario::external_view).
-  int external_width = 640;          // [px]
-  int external_height = 480;         // [px]
+  int external_width = 640;   // [px]
+  int external_height = 480;  // [px]
   // Render settings (docs/sim.md, "Measured settings").
-  bool shadows = false;              // shadow maps cost 12-20 ms per image on llvmpipe
-  int msaa_samples = 0;              // offscreen multisampling (0: off)
-  double image_noise_stddev = 2.0;   // [grey levels] Gaussian sensor noise added to eye images (seeded)
+  bool shadows = false;             // shadow maps cost 12-20 ms per image on llvmpipe
+  int msaa_samples = 0;             // offscreen multisampling (0: off)
+  double image_noise_stddev = 2.0;  // [grey levels] Gaussian sensor noise added to eye images (seeded)
   ContactParams contact{};
   DriveFriction drive{};
   JointDynamics joints{};
-  bool run_safety_monitor = true;    // run domo::safety::SafetyMonitor before the joint controller (watchdog)
-  bool hic_speed_limit = true;       // and its HIC-derived arm joint speed limits at 100 Hz (§4.6.1)
-  bool speech_audio = false;         // synthesise spoken commands into the microphone (needs DOMO_WITH_SPEECH)
+  bool run_safety_monitor = true;       // run domo::safety::SafetyMonitor before the joint controller (watchdog)
+  bool hic_speed_limit = true;          // and its HIC-derived arm joint speed limits at 100 Hz (§4.6.1)
+  bool speech_audio = false;            // synthesise spoken commands into the microphone (needs DOMO_WITH_SPEECH)
   double microphone_rate_hz = 16000.0;  // [Hz] microphone sample rate
-  double log_period = 0.01;          // [s] period of the JSON-lines state log (when enabled)
+  double log_period = 0.01;             // [s] period of the JSON-lines state log (when enabled)
 };
 
 }  // namespace domo::sim

@@ -41,8 +41,8 @@
 
 namespace domo::sim {
 
-using robot::Eye;
 using robot::CameraFrame;
+using robot::Eye;
 
 /// Something the robot said through its speaker (robot::Robot::say).
 struct RobotSpeech {
@@ -52,14 +52,14 @@ struct RobotSpeech {
 
 /// Full per-joint state of the simulation (physical layer and DSP outputs).
 struct SimJointState {
-  double angle = 0.0;          // θ [rad]
-  double velocity = 0.0;       // θ̇ [rad/s]
-  double spring_torque = 0.0;  // SEA spring torque [N m] (0 for stiff joints)
-  double motor_angle = 0.0;    // θ_motor [rad] (joint-equivalent; = θ for stiff joints)
-  double motor_velocity = 0.0; // [rad/s]
-  double desired_torque = 0.0; // τ_desired of Eq. 4.4 [N m]
-  double motor_command = 0.0;  // motor command of the DSP [N m]
-  std::uint16_t status = 0;    // actuation::JointStatus bits of the last tick
+  double angle = 0.0;           // θ [rad]
+  double velocity = 0.0;        // θ̇ [rad/s]
+  double spring_torque = 0.0;   // SEA spring torque [N m] (0 for stiff joints)
+  double motor_angle = 0.0;     // θ_motor [rad] (joint-equivalent; = θ for stiff joints)
+  double motor_velocity = 0.0;  // [rad/s]
+  double desired_torque = 0.0;  // τ_desired of Eq. 4.4 [N m]
+  double motor_command = 0.0;   // motor command of the DSP [N m]
+  std::uint16_t status = 0;     // actuation::JointStatus bits of the last tick
 };
 
 class SimRobot final : public robot::Robot, public Steppable {

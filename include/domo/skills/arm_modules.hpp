@@ -41,13 +41,15 @@ inline ArmVec measuredArmRates(const robot::RobotBridge& b, body::Side side) noe
 }
 
 struct RetractArmParams {
-  ArmVec posture = (ArmVec() << 0.25, 0.15, 0.0, 1.3, 0.0, 0.0).finished();  // rad, arm order: the hand in front at the side, forearm forward (ours; mirrored for the left arm by the URDF's symmetry)
-  double fixed_priority = 1.0;     // on the arm arbitrator: the default arm module
-  double stiffness = 0.6;          // Kps requested while retracting and holding (ours)
-  double stiffness_priority = 1.0; // on the arm's stiffness arbitrators
-  double max_speed = 0.8;          // rad/s: joint speed of the move (ours)
-  double min_duration = 1.0;       // s
-  double arrived_tolerance = 0.08; // rad: arrived when every joint is this close after the move
+  ArmVec posture =
+      (ArmVec() << 0.25, 0.15, 0.0, 1.3, 0.0, 0.0)
+          .finished();  // rad, arm order: the hand in front at the side, forearm forward (ours; mirrored for the left arm by the URDF's symmetry)
+  double fixed_priority = 1.0;      // on the arm arbitrator: the default arm module
+  double stiffness = 0.6;           // Kps requested while retracting and holding (ours)
+  double stiffness_priority = 1.0;  // on the arm's stiffness arbitrators
+  double max_speed = 0.8;           // rad/s: joint speed of the move (ours)
+  double min_duration = 1.0;        // s
+  double arrived_tolerance = 0.08;  // rad: arrived when every joint is this close after the move
   int period_ms = 10;
 };
 
@@ -74,34 +76,35 @@ class RetractArm final : public slate::Module {
 };
 
 struct PersonReachParams {
-  double fixed_priority = 0.5;        // on the arm arbitrator: below RetractArm, active only when raised by a skill
-  double elevation_offset = -0.7853981633974483;  // rad added to φ of the face: the thesis's +π/4 (§8.2) in libdomo's φ-up SES
-  double reach_distance = 0.44;       // m: the wrist goes this far from the shoulder centre toward the target (ours)
-  double min_height = -0.05;          // m: the wrist target is kept between these heights in {W} (ours: above the table,
-  double max_height = 0.40;           //    below the head)
-  double min_forward = 0.25;          // m: ... and at least this far in front of the torso (ours)
-  Vec2 wrist = Vec2::Zero();          // wrist roll, pitch of the reach (rad); "this desired orientation is directed by an external module"
-  double stiffness = 0.5;             // Kps while reaching (ours; lowered, §8.2)
-  double stiffness_priority = 1.0;    // on the arm's stiffness arbitrators
-  double max_speed = 0.8;             // rad/s (ours)
-  double min_duration = 1.2;          // s
-  double still_speed = 0.05;          // rad/s: arrived when the move is over and every joint is slower than this
+  double fixed_priority = 0.5;  // on the arm arbitrator: below RetractArm, active only when raised by a skill
+  double elevation_offset =
+      -0.7853981633974483;       // rad added to φ of the face: the thesis's +π/4 (§8.2) in libdomo's φ-up SES
+  double reach_distance = 0.44;  // m: the wrist goes this far from the shoulder centre toward the target (ours)
+  double min_height = -0.05;     // m: the wrist target is kept between these heights in {W} (ours: above the table,
+  double max_height = 0.40;      //    below the head)
+  double min_forward = 0.25;     // m: ... and at least this far in front of the torso (ours)
+  Vec2 wrist = Vec2::
+      Zero();  // wrist roll, pitch of the reach (rad); "this desired orientation is directed by an external module"
+  double stiffness = 0.5;           // Kps while reaching (ours; lowered, §8.2)
+  double stiffness_priority = 1.0;  // on the arm's stiffness arbitrators
+  double max_speed = 0.8;           // rad/s (ours)
+  double min_duration = 1.2;        // s
+  double still_speed = 0.05;        // rad/s: arrived when the move is over and every joint is slower than this
   int period_ms = 10;
-  attention::EgoSphereParams ses{};   // the SES frame of PersonDetect (its origin)
+  attention::EgoSphereParams ses{};  // the SES frame of PersonDetect (its origin)
 };
 
 /// An optional input of PersonReach: the wrist angles of the reach (e.g. the Give-and-Take
 /// experiment's wrist rotations, §8.3.1). Written by an external module; valid = false keeps the params'.
 struct ReachOrientation {
   bool valid = false;
-  Vec2 wrist = Vec2::Zero();   // wrist roll, pitch, rad
+  Vec2 wrist = Vec2::Zero();  // wrist roll, pitch, rad
 };
 
 class PersonReach final : public slate::Module {
  public:
   PersonReach(slate::Process& p, const BodyModules& body, body::Side side, slate::Wire<PersonState>& person,
-              const PersonReachParams& params = {},
-              slate::Wire<ReachOrientation>* orientation = nullptr);
+              const PersonReachParams& params = {}, slate::Wire<ReachOrientation>* orientation = nullptr);
   slate::Wire<MotorStatus>& status() noexcept { return *status_wire_; }
   /// The wrist target of the current reach ({W}) and the posture solved for it.
   const Vec3& target() const noexcept { return target_W_; }

@@ -59,23 +59,24 @@ struct HandOverModules {
 enum class HandOverTrigger : std::uint8_t { none, contact, offer_timeout };
 
 struct HandOverSkillParams {
-  double task_priority = 1.0;      // fixed priority on the task arbitrator
-  double reach_boost = 2.0;        // raise of PersonReach on the arm (above RetractArm's 1.0)
-  double grasp_boost = 2.0;        // raise of PowerGrasp on the hand (above GraspRelease's 1.0)
-  double release_boost = 3.0;      // raise of GraspRelease (above a holding PowerGrasp's 0.5 + 1.0 and a raised one)
-  double seek_boost = 1.0;         // raise of PersonSeek on the head while seeking readiness (§5.3.1 step 2)
-  double detect_stiffness = 0.3;   // Kps of the arm while waiting for contact (ours; "lower the arm stiffness", §8.2)
-  double stiffness_priority = 2.0; // on the arm's stiffness arbitrators (above the primitives')
-  double settle_time = 0.3;        // s after lowering the stiffness before a contact counts (ours)
-  double person_memory = 2.0;      // s: a face seen this recently keeps the person located (ours: brief occlusions)
-  double withdraw_time = 1.0;      // s the arm withdraws before a re-cue (ours)
-  int max_cues = 3;                // cues before the skill gives up (ours)
-  double reach_timeout = 10.0;     // s: PersonReach not arrived → re-cue (ours)
-  double offer_timeout = 3.5;      // s: no contact felt after offering this long → Control anyway (ours; < 0 waits for contact)
-  double detect_timeout = 8.0;     // s: no contact and no offer timeout → re-cue (ours)
-  double control_time = 1.0;       // s: the longest the hand takes to close or open (ours)
-  double confirm_time = 0.5;       // s: GraspDetect must hold this long (give: stay off) for success (ours)
-  double success_timeout = 2.0;    // s: no confirmation → re-cue (ours)
+  double task_priority = 1.0;       // fixed priority on the task arbitrator
+  double reach_boost = 2.0;         // raise of PersonReach on the arm (above RetractArm's 1.0)
+  double grasp_boost = 2.0;         // raise of PowerGrasp on the hand (above GraspRelease's 1.0)
+  double release_boost = 3.0;       // raise of GraspRelease (above a holding PowerGrasp's 0.5 + 1.0 and a raised one)
+  double seek_boost = 1.0;          // raise of PersonSeek on the head while seeking readiness (§5.3.1 step 2)
+  double detect_stiffness = 0.3;    // Kps of the arm while waiting for contact (ours; "lower the arm stiffness", §8.2)
+  double stiffness_priority = 2.0;  // on the arm's stiffness arbitrators (above the primitives')
+  double settle_time = 0.3;         // s after lowering the stiffness before a contact counts (ours)
+  double person_memory = 2.0;       // s: a face seen this recently keeps the person located (ours: brief occlusions)
+  double withdraw_time = 1.0;       // s the arm withdraws before a re-cue (ours)
+  int max_cues = 3;                 // cues before the skill gives up (ours)
+  double reach_timeout = 10.0;      // s: PersonReach not arrived → re-cue (ours)
+  double offer_timeout =
+      3.5;  // s: no contact felt after offering this long → Control anyway (ours; < 0 waits for contact)
+  double detect_timeout = 8.0;   // s: no contact and no offer timeout → re-cue (ours)
+  double control_time = 1.0;     // s: the longest the hand takes to close or open (ours)
+  double confirm_time = 0.5;     // s: GraspDetect must hold this long (give: stay off) for success (ours)
+  double success_timeout = 2.0;  // s: no confirmation → re-cue (ours)
   slate::ManualSkillParams skill{};
 
   void validate() const;

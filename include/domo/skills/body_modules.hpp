@@ -14,9 +14,9 @@ namespace domo::skills {
 struct BodyModules {
   robot::RobotBridge& bridge;
   const kinematics::BodyKit& kit;
-  control::StiffnessWires stiffness_wires;                // the per-group request arbitrators and wires
+  control::StiffnessWires stiffness_wires;  // the per-group request arbitrators and wires
   control::StiffnessAdapt& stiffness_adapt;
-  slate::Wire<control::JointStiffness>& stiffness;        // StiffnessAdapt's granted Kps ("JointStiffness")
+  slate::Wire<control::JointStiffness>& stiffness;  // StiffnessAdapt's granted Kps ("JointStiffness")
 
   /// Declares StiffnessAdapt and its wires on `p` (the bridge must exist).
   static BodyModules declare(slate::Process& p, robot::RobotBridge& bridge, const kinematics::BodyKit& kit,

@@ -27,8 +27,8 @@
 namespace domo::skills {
 
 struct ContactDetectModuleParams {
-  int period_ms = 10;          // ms
-  int min_cycles = 2;          // a contact is signalled once the detector agreed this many consecutive cycles (ours)
+  int period_ms = 10;  // ms
+  int min_cycles = 2;  // a contact is signalled once the detector agreed this many consecutive cycles (ours)
 };
 
 class ContactDetect final : public slate::Module {
@@ -63,8 +63,8 @@ class ContactDetect final : public slate::Module {
 };
 
 struct GraspDetectModuleParams {
-  int period_ms = 10;          // ms
-  double open_angle = 0.3;     // rad: the hand counts as open when every knuckle is below this (ours)
+  int period_ms = 10;       // ms
+  double open_angle = 0.3;  // rad: the hand counts as open when every knuckle is below this (ours)
 };
 
 class GraspDetect final : public slate::Module {

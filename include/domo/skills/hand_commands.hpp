@@ -13,17 +13,18 @@
 namespace domo::skills {
 
 struct PowerGraspParams {
-  double close_angle = 1.4;    // rad: desired knuckle angle, the upper joint limit (the fingers close until stopped)
-  double stiffness = 0.0;      // Kps of the knuckles: 0 = pure force control (§7.3)
-  double grip_torque = 0.3;    // N m: closing bias torque per knuckle (ours; the hand SEAs give about 5 N at the tip, §4.2.1)
-  double spread = 0.0;         // rad: spread angle for a cylinder (fingers side by side)
+  double close_angle = 1.4;  // rad: desired knuckle angle, the upper joint limit (the fingers close until stopped)
+  double stiffness = 0.0;    // Kps of the knuckles: 0 = pure force control (§7.3)
+  double grip_torque =
+      0.3;              // N m: closing bias torque per knuckle (ours; the hand SEAs give about 5 N at the tip, §4.2.1)
+  double spread = 0.0;  // rad: spread angle for a cylinder (fingers side by side)
   double spread_stiffness = 1.0;  // Kps of the spread joint
 };
 
 struct GraspReleaseParams {
-  double open_angle = 0.0;     // rad: knuckles fully open
-  double stiffness = 1.0;      // Kps of the knuckles while opening and holding open
-  double spread = 0.0;         // rad
+  double open_angle = 0.0;  // rad: knuckles fully open
+  double stiffness = 1.0;   // Kps of the knuckles while opening and holding open
+  double spread = 0.0;      // rad
 };
 
 /// The four hand joints (finger0..2, spread) closing in a power grasp.
@@ -39,7 +40,8 @@ inline robot::HandCommand powerGraspCommand(const PowerGraspParams& p = {}) noex
 /// The four hand joints opening (and held open).
 inline robot::HandCommand graspReleaseCommand(const GraspReleaseParams& p = {}) noexcept {
   robot::HandCommand c{};
-  for (std::size_t k = 0; k < 3; ++k) c.joints[k] = robot::JointCommand{p.open_angle, p.stiffness, 0.0, robot::JointMode::angle};
+  for (std::size_t k = 0; k < 3; ++k)
+    c.joints[k] = robot::JointCommand{p.open_angle, p.stiffness, 0.0, robot::JointMode::angle};
   c.joints[3] = robot::JointCommand{p.spread, p.stiffness, 0.0, robot::JointMode::angle};
   return c;
 }

@@ -22,11 +22,11 @@
 namespace domo::skills {
 
 struct PowerGraspModuleParams {
-  PowerGraspParams grasp{};      // the closing command
-  double fixed_priority = 0.5;   // on the hand arbitrator: below GraspRelease
-  double hold_boost = 1.0;       // raised by this while GraspDetect signals a grasp (keeps a held object)
-  double still_speed = 0.3;      // rad/s: the fingers have stopped when |Σ knuckle velocities| is below this ...
-  double still_time = 0.2;       // s: ... for this long
+  PowerGraspParams grasp{};     // the closing command
+  double fixed_priority = 0.5;  // on the hand arbitrator: below GraspRelease
+  double hold_boost = 1.0;      // raised by this while GraspDetect signals a grasp (keeps a held object)
+  double still_speed = 0.3;     // rad/s: the fingers have stopped when |Σ knuckle velocities| is below this ...
+  double still_time = 0.2;      // s: ... for this long
   int period_ms = 10;
 };
 
@@ -62,7 +62,8 @@ struct GraspReleaseModuleParams {
 
 class GraspRelease final : public slate::Module {
  public:
-  GraspRelease(slate::Process& p, robot::RobotBridge& bridge, body::Side side, const GraspReleaseModuleParams& params = {});
+  GraspRelease(slate::Process& p, robot::RobotBridge& bridge, body::Side side,
+               const GraspReleaseModuleParams& params = {});
   slate::Wire<MotorStatus>& status() noexcept { return *status_wire_; }
   body::Side side() const noexcept { return side_; }
 

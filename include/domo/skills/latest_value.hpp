@@ -41,9 +41,9 @@ class LatestValue {
   static constexpr std::uint8_t kFresh = 0x4;
   static constexpr std::uint8_t kIndex = 0x3;
   std::array<T, 3> slots_{};
-  std::uint8_t back_ = 0;                 // producer's slot
-  std::uint8_t front_ = 1;                // consumer's slot
-  std::atomic<std::uint8_t> middle_{2};   // the exchanged slot, with the fresh bit
+  std::uint8_t back_ = 0;                // producer's slot
+  std::uint8_t front_ = 1;               // consumer's slot
+  std::atomic<std::uint8_t> middle_{2};  // the exchanged slot, with the fresh bit
   std::uint64_t written_ = 0;
 };
 

@@ -16,10 +16,10 @@
 namespace domo::skills {
 
 struct PersonDetectParams {
-  std::string name = "PersonDetect";   // module name; the output wire is "<name>.Person"
-  int period_ms = 10;                  // update period, ms
-  attention::EgoSphereParams ses{};    // SES frame origin, the 1 s feature timeout, the filter
-  double waving_timeout = 0.5;         // s: waving is reported while a percept saying so is younger than this (ours)
+  std::string name = "PersonDetect";  // module name; the output wire is "<name>.Person"
+  int period_ms = 10;                 // update period, ms
+  attention::EgoSphereParams ses{};   // SES frame origin, the 1 s feature timeout, the filter
+  double waving_timeout = 0.5;        // s: waving is reported while a percept saying so is younger than this (ours)
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -47,7 +47,7 @@ class PersonDetect final : public slate::Module {
   slate::Wire<PersonState>* output_ = nullptr;
   slate::Writer<PersonState> writer_;
   PersonPercept percept_;
-  double percept_time_ = -1.0;    // process time the newest percept was taken
+  double percept_time_ = -1.0;  // process time the newest percept was taken
   double last_face_ = -1.0;
   std::int64_t taken_ = 0;
 };

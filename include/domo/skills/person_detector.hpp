@@ -46,29 +46,33 @@
 namespace domo::skills {
 
 struct PersonDetectorParams {
-  int width = 160;                    // px: images are processed at 160 × 120 (§8.1.2)
-  int height = 120;                   // px
-  int detect_every = 1;               // run the face detector on every n-th image (1: every image, 30 Hz)
+  int width = 160;       // px: images are processed at 160 × 120 (§8.1.2)
+  int height = 120;      // px
+  int detect_every = 1;  // run the face detector on every n-th image (1: every image, 30 Hz)
   FaceDetectorParams face{};
   attention::BlockTrackerParams tracker{};  // 4×4 block, 6×6 window, 60 frames (§8.1.2)
-  double face_width = 0.18;           // m: world width of the detector's box (ours: ≈ 1.05 × head width, docs/skills.md)
-  double min_face_prior = 0.35;       // p(x_S|face) below this: the detection is ignored (§8.1.2)
-  int prior_window = 3;               // bins each side of a location over which p(x_S|face) is evaluated (ours)
-  double min_face_weight = 30.0;      // the prior gates detections once the distribution holds this weight (ours)
-  attention::SpatialDistributionParams face_distribution{100, 0.0, 0.01, 1u << 16, 0.5};  // never forgets (learned over many sessions, §8.1.2)
+  double face_width = 0.18;       // m: world width of the detector's box (ours: ≈ 1.05 × head width, docs/skills.md)
+  double min_face_prior = 0.35;   // p(x_S|face) below this: the detection is ignored (§8.1.2)
+  int prior_window = 3;           // bins each side of a location over which p(x_S|face) is evaluated (ours)
+  double min_face_weight = 30.0;  // the prior gates detections once the distribution holds this weight (ours)
+  attention::SpatialDistributionParams face_distribution{100, 0.0, 0.01, 1u << 16,
+                                                         0.5};  // never forgets (learned over many sessions, §8.1.2)
   SkinModelParams skin{};
   vision::AffineMotionParams motion{};
   vision::InterestRegionParams regions{};
-  int hand_candidates = 3;            // strongest interest regions examined per image (ours)
-  double min_region_response = 0.15;  // interest regions weaker than this are not moving features (ours: a still scene scores < 0.1)
+  int hand_candidates = 3;  // strongest interest regions examined per image (ours)
+  double min_region_response =
+      0.15;  // interest regions weaker than this are not moving features (ours: a still scene scores < 0.1)
   double min_skin = 0.25;             // ε_s: p(K|skin) above this is skin coloured (ours)
   double max_hand_face_prior = 0.35;  // ε_f: p(x_S|face) below this is not a face (ours)
   attention::SpatialDistributionParams hand_distribution{100, 0.1, 0.01, 1u << 16, 0.5};  // Δw_hand = 0.1 (§8.1.2)
-  double waving_threshold = 0.1;      // ε_h (Fig. 8-7)
-  int waving_window = 1;              // bins each side of a bin summed for argmax and p(x_Sh|hand) (ours; 0: Eq. 6.5 per bin)
-  double min_hand_weight = 10.0;      // waving needs at least this much weight in p(x_S|hand) (ours: about 1/3 s of detections)
-  Vec3 ses_origin_W = Vec3(0.095, 0.0, 0.66);  // t_SW_org: the eye midpoint with the head straight ahead ({W}, from the body model)
-  std::uint64_t seed = 1;             // for the search targets drawn from p(x_S|face)
+  double waving_threshold = 0.1;                                                          // ε_h (Fig. 8-7)
+  int waving_window = 1;  // bins each side of a bin summed for argmax and p(x_Sh|hand) (ours; 0: Eq. 6.5 per bin)
+  double min_hand_weight =
+      10.0;  // waving needs at least this much weight in p(x_S|hand) (ours: about 1/3 s of detections)
+  Vec3 ses_origin_W =
+      Vec3(0.095, 0.0, 0.66);  // t_SW_org: the eye midpoint with the head straight ahead ({W}, from the body model)
+  std::uint64_t seed = 1;      // for the search targets drawn from p(x_S|face)
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -117,8 +121,8 @@ class PersonDetector {
   cv::Mat small_, grey_, prev_grey_;
   Iso3 prev_T_W_C_ = Iso3::Identity();
   bool have_prev_ = false;
-  double tracked_width_ = 0.0;          // box width of the detection the tracker started from
-  double hand_depth_ = 0.5;             // r of the latest hand detection, m
+  double tracked_width_ = 0.0;  // box width of the detection the tracker started from
+  double hand_depth_ = 0.5;     // r of the latest hand detection, m
   std::int64_t images_ = 0;
   std::int64_t detector_runs_ = 0;
 };

@@ -30,18 +30,18 @@ enum class SeekMode : std::uint8_t { search, track_face, watch_waving };
 
 struct PersonSeekParams {
   std::string name = "PersonSeek";
-  int period_ms = 10;                    // ms
-  double fixed_priority = 1.0;           // on the Head arbitrator (low: any other module may take the head)
-  double search_rate = 0.25;             // Hz: a new search location (§8.1.3)
-  double waving_hold = 5.0;              // s: back to the face after watching the waving this long (§8.1.3)
-  double search_distance = 1.5;          // m: search locations are looked at this far away (ours)
-  double scan_theta = 0.7;               // rad: without face data, scan θ ∈ [−this, this] (ours)
-  double scan_phi_min = -0.1;            // rad: ... and φ in [min, max] (ours)
+  int period_ms = 10;            // ms
+  double fixed_priority = 1.0;   // on the Head arbitrator (low: any other module may take the head)
+  double search_rate = 0.25;     // Hz: a new search location (§8.1.3)
+  double waving_hold = 5.0;      // s: back to the face after watching the waving this long (§8.1.3)
+  double search_distance = 1.5;  // m: search locations are looked at this far away (ours)
+  double scan_theta = 0.7;       // rad: without face data, scan θ ∈ [−this, this] (ours)
+  double scan_phi_min = -0.1;    // rad: ... and φ in [min, max] (ours)
   double scan_phi_max = 0.35;
-  double head_stiffness = 1.0;           // Kps of the head joints
+  double head_stiffness = 1.0;              // Kps of the head joints
   kinematics::HeadControllerParams head{};  // the gaze controller (§4.5.2); image size of the eyes
-  attention::EgoSphereParams ses{};      // the SES frame (origin) to turn x_S into world points
-  std::uint64_t seed = 3;                // VisualSearch's random scan
+  attention::EgoSphereParams ses{};         // the SES frame (origin) to turn x_S into world points
+  std::uint64_t seed = 3;                   // VisualSearch's random scan
 
   void validate() const;
 };

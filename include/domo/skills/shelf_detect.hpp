@@ -29,33 +29,33 @@
 namespace domo::skills {
 
 struct ShelfDetectorParams {
-  int hue_min = 45;                // OpenCV hue (0-179) lower bound of the sticker green (ours)
-  int hue_max = 80;                // upper bound (ours)
-  int saturation_min = 120;        // 0-255: saturated colour only (ours)
-  int value_min = 60;              // 0-255: not dark (ours)
-  double min_area_fraction = 2e-5; // a blob must cover this fraction of the image (≈ 2 px at 320×240; ours)
-  double max_area_fraction = 0.05; // ... and at most this (a large green thing is not a sticker; ours)
-  double fiducial_spacing = 0.30;  // m between the two sticker centres along the edge (the simulated shelf's)
-  double min_ray_drop = 0.05;      // rays must point down at least this (unit z in {W}) for the level-edge depth
-  double min_range = 0.15;         // m: estimates nearer than this to the camera are rejected
-  double max_range = 3.0;          // m: ... and farther than this
+  int hue_min = 45;                 // OpenCV hue (0-179) lower bound of the sticker green (ours)
+  int hue_max = 80;                 // upper bound (ours)
+  int saturation_min = 120;         // 0-255: saturated colour only (ours)
+  int value_min = 60;               // 0-255: not dark (ours)
+  double min_area_fraction = 2e-5;  // a blob must cover this fraction of the image (≈ 2 px at 320×240; ours)
+  double max_area_fraction = 0.05;  // ... and at most this (a large green thing is not a sticker; ours)
+  double fiducial_spacing = 0.30;   // m between the two sticker centres along the edge (the simulated shelf's)
+  double min_ray_drop = 0.05;       // rays must point down at least this (unit z in {W}) for the level-edge depth
+  double min_range = 0.15;          // m: estimates nearer than this to the camera are rejected
+  double max_range = 3.0;           // m: ... and farther than this
 
-  void validate() const;           ///< throws std::invalid_argument naming the field
+  void validate() const;  ///< throws std::invalid_argument naming the field
 };
 
 /// The shelf edge seen in one image.
 struct ShelfPercept {
-  double stamp = 0.0;                       // capture time, s (robot clock)
-  std::int64_t frame = -1;                  // camera frame index
-  Status status = Status::no_estimate;      // ok: two stickers and a world estimate; no_estimate: fewer than two
-                                            // blobs; indeterminate: two blobs but no valid depth
-  int blobs = 0;                            // green blobs found (≥ the minimum area)
-  std::array<Vec2, 2> pixel{Vec2::Zero(), Vec2::Zero()};            // sticker centres, pixels (sorted by column)
-  std::array<double, 2> area_px{};          // their areas, pixels
-  std::array<Vec3, 2> fiducial_W{Vec3::Zero(), Vec3::Zero()};         // the sticker centres in {W}, m
-  Vec3 edge_mid_W = Vec3::Zero();           // the edge midpoint in {W}
-  Vec3 edge_dir_W = Vec3::UnitY();          // unit direction from sticker 0 to sticker 1
-  Iso3 T_W_C = Iso3::Identity();            // the camera pose at capture
+  double stamp = 0.0;                   // capture time, s (robot clock)
+  std::int64_t frame = -1;              // camera frame index
+  Status status = Status::no_estimate;  // ok: two stickers and a world estimate; no_estimate: fewer than two
+                                        // blobs; indeterminate: two blobs but no valid depth
+  int blobs = 0;                        // green blobs found (≥ the minimum area)
+  std::array<Vec2, 2> pixel{Vec2::Zero(), Vec2::Zero()};       // sticker centres, pixels (sorted by column)
+  std::array<double, 2> area_px{};                             // their areas, pixels
+  std::array<Vec3, 2> fiducial_W{Vec3::Zero(), Vec3::Zero()};  // the sticker centres in {W}, m
+  Vec3 edge_mid_W = Vec3::Zero();                              // the edge midpoint in {W}
+  Vec3 edge_dir_W = Vec3::UnitY();                             // unit direction from sticker 0 to sticker 1
+  Iso3 T_W_C = Iso3::Identity();                               // the camera pose at capture
   bool ok() const noexcept { return status == Status::ok; }
 };
 
@@ -107,19 +107,19 @@ class ShelfPerceptionRunner {
 
 /// ShelfDetect's output wire.
 struct ShelfState {
-  Stamped<Vec3> edge_mid;                   // ok while the shelf is seen (within the timeout)
-  Vec3 edge_dir_W = Vec3::UnitY();          // along the edge
+  Stamped<Vec3> edge_mid;           // ok while the shelf is seen (within the timeout)
+  Vec3 edge_dir_W = Vec3::UnitY();  // along the edge
   std::array<Vec3, 2> fiducial_W{Vec3::Zero(), Vec3::Zero()};
-  std::array<Vec2, 2> pixel{Vec2::Zero(), Vec2::Zero()};            // in the last image
-  double last_seen = -1.0;                  // process time of the last sighting, s (−1: never)
-  std::int64_t frames = 0;                  // percepts taken so far
+  std::array<Vec2, 2> pixel{Vec2::Zero(), Vec2::Zero()};  // in the last image
+  double last_seen = -1.0;                                // process time of the last sighting, s (−1: never)
+  std::int64_t frames = 0;                                // percepts taken so far
   bool present() const noexcept { return edge_mid.ok(); }
 };
 
 struct ShelfDetectModuleParams {
-  int period_ms = 10;          // ms
-  double timeout = 0.5;        // s: the shelf is forgotten this long after the last sighting (ours)
-  double smoothing = 0.5;      // weight of a new sighting in the low-pass filter of the edge, (0, 1] (ours)
+  int period_ms = 10;      // ms
+  double timeout = 0.5;    // s: the shelf is forgotten this long after the last sighting (ours)
+  double smoothing = 0.5;  // weight of a new sighting in the low-pass filter of the edge, (0, 1] (ours)
 };
 
 class ShelfDetect final : public slate::Module {

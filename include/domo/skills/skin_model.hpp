@@ -25,12 +25,13 @@
 namespace domo::skills {
 
 struct SkinModelParams {
-  int hue_bins = 16;                 // hue bins over [0, 180) (OpenCV's 8-bit hue) (§8.1.2)
-  int saturation_bins = 16;          // saturation bins over [0, 256) (§8.1.2)
-  double decay_per_step = 0.001;     // weight lost by each contribution per time step (§8.1.2)
-  int min_saturation = 40;           // pixels below this saturation are not skin (ours, docs/skills.md)
-  int min_value = 30;                // pixels below this value are not skin (ours, docs/skills.md)
-  double smoothing_sigma = 0.8;      // bins: Gaussian smoothing of the histogram before use (ours, docs/skills.md); 0 = none
+  int hue_bins = 16;              // hue bins over [0, 180) (OpenCV's 8-bit hue) (§8.1.2)
+  int saturation_bins = 16;       // saturation bins over [0, 256) (§8.1.2)
+  double decay_per_step = 0.001;  // weight lost by each contribution per time step (§8.1.2)
+  int min_saturation = 40;        // pixels below this saturation are not skin (ours, docs/skills.md)
+  int min_value = 30;             // pixels below this value are not skin (ours, docs/skills.md)
+  double smoothing_sigma =
+      0.8;  // bins: Gaussian smoothing of the histogram before use (ours, docs/skills.md); 0 = none
   double patch_x0 = 0.25, patch_x1 = 0.75;  // part of the face box learned from, as fractions of its width (ours)
   double patch_y0 = 0.30, patch_y1 = 0.85;  // ... and of its height (ours)
 
@@ -68,11 +69,11 @@ class SkinModel {
 
   SkinModelParams params_;
   int bins_ = 256;
-  int lifetime_ = 1000;                    // steps a contribution lives (1 / decay)
-  std::vector<std::uint32_t> ring_;        // lifetime_ × bins_: counts added at each of the last steps
-  std::vector<double> live_count_;         // Σ counts still alive, per bin
-  std::vector<double> weights_;            // Σ of the live contributions' weights, per bin
-  std::vector<double> table_;              // p(k|skin) per bin
+  int lifetime_ = 1000;              // steps a contribution lives (1 / decay)
+  std::vector<std::uint32_t> ring_;  // lifetime_ × bins_: counts added at each of the last steps
+  std::vector<double> live_count_;   // Σ counts still alive, per bin
+  std::vector<double> weights_;      // Σ of the live contributions' weights, per bin
+  std::vector<double> table_;        // p(k|skin) per bin
   std::vector<double> scratch_;
   double total_weight_ = 0.0;
   std::int64_t step_ = 0;

@@ -39,8 +39,8 @@ namespace domo::skills {
 // --- the placement rule (§7.5) --------------------------------------------------------------------------
 
 struct PlacementParams {
-  double min_stability = 0.25;   // η below this → lying down (§7.5)
-  double min_aperture = 0.030;   // m: g_a below this → lying down (§7.5)
+  double min_stability = 0.25;  // η below this → lying down (§7.5)
+  double min_aperture = 0.030;  // m: g_a below this → lying down (§7.5)
 };
 
 enum class Placement : std::uint8_t { upright, lying_down };
@@ -56,43 +56,47 @@ struct PlacementDecision {
 };
 
 /// η = g_a(Θ) / ‖a‖ with a = x_t − p_t (§7.5); the upright / lying-down choice.
-PlacementDecision choosePlacement(double grasp_aperture, const Vec3& alignment_axis, const PlacementParams& p = {}) noexcept;
+PlacementDecision choosePlacement(double grasp_aperture, const Vec3& alignment_axis,
+                                  const PlacementParams& p = {}) noexcept;
 
 // --- SurfacePlace ------------------------------------------------------------------------------------------
 
 /// The object's tip in {H} (TipEstimate's output, §9.1), on "SurfacePlace.<side>.Tip".
 struct ObjectTip {
-  Stamped<Vec3> tip_H;            // x_t in {H}, m
+  Stamped<Vec3> tip_H;  // x_t in {H}, m
 };
 
 struct SurfacePlaceParams {
-  double task_priority = 1.0;        // fixed priority on the task arbitrator
-  double arm_priority = 2.0;         // on the arm arbitrator: above RetractArm's 1.0
-  double release_boost = 3.0;        // raise of GraspRelease above a holding PowerGrasp
-  double stiffness_priority = 2.0;   // on the stiffness arbitrators
+  double task_priority = 1.0;       // fixed priority on the task arbitrator
+  double arm_priority = 2.0;        // on the arm arbitrator: above RetractArm's 1.0
+  double release_boost = 3.0;       // raise of GraspRelease above a holding PowerGrasp
+  double stiffness_priority = 2.0;  // on the stiffness arbitrators
   PlacementParams placement{};
-  Vec3 palm_point_H = Vec3(0.015, 0.0, 0.05);  // p_t: the palm centre in {H}, m (the palm's contact face, docs/control.md)
-  double inset = 0.0;                // m: the wrist goes this far past the point where SurfaceTest touched the board (ours: the object sits in front of the palm, already past it)
-  double clearance = 0.05;           // m: the object's base this high above the surface after SurfaceReach (ours)
-  double reach_stiffness = 0.5;      // Kps of SurfaceReach (ours)
-  double wrist_stiffness = 0.2;      // Kps of the wrist once above the surface: "decrease the wrist stiffness" (§7.5; ours: 0 lets the held bottle flop over in free air)
-  double lower_arm_stiffness = 0.2;  // Kps of the shoulder and elbow while lowering (ours, see docs/surface.md)
-  double lower_speed = 0.05;         // m/s of the descending target (ours)
-  double max_speed = 0.6;            // rad/s of SurfaceReach's joint move (ours)
-  double min_duration = 1.5;         // s
-  double still_speed = 0.02;         // m/s: at rest (ours)
-  double still_time = 0.3;           // s (ours)
+  Vec3 palm_point_H =
+      Vec3(0.015, 0.0, 0.05);  // p_t: the palm centre in {H}, m (the palm's contact face, docs/control.md)
+  double inset =
+      0.0;  // m: the wrist goes this far past the point where SurfaceTest touched the board (ours: the object sits in front of the palm, already past it)
+  double clearance = 0.05;       // m: the object's base this high above the surface after SurfaceReach (ours)
+  double reach_stiffness = 0.5;  // Kps of SurfaceReach (ours)
+  double wrist_stiffness =
+      0.2;  // Kps of the wrist once above the surface: "decrease the wrist stiffness" (§7.5; ours: 0 lets the held bottle flop over in free air)
+  double lower_arm_stiffness = 0.2;       // Kps of the shoulder and elbow while lowering (ours, see docs/surface.md)
+  double lower_speed = 0.05;              // m/s of the descending target (ours)
+  double max_speed = 0.6;                 // rad/s of SurfaceReach's joint move (ours)
+  double min_duration = 1.5;              // s
+  double still_speed = 0.02;              // m/s: at rest (ours)
+  double still_time = 0.3;                // s (ours)
   control::CompliantLowerParams lower{};  // f_z (the thesis measured about 4 N at the hand, §7.5.1), max_descent
-  double stall_speed = 0.01;         // m/s: the object stopped on the surface (ours)
-  double stall_time = 0.15;          // s (ours)
-  double contact_lag = 0.015;        // m: the descending target this far below the stalled hand means support (ours)
-  double min_descent_time = 0.3;     // s (ours)
-  double settle_time = 0.4;          // s before ContactDetect counts (ours)
-  double release_time = 1.2;         // s: the longest the fingers take to open (ours)
-  double withdraw_distance = 0.07;   // m the palm moves away from the object after the release (ours)
-  double withdraw_time = 1.0;        // s (ours)
-  double reach_timeout = 15.0;       // s: SurfaceReach (both moves) not at rest → fail (ours)
-  double lower_timeout = 5.0;        // s (ours)
+  double stall_speed = 0.01;              // m/s: the object stopped on the surface (ours)
+  double stall_time = 0.15;               // s (ours)
+  double contact_lag = 0.015;       // m: the descending target this far below the stalled hand means support (ours)
+  double min_descent_time = 0.3;    // s (ours)
+  double settle_time = 0.4;         // s before ContactDetect counts (ours)
+  double release_time = 1.2;        // s: the longest the fingers take to open (ours)
+  double withdraw_distance = 0.07;  // m the palm moves away from the object after the release (ours)
+  double withdraw_time = 1.0;       // s (ours)
+  double reach_timeout = 15.0;      // s: SurfaceReach (both moves) not at rest → fail (ours)
+  double lower_timeout = 5.0;       // s (ours)
   slate::ManualSkillParams skill{};
 
   void validate() const;

@@ -63,23 +63,23 @@ enum class ShelfSeekMode : std::uint8_t { search, fixate, hold };
 
 struct ShelfSeekStatus {
   ShelfSeekMode mode = ShelfSeekMode::search;
-  bool centred = false;            // the fixation target projects within centre_tolerance of the image centre
-  Vec3 target_W = Vec3::Zero();    // the fixation target x_S ({W})
-  double centred_since = -1.0;     // process time it became centred, s
+  bool centred = false;          // the fixation target projects within centre_tolerance of the image centre
+  Vec3 target_W = Vec3::Zero();  // the fixation target x_S ({W})
+  double centred_since = -1.0;   // process time it became centred, s
 };
 
 struct ShelfSeekParams {
-  int period_ms = 10;              // ms
-  double fixed_priority = 0.5;     // on the Head arbitrator: below PersonSeek's 1.0, acts while raised by a skill (ours)
-  double fixate_height = 0.10;     // m: "an image target at a fixed height above the edge midpoint" (§7.4; ours)
-  double search_period = 2.0;      // s between VisualSearch's gaze points (ours)
-  double search_distance = 0.9;    // m: search points at this distance from the eyes' midpoint (ours)
-  double scan_theta = 0.8;         // rad: azimuth range ±this (ours)
-  double scan_phi_min = -0.9;      // rad: elevation range (down toward tables and shelves; ours)
+  int period_ms = 10;            // ms
+  double fixed_priority = 0.5;   // on the Head arbitrator: below PersonSeek's 1.0, acts while raised by a skill (ours)
+  double fixate_height = 0.10;   // m: "an image target at a fixed height above the edge midpoint" (§7.4; ours)
+  double search_period = 2.0;    // s between VisualSearch's gaze points (ours)
+  double search_distance = 0.9;  // m: search points at this distance from the eyes' midpoint (ours)
+  double scan_theta = 0.8;       // rad: azimuth range ±this (ours)
+  double scan_phi_min = -0.9;    // rad: elevation range (down toward tables and shelves; ours)
   double scan_phi_max = -0.2;
-  double centre_tolerance = 0.08;  // of the image width: "centred" (ours: 12.8 px at 160×120)
-  double head_stiffness = 1.0;     // Kps of the head joints
-  std::uint64_t seed = 5;          // VisualSearch's random scan
+  double centre_tolerance = 0.08;       // of the image width: "centred" (ours: 12.8 px at 160×120)
+  double head_stiffness = 1.0;          // Kps of the head joints
+  std::uint64_t seed = 5;               // VisualSearch's random scan
   Vec3 origin_W = Vec3(0.0, 0.0, 0.6);  // eyes' midpoint with the head straight ({W}; egoSphereOrigin(model))
   kinematics::HeadControllerParams head{};
 
@@ -88,8 +88,8 @@ struct ShelfSeekParams {
 
 class ShelfSeek final : public slate::Module {
  public:
-  ShelfSeek(slate::Process& p, robot::RobotBridge& bridge, slate::Wire<ShelfState>& shelf, const body::RobotModel& model,
-            const ShelfSeekParams& params = {});
+  ShelfSeek(slate::Process& p, robot::RobotBridge& bridge, slate::Wire<ShelfState>& shelf,
+            const body::RobotModel& model, const ShelfSeekParams& params = {});
   slate::Wire<ShelfSeekStatus>& status() noexcept { return *status_wire_; }
   /// While true (written by the skill that uses the camera as a reference), the head holds still (§7.4:
   /// "the camera is held fixed so that visual occlusions of the shelf do not effect the arm controller").
@@ -127,19 +127,19 @@ const char* toString(SurfaceOutcome o) noexcept;
 
 /// SurfaceTest's model of the surface ("SurfaceTest.<side>.Surface").
 struct SurfaceModel {
-  Stamped<double> height;                    // ok once a surface was touched: its height in {W}, m
+  Stamped<double> height;  // ok once a surface was touched: its height in {W}, m
   SurfaceOutcome outcome = SurfaceOutcome::none;
   ArmVec above_posture = ArmVec::Zero();     // "the joint posture of the arm prior to CompliantLower" (§7.4)
   ArmVec contact_posture = ArmVec::Zero();   // the posture at contact
   ArmVec approach_posture = ArmVec::Zero();  // the posture close to the body the reach started from (ours)
   bool approach_valid = false;
-  Vec3 hand_above_W = Vec3::Zero();          // {H} origin at above_posture
-  Vec3 hand_contact_W = Vec3::Zero();        // {H} origin at contact
-  Vec3 edge_mid_W = Vec3::Zero();            // the shelf edge ShelfDetect saw
+  Vec3 hand_above_W = Vec3::Zero();    // {H} origin at above_posture
+  Vec3 hand_contact_W = Vec3::Zero();  // {H} origin at contact
+  Vec3 edge_mid_W = Vec3::Zero();      // the shelf edge ShelfDetect saw
   Vec3 edge_dir_W = Vec3::UnitY();
-  bool premature_contact = false;            // the reach was stopped by contact and retracted (Fig. 7-7 B)
-  double reach_depth = 0.0;                  // m along the ray where the reach ended
-  std::uint32_t trials = 0;                  // tests run
+  bool premature_contact = false;  // the reach was stopped by contact and retracted (Fig. 7-7 B)
+  double reach_depth = 0.0;        // m along the ray where the reach ended
+  std::uint32_t trials = 0;        // tests run
 };
 
 /// The modules SurfaceTest and SurfacePlace coordinate, for one arm (references: never missing).
@@ -150,14 +150,15 @@ struct SurfaceModules {
 };
 
 struct SurfaceTestParams {
-  double task_priority = 1.0;       // fixed priority on the task arbitrator
-  double arm_priority = 2.0;        // on the arm arbitrator: above RetractArm's 1.0
-  double seek_boost = 1.0;          // raise of ShelfSeek on the head (above PersonSeek's 1.0 with its 0.5)
-  double stiffness_priority = 2.0;  // on the arm's stiffness arbitrators
-  double centred_time = 0.3;        // s the target must stay centred before the reach (ours)
-  control::CameraReachParams reach{};   // z_start, z_end, speed, "low stiffness" (§7.4)
-  control::CompliantLowerParams lower{};// f_z, max_descent (§7.4)
-  Vec3 approach_offset = Vec3(0.18, 0.0, -0.02);  // m from the shoulder centre ({W}): the hand comes in close first (ours)
+  double task_priority = 1.0;             // fixed priority on the task arbitrator
+  double arm_priority = 2.0;              // on the arm arbitrator: above RetractArm's 1.0
+  double seek_boost = 1.0;                // raise of ShelfSeek on the head (above PersonSeek's 1.0 with its 0.5)
+  double stiffness_priority = 2.0;        // on the arm's stiffness arbitrators
+  double centred_time = 0.3;              // s the target must stay centred before the reach (ours)
+  control::CameraReachParams reach{};     // z_start, z_end, speed, "low stiffness" (§7.4)
+  control::CompliantLowerParams lower{};  // f_z, max_descent (§7.4)
+  Vec3 approach_offset =
+      Vec3(0.18, 0.0, -0.02);       // m from the shoulder centre ({W}): the hand comes in close first (ours)
   double approach_time = 1.5;       // s of that joint move (0: none; ours)
   double approach_stiffness = 0.6;  // Kps of that move (ours)
   double withdraw_time = 0.8;       // s: after contact, back up to the posture above the surface (ours)

@@ -92,8 +92,8 @@ class Arbitrator {
 
   struct Candidate {
     ModuleId module = kNoModule;
-    double fixed = 0.0;           // hard-coded priority of the module
-    double increment = 0.0;       // dynamic increments this cycle
+    double fixed = 0.0;                                                // hard-coded priority of the module
+    double increment = 0.0;                                            // dynamic increments this cycle
     double last_effective = std::numeric_limits<double>::quiet_NaN();  // priority at the last arbitration
     bool requesting = false;
     std::uint64_t losses = 0;
@@ -104,9 +104,7 @@ class Arbitrator {
   /// increments and modules without a fixed priority on this arbitrator (Status::invalid_input; counted).
   Status adjust(ModuleId m, double increment) noexcept;
 
-  int candidateOf(ModuleId m) const noexcept {
-    return m < candidate_of_module_.size() ? candidate_of_module_[m] : -1;
-  }
+  int candidateOf(ModuleId m) const noexcept { return m < candidate_of_module_.size() ? candidate_of_module_[m] : -1; }
   void addCandidate(ModuleId m, double fixed_priority, const std::string& module_name);
   void finalize(std::size_t module_count);
   /// End of cycle: grant the wires, revert the increments (§5.2.1).

@@ -25,13 +25,13 @@ class Vehicle {
 };
 
 struct Params {
-  double seek_priority = 2.0;      // SeekLight's fixed priority on MotorArb (§5.2.2)
-  double avoid_priority = 1.0;     // AvoidLight's fixed priority on MotorArb (§5.2.2)
-  double avoid_increment = 3.0;    // priority added to AvoidLight when there is too much light (§5.2.2)
-  double too_much_light = 100.0;   // light[0] + light[1] above which AvoidLight is raised (§5.2.2)
-  int hysteresis_ms = 1000;        // MotorArb hysteresis, ms (§5.2.2)
-  int motor_period_ms = 100;       // period of the motor and output threads, ms (§5.2.2)
-  int inhibit_period_ms = 500;     // period of the inhibit thread, ms (§5.2.2)
+  double seek_priority = 2.0;     // SeekLight's fixed priority on MotorArb (§5.2.2)
+  double avoid_priority = 1.0;    // AvoidLight's fixed priority on MotorArb (§5.2.2)
+  double avoid_increment = 3.0;   // priority added to AvoidLight when there is too much light (§5.2.2)
+  double too_much_light = 100.0;  // light[0] + light[1] above which AvoidLight is raised (§5.2.2)
+  int hysteresis_ms = 1000;       // MotorArb hysteresis, ms (§5.2.2)
+  int motor_period_ms = 100;      // period of the motor and output threads, ms (§5.2.2)
+  int inhibit_period_ms = 500;    // period of the inhibit thread, ms (§5.2.2)
 };
 
 /// Vehicle 2b: crossed connections, turns towards the light.
@@ -73,8 +73,11 @@ class MotorWriter : public Module {
  public:
   MotorWriter(Process& p, Vehicle& vehicle, Wire<Motors>& motors, Arbitrator& arb, const AvoidLight& avoid,
               const Params& params)
-      : Module(p, "MotorWriter"), vehicle_(vehicle), motors_(reads(motors)),
-        inhibit_(raises(arb, avoid, params.avoid_increment, "too much light")), params_(params) {
+      : Module(p, "MotorWriter"),
+        vehicle_(vehicle),
+        motors_(reads(motors)),
+        inhibit_(raises(arb, avoid, params.avoid_increment, "too much light")),
+        params_(params) {
     addThread("output_thread", params.motor_period_ms, [this] { vehicle_.drive(*motors_); });
     addThread("inhibit_thread", params.inhibit_period_ms, [this] {
       const Light light = vehicle_.light();

@@ -14,10 +14,10 @@ inline constexpr ModuleId kNoModule = 0xFFFF;
 
 /// What the scheduler tells every object about the cycle it runs in.
 struct CycleInfo {
-  std::int64_t index = -1;        // cycle number: the quantum this cycle runs in, counted from start()
-  std::int64_t time_ns = 0;       // nominal start of the quantum (start time + index * quantum), ns
-  std::int64_t quantum_ns = 0;    // the scheduler's time quantum, ns
-  std::int64_t started_ns = 0;    // when the cycle actually started on the process clock, ns
+  std::int64_t index = -1;      // cycle number: the quantum this cycle runs in, counted from start()
+  std::int64_t time_ns = 0;     // nominal start of the quantum (start time + index * quantum), ns
+  std::int64_t quantum_ns = 0;  // the scheduler's time quantum, ns
+  std::int64_t started_ns = 0;  // when the cycle actually started on the process clock, ns
 
   double time() const noexcept { return 1e-9 * static_cast<double>(time_ns); }
 };

@@ -88,8 +88,13 @@ class Fsa final : public Schedulable {
 
   Fsa(std::string name, int period_ms, ModuleId module, std::uint16_t index, std::int64_t quantum_ns,
       TraceBuffer* trace, const CycleInfo* cycle)
-      : name_(std::move(name)), period_ms_(period_ms), module_(module), index_(index),
-        quantum_ns_(quantum_ns), trace_(trace), cycle_(cycle) {}
+      : name_(std::move(name)),
+        period_ms_(period_ms),
+        module_(module),
+        index_(index),
+        quantum_ns_(quantum_ns),
+        trace_(trace),
+        cycle_(cycle) {}
 
   void validate() const;  // at Process::start()
   void enter(StateId next, TransitionReason reason, const CycleInfo& cycle) noexcept;

@@ -55,12 +55,12 @@ struct StageResult {
 };
 
 struct ManualSkillParams {
-  int period_ms = 10;                               // FSA update period, ms (a multiple of the quantum)
-  std::array<int, kStageCount> timeout_ms{};        // per-stage timeout, ms (0: none); expiry fails the skill
-  std::array<Stage, kStageCount> on_readiness_lost{ // per stage from Compensatory to Success: the earlier
-                                                    // stage (or Failure) to go to when readiness is lost
-      Stage::wait,  Stage::ready, Stage::ready, Stage::ready,
-      Stage::ready, Stage::ready, Stage::ready, Stage::wait};
+  int period_ms = 10;                         // FSA update period, ms (a multiple of the quantum)
+  std::array<int, kStageCount> timeout_ms{};  // per-stage timeout, ms (0: none); expiry fails the skill
+  std::array<Stage, kStageCount> on_readiness_lost{
+      // per stage from Compensatory to Success: the earlier
+      // stage (or Failure) to go to when readiness is lost
+      Stage::wait, Stage::ready, Stage::ready, Stage::ready, Stage::ready, Stage::ready, Stage::ready, Stage::wait};
   double active_boost = 0.0;  // added every cycle to the skill's priority on its resources from Ready to Success
 };
 

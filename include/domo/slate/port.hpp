@@ -115,7 +115,8 @@ template <typename T, typename Codec = PortCodec<T>>
 class InPort final : public PortBase {
  public:
   InPort(Transport& transport, std::string topic, std::size_t depth = 16)
-      : PortBase(std::move(topic)), channel_(transport.subscribe(topic_, Codec::type(), depth)),
+      : PortBase(std::move(topic)),
+        channel_(transport.subscribe(topic_, Codec::type(), depth)),
         buffer_(Codec::kSize) {}
 
   /// Take the oldest waiting message. False if none.

@@ -41,11 +41,11 @@ class Module;
 class LocalTransport;
 
 struct ProcessParams {
-  std::string name = "slate";        // process name, printed by inspection
-  int quantum_ms = 10;               // scheduler time quantum, ms (§5.2.1: 10 ms)
-  std::size_t trace_capacity = 4096; // trace events buffered between drains (0 disables the trace)
-  bool profile_objects = true;       // time every object (per-object lag from its actual start and
-                                     // duration); false saves one clock read per object
+  std::string name = "slate";         // process name, printed by inspection
+  int quantum_ms = 10;                // scheduler time quantum, ms (§5.2.1: 10 ms)
+  std::size_t trace_capacity = 4096;  // trace events buffered between drains (0 disables the trace)
+  bool profile_objects = true;        // time every object (per-object lag from its actual start and
+                                      // duration); false saves one clock read per object
 };
 
 /// Called by the process at the start and the end of every cycle (after the commit). Hooks must
@@ -172,8 +172,8 @@ class Process {
   TraceBuffer trace_;
   CycleInfo cycle_;
   bool started_ = false;
-  int constructing_modules_ = 0;  // Process::add calls in progress (modules may create modules)
-  bool broken_ = false;           // a module constructor threw
+  int constructing_modules_ = 0;    // Process::add calls in progress (modules may create modules)
+  bool broken_ = false;             // a module constructor threw
   std::vector<std::string> names_;  // every name in the global namespace
   std::vector<std::unique_ptr<Module>> modules_;
   std::vector<std::unique_ptr<WireBase>> wires_;

@@ -21,9 +21,9 @@ struct RaiseDeclaration {
   const Arbitrator* arbitrator = nullptr;
   ModuleId raiser = kNoModule;
   ModuleId target = kNoModule;
-  double increment = 0.0;      // the declared increment (raise() adds exactly this)
-  std::string why;             // what the raise is for (printed by the wiring; may be empty)
-  std::uint64_t performed = 0; // raises accepted at run time (raise() and raiseBy())
+  double increment = 0.0;       // the declared increment (raise() adds exactly this)
+  std::string why;              // what the raise is for (printed by the wiring; may be empty)
+  std::uint64_t performed = 0;  // raises accepted at run time (raise() and raiseBy())
 };
 
 /// The handle of a declared raise. Copyable; valid as long as the declaring module's process.

@@ -28,11 +28,11 @@ class Schedulable {
 
 /// Timing of one scheduled object.
 struct ObjectStats {
-  std::uint64_t runs = 0;           // updates executed
-  std::uint64_t missed = 0;         // whole periods skipped because the process lagged
-  std::uint64_t faults = 0;         // updates that threw (caught and counted)
-  std::int64_t last_lag_ns = 0;     // start of the last update minus the nominal time it was due
-  std::int64_t max_lag_ns = 0;      // largest lag seen
+  std::uint64_t runs = 0;             // updates executed
+  std::uint64_t missed = 0;           // whole periods skipped because the process lagged
+  std::uint64_t faults = 0;           // updates that threw (caught and counted)
+  std::int64_t last_lag_ns = 0;       // start of the last update minus the nominal time it was due
+  std::int64_t max_lag_ns = 0;        // largest lag seen
   std::int64_t last_duration_ns = 0;  // duration of the last update (0 unless profiling)
   std::int64_t max_duration_ns = 0;   // longest update (0 unless profiling)
   std::int64_t last_start_ns = -1;    // clock time the last update started
@@ -46,9 +46,9 @@ struct CycleStats {
   std::uint64_t skipped_quanta = 0;    // quanta in which no cycle started because an earlier one lagged
   std::int64_t last_start_lag_ns = 0;  // actual start minus nominal start of the last cycle
   std::int64_t max_start_lag_ns = 0;
-  std::int64_t last_overrun_ns = 0;    // end minus deadline of the last cycle (<= 0: on time)
-  std::int64_t max_overrun_ns = 0;     // largest overrun
-  std::int64_t last_duration_ns = 0;   // work time of the last cycle
+  std::int64_t last_overrun_ns = 0;   // end minus deadline of the last cycle (<= 0: on time)
+  std::int64_t max_overrun_ns = 0;    // largest overrun
+  std::int64_t last_duration_ns = 0;  // work time of the last cycle
   std::int64_t max_duration_ns = 0;
 };
 
@@ -94,7 +94,7 @@ class Scheduler {
     std::string name;
     int period_ms = 0;
     std::int64_t period_quanta = 1;
-    std::int64_t due = 0;        // quantum index at which the next update is due
+    std::int64_t due = 0;  // quantum index at which the next update is due
     bool ran_this_cycle = false;
     ObjectStats stats;
   };

@@ -17,20 +17,20 @@ namespace domo::slate {
 
 enum class TraceKind : std::uint8_t {
   fsa_transition,  // subject = FSA index in the process, from/to = state ids, reason = TransitionReason
-  ownership,       // subject = arbitrator index, from/to = module ids (kNoModule = none), reason = OwnershipReason, value = winner's priority
-  overrun,         // the cycle ended after its deadline; value = lag in ns
-  fault,           // an object's update threw; subject = scheduler entry index
+  ownership,  // subject = arbitrator index, from/to = module ids (kNoModule = none), reason = OwnershipReason, value = winner's priority
+  overrun,    // the cycle ended after its deadline; value = lag in ns
+  fault,      // an object's update threw; subject = scheduler entry index
 };
 
 struct TraceEvent {
   TraceKind kind = TraceKind::overrun;
-  std::uint8_t reason = 0;         // TransitionReason or OwnershipReason, by kind
-  std::uint16_t subject = 0;       // FSA, arbitrator or scheduler entry index, by kind
-  std::int32_t from = -1;          // previous state / owner
-  std::int32_t to = -1;            // next state / owner
-  std::int64_t cycle = 0;          // cycle index
-  std::int64_t time_ns = 0;        // nominal cycle time, ns
-  double value = 0.0;              // kind-specific: priority, lag (ns) or time in the previous state (ns)
+  std::uint8_t reason = 0;    // TransitionReason or OwnershipReason, by kind
+  std::uint16_t subject = 0;  // FSA, arbitrator or scheduler entry index, by kind
+  std::int32_t from = -1;     // previous state / owner
+  std::int32_t to = -1;       // next state / owner
+  std::int64_t cycle = 0;     // cycle index
+  std::int64_t time_ns = 0;   // nominal cycle time, ns
+  double value = 0.0;         // kind-specific: priority, lag (ns) or time in the previous state (ns)
 };
 
 /// Fixed-capacity event buffer; record() never allocates.

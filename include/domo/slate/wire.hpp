@@ -132,8 +132,7 @@ class Wire final : public WireBase {
   };
 
   Wire(std::string name, std::uint16_t index, Arbitrator* arbitrator, T initial)
-      : WireBase(std::move(name), index, detail::demangle(typeid(T).name()), arbitrator),
-        value_(std::move(initial)) {}
+      : WireBase(std::move(name), index, detail::demangle(typeid(T).name()), arbitrator), value_(std::move(initial)) {}
 
   void allocateSlots(std::size_t n) override { slots_.resize(n); }
 
@@ -207,9 +206,7 @@ class Writer {
     if (wire_) wire_->write(slot_, module_, v);
   }
   /// True if this module owns the wire this cycle (always true for a single-writer wire).
-  bool owns() const noexcept {
-    return wire_ && (!wire_->arbitrator() || wire_->arbitrator()->owns(module_));
-  }
+  bool owns() const noexcept { return wire_ && (!wire_->arbitrator() || wire_->arbitrator()->owns(module_)); }
   bool bound() const noexcept { return wire_ != nullptr; }
   Wire<T>& wire() const noexcept { return *wire_; }
   ModuleId module() const noexcept { return module_; }

@@ -30,8 +30,8 @@ enum class Command : std::uint8_t {
 };
 inline constexpr std::size_t kCommandCount = 11;  // including none
 inline constexpr std::array<Command, kCommandCount - 1> kCommands = {
-    Command::take,  Command::hold,  Command::give,         Command::shelf, Command::box,
-    Command::lower, Command::stir,  Command::switch_hands, Command::stop,  Command::help};
+    Command::take,  Command::hold, Command::give,         Command::shelf, Command::box,
+    Command::lower, Command::stir, Command::switch_hands, Command::stop,  Command::help};
 
 inline constexpr std::size_t index(Command c) noexcept { return static_cast<std::size_t>(c); }
 
@@ -95,18 +95,20 @@ struct FixedText {
 
 /// What one utterance (audio or text) was recognised as. Meaningful fields depend on `rejection`.
 struct Recognition {
-  Command command = Command::none;        // the command (none unless rejection == none)
+  Command command = Command::none;             // the command (none unless rejection == none)
   Rejection rejection = Rejection::no_speech;  // why there is no command (none: a command)
-  int phrase = -1;                        // index of the matched phrase in the Vocabulary, -1 if none
-  FixedText<96> words;                    // what was heard: the decoded words (garbage phones shown as "<phones>"), or the normalised text
-  FixedText<96> phrase_text;              // the matched phrase without the prefix, e.g. "hold this" (what Domo repeats)
-  double score = 0.0;                     // audio: the decoder's path score per 10 ms frame, natural log (higher is better); text: 0
-  double confidence = 0.0;                // [0, 1]: audio: from the margin of the command over the garbage-phone model; text: 1 for a match
-  double speech_start = 0.0;              // audio: start of the detected speech, s from the start of the buffer
-  double speech_end = 0.0;                // audio: end of the detected speech, s from the start of the buffer
-  double decode_seconds = 0.0;            // audio: wall time spent decoding, s
-  std::string_view problem{};             // invalid_input: what was wrong (static text)
-  bool from_text = false;                 // true if the utterance came through the text channel
+  int phrase = -1;                             // index of the matched phrase in the Vocabulary, -1 if none
+  FixedText<96>
+      words;  // what was heard: the decoded words (garbage phones shown as "<phones>"), or the normalised text
+  FixedText<96> phrase_text;  // the matched phrase without the prefix, e.g. "hold this" (what Domo repeats)
+  double score = 0.0;  // audio: the decoder's path score per 10 ms frame, natural log (higher is better); text: 0
+  double confidence =
+      0.0;  // [0, 1]: audio: from the margin of the command over the garbage-phone model; text: 1 for a match
+  double speech_start = 0.0;    // audio: start of the detected speech, s from the start of the buffer
+  double speech_end = 0.0;      // audio: end of the detected speech, s from the start of the buffer
+  double decode_seconds = 0.0;  // audio: wall time spent decoding, s
+  std::string_view problem{};   // invalid_input: what was wrong (static text)
+  bool from_text = false;       // true if the utterance came through the text channel
 };
 
 }  // namespace domo::speech

@@ -28,13 +28,14 @@
 namespace domo::speech {
 
 struct WorkerParams {
-  RecognizerParams recognizer{};     // the decoder (its vad and padding_s are used by the tick-side endpointer)
-  double ring_seconds = 16.0;        // audio kept for the worker, s (must exceed the longest utterance plus padding)
-  std::size_t job_capacity = 8;      // utterances waiting for the decoder; more are dropped and counted
-  std::size_t result_capacity = 8;   // results waiting for the tick; more are dropped and counted
-  int lockstep_latency_ms = 100;     // lockstep: a result is delivered this long after the end of its speech, ms (ours; decoding takes 15-200 ms of CPU)
-  int idle_sleep_ms = 2;             // worker sleep when it has nothing to do, ms
-  double stall_timeout_s = 30.0;     // lockstep: longest wait for the worker before giving up (counted), s
+  RecognizerParams recognizer{};    // the decoder (its vad and padding_s are used by the tick-side endpointer)
+  double ring_seconds = 16.0;       // audio kept for the worker, s (must exceed the longest utterance plus padding)
+  std::size_t job_capacity = 8;     // utterances waiting for the decoder; more are dropped and counted
+  std::size_t result_capacity = 8;  // results waiting for the tick; more are dropped and counted
+  int lockstep_latency_ms =
+      100;  // lockstep: a result is delivered this long after the end of its speech, ms (ours; decoding takes 15-200 ms of CPU)
+  int idle_sleep_ms = 2;          // worker sleep when it has nothing to do, ms
+  double stall_timeout_s = 30.0;  // lockstep: longest wait for the worker before giving up (counted), s
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;
@@ -57,8 +58,8 @@ class RecognitionWorker final : public Steppable {
   /// clock time (the Slate cycle's nominal time), which sets due times in lockstep. suppress: the
   /// samples keep the stream's timing and the noise floor but start no utterance (the robot is
   /// speaking). invalid_input if sample_rate != 16000 (the samples are dropped), ok otherwise.
-  Status pushAudio(const std::int16_t* samples, std::size_t n, int sample_rate, double stamp,
-                   std::int64_t now_ns, bool suppress = false) noexcept;
+  Status pushAudio(const std::int16_t* samples, std::size_t n, int sample_rate, double stamp, std::int64_t now_ns,
+                   bool suppress = false) noexcept;
   /// Drop the utterance in progress (e.g. while the robot itself speaks); the samples still count.
   void interrupt() noexcept;
   /// The next result due at now_ns (lockstep) or available (free running); false if none. Its stamp

@@ -30,8 +30,8 @@ class Vocabulary {
     int line = 0;                     // line in the source file
   };
 
-  static constexpr std::size_t kMaxWords = 24;       // longest utterance parsed, words
-  static constexpr std::size_t kMaxTextLength = 255; // longest text parsed, characters
+  static constexpr std::size_t kMaxWords = 24;        // longest utterance parsed, words
+  static constexpr std::size_t kMaxTextLength = 255;  // longest text parsed, characters
 
   /// Parse a vocabulary; throws std::runtime_error "<source>:<line>: <problem>" (unknown command,
   /// word with characters other than a-z and ', empty or duplicate phrase, missing prefix, ...).

@@ -40,21 +40,21 @@
 namespace domo::speech {
 
 struct VocalRequestParams {
-  std::string name = "VocalRequest";     // module name; also prefixes its wire and monostables
-  bool listen = true;                    // decode the microphone (false: text channel only, no decoder is loaded)
-  WorkerParams worker{};                 // recogniser and worker (used when listen)
-  int period_ms = 10;                    // period of the listen and request threads, ms (the quantum)
-  int request_ms = 30000;                // how long a command keeps its modules raised, ms (ours: a hand-over takes 10-30 s)
-  int stop_ms = 1000;                    // how long "stop" is signalled, ms (ours)
-  double priority_increment = 10.0;      // default raise of a bound module on each of its arbitrators, per cycle (ours)
-  bool exclusive = true;                 // a new command ends the raise of the previous one (ours: the person redirects the robot)
-  double min_confidence = 0.0;           // audio recognitions below this confidence are ignored, [0, 1]
-  bool repeat = true;                    // repeat the phrase through the Voice resource (§8.1.4)
-  bool repeat_prefix = false;            // say "Domo ..." too (false: the robot cannot trigger itself)
-  double voice_priority = 5.0;           // fixed priority on the Voice arbitrator (ours)
-  int repeat_timeout_ms = 2000;          // give up repeating if the voice is not granted within this, ms
-  bool mute_while_speaking = true;       // ignore the microphone while the robot speaks (half duplex)
-  std::size_t text_capacity = 16;        // text utterances queued between cycles
+  std::string name = "VocalRequest";  // module name; also prefixes its wire and monostables
+  bool listen = true;                 // decode the microphone (false: text channel only, no decoder is loaded)
+  WorkerParams worker{};              // recogniser and worker (used when listen)
+  int period_ms = 10;                 // period of the listen and request threads, ms (the quantum)
+  int request_ms = 30000;  // how long a command keeps its modules raised, ms (ours: a hand-over takes 10-30 s)
+  int stop_ms = 1000;      // how long "stop" is signalled, ms (ours)
+  double priority_increment = 10.0;  // default raise of a bound module on each of its arbitrators, per cycle (ours)
+  bool exclusive = true;  // a new command ends the raise of the previous one (ours: the person redirects the robot)
+  double min_confidence = 0.0;      // audio recognitions below this confidence are ignored, [0, 1]
+  bool repeat = true;               // repeat the phrase through the Voice resource (§8.1.4)
+  bool repeat_prefix = false;       // say "Domo ..." too (false: the robot cannot trigger itself)
+  double voice_priority = 5.0;      // fixed priority on the Voice arbitrator (ours)
+  int repeat_timeout_ms = 2000;     // give up repeating if the voice is not granted within this, ms
+  bool mute_while_speaking = true;  // ignore the microphone while the robot speaks (half duplex)
+  std::size_t text_capacity = 16;   // text utterances queued between cycles
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;
@@ -121,11 +121,11 @@ class VocalRequest final : public slate::Module {
   /// The worker (nullptr without params.listen).
   RecognitionWorker* worker() noexcept { return worker_.get(); }
   const VocalRequestParams& params() const noexcept { return params_; }
-  std::uint64_t heard() const noexcept { return heard_; }          // utterances recognised or rejected (audio + text)
-  std::uint64_t accepted() const noexcept { return accepted_; }    // commands acted on
+  std::uint64_t heard() const noexcept { return heard_; }        // utterances recognised or rejected (audio + text)
+  std::uint64_t accepted() const noexcept { return accepted_; }  // commands acted on
   std::uint64_t rejected(Rejection r) const noexcept { return rejections_[static_cast<std::size_t>(r)]; }
   std::uint64_t lowConfidence() const noexcept { return low_confidence_; }
-  std::uint64_t repeated() const noexcept { return repeated_; }    // phrases the voice was granted for
+  std::uint64_t repeated() const noexcept { return repeated_; }  // phrases the voice was granted for
   std::uint64_t repeatsAbandoned() const noexcept { return repeats_abandoned_; }
   std::uint64_t textDropped() const noexcept { return text_dropped_; }
   /// The most recent recognition, accepted or not (for inspection).
@@ -159,7 +159,8 @@ class VocalRequest final : public slate::Module {
   bool repeat_pending_ = false;
   bool wrote_voice_ = false;
   std::int64_t repeat_deadline_ns_ = 0;
-  std::uint64_t heard_ = 0, accepted_ = 0, low_confidence_ = 0, repeated_ = 0, repeats_abandoned_ = 0, text_dropped_ = 0;
+  std::uint64_t heard_ = 0, accepted_ = 0, low_confidence_ = 0, repeated_ = 0, repeats_abandoned_ = 0,
+                text_dropped_ = 0;
   std::array<std::uint64_t, 5> rejections_{};
 };
 

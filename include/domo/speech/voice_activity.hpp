@@ -71,14 +71,14 @@ class VoiceActivityDetector {
   int onset_frames_, hangover_frames_, min_frames_, max_frames_;
   double threshold_ratio_, min_energy_, alpha_, rise_per_frame_;
   // state
-  std::uint64_t samples_ = 0;       // samples seen
-  std::uint64_t frames_ = 0;        // whole frames processed
-  double acc_ = 0.0;                // energy accumulator of the partial frame
+  std::uint64_t samples_ = 0;  // samples seen
+  std::uint64_t frames_ = 0;   // whole frames processed
+  double acc_ = 0.0;           // energy accumulator of the partial frame
   std::size_t acc_n_ = 0;
-  double floor_ = -1.0;             // mean-square noise floor (-1: not initialised)
+  double floor_ = -1.0;  // mean-square noise floor (-1: not initialised)
   bool in_speech_ = false;
-  int run_ = 0;                     // consecutive speech frames before onset
-  int silence_ = 0;                 // consecutive non-speech frames in speech
+  int run_ = 0;      // consecutive speech frames before onset
+  int silence_ = 0;  // consecutive non-speech frames in speech
   std::uint64_t seg_start_frame_ = 0, last_speech_frame_ = 0;
   std::uint64_t dropped_ = 0;
 };

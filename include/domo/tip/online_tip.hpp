@@ -30,7 +30,8 @@ class OnlineTip {
   OnlineTip(const vision::CameraIntrinsics& camera, const Vec3& x_hat, const OnlineTipParams& p = {})
       : likelihood_(camera, p.likelihood), x_hat_(x_hat), p_(p) {
     if (!x_hat.allFinite()) throw std::invalid_argument("OnlineTip: x_hat is not finite");
-    if (!(p.epsilon >= 0.0) || !std::isfinite(p.epsilon)) throw std::invalid_argument("OnlineTip: epsilon must be >= 0");
+    if (!(p.epsilon >= 0.0) || !std::isfinite(p.epsilon))
+      throw std::invalid_argument("OnlineTip: epsilon must be >= 0");
     if (!(p.max_age > 0.0)) throw std::invalid_argument("OnlineTip: max_age must be > 0");
   }
 

@@ -28,12 +28,15 @@ struct PositionPriorParams {
                                   // hand's own volume from its body model
 
   void validate() const {
-    if (!(max_distance > 0.0) || !std::isfinite(max_distance)) throw std::invalid_argument("PositionPriorParams: max_distance must be > 0");
-    if (!(softness > 0.0) || !std::isfinite(softness)) throw std::invalid_argument("PositionPriorParams: softness must be > 0");
+    if (!(max_distance > 0.0) || !std::isfinite(max_distance))
+      throw std::invalid_argument("PositionPriorParams: max_distance must be > 0");
+    if (!(softness > 0.0) || !std::isfinite(softness))
+      throw std::invalid_argument("PositionPriorParams: softness must be > 0");
     for (std::size_t i = 0; i < body.size(); ++i) {
       const BodyCapsule& c = body[i];
       if (!c.a.allFinite() || !c.b.allFinite() || !(c.radius >= 0.0) || !std::isfinite(c.radius)) {
-        throw std::invalid_argument("PositionPriorParams: body capsule " + std::to_string(i) + " is not finite or has radius < 0");
+        throw std::invalid_argument("PositionPriorParams: body capsule " + std::to_string(i) +
+                                    " is not finite or has radius < 0");
       }
     }
   }

@@ -11,9 +11,9 @@ namespace domo::tip {
 
 /// The half-line x_α = s + α u, α > 0.
 struct Ray {
-  Vec3 origin = Vec3::Zero();          // s: start point (the camera focal point)
-  Vec3 direction = Vec3::UnitZ();      // u = p − s: direction (unit from handRay; closestPointsBetweenRays
-                                       // accepts any length, closestPointOnRay needs a unit vector)
+  Vec3 origin = Vec3::Zero();      // s: start point (the camera focal point)
+  Vec3 direction = Vec3::UnitZ();  // u = p − s: direction (unit from handRay; closestPointsBetweenRays
+                                   // accepts any length, closestPointOnRay needs a unit vector)
 };
 
 /// The ray in {H} through the focal point and the pixel of a detection, given T_C_H (§9.4.1).

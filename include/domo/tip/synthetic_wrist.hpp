@@ -30,24 +30,24 @@ namespace domo::tip::synthetic {
 constexpr double kDeg = M_PI / 180.0;
 
 struct WristRigParams {
-  vision::CameraIntrinsics camera;                 // the head camera
-  Vec3 wrist_in_camera = Vec3(0.06, 0.11, 0.52);   // m, origin of {W} (the wrist centre) in {C}
-  Vec3 forearm_axis = Vec3(-0.7, -0.1, 0.35);      // x_W in {C}: the forearm's distal direction (normalised)
-  Vec3 up_hint = Vec3(0.0, -1.0, -0.25);           // y_W in {C}, orthogonalised against x_W
-  Vec3 palm = Vec3(0.09, 0.0, 0.0);                // m, centre of the palm (origin of {H}) in {W}
-  double max_angle = 60.0 * kDeg;                  // rad, wrist roll and pitch range (±, §9.1.4)
-  double min_ramp = 0.3;                           // s, shortest ramp to a new random wrist target
-  double max_ramp = 0.9;                           // s, longest ramp
-  double sample_rate = 30.0;                       // Hz, joint angles and images (§9.1.4)
+  vision::CameraIntrinsics camera;                // the head camera
+  Vec3 wrist_in_camera = Vec3(0.06, 0.11, 0.52);  // m, origin of {W} (the wrist centre) in {C}
+  Vec3 forearm_axis = Vec3(-0.7, -0.1, 0.35);     // x_W in {C}: the forearm's distal direction (normalised)
+  Vec3 up_hint = Vec3(0.0, -1.0, -0.25);          // y_W in {C}, orthogonalised against x_W
+  Vec3 palm = Vec3(0.09, 0.0, 0.0);               // m, centre of the palm (origin of {H}) in {W}
+  double max_angle = 60.0 * kDeg;                 // rad, wrist roll and pitch range (±, §9.1.4)
+  double min_ramp = 0.3;                          // s, shortest ramp to a new random wrist target
+  double max_ramp = 0.9;                          // s, longest ramp
+  double sample_rate = 30.0;                      // Hz, joint angles and images (§9.1.4)
 };
 
 /// The difference between the kinematic model given to the estimator and the true chain.
 struct CalibrationError {
-  double camera_rotation = 3.0 * kDeg;              // rad, rotation of the modelled camera about camera_axis
-  Vec3 camera_axis = Vec3(0.6, -0.8, 0.0);          // rotation axis in {C} (normalised)
+  double camera_rotation = 3.0 * kDeg;                   // rad, rotation of the modelled camera about camera_axis
+  Vec3 camera_axis = Vec3(0.6, -0.8, 0.0);               // rotation axis in {C} (normalised)
   Vec3 camera_translation = Vec3(0.006, -0.004, 0.007);  // m, offset of the modelled camera, in {C}
-  double roll_offset = 1.5 * kDeg;                  // rad, error of the wrist roll encoder
-  double pitch_offset = -1.5 * kDeg;                // rad, error of the wrist pitch encoder
+  double roll_offset = 1.5 * kDeg;                       // rad, error of the wrist roll encoder
+  double pitch_offset = -1.5 * kDeg;                     // rad, error of the wrist pitch encoder
 
   static CalibrationError none() {
     CalibrationError e;
@@ -59,10 +59,10 @@ struct CalibrationError {
 };
 
 struct WristSample {
-  double time = 0.0;                   // s
-  double roll = 0.0, pitch = 0.0;      // rad, true wrist angles
-  Iso3 T_C_H = Iso3::Identity();       // true pose of {H} in {C}
-  Iso3 T_C_H_model = Iso3::Identity(); // pose the kinematic model reports (with calibration error)
+  double time = 0.0;                    // s
+  double roll = 0.0, pitch = 0.0;       // rad, true wrist angles
+  Iso3 T_C_H = Iso3::Identity();        // true pose of {H} in {C}
+  Iso3 T_C_H_model = Iso3::Identity();  // pose the kinematic model reports (with calibration error)
 };
 
 /// T_W_H: the wrist's roll about x_W, then its pitch about z, then the palm offset.
@@ -171,24 +171,19 @@ struct PriorDetectionMix {
 /// A tool (or grasped object) and the position of its tip in {H}.
 struct Tool {
   std::string name;
-  Vec3 tip;                 // m, in {H}
-  double tip_diameter;      // m, size of the (generalised) tip
+  Vec3 tip;             // m, in {H}
+  double tip_diameter;  // m, size of the (generalised) tip
 };
 
 /// The tools of the §9.1.4 experiment (Fig. 9-3), tip positions in {H} (palm centre) for a power
 /// grasp.
 inline std::vector<Tool> thesisTools() {
   return {
-      {"pen", Vec3(0.000, 0.110, 0.005), 0.004},
-      {"finger", Vec3(0.075, 0.025, 0.030), 0.018},
-      {"pliers", Vec3(0.005, 0.160, 0.020), 0.010},
-      {"electrical plug", Vec3(0.030, 0.080, 0.030), 0.020},
-      {"scissors", Vec3(-0.010, 0.150, -0.020), 0.006},
-      {"bottle", Vec3(0.000, 0.170, 0.000), 0.030},
-      {"hot-glue gun", Vec3(0.100, 0.070, 0.000), 0.008},
-      {"screwdriver", Vec3(0.010, 0.200, 0.000), 0.005},
-      {"hammer", Vec3(0.040, 0.270, 0.000), 0.030},
-      {"brush", Vec3(0.020, 0.230, 0.040), 0.040},
+      {"pen", Vec3(0.000, 0.110, 0.005), 0.004},          {"finger", Vec3(0.075, 0.025, 0.030), 0.018},
+      {"pliers", Vec3(0.005, 0.160, 0.020), 0.010},       {"electrical plug", Vec3(0.030, 0.080, 0.030), 0.020},
+      {"scissors", Vec3(-0.010, 0.150, -0.020), 0.006},   {"bottle", Vec3(0.000, 0.170, 0.000), 0.030},
+      {"hot-glue gun", Vec3(0.100, 0.070, 0.000), 0.008}, {"screwdriver", Vec3(0.010, 0.200, 0.000), 0.005},
+      {"hammer", Vec3(0.040, 0.270, 0.000), 0.030},       {"brush", Vec3(0.020, 0.230, 0.040), 0.040},
   };
 }
 
@@ -201,18 +196,22 @@ struct TaskCategory {
 
 inline std::vector<TaskCategory> thesisTaskCategories() {
   return {
-      {"shelf_place", {{"mug", Vec3(-0.005, 0.100, 0.010), 0.08},
-                       {"paper cup", Vec3(0.000, 0.110, 0.000), 0.07},
-                       {"water bottle", Vec3(0.000, 0.125, 0.005), 0.03}}},
-      {"surface_cover", {{"duster", Vec3(0.020, 0.235, 0.050), 0.08},
-                         {"large paint brush", Vec3(0.010, 0.215, 0.030), 0.06},
-                         {"hand broom", Vec3(0.035, 0.225, 0.060), 0.10}}},
-      {"point", {{"hot-glue gun", Vec3(0.110, 0.060, -0.010), 0.01},
-                 {"heat gun", Vec3(0.140, 0.070, 0.000), 0.03},
-                 {"toy gun", Vec3(0.120, 0.050, -0.020), 0.01}}},
-      {"insert", {{"large stirring spoon", Vec3(0.005, 0.240, -0.030), 0.04},
-                  {"small stirring spoon", Vec3(0.000, 0.200, -0.025), 0.03},
-                  {"condiment bottle", Vec3(0.005, 0.190, -0.035), 0.02}}},
+      {"shelf_place",
+       {{"mug", Vec3(-0.005, 0.100, 0.010), 0.08},
+        {"paper cup", Vec3(0.000, 0.110, 0.000), 0.07},
+        {"water bottle", Vec3(0.000, 0.125, 0.005), 0.03}}},
+      {"surface_cover",
+       {{"duster", Vec3(0.020, 0.235, 0.050), 0.08},
+        {"large paint brush", Vec3(0.010, 0.215, 0.030), 0.06},
+        {"hand broom", Vec3(0.035, 0.225, 0.060), 0.10}}},
+      {"point",
+       {{"hot-glue gun", Vec3(0.110, 0.060, -0.010), 0.01},
+        {"heat gun", Vec3(0.140, 0.070, 0.000), 0.03},
+        {"toy gun", Vec3(0.120, 0.050, -0.020), 0.01}}},
+      {"insert",
+       {{"large stirring spoon", Vec3(0.005, 0.240, -0.030), 0.04},
+        {"small stirring spoon", Vec3(0.000, 0.200, -0.025), 0.03},
+        {"condiment bottle", Vec3(0.005, 0.190, -0.035), 0.02}}},
   };
 }
 

@@ -26,16 +26,16 @@
 namespace domo::tip {
 
 struct TaskPriorParams {
-  double k_ray = 0.010;               // m, max distance between the two rays of a pair (§9.4.2)
-  double min_wrist_rotation = 0.2618; // rad, min hand rotation between the two views of a pair (15°, §9.4.2)
-  int k_b = 64;                       // bins per side of the histogram (§9.4.2)
-  double k_d = 0.5;                   // m, side of the histogram cube centred on the hand (§9.4.2)
-  double min_radius = 0.05;           // m, w(x) = 0 for ‖x‖ <= min_radius (§9.4.1)
-  double max_radius = 0.5;            // m, w(x) = 0 for ‖x‖ >= max_radius (§9.4.1)
-  bool drop_hand_cluster = true;      // 2-means on X_q, discard the cluster nearest the hand (§9.4.2)
-  int kmeans_iterations = 100;        // max Lloyd iterations of the 2-means (ours)
-  double kmeans_separation = 0.04;    // m, the 2-means starts at the two strongest histogram modes
-                                      // at least this far apart (ours)
+  double k_ray = 0.010;                // m, max distance between the two rays of a pair (§9.4.2)
+  double min_wrist_rotation = 0.2618;  // rad, min hand rotation between the two views of a pair (15°, §9.4.2)
+  int k_b = 64;                        // bins per side of the histogram (§9.4.2)
+  double k_d = 0.5;                    // m, side of the histogram cube centred on the hand (§9.4.2)
+  double min_radius = 0.05;            // m, w(x) = 0 for ‖x‖ <= min_radius (§9.4.1)
+  double max_radius = 0.5;             // m, w(x) = 0 for ‖x‖ >= max_radius (§9.4.1)
+  bool drop_hand_cluster = true;       // 2-means on X_q, discard the cluster nearest the hand (§9.4.2)
+  int kmeans_iterations = 100;         // max Lloyd iterations of the 2-means (ours)
+  double kmeans_separation = 0.04;     // m, the 2-means starts at the two strongest histogram modes
+                                       // at least this far apart (ours)
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -43,24 +43,24 @@ struct TaskPriorParams {
 
 /// What the ray-pair collection saw.
 struct RayPairStats {
-  long pairs = 0;               // n(n−1)/2 pairs considered
-  long small_rotation = 0;      // rejected: wrist turned less than min_wrist_rotation
-  long not_on_rays = 0;         // rejected: parallel rays or a closest point behind a focal point
-  long too_far_apart = 0;       // rejected: rays farther apart than k_ray
-  long accepted = 0;            // candidates x_m
+  long pairs = 0;           // n(n−1)/2 pairs considered
+  long small_rotation = 0;  // rejected: wrist turned less than min_wrist_rotation
+  long not_on_rays = 0;     // rejected: parallel rays or a closest point behind a focal point
+  long too_far_apart = 0;   // rejected: rays farther apart than k_ray
+  long accepted = 0;        // candidates x_m
 };
 
 /// §9.4.1: the candidates x_m from all pairs of one object's detections (O(n²)). Non-finite
 /// observations are skipped.
 std::vector<Vec3> collectRayPairCandidates(const vision::CameraIntrinsics& camera,
-                                           const std::vector<TipObservation>& detections,
-                                           const TaskPriorParams& p = {}, RayPairStats* stats = nullptr);
+                                           const std::vector<TipObservation>& detections, const TaskPriorParams& p = {},
+                                           RayPairStats* stats = nullptr);
 
 /// How X_q was split by the 2-means (for plots and reports).
 struct TaskPriorClusters {
-  std::vector<Vec3> kept;      // the distal cluster, histogrammed
-  std::vector<Vec3> dropped;   // the cluster nearest the hand
-  std::vector<Vec3> outside;   // w(x) = 0 or outside the cube
+  std::vector<Vec3> kept;                          // the distal cluster, histogrammed
+  std::vector<Vec3> dropped;                       // the cluster nearest the hand
+  std::vector<Vec3> outside;                       // w(x) = 0 or outside the cube
   Vec3 centres[2] = {Vec3::Zero(), Vec3::Zero()};  // means of the kept and the dropped cluster
 };
 
@@ -73,13 +73,12 @@ class TaskPrior {
   explicit TaskPrior(std::string category, const TaskPriorParams& p = {});
 
   /// §9.4: the prior from the candidates X_q of a task's objects.
-  static TaskPrior fromCandidates(std::string category, const std::vector<Vec3>& X_q,
-                                  const TaskPriorParams& p = {}, TaskPriorClusters* clusters = nullptr);
+  static TaskPrior fromCandidates(std::string category, const std::vector<Vec3>& X_q, const TaskPriorParams& p = {},
+                                  TaskPriorClusters* clusters = nullptr);
   /// §9.4: the prior from each object's tip detections (collectRayPairCandidates on each).
   static TaskPrior learn(std::string category, const vision::CameraIntrinsics& camera,
-                         const std::vector<std::vector<TipObservation>>& objects,
-                         const TaskPriorParams& p = {}, TaskPriorClusters* clusters = nullptr,
-                         RayPairStats* stats = nullptr);
+                         const std::vector<std::vector<TipObservation>>& objects, const TaskPriorParams& p = {},
+                         TaskPriorClusters* clusters = nullptr, RayPairStats* stats = nullptr);
 
   const std::string& category() const noexcept { return category_; }
   const TaskPriorParams& params() const noexcept { return p_; }

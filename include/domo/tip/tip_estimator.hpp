@@ -48,33 +48,33 @@ inline std::string_view toString(TipRefiner r) noexcept {
 }
 
 struct TipEstimatorParams {
-  TipLikelihoodParams likelihood;   // Eq. 9.1 (σ_t = 5 px, σ_f = 150 px, m = 0.5)
-  PositionPriorParams prior;        // Eq. 9.5 prior p(x_t): ≤ 0.5 m from the hand, outside the body
+  TipLikelihoodParams likelihood;  // Eq. 9.1 (σ_t = 5 px, σ_f = 150 px, m = 0.5)
+  PositionPriorParams prior;       // Eq. 9.5 prior p(x_t): ≤ 0.5 m from the hand, outside the body
 
   // Start points (ours; documented in docs/tip.md).
-  int seed_pairs = 16;                    // candidate tips triangulated from pairs of detection rays
-  int seed_attempts = 256;                // pairs drawn at most to find seed_pairs valid candidates
-  double seed_min_rotation = 0.2618;      // rad, min hand rotation between the two views of a pair (15°, as §9.4.2)
-  double seed_max_ray_distance = 0.02;    // m, max distance between the two rays of a pair
-  int seed_score_detections = 40;         // detections (evenly spaced) used to rank the candidates
-  int refinements = 1;                    // best distinct triangulated candidates refined on all
-                                          // detections (x_q, when given, is refined in addition)
-  double refinement_separation = 0.01;    // m, candidates closer than this count as one
-  std::uint64_t seed = 0x7a11;            // seeds the pair sampling (same data → same estimate)
+  int seed_pairs = 16;                  // candidate tips triangulated from pairs of detection rays
+  int seed_attempts = 256;              // pairs drawn at most to find seed_pairs valid candidates
+  double seed_min_rotation = 0.2618;    // rad, min hand rotation between the two views of a pair (15°, as §9.4.2)
+  double seed_max_ray_distance = 0.02;  // m, max distance between the two rays of a pair
+  int seed_score_detections = 40;       // detections (evenly spaced) used to rank the candidates
+  int refinements = 1;                  // best distinct triangulated candidates refined on all
+                                        // detections (x_q, when given, is refined in addition)
+  double refinement_separation = 0.01;  // m, candidates closer than this count as one
+  std::uint64_t seed = 0x7a11;          // seeds the pair sampling (same data → same estimate)
 
   // Refinement.
   TipRefiner refiner = TipRefiner::ceres_lm;  // the local optimiser of each start point
-  int max_iterations = 100;               // ceres_lm: Levenberg-Marquardt iterations per start
-  double max_step = 0.02;                 // m, ceres_lm: longest undamped Newton step tried
-  int max_evaluations = 2000;             // nelder_mead: objective evaluations per start
-  double nelder_mead_step = 0.01;         // m, nelder_mead: initial simplex size
-  double nelder_mead_xtol = 1e-4;         // m, nelder_mead: stop when a step moves x less than this (SciPy's xtol)
-  double nelder_mead_ftol = 1e-4;         // nats, nelder_mead: ... or changes Eq. 9.5 by less than this (SciPy's ftol)
+  int max_iterations = 100;                   // ceres_lm: Levenberg-Marquardt iterations per start
+  double max_step = 0.02;                     // m, ceres_lm: longest undamped Newton step tried
+  int max_evaluations = 2000;                 // nelder_mead: objective evaluations per start
+  double nelder_mead_step = 0.01;             // m, nelder_mead: initial simplex size
+  double nelder_mead_xtol = 1e-4;             // m, nelder_mead: stop when a step moves x less than this (SciPy's xtol)
+  double nelder_mead_ftol = 1e-4;  // nats, nelder_mead: ... or changes Eq. 9.5 by less than this (SciPy's ftol)
 
   // Determinacy (§9.1.4).
-  double min_baseline = 0.01;             // m, the focal point in {H} must move at least this much
-  double max_stddev = 0.02;               // m, Cramér-Rao std dev of x̂_t along its worst direction
-  int min_inliers = 3;                    // detections more likely tip than false at x̂_t
+  double min_baseline = 0.01;  // m, the focal point in {H} must move at least this much
+  double max_stddev = 0.02;    // m, Cramér-Rao std dev of x̂_t along its worst direction
+  int min_inliers = 3;         // detections more likely tip than false at x̂_t
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -83,18 +83,18 @@ struct TipEstimatorParams {
 /// The estimate x̂_t and what it rests on. Meaningful only when the Stamped status is ok; on
 /// indeterminate results the diagnostics (covariance, inliers) are still filled in.
 struct TipEstimate {
-  Vec3 x_H = Vec3::Zero();            // x̂_t: the tip in {H}, m
-  Mat3 covariance = Mat3::Zero();     // m², inverse Fisher information of the probable detections
-  double worst_stddev = 0.0;          // m, sqrt of the largest eigenvalue of covariance
-  double log_posterior = 0.0;         // Eq. 9.5 objective at x̂_t (nats, log px⁻² per detection)
-  int detections = 0;                 // detections used
-  int inliers = 0;                    // detections with tip probability > 0.5 at x̂_t
-  int starts = 0;                     // start points refined
-  int evaluations = 0;                // Eq. 9.5 evaluations on all detections (refinement; for
-                                      // ceres_lm each accepted one is followed by a derivative pass)
-  int ranking_evaluations = 0;        // start points scored (rankingCost on the sample)
-  int iterations = 0;                 // optimiser iterations summed over the starts
-  bool from_prior = false;            // the winning start was the task prior x_q
+  Vec3 x_H = Vec3::Zero();         // x̂_t: the tip in {H}, m
+  Mat3 covariance = Mat3::Zero();  // m², inverse Fisher information of the probable detections
+  double worst_stddev = 0.0;       // m, sqrt of the largest eigenvalue of covariance
+  double log_posterior = 0.0;      // Eq. 9.5 objective at x̂_t (nats, log px⁻² per detection)
+  int detections = 0;              // detections used
+  int inliers = 0;                 // detections with tip probability > 0.5 at x̂_t
+  int starts = 0;                  // start points refined
+  int evaluations = 0;             // Eq. 9.5 evaluations on all detections (refinement; for
+                                   // ceres_lm each accepted one is followed by a derivative pass)
+  int ranking_evaluations = 0;     // start points scored (rankingCost on the sample)
+  int iterations = 0;              // optimiser iterations summed over the starts
+  bool from_prior = false;         // the winning start was the task prior x_q
 };
 
 class TipEstimator {
@@ -116,8 +116,7 @@ class TipEstimator {
 
   /// Only the local refinement of Eq. 9.5 from x0 (no start-point search), with the same checks and
   /// status as estimate(): for a warm start, e.g. the previous x̂_t after a few new detections.
-  Stamped<TipEstimate> refineFrom(const std::vector<TipObservation>& observations, const Vec3& x0,
-                                  double stamp = 0.0);
+  Stamped<TipEstimate> refineFrom(const std::vector<TipObservation>& observations, const Vec3& x0, double stamp = 0.0);
 
  private:
   struct Impl;

@@ -23,8 +23,10 @@ struct TipLikelihoodParams {
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const {
-    if (!(sigma_t > 0.0) || !std::isfinite(sigma_t)) throw std::invalid_argument("TipLikelihoodParams: sigma_t must be > 0");
-    if (!(sigma_f > 0.0) || !std::isfinite(sigma_f)) throw std::invalid_argument("TipLikelihoodParams: sigma_f must be > 0");
+    if (!(sigma_t > 0.0) || !std::isfinite(sigma_t))
+      throw std::invalid_argument("TipLikelihoodParams: sigma_t must be > 0");
+    if (!(sigma_f > 0.0) || !std::isfinite(sigma_f))
+      throw std::invalid_argument("TipLikelihoodParams: sigma_f must be > 0");
     if (!(m >= 0.0 && m < 1.0)) throw std::invalid_argument("TipLikelihoodParams: m must be in [0, 1)");
   }
 };

@@ -27,18 +27,20 @@ struct InterestDetection {
 };
 
 struct GeneralisedTipParams {
-  int top_regions = 10;   // regions of highest response InterestRegions keeps per frame pair (§9.3)
-  int tip_regions = 3;    // of those, the highest-response regions used as tip detections (§9.3)
+  int top_regions = 10;  // regions of highest response InterestRegions keeps per frame pair (§9.3)
+  int tip_regions = 3;   // of those, the highest-response regions used as tip detections (§9.3)
 };
 
 /// §9.3: of one frame pair's regions, the `tip_regions` of highest response among the
 /// `top_regions` of highest response, highest first. Non-finite regions are skipped.
 inline std::vector<InterestDetection> selectTipRegions(std::vector<InterestDetection> regions,
                                                        const GeneralisedTipParams& p = {}) {
-  regions.erase(std::remove_if(regions.begin(), regions.end(), [](const InterestDetection& d) {
-                  return !d.pixel.allFinite() || !std::isfinite(d.radius) || !std::isfinite(d.response) ||
-                         !d.T_C_H.matrix().allFinite();
-                }), regions.end());
+  regions.erase(std::remove_if(regions.begin(), regions.end(),
+                               [](const InterestDetection& d) {
+                                 return !d.pixel.allFinite() || !std::isfinite(d.radius) ||
+                                        !std::isfinite(d.response) || !d.T_C_H.matrix().allFinite();
+                               }),
+                regions.end());
   std::stable_sort(regions.begin(), regions.end(),
                    [](const InterestDetection& a, const InterestDetection& b) { return a.response > b.response; });
   const int keep = std::max(0, std::min({p.tip_regions, p.top_regions, static_cast<int>(regions.size())}));
@@ -62,21 +64,22 @@ struct TipSizeParams {
 
 /// The tip size and how many detections it rests on.
 struct TipSize {
-  double diameter = 0.0;   // m, mean of 2 r_s z_i / f over the probable detections
-  double stddev = 0.0;     // m, spread of the per-detection sizes
-  int probable = 0;        // detections with p(d_i | x̂_t, c_i) > ε
+  double diameter = 0.0;  // m, mean of 2 r_s z_i / f over the probable detections
+  double stddev = 0.0;    // m, spread of the per-detection sizes
+  int probable = 0;       // detections with p(d_i | x̂_t, c_i) > ε
 };
 
 /// §9.3 tip size. no_estimate when no detection is probable; invalid_input when x̂_t is not finite.
 inline Stamped<TipSize> estimateTipSize(const vision::CameraIntrinsics& camera, const Vec3& x_hat,
-                                        const std::vector<InterestDetection>& detections,
-                                        const TipSizeParams& p = {}, double stamp = 0.0) {
+                                        const std::vector<InterestDetection>& detections, const TipSizeParams& p = {},
+                                        double stamp = 0.0) {
   if (!x_hat.allFinite()) return Stamped<TipSize>{stamp, Status::invalid_input, {}};
   const TipLikelihood lik(camera, p.likelihood);
   double sum = 0.0, sum2 = 0.0;
   int count = 0;
   for (const InterestDetection& d : detections) {
-    if (!d.pixel.allFinite() || !std::isfinite(d.radius) || !(d.radius >= 0.0) || !d.T_C_H.matrix().allFinite()) continue;
+    if (!d.pixel.allFinite() || !std::isfinite(d.radius) || !(d.radius >= 0.0) || !d.T_C_H.matrix().allFinite())
+      continue;
     const double z = (d.T_C_H * x_hat).z();
     if (!(z > 0.0)) continue;
     if (!(lik.likelihood(d.pixel, x_hat, d.T_C_H) > p.epsilon)) continue;

@@ -50,41 +50,41 @@ namespace domo::vision {
 
 struct AffineMotionParams {
   // Step 1: Canny edges of prev (§6.1.1; the thesis gives no thresholds, these are OpenCV's usual).
-  double canny_low = 50.0;          // hysteresis low threshold, L1 Sobel magnitude
-  double canny_high = 150.0;        // hysteresis high threshold, L1 Sobel magnitude
+  double canny_low = 50.0;    // hysteresis low threshold, L1 Sobel magnitude
+  double canny_high = 150.0;  // hysteresis high threshold, L1 Sobel magnitude
   // Step 2: block matching (§6.1.1).
-  int block_size = 5;               // side of the matched block, pixels (odd, 3-15)
-  int search_window = 11;           // side of the search window, pixels (odd; 11 → ±5 px)
-  int prediction_tile = 16;         // side of the tiles over which a predicted window centre is
-                                    // constant (pixels); the exact prediction is rounded per tile
-  bool refine = true;               // after the first fit A1, match each edge's block again at the
-                                    // pixel nearest A1 x (its 3×3 SSD surface, re-centred once),
-                                    // keep the better of the two matches for the fit and fit again;
-                                    // weights keep the first match (not in the thesis,
-                                    // docs/vision.md)
-  double refine_margin = 1.0;       // the refinement's match replaces the first one unless the
-                                    // first one's RMS difference is lower by more than this (grey
-                                    // levels per block pixel): near-ties go to the fit's side
+  int block_size = 5;          // side of the matched block, pixels (odd, 3-15)
+  int search_window = 11;      // side of the search window, pixels (odd; 11 → ±5 px)
+  int prediction_tile = 16;    // side of the tiles over which a predicted window centre is
+                               // constant (pixels); the exact prediction is rounded per tile
+  bool refine = true;          // after the first fit A1, match each edge's block again at the
+                               // pixel nearest A1 x (its 3×3 SSD surface, re-centred once),
+                               // keep the better of the two matches for the fit and fit again;
+                               // weights keep the first match (not in the thesis,
+                               // docs/vision.md)
+  double refine_margin = 1.0;  // the refinement's match replaces the first one unless the
+                               // first one's RMS difference is lower by more than this (grey
+                               // levels per block pixel): near-ties go to the fit's side
   // Step 3: matching-error covariance.
-  double noise_floor = 2.0;         // smallest per-pixel matching noise σ, grey levels
-  double max_match_rms = 20.0;      // an edge whose best block differs by more than this RMS
-                                    // (grey levels per pixel) is lost: it moved out of the window
-                                    // or was occluded
-  double max_match_sigma = 1.0;     // an edge whose translation is uncertain by more than this
-                                    // across the edge (px, 1σ) is unmatched (no texture)
-  double max_anisotropy = 100.0;    // largest ratio of C_i's eigenvalues (along/across the edge)
+  double noise_floor = 2.0;       // smallest per-pixel matching noise σ, grey levels
+  double max_match_rms = 20.0;    // an edge whose best block differs by more than this RMS
+                                  // (grey levels per pixel) is lost: it moved out of the window
+                                  // or was occluded
+  double max_match_sigma = 1.0;   // an edge whose translation is uncertain by more than this
+                                  // across the edge (px, 1σ) is unmatched (no texture)
+  double max_anisotropy = 100.0;  // largest ratio of C_i's eigenvalues (along/across the edge)
   // Steps 4-5: weighted least squares and outlier removal.
-  int fit_iterations = 6;           // at most this many fits
-  double outlier_start_px = 4.0;    // first fit keeps edges within this Mahalanobis distance, px
-  double outlier_final_px = 1.0;    // the threshold halves each fit down to this, px
-  int min_inliers = 12;             // fewer background edges than this: no estimate
+  int fit_iterations = 6;         // at most this many fits
+  double outlier_start_px = 4.0;  // first fit keeps edges within this Mahalanobis distance, px
+  double outlier_final_px = 1.0;  // the threshold halves each fit down to this, px
+  int min_inliers = 12;           // fewer background edges than this: no estimate
   // Step 6: saliency.
-  int top_n = 10;                   // the n most salient edges reported (§6.1.1)
-  double salient_threshold = 1.5;   // weights at or below this are ignored (px; M_hand units too)
-  double hand_k = 3.0;              // k of M_hand = max(0, k − M) (§6.1.2), px
-  double lost_weight = 6.0;         // weight of a lost edge, px: it moves by more than the window
-                                    // allows relative to the prediction, so it is at least this far
-                                    // from A (0 ignores lost edges; with A_hand they get 0)
+  int top_n = 10;                  // the n most salient edges reported (§6.1.1)
+  double salient_threshold = 1.5;  // weights at or below this are ignored (px; M_hand units too)
+  double hand_k = 3.0;             // k of M_hand = max(0, k − M) (§6.1.2), px
+  double lost_weight = 6.0;        // weight of a lost edge, px: it moves by more than the window
+                                   // allows relative to the prediction, so it is at least this far
+                                   // from A (0 ignores lost edges; with A_hand they get 0)
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -92,12 +92,12 @@ struct AffineMotionParams {
 
 /// Per-edge results, parallel to MotionEstimate::edges.
 struct EdgeMotion {
-  float du = 0.0f, dv = 0.0f;                // measured translation t_i prev → next, px (if matched)
+  float du = 0.0f, dv = 0.0f;                         // measured translation t_i prev → next, px (if matched)
   float cov_uu = 0.0f, cov_uv = 0.0f, cov_vv = 0.0f;  // C_i, px²
-  float mahalanobis = 0.0f;                  // M_i from A (from A_hand with a hand prediction), px
-  bool matched = false;                      // a translation was measured
-  bool lost = false;                         // searched, but the block is not in the window
-  bool inlier = false;                       // kept in the final background fit
+  float mahalanobis = 0.0f;                           // M_i from A (from A_hand with a hand prediction), px
+  bool matched = false;                               // a translation was measured
+  bool lost = false;                                  // searched, but the block is not in the window
+  bool inlier = false;                                // kept in the final background fit
 };
 
 /// One of the top-n salient edges (§6.1.1).
@@ -112,17 +112,17 @@ struct MotionEstimate {
   const char* message = "";             // why, when status is not ok
   Mat23 A = identityAffine();           // background motion prev → next (Eq. 6.1), pixels
   MotionPrediction::Kind prediction = MotionPrediction::Kind::none;
-  int matched = 0;                      // edges with a measured translation
-  int lost = 0;                         // edges searched but not found in their window
-  int inliers = 0;                      // edges in the final background fit
-  int iterations = 0;                   // least-squares fits made (both passes)
-  int refined = 0;                      // edges whose match the refinement replaced in the fit
-  double residual_px = 0.0;             // RMS Mahalanobis distance (px) of the inliers from A
-  std::vector<WeightedEdge> edges;      // every Canny edge of prev with its weight (0 if unmatched)
-  std::vector<EdgeMotion> motion;       // parallel to edges
-  std::vector<SalientPoint> salient;    // the top-n edges with weight > salient_threshold, best first
-  cv::Mat weight_map;                   // CV_32FC1, prev's size: each edge's weight, 0 elsewhere
-  cv::Mat edge_map;                     // CV_8UC1: 255 at prev's edges
+  int matched = 0;                    // edges with a measured translation
+  int lost = 0;                       // edges searched but not found in their window
+  int inliers = 0;                    // edges in the final background fit
+  int iterations = 0;                 // least-squares fits made (both passes)
+  int refined = 0;                    // edges whose match the refinement replaced in the fit
+  double residual_px = 0.0;           // RMS Mahalanobis distance (px) of the inliers from A
+  std::vector<WeightedEdge> edges;    // every Canny edge of prev with its weight (0 if unmatched)
+  std::vector<EdgeMotion> motion;     // parallel to edges
+  std::vector<SalientPoint> salient;  // the top-n edges with weight > salient_threshold, best first
+  cv::Mat weight_map;                 // CV_32FC1, prev's size: each edge's weight, 0 elsewhere
+  cv::Mat edge_map;                   // CV_8UC1: 255 at prev's edges
 };
 
 class AffineMotionModel {
@@ -135,8 +135,7 @@ class AffineMotionModel {
   /// optional kinematic prediction (§6.1.2). Frames are CV_8UC1 or CV_8UC3 (BGR) of equal size, at
   /// least 16×16. Bad input gives Status::invalid_input with a message; a frame with too few
   /// matched edges gives Status::no_estimate (A is then the identity and every weight 0).
-  const MotionEstimate& estimate(const cv::Mat& prev, const cv::Mat& next,
-                                 const MotionPrediction& prediction = {});
+  const MotionEstimate& estimate(const cv::Mat& prev, const cv::Mat& next, const MotionPrediction& prediction = {});
 
   const MotionEstimate& last() const noexcept { return result_; }
 
@@ -166,9 +165,9 @@ class AffineMotionModel {
   int tiles_x_ = 0, tiles_y_ = 0;
   // Per-edge least-squares data: normalised position, measured position, information matrix.
   struct FitRow {
-    int edge;               // index into MotionEstimate::edges
-    double x, y;            // prev pixel, normalised to about [-1, 1]
-    double mu, mv;          // measured next pixel, px
+    int edge;                 // index into MotionEstimate::edges
+    double x, y;              // prev pixel, normalised to about [-1, 1]
+    double mu, mv;            // measured next pixel, px
     double w_uu, w_uv, w_vv;  // C_i⁻¹, px⁻²
     double n_uu, n_uv, n_vv;  // (C_i / λ_min)⁻¹: the pixel-unit Mahalanobis metric
     bool inlier;              // in the current background fit

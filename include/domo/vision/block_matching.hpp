@@ -29,8 +29,8 @@ struct BlockSearchRect {
 
 /// Scratch buffers for denseBlockSearch(); they grow on demand, then are reused.
 struct BlockSearchScratch {
-  std::vector<std::uint8_t> prev_patch, next_patch;  // padded copies of the pixels searched
-  std::vector<std::uint16_t> best, index;            // padded best SAD and its index
+  std::vector<std::uint8_t> prev_patch, next_patch;   // padded copies of the pixels searched
+  std::vector<std::uint16_t> best, index;             // padded best SAD and its index
   std::vector<std::uint16_t> diff, rows, column_sum;  // per-row sums
 };
 
@@ -43,9 +43,9 @@ struct BlockSearchScratch {
 /// p ± block_half inside prev and p + (ox, oy) + order[k] ± block_half inside next for all k.
 /// prev and next are CV_8UC1; best_sad and best_index are CV_16UC1 of prev's size.
 /// block_half must be at most 7 and order.size() at most 65535.
-void denseBlockSearch(const cv::Mat& prev, const cv::Mat& next, const BlockSearchRect& rect,
-                      int block_half, const std::vector<cv::Point>& order, cv::Mat& best_sad,
-                      cv::Mat& best_index, BlockSearchScratch& scratch);
+void denseBlockSearch(const cv::Mat& prev, const cv::Mat& next, const BlockSearchRect& rect, int block_half,
+                      const std::vector<cv::Point>& order, cv::Mat& best_sad, cv::Mat& best_index,
+                      BlockSearchScratch& scratch);
 
 /// Sum of absolute differences between the (2·block_half+1)² blocks of prev at (pu, pv) and of
 /// next at (qu, qv); the reference the dense search is tested against.
@@ -56,13 +56,13 @@ int blockSsd(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, i
 
 /// The 3×3 matching-error surface: out[(j + 1) * 3 + (i + 1)] = blockSsd(prev at (pu, pv), next at
 /// (qu + i, qv + j)) for i, j in {-1, 0, 1}. Same preconditions as blockSsd() for all nine blocks.
-void blockSsdSurface(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, int qv,
-                     int block_half, std::int32_t out[9]);
+void blockSsdSurface(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, int qv, int block_half,
+                     std::int32_t out[9]);
 
 /// The 3×3 surface at (qu + dx, qv + dy) from the one at (qu, qv) (|dx|, |dy| ≤ 1): the entries the
 /// two share are copied, the others computed. Same preconditions as blockSsdSurface() at the new
 /// location. `in` and `out` may be the same array.
-void blockSsdSurfaceMoved(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, int qv,
-                          int block_half, int dx, int dy, const std::int32_t in[9], std::int32_t out[9]);
+void blockSsdSurfaceMoved(const cv::Mat& prev, const cv::Mat& next, int pu, int pv, int qu, int qv, int block_half,
+                          int dx, int dy, const std::int32_t in[9], std::int32_t out[9]);
 
 }  // namespace domo::vision

@@ -81,9 +81,9 @@ class CannyEdgeDetector {
 
   CannyParams params_;
   cv::Mat gx_, gy_, edge_map_;
-  std::vector<std::int32_t> mag_;     // (width + 2) × 3 rolling rows of magnitudes
-  std::vector<std::uint8_t> state_;   // (width + 2) × (height + 2): 0 candidate, 1 not edge, 2 edge
-  std::vector<std::int32_t> stack_;   // hysteresis stack, capacity width × height
+  std::vector<std::int32_t> mag_;    // (width + 2) × 3 rolling rows of magnitudes
+  std::vector<std::uint8_t> state_;  // (width + 2) × (height + 2): 0 candidate, 1 not edge, 2 edge
+  std::vector<std::int32_t> stack_;  // hysteresis stack, capacity width × height
   std::vector<EdgePixel> edges_;
   int width_ = 0, height_ = 0;
 };

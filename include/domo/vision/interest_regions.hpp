@@ -24,20 +24,20 @@
 namespace domo::vision {
 
 struct InterestRegionParams {
-  int scales = 8;                       // number of scale spaces s (§6.2)
-  double min_radius = 2.0;              // r_0 at the reference width, px (§6.2)
-  double max_radius = 30.0;             // r_{S-1} at the reference width, px (§6.2)
-  int reference_width = 160;            // radii scale with image width / reference_width (×2 at 320×240)
-  int orientation_bins = 32;            // discretisation of θ over [-π/2, π/2] (§6.2)
-  double bin_length_per_radius = 0.25;  // l_s = max(1, round(this · r_s)), px per bin
-  double smoothing_sigma = 1.0;         // σ of the FIR Gaussian, bins
-  int smoothing_radius = 2;             // taps on each side of the centre (truncation), bins
-  int max_regions = 10;                 // the top bins across all scales (§6.2)
+  int scales = 8;                          // number of scale spaces s (§6.2)
+  double min_radius = 2.0;                 // r_0 at the reference width, px (§6.2)
+  double max_radius = 30.0;                // r_{S-1} at the reference width, px (§6.2)
+  int reference_width = 160;               // radii scale with image width / reference_width (×2 at 320×240)
+  int orientation_bins = 32;               // discretisation of θ over [-π/2, π/2] (§6.2)
+  double bin_length_per_radius = 0.25;     // l_s = max(1, round(this · r_s)), px per bin
+  double smoothing_sigma = 1.0;            // σ of the FIR Gaussian, bins
+  int smoothing_radius = 2;                // taps on each side of the centre (truncation), bins
+  int max_regions = 10;                    // the top bins across all scales (§6.2)
   bool normalize_by_circumference = true;  // divide m_s by 2π r_s before ranking across scales
-  double min_response = 0.0;            // regions must score above this (normalised units)
-  double nms_centre_fraction = 0.5;     // same circle if centres are closer than this · smaller radius
-  int nms_scale_steps = 1;              // ... and were found at most this many scales apart
-  CannyParams canny{};                  // edges for detect(image) (w = 1)
+  double min_response = 0.0;               // regions must score above this (normalised units)
+  double nms_centre_fraction = 0.5;        // same circle if centres are closer than this · smaller radius
+  int nms_scale_steps = 1;                 // ... and were found at most this many scales apart
+  CannyParams canny{};                     // edges for detect(image) (w = 1)
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -99,7 +99,7 @@ class InterestRegions {
   std::vector<std::vector<int>> offset_u_, offset_v_;  // [s][o]: vote offsets r_s·n(θ_o), px
   std::vector<std::vector<int>> bin_u_, bin_v_;        // [s][p + margin_]: round(p / l_s) + pad_[s]
   std::vector<int> pad_, image_bins_u_, image_bins_v_;
-  int margin_ = 0;                                      // pixels outside the image the tables cover
+  int margin_ = 0;  // pixels outside the image the tables cover
   std::vector<cv::Mat> votes_, smoothed_;
   cv::Mat tmp_, hmax_;
   std::vector<float> kernel_;

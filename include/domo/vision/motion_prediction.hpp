@@ -12,9 +12,7 @@
 namespace domo::vision {
 
 /// Applies a 2×3 affine map to a pixel: Eq. 6.1 (§6.1.1).
-inline Vec2 applyAffine(const Mat23& A, const Vec2& p) noexcept {
-  return A.leftCols<2>() * p + A.col(2);
-}
+inline Vec2 applyAffine(const Mat23& A, const Vec2& p) noexcept { return A.leftCols<2>() * p + A.col(2); }
 
 /// The identity motion.
 inline Mat23 identityAffine() noexcept {
@@ -55,8 +53,7 @@ inline double affineEndpointError(const Mat23& A, const Mat23& B, int width, int
 inline Mat23 egoMotionPrediction(const Iso3& T_C2_C1, const CameraIntrinsics& cam) noexcept {
   const Mat3 R = T_C2_C1.linear();
   Mat23 A;  // Eq. 6.3 (§6.1.2), relative to the principal point
-  A << R(0, 0), R(0, 1), cam.f * R(0, 2),
-       R(1, 0), R(1, 1), cam.f * R(1, 2);
+  A << R(0, 0), R(0, 1), cam.f * R(0, 2), R(1, 0), R(1, 1), cam.f * R(1, 2);
   return centredToPixel(A, cam.uc, cam.vc);
 }
 

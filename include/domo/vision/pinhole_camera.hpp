@@ -15,11 +15,11 @@
 namespace domo::vision {
 
 struct CameraIntrinsics {
-  double f = 277.1;       // focal length in pixels (f_x = f_y; square pixels)
-  double uc = 159.5;      // principal point column, pixels from the left edge
-  double vc = 119.5;      // principal point row, pixels from the top edge
-  int width = 320;        // image width, pixels
-  int height = 240;       // image height, pixels
+  double f = 277.1;                    // focal length in pixels (f_x = f_y; square pixels)
+  double uc = 159.5;                   // principal point column, pixels from the left edge
+  double vc = 119.5;                   // principal point row, pixels from the top edge
+  int width = 320;                     // image width, pixels
+  int height = 240;                    // image height, pixels
   std::array<double, 5> distortion{};  // OpenCV (k1, k2, p1, p2, k3); zero for a rendered camera
 
   /// The intrinsics of a camera with vertical field of view fovy (radians), principal point at the
@@ -49,7 +49,8 @@ struct CameraIntrinsics {
   void validate() const {
     if (!(f > 0.0) || !std::isfinite(f)) throw std::invalid_argument("CameraIntrinsics: f must be > 0");
     if (width <= 0 || height <= 0) throw std::invalid_argument("CameraIntrinsics: width and height must be > 0");
-    if (!std::isfinite(uc) || !std::isfinite(vc)) throw std::invalid_argument("CameraIntrinsics: principal point not finite");
+    if (!std::isfinite(uc) || !std::isfinite(vc))
+      throw std::invalid_argument("CameraIntrinsics: principal point not finite");
   }
 };
 
@@ -91,14 +92,13 @@ class PinholeCamera {
   Mat23 projectionJacobian(const Vec3& p_C) const noexcept {
     const double iz = 1.0 / p_C.z();
     Mat23 J;
-    J << k_.f * iz, 0.0, -k_.f * p_C.x() * iz * iz,
-         0.0, k_.f * iz, -k_.f * p_C.y() * iz * iz;
+    J << k_.f * iz, 0.0, -k_.f * p_C.x() * iz * iz, 0.0, k_.f * iz, -k_.f * p_C.y() * iz * iz;
     return J;
   }
 
   bool inImage(const Vec2& pixel, double margin = 0.0) const noexcept {
-    return pixel.x() >= -0.5 + margin && pixel.y() >= -0.5 + margin &&
-           pixel.x() <= k_.width - 0.5 - margin && pixel.y() <= k_.height - 0.5 - margin;
+    return pixel.x() >= -0.5 + margin && pixel.y() >= -0.5 + margin && pixel.x() <= k_.width - 0.5 - margin &&
+           pixel.y() <= k_.height - 0.5 - margin;
   }
 
  private:

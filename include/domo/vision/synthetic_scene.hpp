@@ -44,19 +44,19 @@ Mat3 homography(const Mat23& A);
 /// A disc moving with its own affine motion (prev → next, image pixels): textured, or of a uniform
 /// grey (a head, a ball).
 struct MovingDisc {
-  Vec2 centre = Vec2::Zero();  // centre in prev, pixels
-  double radius = 10.0;        // pixels
+  Vec2 centre = Vec2::Zero();    // centre in prev, pixels
+  double radius = 10.0;          // pixels
   Mat23 motion = Mat23::Zero();  // prev → next; set with identityAffine() + a translation
-  double grey = -1.0;          // ≥ 0: a uniform disc of this grey level; < 0: a random texture
+  double grey = -1.0;            // ≥ 0: a uniform disc of this grey level; < 0: a random texture
 };
 
 /// Two frames of a textured background moving by `background` (prev → next) with discs of another
 /// texture moving by their own motions in front of it.
 struct AffinePair {
-  cv::Mat prev, next;                  // CV_8UC1
-  Mat23 background;                    // the true background motion
-  std::vector<cv::Mat> disc_prev;      // coverage mask of each disc in prev (CV_8UC1, 255 inside)
-  std::vector<cv::Mat> disc_next;      // ... and in next
+  cv::Mat prev, next;              // CV_8UC1
+  Mat23 background;                // the true background motion
+  std::vector<cv::Mat> disc_prev;  // coverage mask of each disc in prev (CV_8UC1, 255 inside)
+  std::vector<cv::Mat> disc_next;  // ... and in next
 };
 AffinePair makeAffinePair(cv::Size size, const Mat23& background, const std::vector<MovingDisc>& discs,
                           double noise_sigma, std::uint64_t seed);
@@ -101,7 +101,7 @@ struct CircleScene {
   cv::Mat image;
   std::vector<Circle> circles;
 };
-CircleScene makeCircleScene(cv::Size size, const std::vector<double>& radii, int clutter,
-                            double noise_sigma, std::uint64_t seed);
+CircleScene makeCircleScene(cv::Size size, const std::vector<double>& radii, int clutter, double noise_sigma,
+                            std::uint64_t seed);
 
 }  // namespace domo::vision::synthetic

@@ -155,8 +155,8 @@ class ArmRest final : public Module {
 
 slate::ManualSkillParams touchSkillParams(const PersonTouchParams& p) {
   slate::ManualSkillParams s;
-  s.timeout_ms[static_cast<std::size_t>(Stage::success)] =
-      p.contact_timeout_ms;  // "If ContactDetect is not signalled, the module reverts"
+  // "If ContactDetect is not signalled, the module reverts"
+  s.timeout_ms[static_cast<std::size_t>(Stage::success)] = p.contact_timeout_ms;
   return s;
 }
 

@@ -13,8 +13,8 @@ namespace domo::sim::detail {
 struct GeomDef {
   enum class Type { box, cylinder, capsule, sphere, ellipsoid };
   Type type = Type::box;
-  Vec3 size =
-      Vec3::Zero();         // MJCF size: box half extents; cylinder/capsule radius, half length; sphere/ellipsoid radii
+  // MJCF size: box half extents; cylinder/capsule radius, half length; sphere/ellipsoid radii
+  Vec3 size = Vec3::Zero();
   Vec3 pos = Vec3::Zero();  // in the body frame
   Quat quat = Quat::Identity();
   Vec3 rgb = Vec3::Ones();

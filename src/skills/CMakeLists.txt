@@ -6,6 +6,7 @@
 domo_add_layer(skills
   SOURCES
     arm_modules.cpp
+    motor_module.cpp
     arm_primitives.cpp
     assisted_grasp.cpp
     cooperative_skills.cpp

@@ -10,81 +10,43 @@
 
 namespace domo::skills {
 
-namespace {
-
-std::string moduleName(const char* base, body::Side s) {
-  return std::string(base) + "." + std::string(body::sideName(s));
-}
-
-/// Angle-mode commands with the per-joint Kps StiffnessAdapt granted.
-robot::ArmCommand commandWith(const ArmVec& q, const control::JointStiffness& kps, body::Side side) noexcept {
-  robot::ArmCommand c{};
-  for (std::size_t i = 0; i < body::kArmDof; ++i) {
-    c.joints[i] =
-        robot::JointCommand{q[static_cast<Eigen::Index>(i)], std::clamp(kps[body::armBegin(side) + i], 0.0, 1.0), 0.0,
-                            robot::JointMode::angle};
-  }
-  return c;
-}
-
-void setPhase(MotorStatus& s, MotorPhase p, double t) noexcept {
-  if (s.phase != p) {
-    s.phase = p;
-    s.since = t;
-  }
-}
-
-}  // namespace
-
 // --- RetractArm -------------------------------------------------------------------------------------
 
 RetractArm::RetractArm(slate::Process& p, const BodyModules& body, body::Side side, const RetractArmParams& params)
-    : Module(p, moduleName("RetractArm", side)), bridge_(body.bridge), side_(side), params_(params) {
+    : ArmMotorModule(p, "RetractArm", body, side, params.fixed_priority, params.stiffness_priority), params_(params) {
   if (!params_.posture.allFinite()) throw std::invalid_argument("RetractArmParams.posture: must be finite");
   if (!(params_.stiffness >= 0.0 && params_.stiffness <= 1.0))
     throw std::invalid_argument("RetractArmParams.stiffness: must be in [0, 1]");
-  arm_ = bridge_.claimArm(*this, side, params_.fixed_priority);
-  stiffness_ = control::ArmStiffnessRequest(*this, body.stiffness_wires, side, params_.stiffness_priority);
-  granted_ = reads(body.stiffness);
-  status_wire_ = &p.wire<MotorStatus>(name() + ".Status");
-  status_ = writes(*status_wire_);
   addThread("retract", params_.period_ms, [this] { update(); });
 }
 
 void RetractArm::update() noexcept {
   const double t = now();
-  const bool owns_arm = owns(bridge_.arbitrator(robot::arm(side_)));
+  const bool owns_arm = ownsArm();
   const ArmVec q = measuredArm(bridge_, side_);
-  if (owns_arm && !owned_) {
+  if (takes(owns_arm)) {
     trajectory_.start(q, params_.posture, t, params_.max_speed,
                       params_.min_duration);  // a fresh move each time it takes the arm
-    ++s_.activations;
   }
-  owned_ = owns_arm;
   ArmVec desired = q;  // not in control: what it writes is "stay where you are" (the first command after a grant)
   if (owns_arm) {
     desired = trajectory_.at(t);
     stiffness_.request(params_.stiffness);
     const bool done =
         trajectory_.finished(t) && (q - params_.posture).cwiseAbs().maxCoeff() < params_.arrived_tolerance;
-    setPhase(s_, done ? MotorPhase::arrived : MotorPhase::moving, t);
+    setPhase(done ? MotorPhase::arrived : MotorPhase::moving, t);
   } else {
-    trajectory_.stop();
-    stiffness_.release();
-    setPhase(s_, MotorPhase::idle, t);
+    idle(t);
   }
-  arm_.write(commandWith(desired, *granted_, side_));  // always a request: the default arm module
-  s_.owns = owns_arm;
-  status_.write(s_);
+  command(desired);  // always a request: the default arm module
+  publish();
 }
 
 // --- PersonReach -------------------------------------------------------------------------------------
 
 PersonReach::PersonReach(slate::Process& p, const BodyModules& body, body::Side side, slate::Wire<PersonState>& person,
                          const PersonReachParams& params, slate::Wire<ReachOrientation>* orientation)
-    : Module(p, moduleName("PersonReach", side)),
-      bridge_(body.bridge),
-      side_(side),
+    : ArmMotorModule(p, "PersonReach", body, side, params.fixed_priority, params.stiffness_priority),
       params_(params),
       kit_(body.kit.arm(side)),
       frame_(params.ses.origin_W),
@@ -98,11 +60,6 @@ PersonReach::PersonReach(slate::Process& p, const BodyModules& body, body::Side 
     orientation_ = reads(*orientation);
     has_orientation_ = true;
   }
-  arm_ = bridge_.claimArm(*this, side, params_.fixed_priority);
-  stiffness_ = control::ArmStiffnessRequest(*this, body.stiffness_wires, side, params_.stiffness_priority);
-  granted_ = reads(body.stiffness);
-  status_wire_ = &p.wire<MotorStatus>(name() + ".Status");
-  status_ = writes(*status_wire_);
   addThread("reach", params_.period_ms, [this] { update(); });
 }
 
@@ -133,10 +90,9 @@ bool PersonReach::reachTarget(const attention::SesPoint& face, Vec3& wrist_W, Ar
 
 void PersonReach::update() noexcept {
   const double t = now();
-  const bool owns_arm = owns(bridge_.arbitrator(robot::arm(side_)));
+  const bool owns_arm = ownsArm();
   const ArmVec q = measuredArm(bridge_, side_);
-  if (owns_arm && !owned_) {
-    ++s_.activations;
+  if (takes(owns_arm)) {
     ArmVec goal;
     Vec3 x;
     const PersonState& person = *person_;
@@ -144,30 +100,26 @@ void PersonReach::update() noexcept {
       target_W_ = x;
       trajectory_.start(q, goal, t, params_.max_speed, params_.min_duration);
       s_.target_status = Status::ok;
-      setPhase(s_, MotorPhase::moving, t);
+      setPhase(MotorPhase::moving, t);
     } else {
       trajectory_.start(q, q, t, params_.max_speed, 0.0);  // no face or no reachable target: hold
       s_.target_status = person.face.ok() ? Status::indeterminate : Status::no_estimate;
-      setPhase(s_, MotorPhase::failed, t);
+      setPhase(MotorPhase::failed, t);
     }
   }
-  owned_ = owns_arm;
   ArmVec desired = q;
   if (owns_arm) {
     desired = trajectory_.at(t);
     stiffness_.request(params_.stiffness);
     if (s_.phase != MotorPhase::failed) {
       const bool still = measuredArmRates(bridge_, side_).cwiseAbs().maxCoeff() < params_.still_speed;
-      setPhase(s_, trajectory_.finished(t) && still ? MotorPhase::arrived : MotorPhase::moving, t);
+      setPhase(trajectory_.finished(t) && still ? MotorPhase::arrived : MotorPhase::moving, t);
     }
   } else {
-    trajectory_.stop();
-    stiffness_.release();
-    setPhase(s_, MotorPhase::idle, t);
+    idle(t);
   }
-  arm_.write(commandWith(desired, *granted_, side_));  // a request at its low fixed priority
-  s_.owns = owns_arm;
-  status_.write(s_);
+  command(desired);  // a request at its low fixed priority
+  publish();
 }
 
 }  // namespace domo::skills

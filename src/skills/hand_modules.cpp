@@ -7,21 +7,9 @@
 
 namespace domo::skills {
 
-namespace {
-std::string moduleName(const char* base, body::Side s) {
-  return std::string(base) + "." + std::string(body::sideName(s));
-}
-void setPhase(MotorStatus& s, MotorPhase p, double t) noexcept {
-  if (s.phase != p) {
-    s.phase = p;
-    s.since = t;
-  }
-}
-}  // namespace
-
 PowerGrasp::PowerGrasp(slate::Process& p, robot::RobotBridge& bridge, body::Side side, slate::Wire<GraspPercept>& grasp,
                        const PowerGraspModuleParams& params)
-    : Module(p, moduleName("PowerGrasp", side)), bridge_(bridge), side_(side), params_(params), grasp_(reads(grasp)) {
+    : MotorModule(p, "PowerGrasp", bridge, side), params_(params), grasp_(reads(grasp)) {
   if (!(params_.grasp.stiffness >= 0.0 && params_.grasp.stiffness <= 1.0)) {
     throw std::invalid_argument("PowerGraspModuleParams.grasp.stiffness: must be in [0, 1]");
   }
@@ -30,8 +18,6 @@ PowerGrasp::PowerGrasp(slate::Process& p, robot::RobotBridge& bridge, body::Side
   if (params_.hold_boost > 0.0) {
     hold_ = raises(bridge.arbitrator(robot::hand(side)), *this, params_.hold_boost, "hold a grasped object");
   }
-  status_wire_ = &p.wire<MotorStatus>(name() + ".Status");
-  status_ = writes(*status_wire_);
   addThread("grasp", params_.period_ms, [this] { update(); });
 }
 
@@ -39,11 +25,7 @@ void PowerGrasp::update() noexcept {
   const double t = now();
   slate::Arbitrator& arb = bridge_.arbitrator(robot::hand(side_));
   const bool owns_hand = owns(arb);
-  if (owns_hand && !owned_) {
-    ++s_.activations;
-    still_since_ = -1.0;
-  }
-  owned_ = owns_hand;
+  if (takes(owns_hand)) still_since_ = -1.0;
   // The grasp reflex: a held object stays held after the skill that formed the grasp finished.
   if (grasp_->grasped) hold_.raise();             // an empty handle (hold_boost 0) does nothing
   hand_.write(powerGraspCommand(params_.grasp));  // always a request at the low fixed priority
@@ -56,41 +38,35 @@ void PowerGrasp::update() noexcept {
     } else {
       still_since_ = -1.0;
     }
-    setPhase(s_,
-             still_since_ >= 0.0 && t - still_since_ >= params_.still_time ? MotorPhase::arrived : MotorPhase::moving,
+    setPhase(still_since_ >= 0.0 && t - still_since_ >= params_.still_time ? MotorPhase::arrived : MotorPhase::moving,
              t);
   } else {
-    setPhase(s_, MotorPhase::idle, t);
+    setPhase(MotorPhase::idle, t);
   }
-  s_.owns = owns_hand;
-  status_.write(s_);
+  publish();
 }
 
 GraspRelease::GraspRelease(slate::Process& p, robot::RobotBridge& bridge, body::Side side,
                            const GraspReleaseModuleParams& params)
-    : Module(p, moduleName("GraspRelease", side)), bridge_(bridge), side_(side), params_(params) {
+    : MotorModule(p, "GraspRelease", bridge, side), params_(params) {
   hand_ = bridge.claimHand(*this, side, params_.fixed_priority);
-  status_wire_ = &p.wire<MotorStatus>(name() + ".Status");
-  status_ = writes(*status_wire_);
   addThread("release", params_.period_ms, [this] { update(); });
 }
 
 void GraspRelease::update() noexcept {
   const double t = now();
   const bool owns_hand = owns(bridge_.arbitrator(robot::hand(side_)));
-  if (owns_hand && !owned_) ++s_.activations;
-  owned_ = owns_hand;
+  takes(owns_hand);
   hand_.write(graspReleaseCommand(params_.release));  // always a request: the default hand module
   if (owns_hand) {
     const auto b = static_cast<Eigen::Index>(body::handBegin(side_));
     const auto& q = bridge_.state().angle;
     const bool open = q[b] < params_.open_angle && q[b + 1] < params_.open_angle && q[b + 2] < params_.open_angle;
-    setPhase(s_, open ? MotorPhase::arrived : MotorPhase::moving, t);
+    setPhase(open ? MotorPhase::arrived : MotorPhase::moving, t);
   } else {
-    setPhase(s_, MotorPhase::idle, t);
+    setPhase(MotorPhase::idle, t);
   }
-  s_.owns = owns_hand;
-  status_.write(s_);
+  publish();
 }
 
 }  // namespace domo::skills

@@ -21,10 +21,10 @@ namespace domo::actuation {
 /// Physical parameters of one SEA. Defaults: the arm SEA (§4.2.1); the rest are ours (docs/actuation.md).
 struct SeaParams {
   double spring_stiffness = 91.0e3;  // Ks [N/m] spring stiffness; arm 91 kN/m, hand 21 kN/m (§4.2.1)
-  double motor_inertia =
-      6.84e-7;  // I_motor [kg m²] rotor + screw inertia at the motor shaft (ours: N² I = 12 kg, the Mrotor of Fig. 4-13)
-  double gear_ratio =
-      2.0 * M_PI / 1.5e-3;  // N [rad/m] motor shaft angle per metre of actuator travel (ballscrew pitch 1.5 mm, §4.2.1)
+  // I_motor [kg m²] rotor + screw inertia at the motor shaft (ours: N² I = 12 kg, the Mrotor of Fig. 4-13)
+  double motor_inertia = 6.84e-7;
+  // N [rad/m] motor shaft angle per metre of actuator travel (ballscrew pitch 1.5 mm, §4.2.1)
+  double gear_ratio = 2.0 * M_PI / 1.5e-3;
   double motor_damping = 0.0;  // b [N m s/rad] viscous friction at the motor shaft (ours; 0 = Eq. 4.1 exactly)
   double lever_arm = 0.03;     // r [m] cable hub radius mapping the linear SEA to its joint (ours)
   double max_force = 800.0;    // [N] actuator stall force at the spring (§4.2.1: ≈ 800 N for the arm)
@@ -34,8 +34,8 @@ struct SeaParams {
 struct ForceGains {
   double kfp = 3.0;    // Kfp [-] proportional gain on the force error E_f (ours; thesis gives none)
   double kfd = 0.032;  // Kfd [s] derivative gain on Ė_f (ours: ζ ≈ 0.7 on the arm SEA with a fixed load)
-  double kff =
-      1.0;  // Kff [-] feedforward of F_desired (ours; 0 = Eq. 4.2 as printed, which leaves a static error 1/(1+Kfp))
+  // Kff [-] feedforward of F_desired (ours; 0 = Eq. 4.2 as printed, which leaves a static error 1/(1+Kfp))
+  double kff = 1.0;
   double derivative_cutoff_hz = 200.0;  // [Hz] first-order low-pass on Ė_f (ours; 0 = raw finite difference)
 };
 

@@ -61,8 +61,8 @@ struct JointInfo {
 struct CollisionShape {
   enum class Type { box, cylinder, sphere };
   Type type = Type::sphere;
-  Vec3 size =
-      Vec3::Zero();  // box: x, y, z side lengths; cylinder: radius, length (along local z), 0; sphere: radius, 0, 0 (m)
+  // box: x, y, z side lengths; cylinder: radius, length (along local z), 0; sphere: radius, 0, 0 (m)
+  Vec3 size = Vec3::Zero();
   Iso3 origin = Iso3::Identity();  // T_link_shape
 };
 

@@ -30,8 +30,8 @@ struct LinkPair {
 
 struct SelfCollisionResult {
   std::vector<LinkPair> colliding;  // pairs in contact (or closer than contact_margin)
-  double min_distance =
-      0.0;           // m over all checked pairs; ≤ 0 when colliding; +inf if distances are off and nothing touches
+  // m over all checked pairs; ≤ 0 when colliding; +inf if distances are off and nothing touches
+  double min_distance = 0.0;
   LinkPair closest;  // the pair at min_distance
   bool inCollision() const noexcept { return !colliding.empty(); }
 };

@@ -40,8 +40,8 @@ struct CanonicalPosturesParams {
 /// k-means over arm postures (Duda et al. 2000; thesis §4.3.3 uses k = 100).
 struct PostureClusteringParams {
   int k = 100;  // number of canonical postures (thesis §4.3.3)
-  int dimensions =
-      4;  // joints that enter the distance: shoulder pitch, roll, yaw, elbow (the wrist does not move the elbow)
+  // joints that enter the distance: shoulder pitch, roll, yaw, elbow (the wrist does not move the elbow)
+  int dimensions = 4;
   int max_iterations = 300;   // Lloyd iterations at most
   std::uint64_t seed = 2007;  // k-means++ seeding
 };

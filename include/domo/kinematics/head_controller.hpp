@@ -28,8 +28,8 @@ namespace domo::kinematics {
 using HeadVec = Eigen::Matrix<double, 9, 1>;
 
 struct HeadControllerParams {
-  double eye_gain =
-      0.03;  // Kp [rad/s per px] of θ̇ = −Kp u for the eye pans and tilt (§4.5.2; ours: 50 px → 1.5 rad/s, smooth-pursuit speed)
+  // Kp [rad/s per px] of θ̇ = −Kp u for the eye pans and tilt (§4.5.2; ours: 50 px → 1.5 rad/s, smooth-pursuit speed)
+  double eye_gain = 0.03;
   double max_pixel_error = 50.0;   // px, the error limit at reference_width (§4.5.2)
   double reference_width = 320.0;  // px, the image width the limit is stated for (§4.5.2: 320×240)
   double focal_length = 277.1;   // px, f of the images the errors are measured in (CameraIntrinsics default, 320×240)

@@ -109,8 +109,8 @@ struct ContactForceModel {
 };
 
 struct ContactForceParams {
-  double acceleration_time_constant =
-      0.03;  // s: low-pass on the finite-difference Θ̈ (ours; the thesis notes Θ̈ is hard to measure)
+  // s: low-pass on the finite-difference Θ̈ (ours; the thesis notes Θ̈ is hard to measure)
+  double acceleration_time_constant = 0.03;
   double error_time_constant = 0.02;        // s: low-pass on e (ours)
   double max_contact_posterior_free = 0.5;  // a joint signals when p(free | e) with equal priors is below this (ours)
 };

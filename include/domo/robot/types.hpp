@@ -139,8 +139,8 @@ struct GroupCommand {
 };
 using ArmCommand = GroupCommand<body::kArmDof>;    // shoulder pitch, roll, yaw, elbow, wrist roll, pitch
 using HandCommand = GroupCommand<body::kHandDof>;  // finger0..2, spread
-using HeadCommand =
-    GroupCommand<body::kHeadDof>;  // neck pan, pitch, roll, head roll, pitch, eye tilt, eye pans, eyelids
+// neck pan, pitch, roll, head roll, pitch, eye tilt, eye pans, eyelids
+using HeadCommand = GroupCommand<body::kHeadDof>;
 
 /// A phrase for the voice resource; a new sequence number is a new utterance.
 struct Utterance {

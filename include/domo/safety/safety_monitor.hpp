@@ -20,8 +20,8 @@ actuation::JointArray<bool> armJointMask() noexcept;
 
 struct SafetyMonitorParams {
   double hand_speed_limit = 0.84;  // [m/s] DSP-limited hand speed that keeps Domo's HIC near 100 (§4.6.1)
-  double command_timeout =
-      0.1;  // [s] no command for longer than this → zero-force mode (ours: 10 missed 100 Hz cycles)
+  // [s] no command for longer than this → zero-force mode (ours: 10 missed 100 Hz cycles)
+  double command_timeout = 0.1;
   actuation::JointArray<bool> zero_force_on_timeout = armJointMask();  // joints made limp on timeout
 
   /// The same parameters with the hand speed limit computed from an HIC target with the HIC model

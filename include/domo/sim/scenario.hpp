@@ -81,10 +81,10 @@ struct MarkerSpec {
 
 struct TableSpec {
   bool enabled = true;
-  Vec3 position =
-      Vec3(0.8, 0.0, -0.15);   // [m] centre of the table top surface in {W} (near edge clear of the swinging arms)
-  Vec2 size = Vec2(0.6, 1.4);  // [m] top extent along x and y
-  double friction = 0.6;       // [-]
+  // [m] centre of the table top surface in {W} (near edge clear of the swinging arms)
+  Vec3 position = Vec3(0.8, 0.0, -0.15);
+  Vec2 size = Vec2(0.6, 1.4);           // [m] top extent along x and y
+  double friction = 0.6;                // [-]
   Vec3 color = Vec3(0.55, 0.38, 0.22);  // RGB of the top
 };
 

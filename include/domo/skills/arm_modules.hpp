@@ -27,6 +27,7 @@
 #include "domo/robot/robot_bridge.hpp"
 #include "domo/skills/body_modules.hpp"
 #include "domo/skills/joint_trajectory.hpp"
+#include "domo/skills/motor_module.hpp"
 #include "domo/skills/percepts.hpp"
 #include "domo/slate/module.hpp"
 
@@ -41,9 +42,9 @@ inline ArmVec measuredArmRates(const robot::RobotBridge& b, body::Side side) noe
 }
 
 struct RetractArmParams {
-  ArmVec posture =
-      (ArmVec() << 0.25, 0.15, 0.0, 1.3, 0.0, 0.0)
-          .finished();  // rad, arm order: the hand in front at the side, forearm forward (ours; mirrored for the left arm by the URDF's symmetry)
+  // rad, arm order: the hand in front at the side, forearm forward (ours; mirrored for the left arm by the
+  // URDF's symmetry)
+  ArmVec posture = (ArmVec() << 0.25, 0.15, 0.0, 1.3, 0.0, 0.0).finished();
   double fixed_priority = 1.0;      // on the arm arbitrator: the default arm module
   double stiffness = 0.6;           // Kps requested while retracting and holding (ours)
   double stiffness_priority = 1.0;  // on the arm's stiffness arbitrators
@@ -53,38 +54,26 @@ struct RetractArmParams {
   int period_ms = 10;
 };
 
-class RetractArm final : public slate::Module {
+class RetractArm final : public ArmMotorModule {
  public:
   RetractArm(slate::Process& p, const BodyModules& body, body::Side side, const RetractArmParams& params = {});
-  slate::Wire<MotorStatus>& status() noexcept { return *status_wire_; }
-  body::Side side() const noexcept { return side_; }
 
  private:
   void update() noexcept;
 
-  robot::RobotBridge& bridge_;
-  body::Side side_;
   RetractArmParams params_;
-  slate::Writer<robot::ArmCommand> arm_;
-  control::ArmStiffnessRequest stiffness_;
-  slate::Reader<control::JointStiffness> granted_;
-  slate::Wire<MotorStatus>* status_wire_ = nullptr;
-  slate::Writer<MotorStatus> status_;
-  JointTrajectory trajectory_;
-  MotorStatus s_;
-  bool owned_ = false;
 };
 
 struct PersonReachParams {
   double fixed_priority = 0.5;  // on the arm arbitrator: below RetractArm, active only when raised by a skill
-  double elevation_offset =
-      -0.7853981633974483;       // rad added to φ of the face: the thesis's +π/4 (§8.2) in libdomo's φ-up SES
+  // rad added to φ of the face: the thesis's +π/4 (§8.2) in libdomo's φ-up SES
+  double elevation_offset = -0.7853981633974483;
   double reach_distance = 0.44;  // m: the wrist goes this far from the shoulder centre toward the target (ours)
   double min_height = -0.05;     // m: the wrist target is kept between these heights in {W} (ours: above the table,
   double max_height = 0.40;      //    below the head)
   double min_forward = 0.25;     // m: ... and at least this far in front of the torso (ours)
-  Vec2 wrist = Vec2::
-      Zero();  // wrist roll, pitch of the reach (rad); "this desired orientation is directed by an external module"
+  // wrist roll, pitch of the reach (rad); "this desired orientation is directed by an external module"
+  Vec2 wrist = Vec2::Zero();
   double stiffness = 0.5;           // Kps while reaching (ours; lowered, §8.2)
   double stiffness_priority = 1.0;  // on the arm's stiffness arbitrators
   double max_speed = 0.8;           // rad/s (ours)
@@ -101,38 +90,26 @@ struct ReachOrientation {
   Vec2 wrist = Vec2::Zero();  // wrist roll, pitch, rad
 };
 
-class PersonReach final : public slate::Module {
+class PersonReach final : public ArmMotorModule {
  public:
   PersonReach(slate::Process& p, const BodyModules& body, body::Side side, slate::Wire<PersonState>& person,
               const PersonReachParams& params = {}, slate::Wire<ReachOrientation>* orientation = nullptr);
-  slate::Wire<MotorStatus>& status() noexcept { return *status_wire_; }
   /// The wrist target of the current reach ({W}) and the posture solved for it.
   const Vec3& target() const noexcept { return target_W_; }
   const ArmVec& goal() const noexcept { return trajectory_.goal(); }
-  body::Side side() const noexcept { return side_; }
   /// The wrist point the reach would go to for a face at x_S (no arm motion; false if unreachable).
   bool reachTarget(const attention::SesPoint& face, Vec3& wrist_W, ArmVec& q) const noexcept;
 
  private:
   void update() noexcept;
 
-  robot::RobotBridge& bridge_;
-  body::Side side_;
   PersonReachParams params_;
   const kinematics::ArmKit& kit_;
   attention::EgoSphereFrame frame_;
   slate::Reader<PersonState> person_;
   slate::Reader<ReachOrientation> orientation_;
   bool has_orientation_ = false;
-  slate::Writer<robot::ArmCommand> arm_;
-  control::ArmStiffnessRequest stiffness_;
-  slate::Reader<control::JointStiffness> granted_;
-  slate::Wire<MotorStatus>* status_wire_ = nullptr;
-  slate::Writer<MotorStatus> status_;
-  JointTrajectory trajectory_;
-  MotorStatus s_;
   Vec3 target_W_ = Vec3::Zero();
-  bool owned_ = false;
 };
 
 }  // namespace domo::skills

@@ -71,8 +71,8 @@ struct HandOverSkillParams {
   double withdraw_time = 1.0;       // s the arm withdraws before a re-cue (ours)
   int max_cues = 3;                 // cues before the skill gives up (ours)
   double reach_timeout = 10.0;      // s: PersonReach not arrived → re-cue (ours)
-  double offer_timeout =
-      3.5;  // s: no contact felt after offering this long → Control anyway (ours; < 0 waits for contact)
+  // s: no contact felt after offering this long → Control anyway (ours; < 0 waits for contact)
+  double offer_timeout = 3.5;
   double detect_timeout = 8.0;   // s: no contact and no offer timeout → re-cue (ours)
   double control_time = 1.0;     // s: the longest the hand takes to close or open (ours)
   double confirm_time = 0.5;     // s: GraspDetect must hold this long (give: stay off) for success (ours)

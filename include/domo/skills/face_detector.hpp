@@ -17,8 +17,8 @@
 namespace domo::skills {
 
 struct FaceDetectorParams {
-  std::string cascade_file =
-      "/usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml";  // OpenCV's stock cascade (alt2: found more small faces at 160×120, docs/skills.md)
+  // OpenCV's stock cascade (alt2: found more small faces at 160×120, docs/skills.md)
+  std::string cascade_file = "/usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml";
   double scale_factor = 1.05;  // cascade scale step (1.05 keeps small and rotated faces; docs/skills.md)
   int min_neighbors = 3;       // overlapping detections needed
   int min_size = 12;           // smallest face searched, pixels

@@ -15,9 +15,9 @@ namespace domo::skills {
 struct PowerGraspParams {
   double close_angle = 1.4;  // rad: desired knuckle angle, the upper joint limit (the fingers close until stopped)
   double stiffness = 0.0;    // Kps of the knuckles: 0 = pure force control (§7.3)
-  double grip_torque =
-      0.3;              // N m: closing bias torque per knuckle (ours; the hand SEAs give about 5 N at the tip, §4.2.1)
-  double spread = 0.0;  // rad: spread angle for a cylinder (fingers side by side)
+  // N m: closing bias torque per knuckle (ours; the hand SEAs give about 5 N at the tip, §4.2.1)
+  double grip_torque = 0.3;
+  double spread = 0.0;            // rad: spread angle for a cylinder (fingers side by side)
   double spread_stiffness = 1.0;  // Kps of the spread joint
 };
 

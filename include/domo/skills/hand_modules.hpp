@@ -16,6 +16,7 @@
 
 #include "domo/robot/robot_bridge.hpp"
 #include "domo/skills/hand_commands.hpp"
+#include "domo/skills/motor_module.hpp"
 #include "domo/skills/percepts.hpp"
 #include "domo/slate/module.hpp"
 
@@ -30,26 +31,18 @@ struct PowerGraspModuleParams {
   int period_ms = 10;
 };
 
-class PowerGrasp final : public slate::Module {
+class PowerGrasp final : public MotorModule {
  public:
   PowerGrasp(slate::Process& p, robot::RobotBridge& bridge, body::Side side, slate::Wire<GraspPercept>& grasp,
              const PowerGraspModuleParams& params = {});
-  slate::Wire<MotorStatus>& status() noexcept { return *status_wire_; }
-  body::Side side() const noexcept { return side_; }
 
  private:
   void update() noexcept;
 
-  robot::RobotBridge& bridge_;
-  body::Side side_;
   PowerGraspModuleParams params_;
   slate::Reader<GraspPercept> grasp_;
   slate::Writer<robot::HandCommand> hand_;
   slate::Raise hold_;  // itself on the hand while GraspDetect signals a grasp
-  slate::Wire<MotorStatus>* status_wire_ = nullptr;
-  slate::Writer<MotorStatus> status_;
-  MotorStatus s_;
-  bool owned_ = false;
   double still_since_ = -1.0;
 };
 
@@ -60,24 +53,16 @@ struct GraspReleaseModuleParams {
   int period_ms = 10;
 };
 
-class GraspRelease final : public slate::Module {
+class GraspRelease final : public MotorModule {
  public:
   GraspRelease(slate::Process& p, robot::RobotBridge& bridge, body::Side side,
                const GraspReleaseModuleParams& params = {});
-  slate::Wire<MotorStatus>& status() noexcept { return *status_wire_; }
-  body::Side side() const noexcept { return side_; }
 
  private:
   void update() noexcept;
 
-  robot::RobotBridge& bridge_;
-  body::Side side_;
   GraspReleaseModuleParams params_;
   slate::Writer<robot::HandCommand> hand_;
-  slate::Wire<MotorStatus>* status_wire_ = nullptr;
-  slate::Writer<MotorStatus> status_;
-  MotorStatus s_;
-  bool owned_ = false;
 };
 
 }  // namespace domo::skills

@@ -61,18 +61,18 @@ struct PersonDetectorParams {
   vision::AffineMotionParams motion{};
   vision::InterestRegionParams regions{};
   int hand_candidates = 3;  // strongest interest regions examined per image (ours)
-  double min_region_response =
-      0.15;  // interest regions weaker than this are not moving features (ours: a still scene scores < 0.1)
+  // interest regions weaker than this are not moving features (ours: a still scene scores < 0.1)
+  double min_region_response = 0.15;
   double min_skin = 0.25;             // ε_s: p(K|skin) above this is skin coloured (ours)
   double max_hand_face_prior = 0.35;  // ε_f: p(x_S|face) below this is not a face (ours)
   attention::SpatialDistributionParams hand_distribution{100, 0.1, 0.01, 1u << 16, 0.5};  // Δw_hand = 0.1 (§8.1.2)
   double waving_threshold = 0.1;                                                          // ε_h (Fig. 8-7)
   int waving_window = 1;  // bins each side of a bin summed for argmax and p(x_Sh|hand) (ours; 0: Eq. 6.5 per bin)
-  double min_hand_weight =
-      10.0;  // waving needs at least this much weight in p(x_S|hand) (ours: about 1/3 s of detections)
-  Vec3 ses_origin_W =
-      Vec3(0.095, 0.0, 0.66);  // t_SW_org: the eye midpoint with the head straight ahead ({W}, from the body model)
-  std::uint64_t seed = 1;      // for the search targets drawn from p(x_S|face)
+  // waving needs at least this much weight in p(x_S|hand) (ours: about 1/3 s of detections)
+  double min_hand_weight = 10.0;
+  // t_SW_org: the eye midpoint with the head straight ahead ({W}, from the body model)
+  Vec3 ses_origin_W = Vec3(0.095, 0.0, 0.66);
+  std::uint64_t seed = 1;  // for the search targets drawn from p(x_S|face)
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;

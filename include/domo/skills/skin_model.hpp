@@ -30,8 +30,8 @@ struct SkinModelParams {
   double decay_per_step = 0.001;  // weight lost by each contribution per time step (§8.1.2)
   int min_saturation = 40;        // pixels below this saturation are not skin (ours, docs/skills.md)
   int min_value = 30;             // pixels below this value are not skin (ours, docs/skills.md)
-  double smoothing_sigma =
-      0.8;  // bins: Gaussian smoothing of the histogram before use (ours, docs/skills.md); 0 = none
+  // bins: Gaussian smoothing of the histogram before use (ours, docs/skills.md); 0 = none
+  double smoothing_sigma = 0.8;
   double patch_x0 = 0.25, patch_x1 = 0.75;  // part of the face box learned from, as fractions of its width (ours)
   double patch_y0 = 0.30, patch_y1 = 0.85;  // ... and of its height (ours)
 

@@ -72,14 +72,14 @@ struct SurfacePlaceParams {
   double release_boost = 3.0;       // raise of GraspRelease above a holding PowerGrasp
   double stiffness_priority = 2.0;  // on the stiffness arbitrators
   PlacementParams placement{};
-  Vec3 palm_point_H =
-      Vec3(0.015, 0.0, 0.05);  // p_t: the palm centre in {H}, m (the palm's contact face, docs/control.md)
-  double inset =
-      0.0;  // m: the wrist goes this far past the point where SurfaceTest touched the board (ours: the object sits in front of the palm, already past it)
+  // p_t: the palm centre in {H}, m (the palm's contact face, docs/control.md)
+  Vec3 palm_point_H = Vec3(0.015, 0.0, 0.05);
+  // m: the wrist goes this far past the point where SurfaceTest touched the board (ours: the object sits in front of the palm, already past it)
+  double inset = 0.0;
   double clearance = 0.05;       // m: the object's base this high above the surface after SurfaceReach (ours)
   double reach_stiffness = 0.5;  // Kps of SurfaceReach (ours)
-  double wrist_stiffness =
-      0.2;  // Kps of the wrist once above the surface: "decrease the wrist stiffness" (§7.5; ours: 0 lets the held bottle flop over in free air)
+  // Kps of the wrist once above the surface: "decrease the wrist stiffness" (§7.5; ours: 0 lets the held bottle flop over in free air)
+  double wrist_stiffness = 0.2;
   double lower_arm_stiffness = 0.2;       // Kps of the shoulder and elbow while lowering (ours, see docs/surface.md)
   double lower_speed = 0.05;              // m/s of the descending target (ours)
   double max_speed = 0.6;                 // rad/s of SurfaceReach's joint move (ours)

@@ -157,8 +157,8 @@ struct SurfaceTestParams {
   double centred_time = 0.3;              // s the target must stay centred before the reach (ours)
   control::CameraReachParams reach{};     // z_start, z_end, speed, "low stiffness" (§7.4)
   control::CompliantLowerParams lower{};  // f_z, max_descent (§7.4)
-  Vec3 approach_offset =
-      Vec3(0.18, 0.0, -0.02);       // m from the shoulder centre ({W}): the hand comes in close first (ours)
+  // m from the shoulder centre ({W}): the hand comes in close first (ours)
+  Vec3 approach_offset = Vec3(0.18, 0.0, -0.02);
   double approach_time = 1.5;       // s of that joint move (0: none; ours)
   double approach_stiffness = 0.6;  // Kps of that move (ours)
   double withdraw_time = 0.8;       // s: after contact, back up to the posture above the surface (ours)

@@ -102,8 +102,8 @@ struct Recognition {
       words;  // what was heard: the decoded words (garbage phones shown as "<phones>"), or the normalised text
   FixedText<96> phrase_text;  // the matched phrase without the prefix, e.g. "hold this" (what Domo repeats)
   double score = 0.0;  // audio: the decoder's path score per 10 ms frame, natural log (higher is better); text: 0
-  double confidence =
-      0.0;  // [0, 1]: audio: from the margin of the command over the garbage-phone model; text: 1 for a match
+  // [0, 1]: audio: from the margin of the command over the garbage-phone model; text: 1 for a match
+  double confidence = 0.0;
   double speech_start = 0.0;    // audio: start of the detected speech, s from the start of the buffer
   double speech_end = 0.0;      // audio: end of the detected speech, s from the start of the buffer
   double decode_seconds = 0.0;  // audio: wall time spent decoding, s

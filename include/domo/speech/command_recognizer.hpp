@@ -34,21 +34,21 @@ struct RecognizerParams {
   std::string dictionary;                   // pronunciation dictionary (empty: data/speech/domo.dict)
   std::string vocabulary;                   // command phrases (empty: data/speech/commands.txt)
   double garbage_phone_probability = 0.03;  // per-phone probability of the not-addressed garbage loop (docs/speech.md)
-  double prefix_garbage_phone_probability =
-      0.003;  // the same for the "domo <phones>" branch; 0 removes the branch (ours, measured in docs/speech.md)
-  int prefix_garbage_min_phones =
-      5;  // fewest phones of that branch, so short commands are not taken for garbage (ours, measured)
-  double command_word_probability =
-      0.0;  // probability of each word arc of the command branch (0: 1 / number of branches at that point)
+  // the same for the "domo <phones>" branch; 0 removes the branch (ours, measured in docs/speech.md)
+  double prefix_garbage_phone_probability = 0.003;
+  // fewest phones of that branch, so short commands are not taken for garbage (ours, measured)
+  int prefix_garbage_min_phones = 5;
+  // probability of each word arc of the command branch (0: 1 / number of branches at that point)
+  double command_word_probability = 0.0;
   double language_weight = 6.5;   // pocketsphinx -lw applied to the grammar's probabilities (its default)
   double dither_rms = 2.0;        // deterministic noise added before decoding, 16-bit units (docs/speech.md)
   std::uint64_t dither_seed = 1;  // seed of that noise (the same for every call: recognition is a pure function)
   double padding_s = 0.3;         // audio kept before and after the detected speech, s (docs/speech.md)
   double max_duration_s = 30.0;   // longer buffers are rejected (invalid_input), s
-  bool compute_confidence =
-      true;  // decode an accepted command a second time with the phone loop alone for the confidence (about doubles its cost); false: confidence 1
-  double confidence_scale =
-      0.001;  // margin per frame over the phone loop (pocketsphinx's scaled log units) at which confidence is 1 - 1/e (ours, docs/speech.md)
+  // decode an accepted command a second time with the phone loop alone for the confidence (about doubles its cost); false: confidence 1
+  bool compute_confidence = true;
+  // margin per frame over the phone loop (pocketsphinx's scaled log units) at which confidence is 1 - 1/e (ours, docs/speech.md)
+  double confidence_scale = 0.001;
   VadParams vad{};  // endpointer (sample_rate must be 16000)
 
   /// Throws std::invalid_argument naming the field.

@@ -32,8 +32,8 @@ struct WorkerParams {
   double ring_seconds = 16.0;       // audio kept for the worker, s (must exceed the longest utterance plus padding)
   std::size_t job_capacity = 8;     // utterances waiting for the decoder; more are dropped and counted
   std::size_t result_capacity = 8;  // results waiting for the tick; more are dropped and counted
-  int lockstep_latency_ms =
-      100;  // lockstep: a result is delivered this long after the end of its speech, ms (ours; decoding takes 15-200 ms of CPU)
+  // lockstep: a result is delivered this long after the end of its speech, ms (ours; decoding takes 15-200 ms of CPU)
+  int lockstep_latency_ms = 100;
   int idle_sleep_ms = 2;          // worker sleep when it has nothing to do, ms
   double stall_timeout_s = 30.0;  // lockstep: longest wait for the worker before giving up (counted), s
 

@@ -167,6 +167,8 @@ int run(const Options& opt) {
   bool requested = false, saw_face = false, snapped_grasp = false;
   double first_face = -1.0, request_time = -1.0, reach_start = -1.0, offer_time = -1.0, grasp_time = -1.0,
          success_time = -1.0;
+  std::string trigger_detector;  // which of ContactDetect's detectors signalled the grasp
+  double trigger_torque = 0.0;   // N m, the largest |e| of the shoulder and upper-arm joints then
   const int cycles = static_cast<int>(std::lround(duration * 100));
   for (int i = 0; i < cycles; ++i) {
     skills::runWithPerception(process, perception, 0.01);
@@ -205,10 +207,13 @@ int run(const Options& opt) {
       }
       if (stage == slate::Stage::control) {
         grasp_time = t;
+        const skills::ContactState& c = s.contact->output().value();
+        trigger_detector = c.source == learning::ContactSource::motion ? "motion" : "force";
+        trigger_torque = c.torque_error.head<3>().cwiseAbs().maxCoeff();
         events.push_back(
             {t, std::string("  triggered by ") + (s.assisted_grasp->lastTrigger() == skills::HandOverTrigger::contact
-                                                      ? "ContactDetect"
-                                                      : "the offer timeout")});
+                                                      ? "ContactDetect (" + trigger_detector + " detector)"
+                                                      : std::string("the offer timeout"))});
       }
       last_stage = stage;
     }
@@ -295,13 +300,17 @@ int run(const Options& opt) {
   row("grasp begins (Control)", grasp_time);
   row("grasp confirmed (GraspDetect), RetractArm takes the arm", success_time);
   if (grasp_time >= 0.0) {
-    md << "\nThe grasp was triggered by "
-       << (s.assisted_grasp->lastTrigger() == skills::HandOverTrigger::contact
-               ? "ContactDetect (the object was felt in the hand)."
-               : "the offer timeout: the simulated person places the bottle in the "
-                 "open hand without pushing on it, so there was no contact to feel "
-                 "(docs/skills.md).")
-       << "\n";
+    if (s.assisted_grasp->lastTrigger() == skills::HandOverTrigger::contact) {
+      md << "\nThe grasp was triggered by ContactDetect's " << trigger_detector
+         << " detector: the person pressed the bottle into the palm (a press of "
+         << examples::fixed(robot.person().lastPressPeak(), 1) << " N peak drawn for this run, "
+         << examples::fixed(robot.person().lastPressApplied(), 1)
+         << " N felt by the hand's contacts in the simulation), and the largest shoulder and upper-arm torque error "
+            "|τ_dyn − τ_sense| at the trigger was "
+         << examples::fixed(trigger_torque, 2) << " N m.\n";
+    } else {
+      md << "\nThe grasp was triggered by the offer timeout (no contact was felt; docs/skills.md).\n";
+    }
   }
   md << "\n## What happened\n\n| t (s) | event |\n|---|---|\n";
   for (const Event& e : events) {

@@ -10,9 +10,18 @@
 
 namespace domo::sim::detail {
 
+void PersonModel::drawPress(const PersonAction& a, bool pull, double t) noexcept {
+  const std::array<double, 2>& f = pull ? a.pull_force : a.press_force;
+  press_peak_ = f[1] > f[0] ? rng_.uniform(f[0], f[1]) : f[0];
+  press_rise_ = a.press_time[1] > a.press_time[0] ? rng_.uniform(a.press_time[0], a.press_time[1]) : a.press_time[0];
+  press_offset_ = 0.0;
+  press_felt_ = 0.0;
+  press_measured_max_ = 0.0;
+  press_cycle_start_ = t;
+}
+
 void PersonModel::stepAction(double t, double dt,
                              const actuation::JointArray<actuation::JointMeasurement>& joints) noexcept {
-  (void)dt;
   const PersonAction& a = actions_[current_];
   const int h = handIndex(a.hand);
   const std::size_t hi = static_cast<std::size_t>(h);
@@ -206,15 +215,17 @@ void PersonModel::stepAction(double t, double dt,
           perp -= perp.dot(axis) * axis;
           if (perp.norm() < 1e-6) perp = axis.unitOrthogonal();
           perp.normalize();
-          const double err = rng_.normal(0.0, a.orientation_error_deg * M_PI / 180.0);
+          const double err = a.presentation_error_deg ? *a.presentation_error_deg * M_PI / 180.0
+                                                      : rng_.normal(0.0, a.orientation_error_deg * M_PI / 180.0);
           last_error_ = std::abs(err);
           error_rotation_ = Quat(Eigen::AngleAxisd(err, perp));
           target_pose_ = Iso3::Identity();
           target_pose_.linear() = (error_rotation_ * align).toRotationMatrix();
           target_pose_.translation() = grasp;
-          // Pre-pose: 12 cm out along the palm normal.
+          // Pre-pose: 12 cm out along the palm normal; the press goes the other way, into the palm.
           Iso3 pre = target_pose_;
           pre.translation() += 0.12 * (T_W_palm.rotation() * Vec3::UnitY());
+          press_dir_ = -(T_W_palm.rotation() * Vec3::UnitY());
           toPhase(Phase::approach);
           handForObjectPose(h, pre, to_pos_[hi], to_quat_[hi]);
         } else if (ta > a.timeout) {
@@ -226,8 +237,29 @@ void PersonModel::stepAction(double t, double dt,
           handForObjectPose(h, target_pose_, to_pos_[hi], to_quat_[hi]);
         }
       } else if (phase_ == Phase::present) {
-        moveHand(kInsertTime);
-        if (tp > kInsertTime && robotGrasping(target_side_, target_object_, joints)) {
+        // Bring the object to the grasp point, then press it into the palm.
+        if (moveHand(kInsertTime)) {
+          drawPress(a, false, t);
+          toPhase(Phase::press);
+        } else if (ta > a.timeout) {
+          endWith(Phase::retract);
+        }
+      } else if (phase_ == Phase::press) {
+        // The person regulates the force the object presses into the palm (pressProfile: a seeded peak
+        // and rise time, then a supporting force) by moving the hand along the press direction, and so
+        // follows a palm that yields (docs/sim.md "The person").
+        // A hand that has not closed after the press and kRepressWait of support is pressed again.
+        if (t - press_cycle_start_ > 3.0 * press_rise_ + kRepressWait) press_cycle_start_ = t;
+        const double wanted = pressProfile(t - press_cycle_start_, press_peak_, press_rise_, a.support_force);
+        const double felt = -world_.handContactForceOn(target_side_, obj->body).dot(press_dir_);
+        press_felt_ += (1.0 - std::exp(-dt / kPressFeltTime)) * (felt - press_felt_);  // contacts chatter
+        press_measured_max_ = std::max(press_measured_max_, press_felt_);
+        press_offset_ = std::clamp(press_offset_ + dt * kPressAdmittance * (wanted - felt), -0.005, kMaxPressTravel);
+        Iso3 pressed = target_pose_;
+        pressed.translation() += press_offset_ * press_dir_;
+        handForObjectPose(h, pressed, to_pos_[hi], to_quat_[hi]);
+        setHandTarget(h, to_pos_[hi], to_quat_[hi]);
+        if (robotGrasping(target_side_, target_object_, joints)) {
           if (still_since_ < 0) still_since_ = t;
           if (t - still_since_ >= kGraspHoldTime) {
             releaseGrip(h);
@@ -236,7 +268,7 @@ void PersonModel::stepAction(double t, double dt,
         } else {
           still_since_ = -1.0;
         }
-        if (phase_ == Phase::present && ta > a.timeout) {
+        if (phase_ == Phase::press && ta > a.timeout) {
           endWith(Phase::retract);
         }
       } else if (phase_ == Phase::release) {
@@ -283,15 +315,30 @@ void PersonModel::stepAction(double t, double dt,
         }
       } else if (phase_ == Phase::approach) {
         if (moveHand(kApproachTime)) {
-          grip(h, target_object_);
+          drawPress(a, true, t);
+          anchor_local_ = objectFeaturePoint(obj->spec);
           toPhase(Phase::wait_robot);
         }
       } else if (phase_ == Phase::wait_robot) {
+        // Take hold and pull the object toward oneself (pressProfile to the drawn peak, held) until the
+        // robot's hand opens; then keep it.
+        const Iso3 T_W_O = world_.bodyPose(obj->body);
+        const Vec3 p = T_W_O * anchor_local_;
         if (fingersOpen(target_side_, joints)) {
+          grip(h, target_object_);
           endWith(Phase::done);
         } else if (ta > a.timeout) {
-          releaseGrip(h);
           endWith(Phase::retract);
+        } else {
+          const Vec3 to_person = Vec3(feet_.x() - p.x(), feet_.y() - p.y(), 0.0).normalized();
+          // Tugs: pull to the peak and relax, again after kRepressWait, until the hand gives.
+          if (t - press_cycle_start_ > 3.0 * press_rise_ + kRepressWait) press_cycle_start_ = t;
+          const double pull = pressProfile(t - press_cycle_start_, press_peak_, press_rise_, 0.0);
+          press_dir_ = to_person;
+          press_measured_max_ = std::max(press_measured_max_, pull);
+          world_.addForce(obj->body, pull * to_person, p);
+          force_body_ = obj->body;
+          setHandTarget(h, p + 0.03 * (shoulder(h) - p).normalized(), hand_quat_[hi]);
         }
       } else {
         finishRetracting();

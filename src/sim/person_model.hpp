@@ -51,6 +51,10 @@ class PersonModel {
   int holdingObject(int h) const noexcept { return held_[static_cast<std::size_t>(h)]; }
   const std::string& objectName(int i) const { return world_.objects()[static_cast<std::size_t>(i)].name; }
   double lastHandOverError() const noexcept { return last_error_; }
+  /// The peak force [N] drawn for the last press (hand_over) or pull (take_back), and the largest
+  /// force the hand measured through the object (for scoring).
+  double lastPressPeak() const noexcept { return press_peak_; }
+  double lastPressMeasured() const noexcept { return press_measured_max_; }
 
   /// Spoken events: a ring of the last 64 (no allocation in update()); event i is valid for
   /// spokenTotal() − 64 <= i < spokenTotal().
@@ -66,7 +70,7 @@ class PersonModel {
   void* synth_ctx = nullptr;
 
  private:
-  enum class Phase { start, approach, present, wait_robot, release, retract, done };
+  enum class Phase { start, approach, present, press, wait_robot, release, retract, done };
 
   void startAction(double t) noexcept;
   void finishAction(double t, bool ok) noexcept;
@@ -87,6 +91,8 @@ class PersonModel {
   void releaseGrip(int h) noexcept;
   /// Hand pose that puts the held object at T_W_O (using the weld's relative pose).
   void handForObjectPose(int h, const Iso3& T_W_O, Vec3& p, Quat& q) const noexcept;
+  /// Draws the press (or pull) profile of action a: peak force and rise time.
+  void drawPress(const PersonAction& a, bool pull, double t) noexcept;
 
   World& world_;
   // Mocap bodies, looked up once (no string construction in update()).
@@ -131,6 +137,11 @@ class PersonModel {
   Vec3 anchor_ = Vec3::Zero();  // grab anchor in {W}
   Vec3 anchor_local_ = Vec3::Zero();
   int force_body_ = -1;
+  // Press and pull (hand_over, take_back).
+  double press_peak_ = 0.0, press_rise_ = 0.3, press_offset_ = 0.0, press_measured_max_ = 0.0;
+  double press_cycle_start_ = 0.0;  // [s] start of the current press or tug
+  double press_felt_ = 0.0;         // [N] the pressing force felt, low-passed
+  Vec3 press_dir_ = Vec3::UnitX();  // into the palm (hand_over) or toward the person (take_back)
   // Wander.
   double wander_next_ = 0.0;
   // Events.

@@ -110,8 +110,27 @@ ObjectSpec parseObject(const Reader& r) {
 }
 
 PersonAction parsePersonAction(const Reader& r) {
-  r.onlyKeys({"action", "at", "duration", "text", "object", "hand", "side", "position", "yaw", "area_min", "area_max",
-              "frequency", "force", "stiffness", "orientation_error_deg", "timeout"});
+  r.onlyKeys({"action",
+              "at",
+              "duration",
+              "text",
+              "object",
+              "hand",
+              "side",
+              "position",
+              "yaw",
+              "area_min",
+              "area_max",
+              "frequency",
+              "force",
+              "stiffness",
+              "orientation_error_deg",
+              "presentation_error_deg",
+              "press_force",
+              "press_time",
+              "support_force",
+              "pull_force",
+              "timeout"});
   if (!r.has("action")) r.fail("action", "is required");
   const std::string name = r.string("action", "");
   PersonAction a;
@@ -137,6 +156,11 @@ PersonAction parsePersonAction(const Reader& r) {
   a.force = r.number("force", a.force, 0.0, 100.0);
   a.stiffness = r.number("stiffness", a.stiffness, 1.0, 5000.0);
   a.orientation_error_deg = r.number("orientation_error_deg", a.orientation_error_deg, 0.0, 90.0);
+  a.presentation_error_deg = r.optNumber("presentation_error_deg", 0.0, 90.0);
+  a.press_force = r.range("press_force", a.press_force, 0.0, 60.0);
+  a.press_time = r.range("press_time", a.press_time, 0.01, 5.0);
+  a.support_force = r.number("support_force", a.support_force, 0.0, 60.0);
+  a.pull_force = r.range("pull_force", a.pull_force, 0.0, 60.0);
   a.timeout = r.number("timeout", a.timeout, 0.01, 1e4);
   using T = PersonAction::Type;
   if (a.type == T::say && a.text.empty()) r.fail("text", "is required for \"say\"");

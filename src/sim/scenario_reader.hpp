@@ -2,6 +2,7 @@
 // Reading a scenario file (internal to domo::sim): a view of one JSON object at a path that checks
 // types, ranges and unknown keys, and fails with ScenarioError naming the file, the key and the
 // problem (docs/sim.md "The world and the scenario format").
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
@@ -124,6 +125,13 @@ class Reader {
       }
     }
     return out;
+  }
+  /// [lo_value, hi_value] with lo <= lo_value <= hi_value <= hi.
+  std::array<double, 2> range(const std::string& key, const std::array<double, 2>& def, double lo, double hi) const {
+    if (!has(key)) return def;
+    const Vec2 v = vec2(key, Vec2(def[0], def[1]), lo, hi);
+    if (v[0] > v[1]) fail(key, "must be [min, max] with min <= max");
+    return {{v[0], v[1]}};
   }
   Vec3 color(const std::string& key, const Vec3& def) const { return vec3(key, def, 0.0, 1.0); }
   std::map<std::string, double> jointMap(const std::string& key) const {

@@ -22,5 +22,7 @@ std::string SimPerson::holding(int hand) const {
   return o >= 0 ? impl_->objectName(o) : std::string();
 }
 double SimPerson::lastHandOverError() const noexcept { return impl_->lastHandOverError(); }
+double SimPerson::lastPressPeak() const noexcept { return impl_->lastPressPeak(); }
+double SimPerson::lastPressApplied() const noexcept { return impl_->lastPressMeasured(); }
 
 }  // namespace domo::sim

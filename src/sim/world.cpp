@@ -202,6 +202,27 @@ bool World::isHandGeom(int side, int g) const noexcept {
   return hand_geom_[static_cast<std::size_t>(g)][static_cast<std::size_t>(side)];
 }
 
+Vec3 World::handContactForceOn(int side, int b) const noexcept {
+  Vec3 total = Vec3::Zero();
+  if (b < 0) return total;
+  const mjModel* mm = m();
+  const mjData* dd = d();
+  for (int c = 0; c < dd->ncon; ++c) {
+    const mjContact& con = dd->contact[c];
+    const bool on2 = mm->geom_bodyid[con.geom2] == b && isHandGeom(side, con.geom1);
+    const bool on1 = mm->geom_bodyid[con.geom1] == b && isHandGeom(side, con.geom2);
+    if (!on1 && !on2) continue;
+    mjtNum f[6];
+    mj_contactForce(mm, dd, c, f);
+    // The contact frame's rows are the normal (geom1 → geom2) and two tangents; f acts on geom2.
+    const mjtNum* fr = con.frame;
+    const Vec3 f_W =
+        f[0] * Vec3(fr[0], fr[1], fr[2]) + f[1] * Vec3(fr[3], fr[4], fr[5]) + f[2] * Vec3(fr[6], fr[7], fr[8]);
+    total += on2 ? f_W : Vec3(-f_W);
+  }
+  return total;
+}
+
 Iso3 World::bodyPose(int b) const noexcept {
   Iso3 T = Iso3::Identity();
   if (b < 0) return T;

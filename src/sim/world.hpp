@@ -93,6 +93,9 @@ class World {
   }
   /// Is geom g part of the robot's hand `side` (palm or finger)?
   bool isHandGeom(int side, int g) const noexcept;
+  /// The total contact force [N, {W}] that the robot's hand `side` (palm and fingers) exerts on
+  /// `body`, from the contacts of the last step (mj_contactForce).
+  Vec3 handContactForceOn(int side, int body) const noexcept;
 
   /// Pose of a body in {W} (the MuJoCo world frame is {W}).
   Iso3 bodyPose(int body) const noexcept;

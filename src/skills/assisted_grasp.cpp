@@ -210,7 +210,6 @@ StageResult AssistedGrasp::success() {
 HandOverSkillParams AssistedGive::giveDefaults() {
   HandOverSkillParams p;
   p.detect_stiffness = 0.5;
-  p.offer_timeout = 3.0;  // the Give-and-Take protocol: "says the word 'Done' and pauses ..., then releases" (§8.3.1)
   return p;
 }
 

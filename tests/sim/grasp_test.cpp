@@ -161,6 +161,35 @@ TEST(SimPerson, HandsABottleIntoTheOpenStillHandAndLetsGoOnceHeld) {
   EXPECT_EQ(script.timeouts(), 0);
   // The orientation error is the drawn one (N(0, 9°)): finite and within a few σ.
   EXPECT_LT(r.person().lastHandOverError(), 4 * 9.0 * M_PI / 180.0);
+  // The press drawn for it is in the default 2-8 N (this scripted robot closes its hand as soon as
+  // the bottle is between the fingers, before the press builds up).
+  EXPECT_GE(r.person().lastPressPeak(), 2.0);
+  EXPECT_LE(r.person().lastPressPeak(), 8.0);
+}
+
+TEST(SimPerson, HandOverPressesWithTheConfiguredForceAndPresentationError) {
+  // A fixed press (6 N over 0.3 s) and an exact presentation error of 20°; the robot never grasps,
+  // so the person presses again after each unanswered press and gives up at the timeout.
+  const Scenario s = parseScenario(R"({"seed": 3, "table": {"enabled": false}, "shelf": {"enabled": false},
+    "objects": [{"name": "bottle", "kind": "bottle", "diameter": 0.06, "length": 0.18, "mass": 0.3, "held_by": "person_right"}],
+    "person": {"position": [1.1, -0.15, 0], "script": [
+      {"action": "hand_over", "object": "bottle", "presentation_error_deg": 20, "press_force": [6, 6],
+       "press_time": [0.3, 0.3], "timeout": 9}]}})");
+  SimRobot r(s, physicsOnly());
+  std::vector<RobotAction> a = extendAndGrasp();
+  a.resize(3);
+  a[2].type = RobotAction::Type::wait;  // never grasps
+  a[2].duration = 30.0;
+  RobotScript script(r, a);
+  runScript(r, script, 9.5);
+  // The person regulates the force the palm and fingers feel from the bottle: it reaches the peak
+  // (within 10 %, the low-passed contact force) against an arm that yields several centimetres.
+  EXPECT_DOUBLE_EQ(r.person().lastPressPeak(), 6.0);
+  EXPECT_NEAR(r.person().lastPressApplied(), 6.0, 0.6);
+  EXPECT_NEAR(r.person().lastHandOverError(), 20.0 * M_PI / 180.0, 1e-12);
+  runScript(r, script, 3.0);
+  EXPECT_EQ(r.person().holding(0), "bottle");
+  EXPECT_EQ(r.person().failedCount(), 1);
 }
 
 TEST(SimPerson, PicksUpATurnedBoxAndHandsItOverFlatAgainstThePalm) {

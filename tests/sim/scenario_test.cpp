@@ -87,7 +87,8 @@ TEST(Scenario, PersonScriptParses) {
     "objects": [{"name": "bottle", "kind": "bottle", "held_by": "person_right"}],
     "person": {"position": [1.1, 0.2, 0], "script": [
       {"action": "say", "text": "domo take", "at": 1.5},
-      {"action": "hand_over", "object": "bottle", "orientation_error_deg": 12},
+      {"action": "hand_over", "object": "bottle", "orientation_error_deg": 12, "press_force": [3, 5],
+       "press_time": [0.25, 0.5], "presentation_error_deg": 15},
       {"action": "wave", "hand": "left", "duration": 3, "frequency": 2},
       {"action": "wander", "area_min": [0.9, -0.5, 0], "area_max": [1.4, 0.5, 0], "duration": 5}
     ]}})");
@@ -98,6 +99,13 @@ TEST(Scenario, PersonScriptParses) {
   EXPECT_DOUBLE_EQ(*s.person.script[0].at, 1.5);
   EXPECT_EQ(s.person.script[1].type, PersonAction::Type::hand_over);
   EXPECT_DOUBLE_EQ(s.person.script[1].orientation_error_deg, 12.0);
+  EXPECT_DOUBLE_EQ(s.person.script[1].press_force[0], 3.0);
+  EXPECT_DOUBLE_EQ(s.person.script[1].press_force[1], 5.0);
+  EXPECT_DOUBLE_EQ(s.person.script[1].press_time[1], 0.5);
+  ASSERT_TRUE(s.person.script[1].presentation_error_deg.has_value());
+  EXPECT_DOUBLE_EQ(*s.person.script[1].presentation_error_deg, 15.0);
+  EXPECT_FALSE(s.person.script[0].presentation_error_deg.has_value());
+  EXPECT_DOUBLE_EQ(s.person.script[0].pull_force[0], 3.0);  // the default range
   EXPECT_DOUBLE_EQ(s.person.script[2].frequency, 2.0);
   EXPECT_EQ(s.person.script[2].hand, "left");
   EXPECT_EQ(s.objects[0].held_by, "person_right");
@@ -121,6 +129,14 @@ TEST(Scenario, ErrorsNameTheKeyAndTheReason) {
   expectError("{\"person\": {\"script\": [{\"action\": \"hand_over\", \"object\": \"ghost\"}]}}",
               "person.script[0].object", "no object named");
   expectError("{\"person\": {\"script\": [{\"action\": \"say\"}]}}", "person.script[0].text", "is required");
+  expectError(
+      "{\"objects\": [{\"name\": \"b\", \"kind\": \"bottle\"}], \"person\": {\"script\": [{\"action\": "
+      "\"hand_over\", \"object\": \"b\", \"press_force\": [5, 2]}]}}",
+      "person.script[0].press_force", "min <= max");
+  expectError(
+      "{\"objects\": [{\"name\": \"b\", \"kind\": \"bottle\"}], \"person\": {\"script\": [{\"action\": "
+      "\"hand_over\", \"object\": \"b\", \"press_time\": [0.2]}]}}",
+      "person.script[0].press_time", "array of 2 numbers");
   expectError("{\"person\": {\"script\": [{\"action\": \"wave\", \"hand\": \"middle\"}]}}", "person.script[0].hand",
               "must be one of");
   expectError("{\"robot\": {\"initial_posture\": {\"right_knee\": 0.1}}}", "robot.initial_posture.right_knee",

@@ -227,13 +227,18 @@ TEST(SimPerson, TakesAnObjectBackWhenTheRobotOffersIt) {
   SimRobot r(s, physicsOnly());
   JointArray<JointCommand> c;
   graspInRightHand(r, "bottle", c);
-  // The robot holds its hand out still; the person reaches and grips, then the robot releases.
-  double gripped_at = -1.0;
-  for (int i = 0; i < 400 && gripped_at < 0; ++i) {
+  // The robot holds its hand out still; the person reaches, takes hold and pulls (tugs of the drawn
+  // peak force, 3-8 N by default) while the robot holds on; then the robot releases.
+  double pulling_at = -1.0;
+  for (int i = 0; i < 400 && pulling_at < 0; ++i) {
     runWith(r, c, 0.01);
-    if (r.person().holding(0) == "bottle") gripped_at = r.time();
+    if (r.person().lastPressApplied() > 0.9 * r.person().lastPressPeak() && r.person().lastPressPeak() > 0.0)
+      pulling_at = r.time();
   }
-  ASSERT_GT(gripped_at, 0.0);
+  ASSERT_GT(pulling_at, 0.0);
+  EXPECT_GE(r.person().lastPressPeak(), 3.0);
+  EXPECT_LE(r.person().lastPressPeak(), 8.0);
+  EXPECT_TRUE(r.person().holding(0).empty());  // pulling, not yet holding
   EXPECT_TRUE(r.objectInHand("bottle", body::Side::right));
   for (std::size_t k = 0; k < 3; ++k)
     c[body::handBegin(body::Side::right) + k] = JointCommand{0.0, 1.0, 0.0, JointMode::angle};

@@ -125,10 +125,34 @@ TEST(KinematicSkills, WithoutARequestTheDefaultModulesHoldTheLimbs) {
   EXPECT_EQ(rig.s.retract->status().value().phase, MotorPhase::arrived);
 }
 
-TEST(KinematicSkills, AssistedGrasp_RequestedReachesLowersStiffnessAndReCuesThenGivesUp) {
-  // Nobody hands anything: the hand closes on nothing, GraspDetect fails, the person is cued again;
-  // after max_cues the skill gives up and RetractArm lowers the arm (§8.2).
+TEST(KinematicSkills, AssistedGrasp_WaitsForContactAndReCuesWithoutOne) {
+  // By default Detect waits for ContactDetect (Fig. 8-8): nobody touches the hand, so the hand never
+  // closes and the person is cued again after detect_timeout.
   Rig rig;
+  rig.take->set(true);
+  bool closed = false, detected = false;
+  double detect_start = -1.0;
+  for (int i = 0; i < 2000 && rig.s.assisted_grasp->totalCues() == 0; ++i) {
+    rig.run(0.01);
+    if (!detected && rig.graspStage() == slate::Stage::detect) {
+      detected = true;
+      detect_start = rig.process->now();
+    }
+    closed = closed || rig.graspStage() == slate::Stage::control;
+  }
+  ASSERT_TRUE(detected);
+  EXPECT_FALSE(closed);
+  ASSERT_EQ(rig.s.assisted_grasp->totalCues(), 1u);
+  EXPECT_NEAR(rig.process->now() - detect_start, HandOverSkillParams{}.detect_timeout, 0.05);
+  EXPECT_EQ(rig.s.assisted_grasp->lastTrigger(), HandOverTrigger::none);
+}
+
+TEST(KinematicSkills, AssistedGrasp_WithAnOfferTimeoutClosesOnNothingReCuesThenGivesUp) {
+  // With an offer timeout, nobody hands anything: the hand closes on nothing, GraspDetect fails, the
+  // person is cued again; after max_cues the skill gives up and RetractArm lowers the arm (§8.2).
+  CooperativeSkillsParams params;
+  params.assisted_grasp.offer_timeout = 3.5;
+  Rig rig(params);
   rig.take->set(true);
   rig.run(0.5);
   EXPECT_EQ(rig.graspStage(), slate::Stage::precondition);

@@ -156,6 +156,10 @@ TEST(SimSkills, AssistedGraspTakesTheBottleThePersonHandsOver) {
       << "stage " << slate::toString(rig.s.assisted_grasp->stage()) << ", person "
       << rig.robot.person().currentAction();
   EXPECT_EQ(rig.s.assisted_grasp->failures(), 0u);
+  // Fig. 8-8's Detect: the grasp was started by the contact ContactDetect felt when the person pressed
+  // the bottle into the palm (there is no offer timeout by default).
+  EXPECT_EQ(rig.s.assisted_grasp->lastTrigger(), HandOverTrigger::contact);
+  EXPECT_GT(rig.robot.person().lastPressApplied(), 1.0);
   EXPECT_TRUE(rig.robot.person().holding(0).empty());  // the person let go
   const GraspPercept& g = rig.s.grasp->output().value();
   EXPECT_TRUE(g.grasped);
@@ -238,6 +242,8 @@ TEST(SimSkills, AssistedGiveHandsTheBottleToThePerson) {
   ASSERT_TRUE(rig.runUntil([&] { return rig.s.assisted_give->successes() > 0; }, 14.0))
       << "stage " << slate::toString(rig.s.assisted_give->stage()) << ", person " << rig.robot.person().currentAction();
   EXPECT_EQ(rig.s.assisted_give->failures(), 0u);
+  // The hand opened because ContactDetect felt the person pull (no offer timeout by default).
+  EXPECT_EQ(rig.s.assisted_give->lastTrigger(), HandOverTrigger::contact);
   ASSERT_TRUE(
       rig.runUntil([&] { return rig.robot.person().idle() || rig.robot.person().currentAction() == "wait"; }, 4.0));
   EXPECT_EQ(rig.robot.person().holding(0), "bottle");  // the person has it

@@ -9,6 +9,7 @@
 // y left, z up). The floor is at z = −robot.base_height.
 #include <cstdint>
 #include <map>
+#include <array>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -164,7 +165,18 @@ struct PersonAction {
   double force = 15.0;                 // [N] push/pull force
   double stiffness = 300.0;            // [N/m] grab spring
   double orientation_error_deg = 9.0;  // [deg] std. dev. of the handed object's orientation error (§8.3.1: about 9°)
-  double timeout = 15.0;               // [s] how long to wait for the robot
+  // [deg] hand_over: present the object with exactly this orientation error (about a seeded random axis
+  // perpendicular to its axis) instead of drawing it from N(0, orientation_error_deg)
+  std::optional<double> presentation_error_deg;
+  // hand_over: the person presses the object into the palm with a peak force drawn from this range
+  // [N], reached over a rise time drawn from press_time [s], then keeps supporting it with
+  // support_force [N] until the fingers close; take_back: pulls with a peak force drawn from
+  // pull_force [N] over a rise time drawn from press_time until the hand opens (docs/sim.md)
+  std::array<double, 2> press_force{{2.0, 8.0}};
+  std::array<double, 2> press_time{{0.2, 0.6}};
+  double support_force = 1.0;
+  std::array<double, 2> pull_force{{3.0, 8.0}};
+  double timeout = 15.0;  // [s] how long to wait for the robot
 };
 
 std::string toString(PersonAction::Type t);

@@ -59,6 +59,11 @@ class SimPerson {
   /// The orientation error [rad] of the last hand-over (the angle between the object's axis as
   /// presented and the hand's grasp axis); 0 before any.
   double lastHandOverError() const noexcept;
+  /// The last press (hand_over: pressing the object into the palm) or pull (take_back): the peak
+  /// force [N] drawn for it, and the largest force the person applied (hand_over: measured at the
+  /// robot's hand through the object; take_back: the pull). For scoring.
+  double lastPressPeak() const noexcept;
+  double lastPressApplied() const noexcept;
 
  private:
   detail::PersonModel* impl_;

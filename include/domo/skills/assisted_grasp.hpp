@@ -29,9 +29,10 @@
 // text lowers the stiffness "once PersonReach has achieved its target and the arm is nearly
 // stationary", so the lowering is the last step of Precondition; re-cueing withdraws the arm for
 // withdraw_time (RetractArm) and reaches again, and after max_cues cues the skill fails (it gives up
-// and RetractArm lowers the arm); offer_timeout bounds the wait for a contact: AssistedGrasp then
-// closes the hand anyway and lets GraspDetect decide (a grasp on nothing is a failed checkpoint and
-// re-cues), AssistedGive releases after the pause as the Give-and-Take protocol does (§8.3.1).
+// and RetractArm lowers the arm); by default Detect waits for ContactDetect (and re-cues after
+// detect_timeout); an offer_timeout ≥ 0 bounds the wait instead: AssistedGrasp then closes the hand
+// anyway and lets GraspDetect decide (a grasp on nothing is a failed checkpoint and re-cues),
+// AssistedGive releases after the pause as the Give-and-Take protocol does (§8.3.1).
 #include <cstdint>
 #include <string>
 
@@ -71,8 +72,9 @@ struct HandOverSkillParams {
   double withdraw_time = 1.0;       // s the arm withdraws before a re-cue (ours)
   int max_cues = 3;                 // cues before the skill gives up (ours)
   double reach_timeout = 10.0;      // s: PersonReach not arrived → re-cue (ours)
-  // s: no contact felt after offering this long → Control anyway (ours; < 0 waits for contact)
-  double offer_timeout = 3.5;
+  // s: no contact felt after offering this long → Control anyway (ours; < 0, the default, waits for
+  // contact as Fig. 8-8 does; the Give-and-Take protocol's pause sets it, §8.3.1)
+  double offer_timeout = -1.0;
   double detect_timeout = 8.0;   // s: no contact and no offer timeout → re-cue (ours)
   double control_time = 1.0;     // s: the longest the hand takes to close or open (ours)
   double confirm_time = 0.5;     // s: GraspDetect must hold this long (give: stay off) for success (ours)
@@ -161,8 +163,9 @@ class AssistedGrasp final : public HandOverSkill {
 class AssistedGive final : public HandOverSkill {
  public:
   AssistedGive(slate::Process& p, const HandOverModules& modules, const HandOverSkillParams& params = giveDefaults());
-  /// AssistedGive's defaults: the arm keeps its reach stiffness (a held object's weight would pull a
-  /// low-stiffness arm down) and the force detector is tared at the offer.
+  /// AssistedGive's defaults: the arm keeps more of its reach stiffness (a held object's weight would
+  /// pull a low-stiffness arm down) and the force detector is tared at the offer; the hand opens when
+  /// ContactDetect feels the person take hold of the object and pull.
   static HandOverSkillParams giveDefaults();
 
  protected:

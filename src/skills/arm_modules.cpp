@@ -63,6 +63,62 @@ PersonReach::PersonReach(slate::Process& p, const BodyModules& body, body::Side 
   addThread("reach", params_.period_ms, [this] { update(); });
 }
 
+double graspAxisToGravity(const Mat3& R_W_H) noexcept {
+  const Vec3 axis = R_W_H.col(1), normal = R_W_H.col(0);
+  Vec3 up = Vec3::UnitZ() - Vec3::UnitZ().dot(normal) * normal;  // gravity's direction in the palm's plane
+  if (!(up.norm() > 1e-9)) return 0.0;                           // palm facing up or down: every axis is level
+  up.normalize();
+  const Vec3 side = normal.cross(up);
+  double a = std::atan2(axis.dot(side), axis.dot(up));
+  // An axis and its opposite are the same axis: wrap to (−π/2, π/2].
+  if (a > M_PI / 2) a -= M_PI;
+  if (a <= -M_PI / 2) a += M_PI;
+  return a;
+}
+
+namespace {
+double axisDifference(double a, double b) noexcept {  // |a − b| for axes (period π)
+  double d = std::fmod(std::abs(a - b), M_PI);
+  return std::min(d, M_PI - d);
+}
+}  // namespace
+
+double PersonReach::turnWristToGraspAxis(ArmVec& q, double angle) const noexcept {
+  const body::ArmModel& arm = kit_.arm();
+  const std::size_t roll = body::armBegin(side_) + 4;
+  const double lo = kit_.model().lowerLimits()[static_cast<Eigen::Index>(roll)];
+  const double hi = kit_.model().upperLimits()[static_cast<Eigen::Index>(roll)];
+  auto error = [&](double r) {
+    ArmVec qq = q;
+    qq[4] = r;
+    return axisDifference(graspAxisToGravity(arm.handPose(qq).rotation()), angle);
+  };
+  // A coarse scan of the roll range, then a golden-section search around the best sample.
+  constexpr int kSamples = 72;
+  double best = q[4], best_err = error(q[4]);
+  for (int k = 0; k <= kSamples; ++k) {
+    const double r = lo + (hi - lo) * k / kSamples;
+    const double e = error(r);
+    if (e < best_err) {
+      best_err = e;
+      best = r;
+    }
+  }
+  double a = std::max(lo, best - (hi - lo) / kSamples), b = std::min(hi, best + (hi - lo) / kSamples);
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int i = 0; i < 30; ++i) {
+    const double c = b - g * (b - a), d = a + g * (b - a);
+    if (error(c) < error(d)) {
+      b = d;
+    } else {
+      a = c;
+    }
+  }
+  if (error(0.5 * (a + b)) < best_err) best = 0.5 * (a + b);
+  q[4] = best;
+  return graspAxisToGravity(arm.handPose(q).rotation());
+}
+
 bool PersonReach::reachTarget(const attention::SesPoint& face, Vec3& wrist_W, ArmVec& q) const noexcept {
   if (!face.finite()) return false;
   // [θ, φ + π/4, r] in the thesis's frame: below the face, near the midriff (§8.2).
@@ -85,6 +141,29 @@ bool PersonReach::reachTarget(const attention::SesPoint& face, Vec3& wrist_W, Ar
   if (!sol.reachable() || !sol.withinLimits()) return false;
   wrist_W = sol.reached;
   q = sol.q;
+  // The wrist center does not move with the wrist joints: the roll turns the grasp axis. Where the
+  // roll's range cannot reach the angle, the elbow swings about the shoulder-wrist line (the swivel
+  // angle, §4.3.3) in 5° steps up to 60° either way, the nearest swing that reaches it winning.
+  if (has_orientation_ && orientation_->valid && orientation_->by_grasp_axis) {
+    const double want = orientation_->grasp_axis_to_gravity;
+    constexpr double kReached = 0.25 * M_PI / 180.0;
+    double best_err = axisDifference(turnWristToGraspAxis(q, want), want);
+    const double phi0 = ik.swivelAngle(sol.q);
+    for (int k = 1; k <= 12 && best_err > kReached; ++k) {
+      for (const int sign : {1, -1}) {
+        const kinematics::IkSolution swung =
+            ik.solveWithinLimits(x, phi0 + sign * k * M_PI / 36.0, wrist, sol.q, 0.0872664626, 0.01);
+        if (!swung.reachable() || !swung.withinLimits()) continue;
+        ArmVec qq = swung.q;
+        const double err = axisDifference(turnWristToGraspAxis(qq, want), want);
+        if (err < best_err - 1e-9) {
+          best_err = err;
+          q = qq;
+          wrist_W = swung.reached;
+        }
+      }
+    }
+  }
   return true;
 }
 

@@ -31,6 +31,19 @@ const kinematics::BodyKit& kit() {
 }
 
 /// The robot, a process, the skills and a scripted person whose face is at face_W.
+/// The "external module" that directs PersonReach's wrist (§8.2): writes `value` every cycle.
+class OrientationSource final : public slate::Module {
+ public:
+  OrientationSource(slate::Process& p, slate::Wire<ReachOrientation>& wire, const ReachOrientation& value)
+      : Module(p, "OrientationSource"), out_(writes(wire)), value_(value) {
+    addThread("orientation", 10, [this] { out_.write(value_); });
+  }
+
+ private:
+  slate::Writer<ReachOrientation> out_;
+  const ReachOrientation& value_;
+};
+
 struct Rig {
   robot::KinematicRobot robot;
   SteppedClock clock;
@@ -44,6 +57,7 @@ struct Rig {
   Vec3 face_W = Vec3(1.1, -0.15, 0.72);
   bool person_present = true;
   std::int64_t frame_index = 0;
+  ReachOrientation orientation;  // what the "external module" asks of PersonReach (§8.2)
 
   explicit Rig(CooperativeSkillsParams params = {}) {
     // The arms' SEAs feel their own weight: τ = G(Θ) (the body model's holding torque).
@@ -57,6 +71,7 @@ struct Rig {
     process = std::make_unique<slate::Process>(clock);
     bridge = std::make_unique<robot::RobotBridge>(*process, robot);
     s = CooperativeSkills::declare(*process, *bridge, kit(), percepts, params);
+    process->add<OrientationSource>(*s.reach_orientation, orientation);
     take = &process->add<TaskRequest>("TakeRequest", *s.task, *s.assisted_grasp);
     give = &process->add<TaskRequest>("GiveRequest", *s.task, *s.assisted_give);
     process->start();
@@ -108,6 +123,64 @@ TEST(KinematicSkills, PersonReachAimsBelowTheFaceAtTheReachDistance) {
   for (int i = 0; i < 6; ++i) {
     EXPECT_GE(q[i], arm.lowerLimits()[i]);
     EXPECT_LE(q[i], arm.upperLimits()[i]);
+  }
+}
+
+TEST(KinematicSkills, GraspAxisToGravityIsTheSignedAngleInThePalmPlane) {
+  // Hand-computed frames: the palm normal x_H along −X_W, the grasp axis y_H turned in the palm's
+  // plane (spanned by Y_W and Z_W) from vertical; n × up = (−X) × Z = +Y gives the sign.
+  auto frame = [](const Vec3& axis) {
+    Mat3 R;
+    R.col(0) = -Vec3::UnitX();
+    R.col(1) = axis.normalized();
+    R.col(2) = R.col(0).cross(R.col(1));
+    return R;
+  };
+  EXPECT_NEAR(graspAxisToGravity(frame(Vec3::UnitZ())), 0.0, 1e-12);
+  EXPECT_NEAR(graspAxisToGravity(frame(-Vec3::UnitZ())), 0.0, 1e-12);  // an axis, not a direction
+  EXPECT_NEAR(graspAxisToGravity(frame(Vec3(0, 1, 1))), M_PI / 4, 1e-12);
+  EXPECT_NEAR(graspAxisToGravity(frame(Vec3(0, -1, 1))), -M_PI / 4, 1e-12);
+  EXPECT_NEAR(graspAxisToGravity(frame(Vec3(0, 1, 0))), M_PI / 2, 1e-12);
+  EXPECT_NEAR(graspAxisToGravity(frame(Vec3(0, -1, 0))), M_PI / 2, 1e-12);
+  // A palm tilted back by 30° (normal (−cos 30°, 0, sin 30°)): gravity's direction in its plane is
+  // still the upward one, and an axis along it reads 0.
+  Mat3 R;
+  R.col(0) = Vec3(-std::cos(M_PI / 6), 0, std::sin(M_PI / 6));
+  R.col(1) = Vec3(std::sin(M_PI / 6), 0, std::cos(M_PI / 6));
+  R.col(2) = R.col(0).cross(R.col(1));
+  EXPECT_NEAR(graspAxisToGravity(R), 0.0, 1e-12);
+}
+
+TEST(KinematicSkills, PersonReachTurnsTheWristToTheThesisGraspAxisAngles) {
+  // §8.3.1: "the angle formed between z_W and gravity is [0°, −45°, 90°]" at the reach posture.
+  // The reach target is the one of an orientation request (the roll alone, or the roll with the
+  // elbow swung where the roll's range falls short).
+  Rig rig;
+  const body::ArmModel arm(model(), body::Side::right);
+  for (const double deg : {0.0, -45.0, 90.0}) {
+    ReachOrientation o;
+    o.valid = o.by_grasp_axis = true;
+    o.grasp_axis_to_gravity = deg * M_PI / 180.0;
+    rig.orientation = o;
+    rig.run(0.02);
+    Vec3 wrist;
+    ArmVec q;
+    ASSERT_TRUE(rig.s.reach->reachTarget(rig.frame.fromWorld(rig.face_W), wrist, q));
+    EXPECT_LT((arm.handPose(q).translation() - wrist).norm(), 1e-6);
+    ArmVec qq = q;
+    const double reached = rig.s.reach->turnWristToGraspAxis(qq, deg * M_PI / 180.0);
+    // FK of the body model, independent of the search: the axis makes the angle (within 1°: for 0° at
+    // this reach the roll and the swing both end at joint limits 0.7° short).
+    const double a = graspAxisToGravity(arm.handPose(qq).rotation());
+    EXPECT_NEAR(std::min(std::abs(a - deg * M_PI / 180.0), M_PI - std::abs(a - deg * M_PI / 180.0)), 0.0,
+                1.0 * M_PI / 180.0)
+        << deg;
+    EXPECT_NEAR(reached, a, 1e-12);
+    for (int i = 0; i < 6; ++i) {
+      EXPECT_GE(q[i], arm.lowerLimits()[i]);
+      EXPECT_LE(q[i], arm.upperLimits()[i]);
+    }
+    EXPECT_NEAR(qq[4], q[4], 1e-6);  // the target already had the roll
   }
 }
 

@@ -88,7 +88,17 @@ struct PersonReachParams {
 struct ReachOrientation {
   bool valid = false;
   Vec2 wrist = Vec2::Zero();  // wrist roll, pitch, rad
+  // Instead of the wrist roll: turn the wrist so that the power-grasp axis makes this signed angle
+  // with gravity (rad, graspAxisToGravity; §8.3.1's [0°, −45°, 90°]); the pitch stays wrist[1].
+  bool by_grasp_axis = false;
+  double grasp_axis_to_gravity = 0.0;
 };
+
+/// The signed angle (rad, in (−π/2, π/2]) between the power-grasp axis of a hand at R_W_H and gravity
+/// (§8.3.1: "the angle formed between z_W and gravity"): 0 when the axis is vertical, ±π/2 when it is
+/// horizontal, measured in the palm's plane about the palm normal. libdomo's grasp axis is the palm's
+/// width axis, y_H (the thesis's z_H; docs/skills.md); the palm normal is x_H.
+double graspAxisToGravity(const Mat3& R_W_H) noexcept;
 
 class PersonReach final : public ArmMotorModule {
  public:
@@ -99,6 +109,9 @@ class PersonReach final : public ArmMotorModule {
   const ArmVec& goal() const noexcept { return trajectory_.goal(); }
   /// The wrist point the reach would go to for a face at x_S (no arm motion; false if unreachable).
   bool reachTarget(const attention::SesPoint& face, Vec3& wrist_W, ArmVec& q) const noexcept;
+  /// The wrist roll within its limits that brings the grasp axis of posture q nearest to `angle`
+  /// (graspAxisToGravity), written into q[4]; returns the angle reached.
+  double turnWristToGraspAxis(ArmVec& q, double angle) const noexcept;
 
  private:
   void update() noexcept;

@@ -1,13 +1,15 @@
 # What the example programs share, and what they share with the tests; static libraries, not installed.
-#   domo_examples_support  command lines (CLI11), output folders, pictures and videos, report text
+#   domo_examples_support  command lines (CLI11), output folders, pictures and videos, report text,
+#                          trials on threads and shards with their JSON-lines records
 #   domo_examples_scenes   synthetic scenes an example draws and a test checks (header-only, domo::vision)
 #   domo_examples_rigs     simulated set-ups an example and a test both run (needs domo::sim): the grasp
 #                          trials of §7.3 and the stand-in that feeds SurfacePlace the tip and the grasp
 # Headers are included as "support/<name>.hpp".
 if(DOMO_BUILD_EXAMPLES)
-  add_library(domo_examples_support STATIC cli.cpp images.cpp output.cpp text.cpp)
+  add_library(domo_examples_support STATIC cli.cpp images.cpp output.cpp text.cpp trials.cpp)
   target_include_directories(domo_examples_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-  target_link_libraries(domo_examples_support PUBLIC CLI11::CLI11 ${OpenCV_LIBS})
+  find_package(Threads REQUIRED)
+  target_link_libraries(domo_examples_support PUBLIC CLI11::CLI11 ${OpenCV_LIBS} Threads::Threads)
   target_compile_features(domo_examples_support PUBLIC cxx_std_17)
   domo_target_defaults(domo_examples_support)
 endif()

@@ -294,7 +294,7 @@ void PersonModel::stepAction(double t, double dt,
         const int palm = world_.palmBody(target_side_);
         const bool still = bodyLinearVelocity(world_, palm, &w).norm() < kStillSpeed && w.norm() < kStillAngular;
         const Vec3 pp = world_.bodyPose(palm).translation();
-        const bool extended = pp.x() > 0.2;
+        const bool extended = pp.x() > kExtendedForward;
         if (offered && still && extended) {
           if (still_since_ < 0) still_since_ = t;
         } else {

@@ -194,7 +194,7 @@ bool PersonModel::robotHandReady(int side, double t,
   const Vec3 v = bodyLinearVelocity(world_, palm, &w);
   const Vec3 p = world_.bodyPose(palm).translation();
   const Vec3 shoulder_pos(0.0, side == 0 ? -0.19 : 0.19, 0.42);
-  const bool extended = (p - shoulder_pos).norm() > 0.33 && p.x() > 0.2;
+  const bool extended = (p - shoulder_pos).norm() > 0.33 && p.x() > kExtendedForward;
   const bool still = v.norm() < kStillSpeed && w.norm() < kStillAngular;
   if (fingersOpen(side, j) && extended && still) {
     if (still_since_ < 0) still_since_ = t;

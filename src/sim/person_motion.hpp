@@ -11,6 +11,7 @@ inline constexpr double kGraspHoldTime = 0.3;
 inline constexpr double kStillTime = 0.5;        // [s] the robot's hand must be still this long before a hand-over
 inline constexpr double kStillSpeed = 0.03;      // [m/s] "still" palm speed
 inline constexpr double kStillAngular = 0.25;    // [rad/s] "still" palm angular speed
+inline constexpr double kExtendedForward = 0.15;  // [m] an offered palm is at least this far in front of the torso
 inline constexpr double kOpenAngle = 0.35;       // [rad] finger angles below this are "open"
 inline constexpr double kClosedAngle = 0.25;     // [rad] mean finger angle above this is "closing on it"
 inline constexpr double kApproachTime = 1.2;     // [s] hand moves to the pre-pose

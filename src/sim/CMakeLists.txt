@@ -10,6 +10,7 @@ if(DOMO_WITH_SIM)
       renderer.cpp
       robot_script.cpp
       scenario.cpp
+      calibration.cpp
       scene_builder.cpp
       sim_eyes.cpp
       sim_logger.cpp

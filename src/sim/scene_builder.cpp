@@ -61,6 +61,7 @@ int sideOfLink(const std::string& name) {
 struct RobotWriter {
   const body::RobotModel& model;
   const SimParams& params;
+  const CalibrationDraw& calibration;
   std::ostringstream& os;
   std::vector<std::vector<int>> children;  // link → child joints
 
@@ -104,13 +105,19 @@ struct RobotWriter {
          << quat(Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX())) << "\" rgba=\"0.05 0.05 0.05 1\"/>\n";
     }
     // Cameras: {C} has z along the optical axis and y down; a MuJoCo camera looks along −z with y up.
+    // The camera sits where the calibration error puts it on its link (the URDF's {C} when it is
+    // zero) and renders with the true focal length.
     const int eye = L.name == "right_camera" ? 0 : L.name == "left_camera" ? 1 : -1;
     if (eye >= 0) {
+      const std::size_t e = static_cast<std::size_t>(eye);
       const vision::CameraIntrinsics k =
           params.eye_intrinsics.scaled(static_cast<double>(params.image_width) / params.eye_intrinsics.width);
-      const double fovy = 2.0 * std::atan(0.5 * k.height / k.f) * 180.0 / M_PI;
-      os << pad << "<camera name=\"" << kEyeCamera[eye] << "\" pos=\"0 0 0\" quat=\"0 1 0 0\" fovy=\"" << num(fovy)
-         << "\"/>\n";
+      const double f = k.f * calibration.focal_scale[e];
+      const double fovy = 2.0 * std::atan(0.5 * k.height / f) * 180.0 / M_PI;
+      const Iso3& T = calibration.T_Cn_C[e];
+      const Quat q_link_cam(T.rotation() * Eigen::AngleAxisd(M_PI, Vec3::UnitX()).toRotationMatrix());
+      os << pad << "<camera name=\"" << kEyeCamera[eye] << "\" pos=\"" << vec(T.translation()) << "\" quat=\""
+         << quat(q_link_cam) << "\" fovy=\"" << num(fovy) << "\"/>\n";
     }
     for (int j : children[static_cast<std::size_t>(link)]) writeJoint(j, depth);
   }
@@ -388,7 +395,8 @@ std::string palmFixName(int side, const std::string& object) {
   return std::string(side == 0 ? "right_palm_fix_" : "left_palm_fix_") + object;
 }
 
-SceneDescription buildScene(const body::RobotModel& robot, const Scenario& s, const SimParams& p) {
+SceneDescription buildScene(const body::RobotModel& robot, const Scenario& s, const SimParams& p,
+                            const CalibrationDraw& calibration) {
   SceneDescription out;
   std::ostringstream os;
   const int offw = std::max({p.external_width, p.image_width, 64});
@@ -419,7 +427,7 @@ SceneDescription buildScene(const body::RobotModel& robot, const Scenario& s, co
   writeWorld(os, s);
 
   // The robot: the URDF tree from its root link, which is fixed to the world ({W} = torso base).
-  RobotWriter w{robot, p, os, {}};
+  RobotWriter w{robot, p, calibration, os, {}};
   w.children.resize(robot.links().size());
   for (std::size_t k = 0; k < robot.joints().size(); ++k) {
     const body::JointInfo& J = robot.joints()[k];

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "domo/body/robot_model.hpp"
+#include "domo/sim/calibration.hpp"
 #include "domo/sim/scenario.hpp"
 #include "domo/sim/sim_params.hpp"
 
@@ -28,9 +29,11 @@ struct SceneDescription {
   std::vector<TextureFill> textures;  // textures to fill after compiling
 };
 
-/// Builds the MJCF for a robot model and a scenario. Throws std::invalid_argument for a robot
-/// model that cannot be expressed (e.g. a movable link without mass).
-SceneDescription buildScene(const body::RobotModel& robot, const Scenario& scenario, const SimParams& params);
+/// Builds the MJCF for a robot model and a scenario, the eye cameras placed and focused as
+/// `calibration` says. Throws std::invalid_argument for a robot model that cannot be expressed
+/// (e.g. a movable link without mass).
+SceneDescription buildScene(const body::RobotModel& robot, const Scenario& scenario, const SimParams& params,
+                            const CalibrationDraw& calibration);
 
 // Names shared between the builder and the runtime.
 inline constexpr const char* kPersonRoot = "person";

@@ -6,14 +6,19 @@
 
 namespace domo::sim::detail {
 
-Eyes::Eyes(World& world, const SimParams& p, std::uint64_t seed)
-    : world_(world), params_(p), image_noise_(seed * 0x9E37u + 11u) {
+Eyes::Eyes(World& world, const body::RobotModel& model, const SimParams& p, std::uint64_t seed)
+    : world_(world),
+      model_(model),
+      params_(p),
+      data_(model),
+      q29_(VecX::Zero(static_cast<Eigen::Index>(body::kJointCount))),
+      image_noise_(seed * 0x9E37u + 11u) {
   intrinsics_ = p.eye_intrinsics.scaled(static_cast<double>(p.image_width) / p.eye_intrinsics.width);
   intrinsics_.width = p.image_width;
   intrinsics_.height = p.image_height;
   for (std::size_t e = 0; e < 2; ++e) {
     eyes_[e].camera = world_.camera(kEyeCamera[e]);
-    eyes_[e].link = world_.body(e == 0 ? "right_camera" : "left_camera");
+    eyes_[e].link = model.chain(e == 0 ? body::kHeadRightCameraChain : body::kHeadLeftCameraChain).tip_link;
     eyes_[e].rgb.assign(static_cast<std::size_t>(p.image_width * p.image_height * 3), 0);
   }
 }
@@ -22,12 +27,29 @@ void Eyes::ensureRenderer() {
   if (!renderer_) renderer_ = std::make_unique<Renderer>(world_.m(), params_.shadows);
 }
 
-void Eyes::captureIfDue(double now) noexcept {
+vision::CameraIntrinsics Eyes::trueIntrinsics(int e) const noexcept {
+  vision::CameraIntrinsics k = intrinsics_;
+  k.f *= world_.calibration().focal_scale[static_cast<std::size_t>(e)];
+  return k;
+}
+
+void Eyes::forward(const Measurements& measured) noexcept {
+  for (std::size_t j = 0; j < body::kJointCount; ++j) q29_[static_cast<Eigen::Index>(j)] = measured[j].angle;
+  body::forwardKinematics(model_, data_, q29_);  // q29_ has 29 entries: never throws
+}
+
+void Eyes::captureIfDue(double now, const Measurements& measured) noexcept {
   if (!params_.render_eyes) return;
   const double frame_time = static_cast<double>(next_frame_) / params_.camera_rate_hz;
   if (now + 1e-9 < frame_time) return;
   // The renderer is created by the owner (SimRobot) before the first due frame.
   if (renderer_) {
+    // mj_step leaves the poses of the step's start in mjData; bring them to the state at `now`
+    // (the state the joints were measured in) so the image and T_W_C show the same instant.
+    mj_kinematics(world_.m(), world_.d());
+    mj_comPos(world_.m(), world_.d());
+    mj_camlight(world_.m(), world_.d());
+    forward(measured);
     for (EyeBuffer& b : eyes_) renderInto(b, now);
   }
   ++next_frame_;
@@ -45,7 +67,7 @@ void Eyes::renderInto(EyeBuffer& b, double now) noexcept {
     }
   }
   b.stamp = now;
-  b.T_W_C = world_.bodyPose(b.link);
+  b.T_W_C = body::linkPose(data_, b.link);  // forward kinematics of the measured angles (forward())
   b.index = next_frame_;
 }
 
@@ -62,7 +84,7 @@ void Eyes::frameInto(const EyeBuffer& b, int e, robot::CameraFrame& f) const {
 
 void Eyes::latestInto(int e, robot::CameraFrame& f) const { frameInto(eyes_[static_cast<std::size_t>(e)], e, f); }
 
-robot::CameraFrame Eyes::renderNow(int e, double now) {
+robot::CameraFrame Eyes::renderNow(int e, double now, const Measurements& measured) {
   ensureRenderer();
   const EyeBuffer& eye = eyes_[static_cast<std::size_t>(e)];
   EyeBuffer b;
@@ -70,6 +92,7 @@ robot::CameraFrame Eyes::renderNow(int e, double now) {
   b.link = eye.link;
   b.rgb.assign(eye.rgb.size(), 0);
   mj_forward(world_.m(), world_.d());
+  forward(measured);
   renderInto(b, now);
   b.index = -1;
   robot::CameraFrame f;

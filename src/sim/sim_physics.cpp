@@ -91,7 +91,7 @@ void Physics::setPosture(const JointArray<double>& q) {
   }
   for (const MimicJoint& mj : mimics_) d->qpos[mj.qpos] = mj.multiplier * q[mj.master] + mj.offset;
   mj_forward(m, d);
-  computeGravity();
+  computeGravity(false);  // the true posture: the springs are placed to hold it
   for (std::size_t j = 0; j < body::kJointCount; ++j) {
     // The spring holds the joint against gravity: k (θm − θ) = G(Θ), the holding torque.
     sea_.place(j, q[j], gravity_[j]);
@@ -103,9 +103,10 @@ void Physics::setPosture(const JointArray<double>& q) {
 
 void Physics::measure() noexcept {
   const mjData* d = world_.d();
+  const CalibrationDraw& cal = world_.calibration();
   for (std::size_t j = 0; j < body::kJointCount; ++j) {
     const double q = d->qpos[world_.jointQpos()[j]];
-    meas_[j].angle = q;
+    meas_[j].angle = q + cal.joint_offset[j];  // the encoder's calibration offset (zero unless modelled)
     meas_[j].velocity = d->qvel[world_.jointDof()[j]];
     meas_[j].spring_torque = sea_.springTorque(j, q);
   }
@@ -116,10 +117,10 @@ void Physics::refresh() noexcept {
   measure();
 }
 
-void Physics::computeGravity() noexcept {
+void Physics::computeGravity(bool measured) noexcept {
   const mjData* d = world_.d();
   for (std::size_t j = 0; j < body::kJointCount; ++j) {
-    q29_[static_cast<Eigen::Index>(j)] = d->qpos[world_.jointQpos()[j]];
+    q29_[static_cast<Eigen::Index>(j)] = measured ? meas_[j].angle : d->qpos[world_.jointQpos()[j]];
   }
   body::forwardKinematics(model_, data_, q29_);
   const VecX& hold = body::computeGravityTorques(model_, data_);  // ∂U/∂Θ, the holding torque
@@ -133,7 +134,7 @@ void Physics::step(double t) noexcept {
   mjModel* m = world_.m();
   mjData* d = world_.d();
   // DSP layer (§5.1): safety monitor, then the joint controller (Eq. 4.4 with the force loop of Eq. 4.2), on G(Θ).
-  computeGravity();  // forward kinematics of this tick's posture, then G(Θ)
+  computeGravity(true);  // forward kinematics of this tick's measured posture, then G(Θ)
   if (params_.run_safety_monitor && params_.hic_speed_limit && steps_ % 10 == 0) updateSpeedLimits();
   if (params_.run_safety_monitor) {
     watchdog_expired_ = safety_.filter(t, commands_, filtered_);

@@ -32,7 +32,8 @@ class Physics {
   Physics& operator=(const Physics&) = delete;
 
   // ---- the tick (SimRobot::Impl::tick) ----
-  /// The DSPs sample the joints: angle, velocity and SEA spring torque.
+  /// The DSPs sample the joints: angle (with the head encoders' calibration offsets,
+  /// SimParams::calibration), velocity and SEA spring torque.
   void measure() noexcept;
   /// One step at time t (the tick's start): the DSP layer (G(Θ), the safety monitor with the
   /// 100 Hz HIC speed limits, the joint controller), then the physical layer (SEA springs and
@@ -76,7 +77,8 @@ class Physics {
     double offset = 0.0;
   };
 
-  void computeGravity() noexcept;
+  /// G(Θ) at the measured angles (the DSP's view, `measured`) or at the true ones (placing the springs).
+  void computeGravity(bool measured) noexcept;
   void updateSpeedLimits() noexcept;
 
   const SimParams& params_;

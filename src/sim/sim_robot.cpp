@@ -158,7 +158,9 @@ std::int64_t SimRobot::latestFrameIndex(Eye eye) const noexcept {
   return impl_->eyes.latestIndex(static_cast<int>(eye));
 }
 
-CameraFrame SimRobot::renderEye(Eye eye) { return impl_->eyes.renderNow(static_cast<int>(eye), time()); }
+CameraFrame SimRobot::renderEye(Eye eye) {
+  return impl_->eyes.renderNow(static_cast<int>(eye), time(), impl_->physics.measurements());
+}
 
 cv::Mat SimRobot::renderExternal() { return impl_->eyes.renderExternal(); }
 

@@ -31,7 +31,7 @@ struct SimRobot::Impl {
       : scenario(s),
         params(p),
         physics(m, scenario, params),
-        eyes(physics.world(), params, scenario.seed),
+        eyes(physics.world(), physics.model(), params, scenario.seed),
         script(physics.world(), scenario),
         microphone(script.person(), scenario, params),
         logger(physics, script) {
@@ -48,9 +48,10 @@ struct SimRobot::Impl {
     script.updatePerson(t, physics.dt(), physics.measurements());
     // 2. Physics + DSP: the DSP layer, the SEAs and mj_step; time advances one step.
     physics.step(t);
-    // 3. Sensors: the microphone records the step; the eyes render when a frame is due.
+    // 3. Sensors: the microphone records the step; the eyes render when a frame is due, with the
+    //    pose the robot computes from the joints as the DSPs sampled them.
     if (microphone.audioEnabled()) microphone.record(t, physics.dt());
-    eyes.captureIfDue(physics.time());
+    eyes.captureIfDue(physics.time(), physics.measurements());
   }
 };
 

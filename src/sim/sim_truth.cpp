@@ -74,9 +74,13 @@ std::array<Vec3, 2> SimRobot::fiducialPositions() const {
   return p;
 }
 
-Iso3 SimRobot::cameraPose(Eye eye) const noexcept {
-  return impl_->physics.world().bodyPose(impl_->eyes.link(static_cast<int>(eye)));
+Iso3 SimRobot::cameraPose(Eye eye) const noexcept { return impl_->eyes.truePose(static_cast<int>(eye)); }
+
+vision::CameraIntrinsics SimRobot::trueEyeIntrinsics(Eye eye) const noexcept {
+  return impl_->eyes.trueIntrinsics(static_cast<int>(eye));
 }
+
+const CalibrationDraw& SimRobot::calibration() const noexcept { return impl_->physics.world().calibration(); }
 
 // ---- the compiled model ----
 

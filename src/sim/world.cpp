@@ -55,9 +55,10 @@ void installMujocoHandlers() {
 std::size_t mujocoWarningCount() noexcept { return g_warnings.load(std::memory_order_relaxed); }
 std::string lastMujocoWarning() { return std::string(g_last_warning); }
 
-World::World(const body::RobotModel& robot, const Scenario& scenario, const SimParams& params) {
+World::World(const body::RobotModel& robot, const Scenario& scenario, const SimParams& params)
+    : calibration_(drawCalibration(params.calibration, robot)) {
   installMujocoHandlers();
-  SceneDescription scene = buildScene(robot, scenario, params);
+  SceneDescription scene = buildScene(robot, scenario, params, calibration_);
   xml_ = scene.xml;
 
   // Load from a heap-allocated VFS (mjVFS is about 2 MB).
@@ -200,6 +201,18 @@ const ObjectIds& World::objectNamed(const std::string& name) const {
 bool World::isHandGeom(int side, int g) const noexcept {
   if (g < 0 || g >= m()->ngeom || side < 0 || side > 1) return false;
   return hand_geom_[static_cast<std::size_t>(g)][static_cast<std::size_t>(side)];
+}
+
+Iso3 World::cameraPose(int cam) const noexcept {
+  const mjtNum* x = d()->cam_xpos + 3 * cam;
+  const mjtNum* R = d()->cam_xmat + 9 * cam;
+  Mat3 R_W_mj;
+  R_W_mj << R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8];
+  Iso3 T = Iso3::Identity();
+  // {C} looks along +z with y down; the MuJoCo camera looks along −z with y up: a half turn about x.
+  T.linear() = R_W_mj * Eigen::AngleAxisd(M_PI, Vec3::UnitX()).toRotationMatrix();
+  T.translation() = Vec3(x[0], x[1], x[2]);
+  return T;
 }
 
 Iso3 World::bodyPose(int b) const noexcept {

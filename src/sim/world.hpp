@@ -96,6 +96,12 @@ class World {
 
   /// Pose of a body in {W} (the MuJoCo world frame is {W}).
   Iso3 bodyPose(int body) const noexcept;
+  /// Pose in {W} of the camera a MuJoCo camera renders from, as {C} (z along the optical axis, y
+  /// down), at the last mj_forward / mj_step.
+  Iso3 cameraPose(int camera) const noexcept;
+  /// The calibration error drawn from SimParams::calibration (applied to the eye cameras here and
+  /// to the measured head angles by the physics stage).
+  const CalibrationDraw& calibration() const noexcept { return calibration_; }
   /// Applies force f [N] at point p [m, {W}] of a body through xfrc_applied (added to what is
   /// there); nothing for body < 0.
   void addForce(int body, const Vec3& f, const Vec3& p) noexcept;
@@ -107,6 +113,7 @@ class World {
   void resetWelds() noexcept;
 
  private:
+  CalibrationDraw calibration_;
   std::string xml_;
   std::unique_ptr<mjModel, ModelDeleter> model_;
   std::unique_ptr<mjData, DataDeleter> data_;

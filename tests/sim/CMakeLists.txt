@@ -7,6 +7,7 @@ if(TARGET domo_sim)
       sim_robot_test.cpp
       grasp_test.cpp
       camera_test.cpp
+      calibration_test.cpp
       world_test.cpp
       slate_test.cpp
       lsan_suppressions.cpp

@@ -327,6 +327,7 @@ TEST(SimRealTime, StepsThatRenderTheEyesDoNotAllocateEither) {
   SimParams p;
   p.image_width = 160;
   p.image_height = 120;
+  p.calibration = CalibrationError::realistic();  // the frame poses from forward kinematics, offsets applied
   SimRobot r(emptyScenario(), p);
   r.run(0.05);
   const std::int64_t before = r.latestFrameIndex(Eye::right);

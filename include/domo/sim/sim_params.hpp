@@ -43,6 +43,28 @@ struct ContactParams {
   int stack_size = 3000000;  // nstack [mjtNum]: MuJoCo's per-step arena (24 MB; the automatic size is 260 MB)
 };
 
+/// What the robot's calibration gets wrong about its eyes (docs/sim.md, "Camera poses and calibration
+/// error"). Magnitudes only; each sign, direction and axis is drawn from `seed` (calibration.hpp). The
+/// robot's forward kinematics uses the URDF and the nominal intrinsics; the renderer uses the truth.
+struct CalibrationError {
+  // [rad] encoder offset of each head joint on the camera chains: reported − true angle, seeded sign
+  double head_joint_offset = 0.0;
+  double mount_translation = 0.0;  // [m] each eye camera's displacement from its URDF mount, seeded direction
+  double mount_rotation = 0.0;     // [rad] each eye camera's rotation about its URDF mount, seeded axis
+  // [-] fraction by which each eye's rendered focal length differs from eye_intrinsics, seeded sign (< 0.5)
+  double focal_error = 0.0;
+  std::uint64_t seed = 1;  // seed of the draw (the same seed gives the same robot)
+  /// A robot calibrated by hand: 1° per head joint, 5 mm and 1° per eye mount, 2 % focal length.
+  static CalibrationError realistic() noexcept {
+    CalibrationError e;
+    e.head_joint_offset = 1.0 * 3.14159265358979323846 / 180.0;
+    e.mount_translation = 0.005;
+    e.mount_rotation = 1.0 * 3.14159265358979323846 / 180.0;
+    e.focal_error = 0.02;
+    return e;
+  }
+};
+
 struct SimParams {
   double physics_rate_hz = 1000.0;  // [Hz] physical and DSP layer rate (§5.1: 1 kHz)
   // Eye cameras (§4.1.1): rendered offscreen with OSMesa.
@@ -58,6 +80,7 @@ struct SimParams {
   bool shadows = false;             // shadow maps cost 12-20 ms per image on llvmpipe
   int msaa_samples = 0;             // offscreen multisampling (0: off)
   double image_noise_stddev = 2.0;  // [grey levels] Gaussian sensor noise added to eye images (seeded)
+  CalibrationError calibration{};   // zero: the robot knows its cameras exactly (see realistic())
   ContactParams contact{};
   DriveFriction drive{};
   JointDynamics joints{};

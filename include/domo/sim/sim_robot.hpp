@@ -34,6 +34,7 @@
 #include "domo/core/types.hpp"
 #include "domo/robot/camera_frame.hpp"
 #include "domo/robot/robot.hpp"
+#include "domo/sim/calibration.hpp"
 #include "domo/sim/scenario.hpp"
 #include "domo/sim/sim_params.hpp"
 #include "domo/sim/sim_person.hpp"
@@ -111,13 +112,14 @@ class SimRobot final : public robot::Robot, public Steppable {
   double dt() const noexcept;
 
   // ---- the eyes ----
+  /// The nominal intrinsics of the eye images (what the frames carry).
   vision::CameraIntrinsics eyeIntrinsics() const;
   /// The latest frame of an eye (index −1 before the first one). Copies the image; the
   /// robot::Robot interface's grabFrame() reuses the caller's buffer instead.
   CameraFrame latestFrame(Eye eye) const;
   /// Index of the latest frame of an eye (−1 before the first).
   std::int64_t latestFrameIndex(Eye eye) const noexcept;
-  /// Renders an eye now (outside the 30 Hz schedule).
+  /// Renders an eye now (outside the 30 Hz schedule), T_W_C from the joints as last measured.
   CameraFrame renderEye(Eye eye);
   /// Renders the external viewpoint camera (BGR, external_width × external_height).
   cv::Mat renderExternal();
@@ -178,8 +180,14 @@ class SimRobot final : public robot::Robot, public Steppable {
   bool objectInHand(const std::string& object, body::Side side, int min_links = 2) const;
   /// The two fiducial sticker centres on the shelf's leading edge, in {W}.
   std::array<Vec3, 2> fiducialPositions() const;
-  /// The eye camera pose {C} in {W} now.
+  /// The eye camera pose {C} in {W} now: where the renderer's camera really is (its link and the
+  /// mount error). Frames carry the robot's estimate instead (CameraFrame::T_W_C, forward
+  /// kinematics of the measured joints), which differs by the calibration error.
   Iso3 cameraPose(Eye eye) const noexcept;
+  /// The intrinsics the eye really renders with (eyeIntrinsics() with the focal length error).
+  vision::CameraIntrinsics trueEyeIntrinsics(Eye eye) const noexcept;
+  /// The calibration error drawn from params().calibration (calibration.hpp).
+  const CalibrationDraw& calibration() const noexcept;
 
   // The compiled MuJoCo model, for tests and inspection.
   /// The generated MuJoCo model (MJCF).

@@ -7,7 +7,10 @@
 // learned g_a(Θ), §7.3) and brings the bottle to its side (RetractArm) — or cues the person again.
 //
 //   domo_assisted_grasp --out DIR [--seed N] [--scenario FILE] [--duration S] [--size 320x240|160x120]
-//                       [--no-video] [--request-at S]
+//                       [--no-video] [--request-at S] [--perfect-calibration]
+//
+// The robot's camera calibration is off by SimParams' realistic error (docs/sim.md, "Camera poses
+// and calibration error") unless --perfect-calibration is given.
 //
 // Writes into DIR: log.jsonl (one line every 100 ms: the skill's stage, who owns each limb, what the
 // robot perceives, what the person does), trace.jsonl (Slate's trace: every stage change and change
@@ -53,6 +56,7 @@ struct Options {
   examples::EyeSize size;
   bool video = true;
   double request_at = 1.0;
+  bool perfect_calibration = false;
 };
 
 std::string ownerName(const slate::Process& p, const robot::RobotBridge& b, robot::Resource r) {
@@ -100,6 +104,8 @@ int main(int argc, char** argv) {
       ->check(examples::positive());
   examples::addEyeSize(app, opt.size);
   app.add_flag("!--no-video", opt.video, "write no assisted_grasp.mp4");
+  app.add_flag("--perfect-calibration", opt.perfect_calibration,
+               "the robot knows its cameras exactly (default: the realistic calibration error of docs/sim.md)");
   app.add_option("--request-at", opt.request_at,
                  "request AssistedGrasp at this time if nothing was said, s (negative: only when asked)")
       ->capture_default_str();
@@ -119,6 +125,7 @@ int run(const Options& opt) {
   sim::SimParams sp;
   sp.image_width = opt.size.width;
   sp.image_height = opt.size.height;
+  if (!opt.perfect_calibration) sp.calibration = sim::CalibrationError::realistic();
   sim::SimRobot robot(scenario, sp);
   const kinematics::BodyKit kit(robot.robotModel());
   SteppedClock clock;
@@ -274,7 +281,8 @@ int run(const Options& opt) {
      << "`domo_assisted_grasp` (examples/assisted_grasp.cpp), scenario `" << scenario.source << "` (" << scenario.name
      << "), seed " << scenario.seed << ", " << duration << " s simulated in " << std::round(wall * 10) / 10
      << " s of wall time (" << std::round(duration / wall * 100) / 100 << "x real time), eye images " << opt.size.width
-     << "x" << opt.size.height << ".\n\n"
+     << "x" << opt.size.height << ", "
+     << (opt.perfect_calibration ? "perfect camera calibration" : "realistic calibration error") << ".\n\n"
      << "**Result: " << (success ? "success" : "no success") << "** — the bottle is " << (holding ? "" : "not ")
      << "in Domo's right hand at the end; AssistedGrasp succeeded " << s.assisted_grasp->successes()
      << " time(s), failed " << s.assisted_grasp->failures() << " time(s) and cued the person "

@@ -4,7 +4,10 @@
 // the shelf (recording its height); then a bottle is put into the right hand (as if handed over) and
 // SurfacePlace stands it on the shelf. Writes report.md and PNGs into --out; exits 0 on success.
 //
-//   domo_surface_place --out DIR [--scenario FILE] [--size 160x120|320x240]   (default 160x120)
+// The robot's camera calibration is off by SimParams' realistic error (docs/sim.md, "Camera poses
+// and calibration error") unless --perfect-calibration is given.
+//
+//   domo_surface_place --out DIR [--scenario FILE] [--size 160x120|320x240] [--perfect-calibration]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -48,6 +51,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "output folder (report.md and pictures)")->required();
   app.add_option("--scenario", scenario_file, "scenario file with a shelf and a \"bottle\"")->capture_default_str();
   examples::addEyeSize(app, size);
+  bool perfect_calibration = false;
+  app.add_flag("--perfect-calibration", perfect_calibration,
+               "the robot knows its cameras exactly (default: the realistic calibration error of docs/sim.md)");
   if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
   const int width = size.width, height = size.height;
   try {
@@ -61,6 +67,7 @@ int main(int argc, char** argv) {
     sp.image_width = width;
     sp.image_height = height;
     sp.camera_rate_hz = 15.0;
+    if (!perfect_calibration) sp.calibration = sim::CalibrationError::realistic();
     sim::SimRobot robot(scenario, sp);
     const kinematics::BodyKit kit(robot.robotModel());
     SteppedClock clock;
@@ -169,7 +176,8 @@ int main(int argc, char** argv) {
     std::ofstream md = dir.open("report.md");
     md << "# SurfaceTest and SurfacePlace on the simulated Domo\n\n"
        << "Scenario `" << scenario_file << "`, eyes " << width << "×" << height << ", " << process.now()
-       << " s simulated.\n\n"
+       << " s simulated, " << (perfect_calibration ? "perfect camera calibration" : "realistic calibration error")
+       << ".\n\n"
        << "| | |\n|---|---|\n"
        << "| result | " << (success ? "**success**" : "**failure**") << " |\n"
        << "| SurfaceTest outcome | " << toString(surface.outcome) << " |\n"

@@ -44,11 +44,6 @@ void Eyes::captureIfDue(double now, const Measurements& measured) noexcept {
   if (now + 1e-9 < frame_time) return;
   // The renderer is created by the owner (SimRobot) before the first due frame.
   if (renderer_) {
-    // mj_step leaves the poses of the step's start in mjData; bring them to the state at `now`
-    // (the state the joints were measured in) so the image and T_W_C show the same instant.
-    mj_kinematics(world_.m(), world_.d());
-    mj_comPos(world_.m(), world_.d());
-    mj_camlight(world_.m(), world_.d());
     forward(measured);
     for (EyeBuffer& b : eyes_) renderInto(b, now);
   }

@@ -99,6 +99,7 @@ void Physics::setPosture(const JointArray<double>& q) {
   }
   controller_.reset();
   measure();
+  rendered_meas_ = meas_;
 }
 
 void Physics::measure() noexcept {
@@ -115,6 +116,7 @@ void Physics::measure() noexcept {
 void Physics::refresh() noexcept {
   mj_forward(world_.m(), world_.d());
   measure();
+  rendered_meas_ = meas_;
 }
 
 void Physics::computeGravity(bool measured) noexcept {
@@ -163,7 +165,8 @@ void Physics::step(double t) noexcept {
     controller_.reset();
   }
   ++steps_;
-  measure();  // what the DSPs will sample at the next tick (and what jointState() reports)
+  rendered_meas_ = meas_;  // the state mj_step left its link and camera poses at
+  measure();               // what the DSPs will sample at the next tick (and what jointState() reports)
 }
 
 /// §4.6.1: joint speed limits that keep each hand below the HIC-derived hand speed (0.84 m/s),

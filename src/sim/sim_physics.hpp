@@ -58,6 +58,12 @@ class Physics {
 
   // ---- state ----
   const actuation::JointArray<actuation::JointMeasurement>& measurements() const noexcept { return meas_; }
+  /// The joints as measured in the state mjData's link and camera poses show: mj_step leaves
+  /// them at the step's start, so after step() these are the measurements the DSPs sampled
+  /// before it (after setPosture() and refresh(), the current ones). What a rendered frame shows.
+  const actuation::JointArray<actuation::JointMeasurement>& renderedMeasurements() const noexcept {
+    return rendered_meas_;
+  }
   const actuation::JointArray<actuation::JointOutput>& outputs() const noexcept { return out_; }
   const actuation::JointArray<double>& gravity() const noexcept { return gravity_; }
   const SeaPhysics& sea() const noexcept { return sea_; }
@@ -93,6 +99,7 @@ class Physics {
   actuation::JointArray<actuation::JointCommand> commands_{};
   actuation::JointArray<actuation::JointCommand> filtered_{};
   actuation::JointArray<actuation::JointMeasurement> meas_{};
+  actuation::JointArray<actuation::JointMeasurement> rendered_meas_{};
   actuation::JointArray<double> gravity_{};
   actuation::JointArray<actuation::JointOutput> out_{};
   std::vector<MimicJoint> mimics_;

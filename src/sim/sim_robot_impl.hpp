@@ -48,10 +48,11 @@ struct SimRobot::Impl {
     script.updatePerson(t, physics.dt(), physics.measurements());
     // 2. Physics + DSP: the DSP layer, the SEAs and mj_step; time advances one step.
     physics.step(t);
-    // 3. Sensors: the microphone records the step; the eyes render when a frame is due, with the
-    //    pose the robot computes from the joints as the DSPs sampled them.
+    // 3. Sensors: the microphone records the step; the eyes render when a frame is due (the
+    //    poses mj_step left, those of the step's start), with the pose the robot computes from
+    //    the joints as the DSPs sampled them in that state.
     if (microphone.audioEnabled()) microphone.record(t, physics.dt());
-    eyes.captureIfDue(physics.time(), physics.measurements());
+    eyes.captureIfDue(physics.time(), physics.renderedMeasurements());
   }
 };
 

@@ -28,6 +28,7 @@ sim::SimParams simParams() {
   p.image_width = 160;
   p.image_height = 120;
   p.camera_rate_hz = 15.0;
+  p.calibration = sim::CalibrationError::realistic();  // docs/sim.md, "Camera poses and calibration error"
   return p;
 }
 
@@ -126,7 +127,9 @@ TEST(SimSkills, PersonDetectFindsTheFaceAndTheWavingHandAndPersonSeekLooksAtThem
   const PersonState& p = rig.s.person_detect->output().value();
   const Vec3 head = rig.robot.person().headPosition();
   ASSERT_TRUE(p.face.ok()) << "no face after 2.5 s";
-  EXPECT_LT(rig.angleTo(p.face.value, head), 3.0 * M_PI / 180.0);  // the direction of the face
+  // The direction of the face (measured 2.7° with the realistic calibration error, 1.1° without).
+  EXPECT_LT(rig.angleTo(p.face.value, head), 3.0 * M_PI / 180.0);
+  RecordProperty("face_direction_error_mdeg", int(std::lround(1000 * rig.angleTo(p.face.value, head) * 180 / M_PI)));
   const double distance = (head - egoSphereOrigin(rig.robot.robotModel())).norm();
   EXPECT_NEAR(p.face.value.r, distance, 0.25 * distance);  // its depth from the box width
   EXPECT_TRUE(rig.detector.skinModel().trained());
@@ -134,10 +137,12 @@ TEST(SimSkills, PersonDetectFindsTheFaceAndTheWavingHandAndPersonSeekLooksAtThem
   EXPECT_FALSE(p.waving.ok());  // standing still: no waving
   // PersonSeek fixates the face: it projects near the image centre.
   EXPECT_EQ(rig.s.person_seek->mode(), SeekMode::track_face);
-  const vision::PinholeCamera eye(rig.robot.eyeIntrinsics());
+  const vision::PinholeCamera eye(rig.robot.trueEyeIntrinsics(robot::Eye::right));  // where the face is in the image
   const auto px = eye.project(rig.robot.cameraPose(robot::Eye::right), head);
   ASSERT_TRUE(px.has_value());
   EXPECT_LT((*px - Vec2(eye.intrinsics().uc, eye.intrinsics().vc)).norm(), 25.0) << px->transpose();
+  RecordProperty("face_from_centre_px",
+                 int(std::lround((*px - Vec2(eye.intrinsics().uc, eye.intrinsics().vc)).norm())));
   // The person waves (from t = 3 s): waving is detected where the hand is, and PersonSeek looks there.
   ASSERT_TRUE(rig.runUntil([&] { return rig.s.person_detect->output().value().waving.ok(); }, 4.5))
       << "no waving detected";
@@ -146,6 +151,8 @@ TEST(SimSkills, PersonDetectFindsTheFaceAndTheWavingHandAndPersonSeekLooksAtThem
   const PersonState& q = rig.s.person_detect->output().value();
   ASSERT_TRUE(q.waving.ok());
   EXPECT_LT(rig.angleTo(q.waving.value, rig.robot.person().handPosition(1)), 10.0 * M_PI / 180.0);
+  RecordProperty("waving_direction_error_mdeg",
+                 int(std::lround(1000 * rig.angleTo(q.waving.value, rig.robot.person().handPosition(1)) * 180 / M_PI)));
   EXPECT_EQ(rig.s.person_seek->mode(), SeekMode::watch_waving);
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "domo/skills/shelf_detect.hpp"
 #include "domo/slate/process.hpp"
@@ -20,18 +21,20 @@ Vec3 truthMid(const sim::SimRobot& r) {
   return 0.5 * (f[0] + f[1]);
 }
 
-/// The truth fiducials projected into the frame, sorted by column like the detector's output.
-std::array<Vec2, 2> truthPixels(const robot::CameraFrame& frame, const std::array<Vec3, 2>& f) {
-  const vision::PinholeCamera cam(frame.intrinsics);
-  std::array<Vec2, 2> px{*cam.project(frame.T_W_C, f[0]), *cam.project(frame.T_W_C, f[1])};
+/// The truth fiducials projected by the eye's true camera (the rendered pose and focal length, not
+/// the frame's reported ones), sorted by column like the detector's output.
+std::array<Vec2, 2> truthPixels(const sim::SimRobot& r, robot::Eye eye, const std::array<Vec3, 2>& f) {
+  const vision::PinholeCamera cam(r.trueEyeIntrinsics(eye));
+  const Iso3 T_W_C = r.cameraPose(eye);
+  std::array<Vec2, 2> px{*cam.project(T_W_C, f[0]), *cam.project(T_W_C, f[1])};
   if (px[0].x() > px[1].x()) std::swap(px[0], px[1]);
   return px;
 }
 
-std::array<Vec3, 2> sortedLike(const std::array<Vec2, 2>& px_truth, const robot::CameraFrame& frame,
+std::array<Vec3, 2> sortedLike(const std::array<Vec2, 2>& px_truth, const sim::SimRobot& r, robot::Eye eye,
                                std::array<Vec3, 2> f) {
-  const vision::PinholeCamera cam(frame.intrinsics);
-  if ((*cam.project(frame.T_W_C, f[0]) - px_truth[0]).norm() > 1e-6) std::swap(f[0], f[1]);
+  const vision::PinholeCamera cam(r.trueEyeIntrinsics(eye));
+  if ((*cam.project(r.cameraPose(eye), f[0]) - px_truth[0]).norm() > 1e-6) std::swap(f[0], f[1]);
   return f;
 }
 
@@ -71,9 +74,17 @@ TEST(ShelfEdge, DegenerateAndInvalidRaysAreRejected) {
   EXPECT_THROW(ShelfDetector{q}, std::invalid_argument);
 }
 
-TEST(ShelfDetectSim, FindsTheTwoFiducialsInTheRenderedEye) {
+namespace {
+
+struct Worst {
+  double px = 0.0, fiducial = 0.0, mid = 0.0;  // px; m; m
+};
+
+/// Both sizes, both eyes, with or without the calibration error; the largest errors into `w`.
+void findTheTwoFiducials(bool perfect_calibration, Worst& w) {
+  const double tol_fiducial = perfect_calibration ? 0.03 : 0.065, tol_mid = perfect_calibration ? 0.025 : 0.065;
   for (const auto& size : {std::pair<int, int>{320, 240}, std::pair<int, int>{160, 120}}) {
-    sim::SimRobot robot(test::shelfScenario(), test::shelfSimParams(size.first, size.second));
+    sim::SimRobot robot(test::shelfScenario(), test::shelfSimParams(size.first, size.second, perfect_calibration));
     test::lookAt(robot, truthMid(robot) + Vec3(0, 0, 0.1), 1.5);
     ShelfDetector detector;
     for (robot::Eye eye : {robot::Eye::right, robot::Eye::left}) {
@@ -81,20 +92,40 @@ TEST(ShelfDetectSim, FindsTheTwoFiducialsInTheRenderedEye) {
       const ShelfPercept s = detector.process(frame);
       ASSERT_EQ(s.status, Status::ok) << size.first << " blobs " << s.blobs;
       EXPECT_EQ(s.blobs, 2);  // nothing else in the scene is sticker green
-      const auto px = truthPixels(frame, robot.fiducialPositions());
+      const auto px = truthPixels(robot, eye, robot.fiducialPositions());
       const double tol_px = size.first == 320 ? 1.5 : 1.0;
       for (std::size_t k = 0; k < 2; ++k) {
         EXPECT_LT((s.pixel[k] - px[k]).norm(), tol_px)
             << size.first << " sticker " << k << ": " << s.pixel[k].transpose() << " vs " << px[k].transpose();
       }
-      const auto f = sortedLike(px, frame, robot.fiducialPositions());
+      const auto f = sortedLike(px, robot, eye, robot.fiducialPositions());
       for (std::size_t k = 0; k < 2; ++k) {
-        EXPECT_LT((s.fiducial_W[k] - f[k]).norm(), 0.03)
+        EXPECT_LT((s.fiducial_W[k] - f[k]).norm(), tol_fiducial)
             << size.first << " sticker " << k << ": " << s.fiducial_W[k].transpose() << " vs " << f[k].transpose();
+        w.px = std::max(w.px, (s.pixel[k] - px[k]).norm());
+        w.fiducial = std::max(w.fiducial, (s.fiducial_W[k] - f[k]).norm());
       }
-      EXPECT_LT((s.edge_mid_W - truthMid(robot)).norm(), 0.025);
+      EXPECT_LT((s.edge_mid_W - truthMid(robot)).norm(), tol_mid);
+      w.mid = std::max(w.mid, (s.edge_mid_W - truthMid(robot)).norm());
       EXPECT_NEAR(std::abs(s.edge_dir_W.dot(Vec3::UnitY())), 1.0, 0.01);  // the edge runs along y (yaw 0)
     }
+  }
+}
+
+}  // namespace
+
+TEST(ShelfDetectSim, FindsTheTwoFiducialsInTheRenderedEye) {
+  // The stickers' pixels are scored against the true camera (they do not depend on the
+  // calibration); the edge in {W} rests on the frame's reported pose, so its error is the
+  // calibration's: measured 2 mm with perfect calibration, 52 mm (stickers) and 51 mm (midpoint)
+  // with CalibrationError::realistic(), checked to 30 / 25 mm and 65 mm.
+  for (const bool perfect : {true, false}) {
+    Worst w;
+    findTheTwoFiducials(perfect, w);
+    const std::string tag = perfect ? "perfect_" : "realistic_";
+    RecordProperty(tag + "worst_pixel_error_px_x100", static_cast<int>(std::lround(100 * w.px)));
+    RecordProperty(tag + "worst_fiducial_error_mm", static_cast<int>(std::lround(1000 * w.fiducial)));
+    RecordProperty(tag + "worst_edge_mid_error_mm", static_cast<int>(std::lround(1000 * w.mid)));
   }
 }
 
@@ -134,7 +165,10 @@ TEST(ShelfDetectSim, TheModulePublishesTheEdgeAndForgetsIt) {
   }
   const ShelfState& s = module.output().value();
   ASSERT_TRUE(s.present());
-  EXPECT_LT((s.edge_mid.value - truthMid(robot)).norm(), 0.025);
+  // With the realistic calibration error (measured 31 mm; 0 mm with perfect calibration).
+  EXPECT_LT((s.edge_mid.value - truthMid(robot)).norm(), 0.04);
+  RecordProperty("edge_mid_error_mm",
+                 static_cast<int>(std::lround(1000 * (s.edge_mid.value - truthMid(robot)).norm())));
   EXPECT_GT(s.frames, 3);
   // No new percepts: stale after the timeout.
   process.runCycles(60);

@@ -27,11 +27,14 @@ inline sim::Scenario shelfScenario(const Vec3& edge = Vec3(0.50, -0.22, 0.30), d
   return s;
 }
 
-inline sim::SimParams shelfSimParams(int width = 160, int height = 120) {
+/// The eyes at 15 Hz; the robot's camera calibration off by CalibrationError::realistic() (1° per head
+/// joint, 5 mm / 1° per eye mount, 2 % focal length) unless `perfect_calibration`.
+inline sim::SimParams shelfSimParams(int width = 160, int height = 120, bool perfect_calibration = false) {
   sim::SimParams p;
   p.image_width = width;
   p.image_height = height;
   p.camera_rate_hz = 15.0;
+  if (!perfect_calibration) p.calibration = sim::CalibrationError::realistic();
   return p;
 }
 

@@ -146,7 +146,7 @@ TEST(SurfaceSim, SurfaceTestReportsAShelfOutOfReach) {
 TEST(SurfaceSim, SurfacePlacePutsTheBottleUprightOnTheShelf) {
   // With perfect camera calibration. With CalibrationError::realistic() this run fails: after
   // SurfaceTest (which still succeeds, height error −1 mm) the bottle put into the hand tilts 26° in
-  // the grasp during RetractArm, before SurfacePlace starts, and ends lying on the board (119°);
+  // the grasp during RetractArm, before SurfacePlace starts, and falls off the board at release (119°);
   // docs/surface.md.
   const sim::Scenario sc = skills::test::shelfScenario();
   SurfaceRig rig(sc, false, {}, true);
@@ -242,9 +242,9 @@ TEST(SurfaceSim, SurfaceTestRetractsAfterPrematureContact) {
   // hand in front of the edge, so the descent finds nothing and the skill reports out_of_reach (the
   // thesis: "a richer search strategy could be implemented based on the contact forces"; docs/surface.md).
   const sim::Scenario sc = skills::test::shelfScenario();
-  // With perfect camera calibration: the premature contact needs the fixation point on the edge
-  // itself. With CalibrationError::realistic() the edge is seen up to 5 cm off and the hand clears
-  // it and finds the board (outcome found).
+  // With perfect camera calibration. With CalibrationError::realistic() (the edge seen up to 5 cm
+  // off) the premature contact still happens, but after the retreat the descent finds the board
+  // (outcome found), so this pin of the limitation needs the fixation point on the edge itself.
   SurfaceSkillsParams params;
   params.shelf_seek.fixate_height = 0.0;
   SurfaceRig rig(sc, false, params, true);

@@ -32,7 +32,8 @@ class Physics {
   Physics& operator=(const Physics&) = delete;
 
   // ---- the tick (SimRobot::Impl::tick) ----
-  /// The DSPs sample the joints: angle, velocity and SEA spring torque.
+  /// The DSPs sample the joints: angle (with the head encoders' calibration offsets,
+  /// SimParams::calibration), velocity and SEA spring torque.
   void measure() noexcept;
   /// One step at time t (the tick's start): the DSP layer (G(Θ), the safety monitor with the
   /// 100 Hz HIC speed limits, the joint controller), then the physical layer (SEA springs and
@@ -57,6 +58,12 @@ class Physics {
 
   // ---- state ----
   const actuation::JointArray<actuation::JointMeasurement>& measurements() const noexcept { return meas_; }
+  /// The joints as measured in the state mjData's link and camera poses show: mj_step leaves
+  /// them at the step's start, so after step() these are the measurements the DSPs sampled
+  /// before it (after setPosture() and refresh(), the current ones). What a rendered frame shows.
+  const actuation::JointArray<actuation::JointMeasurement>& renderedMeasurements() const noexcept {
+    return rendered_meas_;
+  }
   const actuation::JointArray<actuation::JointOutput>& outputs() const noexcept { return out_; }
   const actuation::JointArray<double>& gravity() const noexcept { return gravity_; }
   const SeaPhysics& sea() const noexcept { return sea_; }
@@ -76,7 +83,8 @@ class Physics {
     double offset = 0.0;
   };
 
-  void computeGravity() noexcept;
+  /// G(Θ) at the measured angles (the DSP's view, `measured`) or at the true ones (placing the springs).
+  void computeGravity(bool measured) noexcept;
   void updateSpeedLimits() noexcept;
 
   const SimParams& params_;
@@ -91,6 +99,7 @@ class Physics {
   actuation::JointArray<actuation::JointCommand> commands_{};
   actuation::JointArray<actuation::JointCommand> filtered_{};
   actuation::JointArray<actuation::JointMeasurement> meas_{};
+  actuation::JointArray<actuation::JointMeasurement> rendered_meas_{};
   actuation::JointArray<double> gravity_{};
   actuation::JointArray<actuation::JointOutput> out_{};
   std::vector<MimicJoint> mimics_;

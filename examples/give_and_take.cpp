@@ -88,7 +88,7 @@ class Experimenter final : public slate::Module {
 std::string scenarioJson(std::uint64_t seed) {
   std::ostringstream js;
   js << R"({"name": "give_and_take", "seed": )" << seed << R"(, "duration": 200,)"
-     << R"("table": {"position": [0.55, 0.0, -0.15], "size": [0.6, 1.4]}, "shelf": {"enabled": false},)"
+     << R"("table": {"position": [0.6, 0.0, -0.32], "size": [0.6, 1.4]}, "shelf": {"enabled": false},)"
      << R"("objects": [{"name": "box", "kind": "box", "size": [0.085, 0.06, 0.2], "mass": 0.2, "held_by": "person_right"}],)"
      << R"("person": {"position": [1.1, -0.15, 0.0], "script": []}, "lighting": "day", "background": {"clutter": true, "seed": 3}})";
   return js.str();
@@ -121,6 +121,8 @@ json runTrial(const TrialSpec& spec, double pause) {
   sp.image_width = 160;
   sp.image_height = 120;
   sp.camera_rate_hz = 10.0;
+  sp.calibration = sim::CalibrationError::realistic();  // the robot's cameras are calibrated as well as real ones
+  sp.calibration.seed = spec.seed;
   sim::SimRobot robot(sim::parseScenario(scenarioJson(spec.seed), "give_and_take"), sp);
   const kinematics::BodyKit kit(robot.robotModel());
   SteppedClock clock;
@@ -182,12 +184,6 @@ json runTrial(const TrialSpec& spec, double pause) {
       rec["press_peak_n"] = robot.person().lastPressPeak();
       rec["press_felt_n"] = robot.person().lastPressApplied();
     }
-    if (std::getenv("GT_DEBUG") && i % 25 == 0)
-      std::fprintf(stderr, "t=%.2f %s person=%s press=%.1f contact=%d e0=%.2f e2=%.2f src=%d e=%s\n", process.now(),
-                   std::string(slate::toString(s.assisted_grasp->stage())).c_str(),
-                   robot.person().currentAction().c_str(), robot.person().lastPressApplied(),
-                   int(s.contact->output().value().contact), s.contact->output().value().torque_error[0],
-                   s.contact->output().value().torque_error[2], int(s.contact->output().value().source), [&] { std::ostringstream o; o << s.contact->output().value().torque_error.transpose(); return o.str(); }().c_str()); if (std::getenv("GT_DEBUG") && i % 25 == 0) { const Vec3 pp = robot.bodyPose("right_palm").translation(); std::fprintf(stderr, "   palm %.3f %.3f %.3f dist %.3f fingers %.2f %.2f %.2f\n", pp.x(), pp.y(), pp.z(), (pp - Vec3(0, -0.19, 0.42)).norm(), robot.measurements()[12].angle, robot.measurements()[13].angle, robot.measurements()[14].angle); }
     if (s.assisted_grasp->successes() > 0 || s.assisted_grasp->failures() > 0) break;
     // A re-cue is answered as the thesis's subjects answered one: the box picked up if it fell, and
     // handed over again.

@@ -475,6 +475,12 @@ int runExperiments(const std::filesystem::path& out_dir) {
   md << "# Tip estimation experiments (thesis chapter 9)\n\n"
      << "Written by `domo_tip_experiment` (examples/tip_experiment.cpp); do not edit by hand. Synthetic data\n"
      << "with ground truth from `domo/tip/synthetic_wrist.hpp` (seed " << kSeed << "), described in docs/tip.md.\n\n"
+     << "**What is simulated, and how: everything here is synthetic.** No image is rendered and no detector runs: the\n"
+     << "detections are drawn from the noise model the estimator itself assumes (the true projection of the tip with\n"
+     << "Gaussian pixel noise, or a false detection uniform over the image; §9.3's InterestRegions detections are\n"
+     << "built from the true tip's projection and size). The numbers therefore measure the estimator and its\n"
+     << "calibration sensitivity on its own model, not the robot; the rendered-image versions of Fig. 9-5, 9-9 and\n"
+     << "9-10 (the simulated Domo wiggling a held tool before its eyes) are the tool-use work's, not this page's.\n\n"
      << "**Rig.** A 320×240 head camera (f = " << fixed(rig.camera().intrinsics().f) << " px) watches the hand "
      << fixed(rig.params().wrist_in_camera.norm(), 2)
      << " m away; the wrist roll and pitch are ramped smoothly to random\n"
@@ -486,7 +492,7 @@ int runExperiments(const std::filesystem::path& out_dir) {
      << " mm, and the wrist roll and pitch encoders by " << fixed(ce.roll_offset * 180 / M_PI) << "° and "
      << fixed(ce.pitch_offset * 180 / M_PI) << "°.\n\n";
 
-  md << "## §9.1.4 Tool tip estimation (Fig. 9-4, Fig. 9-5)\n\n"
+  md << "## §9.1.4 Tool tip estimation (Fig. 9-4, Fig. 9-5), synthetic detections\n\n"
      << "Per tool: 500 samples, 400 for training and 100 for testing, split at random. Training detections are\n"
      << "either motion-style (the true projection + 5 px Gaussian noise, or with probability 0.5 — and whenever the\n"
      << "tip is out of view — a false detection uniform over the image) or hand-labelled (the exact projection).\n"
@@ -540,7 +546,7 @@ int runExperiments(const std::filesystem::path& out_dir) {
      << "it with repetitions). On the benchmark's 300 detections: Ceres " << fixed(lm300, 0) << " µs, Nelder-Mead "
      << fixed(nm300, 0) << " µs of CPU time.\n\n";
 
-  md << "## §9.3 Generalised tip and tip size (Fig. 9-10)\n\n"
+  md << "## §9.3 Generalised tip and tip size (Fig. 9-10), synthetic detections\n\n"
      << "Per frame pair, InterestRegions' ten strongest regions are simulated — the tip's region (centre with 3 px\n"
      << "noise, scale radius r_s = D f / 2z with 10 % noise, response 0.6-1) among nine false regions (response\n"
      << "0-0.8) — and the top three are kept as tip detections (≈200 over 67 frame pairs, §9.3.1). The fastest-moving\n"
@@ -556,7 +562,7 @@ int runExperiments(const std::filesystem::path& out_dir) {
   }
   md << "\n![Generalised tip](tip_generalised.png)\n\n";
 
-  md << "## §9.4.2 Task priors (Fig. 9-13, Fig. 9-14)\n\n"
+  md << "## §9.4.2 Task priors (Fig. 9-13, Fig. 9-14), synthetic detections\n\n"
      << "Four categories of three objects (tips in {H} below); per object 50 detections of the wrist protocol, of\n"
      << "which half fire on a fingertip of the hand (the hand hides the tip), 10 % are false and the rest are the tip\n"
      << "with 5 px noise. Ray pairs within k_ray = 10 mm and ≥ 15° of wrist rotation, a 64³ histogram over a 500 mm\n"

@@ -222,9 +222,10 @@ void PersonModel::stepAction(double t, double dt,
           target_pose_ = Iso3::Identity();
           target_pose_.linear() = (error_rotation_ * align).toRotationMatrix();
           target_pose_.translation() = grasp;
-          // Pre-pose: 12 cm out along the palm normal; the press goes the other way, into the palm.
+          // Pre-pose: 20 cm out along the palm normal (the object turned there, clear of the fingers); the
+          // press goes the other way, into the palm.
           Iso3 pre = target_pose_;
-          pre.translation() += 0.12 * (T_W_palm.rotation() * Vec3::UnitY());
+          pre.translation() += kPrePoseDistance * (T_W_palm.rotation() * Vec3::UnitY());
           press_dir_ = -(T_W_palm.rotation() * Vec3::UnitY());
           toPhase(Phase::approach);
           handForObjectPose(h, pre, to_pos_[hi], to_quat_[hi]);

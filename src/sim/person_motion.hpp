@@ -8,20 +8,21 @@ namespace domo::sim::detail {
 
 // [s] the robot must hold the object this long before the person lets go
 inline constexpr double kGraspHoldTime = 0.3;
-inline constexpr double kStillTime = 0.5;        // [s] the robot's hand must be still this long before a hand-over
-inline constexpr double kStillSpeed = 0.03;      // [m/s] "still" palm speed
-inline constexpr double kStillAngular = 0.25;    // [rad/s] "still" palm angular speed
+inline constexpr double kStillTime = 0.5;         // [s] the robot's hand must be still this long before a hand-over
+inline constexpr double kStillSpeed = 0.03;       // [m/s] "still" palm speed
+inline constexpr double kStillAngular = 0.25;     // [rad/s] "still" palm angular speed
 inline constexpr double kExtendedForward = 0.15;  // [m] an offered palm is at least this far in front of the torso
-inline constexpr double kOpenAngle = 0.35;       // [rad] finger angles below this are "open"
-inline constexpr double kClosedAngle = 0.25;     // [rad] mean finger angle above this is "closing on it"
-inline constexpr double kApproachTime = 1.2;     // [s] hand moves to the pre-pose
-inline constexpr double kInsertTime = 0.8;       // [s] from the pre-pose to the target
-inline constexpr double kRetractTime = 1.0;      // [s] back to the side
-inline constexpr double kMaxForce = 60.0;        // [N] cap on any force the person applies to the robot or an object
-inline constexpr double kPressAdmittance = 0.2;  // [m/(N s)] how fast the hand moves to correct its pressing force
-inline constexpr double kMaxPressTravel = 0.10;  // [m] the farthest the hand follows a yielding palm
-inline constexpr double kPressFeltTime = 0.02;   // [s] low-pass on the felt pressing force
-inline constexpr double kRepressWait = 1.0;      // [s] after a press (or tug) the hand did not answer, press again
+inline constexpr double kOpenAngle = 0.35;        // [rad] finger angles below this are "open"
+inline constexpr double kClosedAngle = 0.25;      // [rad] mean finger angle above this is "closing on it"
+inline constexpr double kApproachTime = 1.2;      // [s] hand moves to the pre-pose
+inline constexpr double kInsertTime = 1.0;        // [s] from the pre-pose to the target
+inline constexpr double kPrePoseDistance = 0.2;   // [m] the pre-pose, out along the palm normal from the target
+inline constexpr double kRetractTime = 1.0;       // [s] back to the side
+inline constexpr double kMaxForce = 60.0;         // [N] cap on any force the person applies to the robot or an object
+inline constexpr double kPressAdmittance = 0.2;   // [m/(N s)] how fast the hand moves to correct its pressing force
+inline constexpr double kMaxPressTravel = 0.10;   // [m] the farthest the hand follows a yielding palm
+inline constexpr double kPressFeltTime = 0.02;    // [s] low-pass on the felt pressing force
+inline constexpr double kRepressWait = 1.0;       // [s] after a press (or tug) the hand did not answer, press again
 
 /// The force [N] a person presses with at time tp [s] into the press: a minimum-jerk rise to `peak`
 /// over `rise`, held as long, relaxed over `rise` to `support`, then held at `support`.

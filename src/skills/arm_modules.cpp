@@ -141,26 +141,38 @@ bool PersonReach::reachTarget(const attention::SesPoint& face, Vec3& wrist_W, Ar
   if (!sol.reachable() || !sol.withinLimits()) return false;
   wrist_W = sol.reached;
   q = sol.q;
-  // The wrist center does not move with the wrist joints: the roll turns the grasp axis. Where the
-  // roll's range cannot reach the angle, the elbow swings about the shoulder-wrist line (the swivel
-  // angle, §4.3.3) in 5° steps up to 60° either way, the nearest swing that reaches it winning.
+  // The wrist center does not move with the wrist joints: the roll turns the grasp axis. The elbow
+  // may also swing about the shoulder-wrist line (the swivel angle, §4.3.3), in 5° steps up to 60°
+  // either way: of the postures whose roll reaches the angle (within 1°), the one whose palm faces the
+  // person best wins (the person brings the object along the palm normal); if none reaches it, the
+  // nearest.
   if (has_orientation_ && orientation_->valid && orientation_->by_grasp_axis) {
     const double want = orientation_->grasp_axis_to_gravity;
-    constexpr double kReached = 0.25 * M_PI / 180.0;
-    double best_err = axisDifference(turnWristToGraspAxis(q, want), want);
+    constexpr double kReached = 1.0 * M_PI / 180.0;
+    const Vec3 face_W = frame_.toWorld(face);
     const double phi0 = ik.swivelAngle(sol.q);
-    for (int k = 1; k <= 12 && best_err > kReached; ++k) {
-      for (const int sign : {1, -1}) {
+    double best_err = 1e9, best_facing = -2.0;
+    const ArmVec q0 = sol.q;
+    for (int k = -12; k <= 12; ++k) {
+      ArmVec qq = q0;
+      Vec3 reached = sol.reached;
+      if (k != 0) {
         const kinematics::IkSolution swung =
-            ik.solveWithinLimits(x, phi0 + sign * k * M_PI / 36.0, wrist, sol.q, 0.0872664626, 0.01);
+            ik.solveWithinLimits(x, phi0 + k * M_PI / 36.0, wrist, q0, 0.0872664626, 0.01);
         if (!swung.reachable() || !swung.withinLimits()) continue;
-        ArmVec qq = swung.q;
-        const double err = axisDifference(turnWristToGraspAxis(qq, want), want);
-        if (err < best_err - 1e-9) {
-          best_err = err;
-          q = qq;
-          wrist_W = swung.reached;
-        }
+        qq = swung.q;
+        reached = swung.reached;
+      }
+      const double err = axisDifference(turnWristToGraspAxis(qq, want), want);
+      const Iso3 T_W_H = kit_.arm().handPose(qq);
+      const double facing = T_W_H.rotation().col(0).dot((face_W - T_W_H.translation()).normalized());
+      const bool better = (err <= kReached && (best_err > kReached || facing > best_facing)) ||
+                          (err > kReached && best_err > kReached && err < best_err);
+      if (better) {
+        best_err = err;
+        best_facing = facing;
+        q = qq;
+        wrist_W = reached;
       }
     }
   }

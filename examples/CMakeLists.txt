@@ -14,6 +14,9 @@ foreach(src IN LISTS example_sources)
   set_target_properties(domo_${stem} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/examples)
   install(TARGETS domo_${stem} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
+if(TARGET domo_contact_experiment)
+  target_link_libraries(domo_contact_experiment PRIVATE domo_examples_contact)
+endif()
 
 # The README's main job, run as a test: AssistedGrasp on the simulated Domo must end with the bottle
 # in the hand (the program exits non-zero otherwise). Smaller eyes and no video to keep it short.

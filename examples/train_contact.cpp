@@ -1,6 +1,7 @@
 // domo_train_contact: learns ContactDetect's models on the simulated arm (thesis §7.2) and writes
 // them to data/learning/ with their samples, and a report with the Fig. 7-1 and Fig. 7-4 plots to
-// docs/experiments/contact_detect.md.
+// docs/experiments/contact_training.md (how well the detectors then detect contact:
+// domo_contact_experiment → docs/experiments/contact_detect.md).
 //
 //  1. The ramp experiment of Fig. 7-1 (§7.2.1): "the hand was servoed between two targets 0.5
 //     meters apart every 3 seconds for two minutes. Simultaneously, the arm stiffness was ramped from
@@ -344,7 +345,7 @@ int main(int argc, char** argv) {
       ->check(examples::positive())
       ->capture_default_str();
   app.add_option("--out", opt.out, "folder for the models and their samples")->capture_default_str();
-  app.add_option("--report", opt.report, "folder for contact_detect.md and its plots")->capture_default_str();
+  app.add_option("--report", opt.report, "folder for contact_training.md and its plots")->capture_default_str();
   if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
   return examples::reportErrors("domo_train_contact", [&] { return train(opt); });
 }
@@ -428,7 +429,7 @@ int train(const Options& opt) {
   const ReachRun check_free = reaching(ik, check_rng, 60.0, false, &fm);
   const ReachRun check_contact = reaching(ik, check_rng, 60.0, true, &fm);
 
-  std::ofstream md = report.open("contact_detect.md");
+  std::ofstream md = report.open("contact_training.md");
   md << "# ContactDetect on the simulated arm (thesis §7.2, Fig. 7-1, Fig. 7-4)\n\n"
      << "Written by `domo_train_contact --seed " << opt.seed << " --minutes " << opt.minutes
      << "` (examples/train_contact.cpp). Models: `data/learning/contact_gv.json`, "

@@ -2,7 +2,9 @@
 #   domo_examples_support  command lines (CLI11), output folders, pictures and videos, report text
 #   domo_examples_scenes   synthetic scenes an example draws and a test checks (header-only, domo::vision)
 #   domo_examples_rigs     simulated set-ups an example and a test both run (needs domo::sim): the grasp
-#                          trials of §7.3 and the stand-in that feeds SurfacePlace the tip and the grasp
+#                          trials of §7.3, the contact trials of §7.2 and the stand-in that feeds
+#                          SurfacePlace the tip and the grasp
+#   domo_examples_contact  domo_contact_experiment's records and report (needs domo::sim and the examples)
 # Headers are included as "support/<name>.hpp".
 if(DOMO_BUILD_EXAMPLES)
   add_library(domo_examples_support STATIC cli.cpp images.cpp output.cpp text.cpp)
@@ -17,8 +19,15 @@ target_include_directories(domo_examples_scenes INTERFACE ${CMAKE_CURRENT_SOURCE
 target_link_libraries(domo_examples_scenes INTERFACE domo::vision)
 
 if(TARGET domo_sim)
-  add_library(domo_examples_rigs STATIC grasp_setup.cpp tip_and_hold.cpp)
+  add_library(domo_examples_rigs STATIC contact_trials.cpp grasp_setup.cpp tip_and_hold.cpp)
   target_include_directories(domo_examples_rigs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_link_libraries(domo_examples_rigs PUBLIC domo::skills domo::sim)
   domo_target_defaults(domo_examples_rigs)
+endif()
+
+if(DOMO_BUILD_EXAMPLES AND TARGET domo_sim)
+  add_library(domo_examples_contact STATIC contact_records.cpp contact_report.cpp)
+  target_link_libraries(domo_examples_contact PUBLIC domo_examples_rigs domo_examples_support
+                        PRIVATE nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+  domo_target_defaults(domo_examples_contact)
 endif()

@@ -1,0 +1,220 @@
+// domo_contact_experiment: how well ContactDetect (thesis §7.2) detects contact on the simulated
+// arm, with the shipped models of data/learning/ (written by domo_train_contact).
+//
+//  * pushes (2-20 N, six directions, on the palm or the forearm) and grabs (holding the wrist, or
+//    pulling it 5 or 10 cm in six directions) while the arm is still or mid-reach, at Kps 0.2, 0.5
+//    and 0.8: detected or not, and the latency, by the motion detector (§7.2.1), the force
+//    detector (§7.2.2) and ContactDetect (both);
+//  * free reaching at Kps 0.2, 0.3, 0.5, 0.8 and 1.0: false alarms per minute of each detector;
+//  * single moves of the ramp experiment (Fig. 7-1) at fixed stiffnesses: the maximum hand speed
+//    against g_v(Kps), on the shipped simulated arm and on two variants that show why it is flat.
+//
+// Every trial runs on its own SimRobot; --jobs runs them in parallel threads and --shard i/n runs
+// every n-th trial (for several machines). Each trial writes one JSON line to
+// <records>/contact_trials.<i>of<n>.jsonl; the report docs/experiments/contact_detect.md and its
+// plot are generated from all the records in <records> (--report-only: from the records alone).
+//
+//   domo_contact_experiment [--jobs 2] [--shard 0/1] [--records docs/experiments/contact_detect_records]
+//                           [--report docs/experiments] [--report-only] [--quick]
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "domo/body/robot_model.hpp"
+#include "support/cli.hpp"
+#include "support/contact_records.hpp"
+#include "support/contact_trials.hpp"
+#include "support/grasp_setup.hpp"
+#include "support/output.hpp"
+
+using namespace domo;
+using namespace domo::examples;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Options {
+  int jobs = 2;
+  std::string shard = "0/1";
+  std::string records = DOMO_SOURCE_DATA_DIR "/../docs/experiments/contact_detect_records";
+  std::string report = DOMO_SOURCE_DATA_DIR "/../docs/experiments";
+  bool report_only = false;
+  bool quick = false;
+};
+
+/// The variants of the simulated arm for the ramp moves.
+sim::SimParams variantParams(const std::string& variant) {
+  sim::SimParams p = physicsOnlyParams();
+  if (variant == "no HIC speed limit") p.hic_speed_limit = false;
+  if (variant == "joint friction") p.joints.arm_damping = kFrictionVariantDamping;
+  return p;
+}
+
+/// Every trial of the experiment, in a fixed order (a trial's id is its index).
+std::vector<TrialSpec> trialList(bool quick) {
+  std::vector<TrialSpec> out;
+  const std::vector<double> kps_detect = quick ? std::vector<double>{0.2} : std::vector<double>{0.2, 0.5, 0.8};
+  const std::vector<double> forces = quick ? std::vector<double>{10.0} : std::vector<double>{2.0, 5.0, 10.0, 20.0};
+  const int dirs = quick ? 1 : kContactDirections;
+  int reach = 0;
+  for (ArmCondition c : {ArmCondition::still, ArmCondition::reaching}) {
+    for (double k : kps_detect) {
+      for (bool palm : {true, false}) {
+        for (double f : forces) {
+          for (int d = 0; d < dirs; ++d) {
+            TrialSpec t;
+            t.kind = TrialKind::contact;
+            t.contact.action = ContactAction::push;
+            t.contact.condition = c;
+            t.contact.kps = k;
+            t.contact.on_palm = palm;
+            t.contact.force = f;
+            t.contact.direction = d;
+            t.contact.reach = reach++ % 8;
+            t.contact.params = physicsOnlyParams();
+            out.push_back(t);
+          }
+        }
+      }
+      for (double pull : {0.0, 0.05, 0.10}) {
+        if (pull == 0.0 && c == ArmCondition::still) continue;  // holding a still wrist where it is exerts nothing
+        for (int d = 0; d < (pull == 0.0 ? 1 : dirs); ++d) {
+          TrialSpec t;
+          t.kind = TrialKind::contact;
+          t.contact.action = ContactAction::grab;
+          t.contact.condition = c;
+          t.contact.kps = k;
+          t.contact.pull = pull;
+          t.contact.direction = d;
+          t.contact.duration = 1.0;
+          t.contact.reach = reach++ % 8;
+          t.contact.params = physicsOnlyParams();
+          out.push_back(t);
+        }
+      }
+    }
+  }
+  const std::vector<double> kps_free =
+      quick ? std::vector<double>{0.2} : std::vector<double>{0.2, 0.3, 0.5, 0.8, 1.0};
+  for (double k : kps_free) {
+    for (int s = 0; s < (quick ? 1 : 3); ++s) {
+      TrialSpec t;
+      t.kind = TrialKind::free_reach;
+      t.free.kps = k;
+      t.free.seconds = quick ? 4.0 : 20.0;
+      t.free.seed = 2007 + std::uint64_t(s) * 101 + std::uint64_t(k * 1000);
+      t.free.params = physicsOnlyParams();
+      out.push_back(t);
+    }
+  }
+  const std::vector<std::string> variants =
+      quick ? std::vector<std::string>{"shipped"}
+            : std::vector<std::string>{"shipped", "no HIC speed limit", "joint friction"};
+  for (const std::string& v : variants) {
+    const std::vector<double> ks = v == "shipped" && !quick
+                                       ? std::vector<double>{0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0}
+                                       : std::vector<double>{0.1, 0.3, 0.5, 1.0};
+    for (double k : quick ? std::vector<double>{0.2, 0.9} : ks) {
+      TrialSpec t;
+      t.kind = TrialKind::ramp_move;
+      t.ramp.kps = k;
+      t.ramp.variant = v;
+      t.ramp.params = variantParams(v);
+      out.push_back(t);
+    }
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) out[i].id = int(i);
+  return out;
+}
+
+bool parseShard(const std::string& s, int& index, int& count) {
+  const auto slash = s.find('/');
+  if (slash == std::string::npos) return false;
+  try {
+    index = std::stoi(s.substr(0, slash));
+    count = std::stoi(s.substr(slash + 1));
+  } catch (const std::exception&) {
+    return false;
+  }
+  return count >= 1 && index >= 0 && index < count;
+}
+
+int run(const Options& opt) {
+  int shard = 0, shards = 1;
+  if (!parseShard(opt.shard, shard, shards)) throw std::invalid_argument("--shard: " + opt.shard + ": must be i/n with 0 <= i < n");
+  const std::vector<TrialSpec> trials = trialList(opt.quick);
+  const OutputDir records(opt.records);
+  if (!opt.report_only) {
+    std::vector<const TrialSpec*> mine;
+    for (const TrialSpec& t : trials) {
+      if (t.id % shards == shard) mine.push_back(&t);
+    }
+    if (shards == 1) {  // a whole run replaces the records of earlier runs (of any sharding)
+      for (const auto& e : fs::directory_iterator(records.path())) {
+        if (e.is_regular_file() && e.path().extension() == ".jsonl") fs::remove(e.path());
+      }
+    }
+    const body::RobotModel model = body::RobotModel::loadDefault();
+    const std::string file = "contact_trials." + std::to_string(shard) + "of" + std::to_string(shards) + ".jsonl";
+    std::ofstream out = records.open(file);
+    std::mutex out_mutex;
+    std::atomic<std::size_t> next{0};
+    std::atomic<int> done{0};
+    std::string failure;
+    auto worker = [&] {
+      try {
+        const ContactArm arm(model);
+        for (std::size_t i = next++; i < mine.size(); i = next++) {
+          const std::string line = runTrial(arm, *mine[i]);
+          const std::lock_guard<std::mutex> lock(out_mutex);
+          out << line << "\n";
+          const int n = ++done;
+          if (n % 25 == 0 || n == int(mine.size())) std::fprintf(stderr, "%d / %zu trials\n", n, mine.size());
+        }
+      } catch (const std::exception& e) {
+        const std::lock_guard<std::mutex> lock(out_mutex);
+        failure = e.what();
+        next = mine.size();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int j = 0; j < std::max(1, opt.jobs); ++j) pool.emplace_back(worker);
+    for (std::thread& th : pool) th.join();
+    if (!failure.empty()) throw std::runtime_error(failure);
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write " + records.file(file).string());
+    std::fprintf(stderr, "%zu trial records in %s\n", mine.size(), records.file(file).c_str());
+    if (shards > 1) return 0;  // the report needs every shard: run --report-only once they are all in
+  }
+  const std::vector<TrialRecord> all = readRecords(records.path(), trials);
+  const OutputDir report(opt.report);
+  writeReport(all, report, opt.quick ? "--quick" : "");
+  std::fprintf(stderr, "report: %s\n", report.file("contact_detect.md").c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  CLI::App app{"Detection rate, latency and false alarms of ContactDetect on the simulated arm (thesis §7.2).",
+               "domo_contact_experiment"};
+  app.add_option("--jobs", opt.jobs, "parallel threads, each with its own simulated robot")
+      ->check(wholeWithin(1, 64))
+      ->capture_default_str();
+  app.add_option("--shard", opt.shard, "run only the trials i, i+n, i+2n, ... (i/n)")->capture_default_str();
+  app.add_option("--records", opt.records, "folder of the per-trial records (JSON lines)")->capture_default_str();
+  app.add_option("--report", opt.report, "folder for contact_detect.md and its plot")->capture_default_str();
+  app.add_flag("--report-only", opt.report_only, "write the report from the records in --records, run nothing");
+  app.add_flag("--quick", opt.quick, "a handful of trials (a smoke test; the report says so)");
+  if (const auto code = parseCommandLine(app, argc, argv)) return *code;
+  return reportErrors("domo_contact_experiment", [&] { return run(opt); });
+}

@@ -102,8 +102,7 @@ std::vector<TrialSpec> trialList(bool quick) {
       }
     }
   }
-  const std::vector<double> kps_free =
-      quick ? std::vector<double>{0.2} : std::vector<double>{0.2, 0.3, 0.5, 0.8, 1.0};
+  const std::vector<double> kps_free = quick ? std::vector<double>{0.2} : std::vector<double>{0.2, 0.3, 0.5, 0.8, 1.0};
   for (double k : kps_free) {
     for (int s = 0; s < (quick ? 1 : 3); ++s) {
       TrialSpec t;
@@ -120,15 +119,18 @@ std::vector<TrialSpec> trialList(bool quick) {
             : std::vector<std::string>{"shipped", "no HIC speed limit", "joint friction"};
   for (const std::string& v : variants) {
     const std::vector<double> ks = v == "shipped" && !quick
-                                       ? std::vector<double>{0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0}
+                                       ? std::vector<double>{0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 0.9, 1.0}
                                        : std::vector<double>{0.1, 0.3, 0.5, 1.0};
-    for (double k : quick ? std::vector<double>{0.2, 0.9} : ks) {
-      TrialSpec t;
-      t.kind = TrialKind::ramp_move;
-      t.ramp.kps = k;
-      t.ramp.variant = v;
-      t.ramp.params = variantParams(v);
-      out.push_back(t);
+    for (int pair = 0; pair < (quick ? 1 : kRampPairs); ++pair) {
+      for (double k : quick ? std::vector<double>{0.2, 0.9} : ks) {
+        TrialSpec t;
+        t.kind = TrialKind::ramp_move;
+        t.ramp.kps = k;
+        t.ramp.pair = pair;
+        t.ramp.variant = v;
+        t.ramp.params = variantParams(v);
+        out.push_back(t);
+      }
     }
   }
   for (std::size_t i = 0; i < out.size(); ++i) out[i].id = int(i);
@@ -149,7 +151,8 @@ bool parseShard(const std::string& s, int& index, int& count) {
 
 int run(const Options& opt) {
   int shard = 0, shards = 1;
-  if (!parseShard(opt.shard, shard, shards)) throw std::invalid_argument("--shard: " + opt.shard + ": must be i/n with 0 <= i < n");
+  if (!parseShard(opt.shard, shard, shards))
+    throw std::invalid_argument("--shard: " + opt.shard + ": must be i/n with 0 <= i < n");
   const std::vector<TrialSpec> trials = trialList(opt.quick);
   const OutputDir records(opt.records);
   if (!opt.report_only) {

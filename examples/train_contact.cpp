@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -35,6 +36,7 @@
 #include "domo/learning/contact_detect.hpp"
 #include "domo/sim/sim_robot.hpp"
 #include "support/cli.hpp"
+#include "support/contact_trials.hpp"
 #include "support/grasp_setup.hpp"
 #include "support/images.hpp"
 #include "support/output.hpp"
@@ -103,14 +105,30 @@ struct Ik {
 struct RampTrace {
   std::vector<double> t, speed, kps, desired_distance, hand_distance;
   std::vector<double> segment_kps, segment_vmax;
+  // 1: the arm touched something (the body) during the move, a contact; 2: it chattered (the hand speed
+  // changed by more than 0.5 m/s within 10 ms, a vibration of the simulated arm at some postures); not used.
+  std::vector<int> segment_touched;
 };
 
-RampTrace rampExperiment(const Ik& ik, double seconds) {
+/// Run 0: the thesis's pair of targets 0.5 m apart (examples::rampPair(0)), alternated every 3 s.
+/// Runs 1, 2, ...: a new target every 3 s drawn from the canonical postures in front of the body
+/// (seeded), so that g_v also bounds the arm's own speed on the other moves it makes (ours).
+RampTrace rampExperiment(const Ik& ik, double seconds, int run, std::uint64_t seed) {
   sim::SimRobot r = makeRobot();
-  // Two targets 0.5 m apart in front of the right shoulder.
-  const Vec3 xa(0.35, -0.42, 0.20), xb(0.35, 0.08, 0.20);
+  const examples::RampPair targets = examples::rampPair(0);
+  const Vec3 xa = targets.a, xb = targets.b;
   ArmVec qa, qb;
-  if (!ik.solve(xa, qa) || !ik.solve(xb, qb)) throw std::runtime_error("ramp targets are not reachable");
+  if (!ik.solve(xa, qa) || !ik.solve(xb, qb)) {
+    throw std::runtime_error(std::string("ramp targets are not reachable: ") + targets.name);
+  }
+  std::vector<ArmVec> canonical;
+  for (const auto& p : ik.postures.postures()) {
+    if (p.usable() && p.hand.x() > 0.15) canonical.push_back(p.q);
+  }
+  Rng rng(seed + std::uint64_t(run));
+  auto draw = [&] { return canonical[std::size_t(rng.uniformInt(0, int(canonical.size()) - 1))]; };
+  if (run > 0) qa = draw();
+  ArmVec q_target = qa;
   // Start at the first target.
   actuation::JointArray<double> start{};
   for (int i = 0; i < 6; ++i) start[body::armBegin(kSide) + std::size_t(i)] = qa[i];
@@ -118,7 +136,7 @@ RampTrace rampExperiment(const Ik& ik, double seconds) {
   RampTrace tr;
   const double period = 3.0;  // s, a new target every 3 s (§7.2.1)
   double vmax = 0.0, ksum = 0.0;
-  int n = 0, segment = 0;
+  int n = 0, segment = 0, touched = 0;
   const int steps = static_cast<int>(std::lround(seconds * 100));
   for (int i = 0; i < steps; ++i) {
     const double t = 0.01 * i;
@@ -128,16 +146,21 @@ RampTrace rampExperiment(const Ik& ik, double seconds) {
       if (segment > 0) {  // the first segment starts at rest on its target
         tr.segment_kps.push_back(ksum / n);
         tr.segment_vmax.push_back(vmax);
+        tr.segment_touched.push_back(touched);
       }
+      touched = 0;
       vmax = ksum = 0.0;
       n = 0;
       segment = s;
+      q_target = run > 0 ? draw() : (s % 2 == 1 ? qb : qa);
     }
     const bool to_b = s % 2 == 1;
-    command(r, to_b ? qb : qa, kps);
+    command(r, q_target, kps);
     r.run(0.01);
     const double v = learning::handSpeed(ik.arm, armAngles(r), armRates(r));
     vmax = std::max(vmax, v);
+    if (r.contactCount() > 0) touched = 1;  // the simulation's label: contacts in an empty world
+    if (i > 0 && std::abs(v - tr.speed.back()) > 0.5) touched = 2;
     ksum += kps;
     ++n;
     tr.t.push_back(t);
@@ -356,14 +379,47 @@ int train(const Options& opt) {
   const Ik ik(model);
   Rng rng(opt.seed);
 
-  // 1. g_v(Kps).
-  std::fprintf(stderr, "ramp experiment: %.1f min\n", opt.minutes);
-  const RampTrace ramp = rampExperiment(ik, 60.0 * opt.minutes);
-  MatX Xk(static_cast<Eigen::Index>(ramp.segment_kps.size()), 1);
-  VecX yv(static_cast<Eigen::Index>(ramp.segment_kps.size()));
-  for (std::size_t i = 0; i < ramp.segment_kps.size(); ++i) {
-    Xk(static_cast<Eigen::Index>(i), 0) = ramp.segment_kps[i];
-    yv[static_cast<Eigen::Index>(i)] = ramp.segment_vmax[i];
+  // 1. g_v(Kps): the ramp experiment on each pair of targets, the same Kps ramp for all; a move's vmax
+  // is the largest over the pairs (g_v bounds the arm's own speed wherever it reaches).
+  constexpr int kRampRuns = 12;  // the thesis's pair of targets and eleven runs of random targets
+  std::fprintf(stderr, "ramp experiment: %d runs of %.1f min\n", kRampRuns, opt.minutes);
+  std::vector<std::future<RampTrace>> runs;
+  for (int p = 0; p < kRampRuns; ++p) {
+    runs.push_back(std::async(std::launch::async,
+                              [&ik, &opt, p] { return rampExperiment(ik, 60.0 * opt.minutes, p, opt.seed + 7); }));
+  }
+  std::vector<RampTrace> traces;
+  for (auto& f : runs) traces.push_back(f.get());
+  const RampTrace& ramp = traces[0];  // the thesis's pair, for the Fig. 7-1 plot
+  // vmax = max over time of ‖JΘ̇‖ (§7.2.1), here also over the moves of all runs within a Kps bin of 0.1:
+  // the training pairs are (mean Kps of the bin's moves, their largest vmax).
+  constexpr int kBins = 10;
+  std::vector<double> bin_vmax(kBins, 0.0), bin_ksum(kBins, 0.0);
+  std::vector<int> bin_n(kBins, 0);
+  int touched_moves = 0, chattering_moves = 0;
+  for (const RampTrace& tr : traces) {
+    for (std::size_t i = 0; i < tr.segment_kps.size(); ++i) {
+      if (tr.segment_touched[i]) {
+        ++(tr.segment_touched[i] == 1 ? touched_moves : chattering_moves);
+        continue;
+      }
+      const int b = std::clamp(static_cast<int>(tr.segment_kps[i] * kBins), 0, kBins - 1);
+      bin_vmax[std::size_t(b)] = std::max(bin_vmax[std::size_t(b)], tr.segment_vmax[i]);
+      bin_ksum[std::size_t(b)] += tr.segment_kps[i];
+      ++bin_n[std::size_t(b)];
+    }
+  }
+  std::vector<double> train_kps, train_vmax;
+  for (int b = 0; b < kBins; ++b) {
+    if (bin_n[std::size_t(b)] == 0) continue;
+    train_kps.push_back(bin_ksum[std::size_t(b)] / bin_n[std::size_t(b)]);
+    train_vmax.push_back(bin_vmax[std::size_t(b)]);
+  }
+  MatX Xk(static_cast<Eigen::Index>(train_kps.size()), 1);
+  VecX yv(static_cast<Eigen::Index>(train_kps.size()));
+  for (std::size_t i = 0; i < train_kps.size(); ++i) {
+    Xk(static_cast<Eigen::Index>(i), 0) = train_kps[i];
+    yv[static_cast<Eigen::Index>(i)] = train_vmax[i];
   }
   learning::SvrParams base;
   base.epsilon = 0.02;
@@ -377,15 +433,24 @@ int train(const Options& opt) {
   gv.provenance.seed = opt.seed;
   std::ostringstream gdesc;
   gdesc << "ramp experiment of Fig. 7-1 on the simulated right arm: hand servoed between two targets 0.5 m apart every "
-        << "3 s for " << opt.minutes << " min while Kps is ramped 1 -> 0; one (mean Kps, max hand speed) pair per 3 s "
-        << "move. C = " << sel.params.C << ", gamma = " << sel.params.gamma << " by 5-fold cross-validation.";
+        << "3 s for " << opt.minutes << " min while Kps is ramped 1 -> 0, and the same ramp in " << kRampRuns - 1
+        << " runs with a new target every 3 s drawn from the canonical postures in front of the body; one (mean "
+           "Kps, largest max hand speed) pair per Kps bin of 0.1 over the moves of all runs, leaving out "
+        << touched_moves << " moves in which the arm touched the body and " << chattering_moves
+        << " in which it chattered (the hand speed changed by more than 0.5 m/s within 10 ms). C = " << sel.params.C
+        << ", gamma = " << sel.params.gamma << " by 5-fold cross-validation.";
   gv.provenance.description = gdesc.str();
   gv.save(out.file("contact_gv.json").string());
   {
     std::ofstream csv = out.open("contact_gv.samples.csv");
-    csv << "# domo_train_contact --seed " << opt.seed << " --minutes " << opt.minutes << "\nkps,vmax\n";
-    for (std::size_t i = 0; i < ramp.segment_kps.size(); ++i)
-      csv << ramp.segment_kps[i] << ',' << ramp.segment_vmax[i] << "\n";
+    csv << "# domo_train_contact --seed " << opt.seed << " --minutes " << opt.minutes
+        << "; one row per 3 s move: run 0 is the thesis's pair of targets, the others random targets; touched: 1 the "
+           "arm touched the body, 2 it chattered (not used)\nrun,kps,vmax,touched\n";
+    for (std::size_t r = 0; r < traces.size(); ++r) {
+      for (std::size_t i = 0; i < traces[r].segment_kps.size(); ++i)
+        csv << r << ',' << traces[r].segment_kps[i] << ',' << traces[r].segment_vmax[i] << ','
+            << traces[r].segment_touched[i] << "\n";
+    }
   }
   const learning::ContactMotionDetector motion(gv);
   drawFigure71(ramp, motion, report.file("contact_ramp.png"));
@@ -430,12 +495,12 @@ int train(const Options& opt) {
   const ReachRun check_contact = reaching(ik, check_rng, 60.0, true, &fm);
 
   std::ofstream md = report.open("contact_training.md");
-  md << "# ContactDetect on the simulated arm (thesis §7.2, Fig. 7-1, Fig. 7-4)\n\n"
+  md << "# Training ContactDetect on the simulated arm (thesis §7.2, Fig. 7-1, Fig. 7-4)\n\n"
      << "Written by `domo_train_contact --seed " << opt.seed << " --minutes " << opt.minutes
      << "` (examples/train_contact.cpp). Models: `data/learning/contact_gv.json`, "
         "`data/learning/contact_force.json`.\n\n"
      << "## g_v(Kps): the ramp experiment (§7.2.1, Fig. 7-1)\n\n"
-     << gdesc.str() << " " << ramp.segment_kps.size() << " pairs, " << gv.supportVectorCount()
+     << gdesc.str() << " " << train_kps.size() << " pairs, " << gv.supportVectorCount()
      << " support vectors, training RMSE " << gv.provenance.train_rmse
      << " m/s.\n\n![ramp experiment](contact_ramp.png)\n\n"
      << "*Top: hand speed and the learned g_v(Kps) along the ramp; middle: the desired and actual distance of the "
@@ -447,21 +512,16 @@ int train(const Options& opt) {
     md << buf;
   }
   const double v_hi = motion.expectedSpeed(1.0), v_lo = motion.expectedSpeed(0.1);
-  char trend[1400];
-  std::snprintf(
-      trend, sizeof trend,
-      "\n\nIn the thesis (Fig. 7-1) the maximum hand speed falls steadily as the stiffness is lowered, so a "
-      "disturbed low-stiffness hand moves faster than it can move by itself. On the simulated arm g_v is %.2f m/s "
-      "at Kps = 1 and %.2f m/s at Kps = 0.1: it %s. Every move is limited by the DSP's joint speed limit and its "
-      "HIC-derived hand speed limit (§4.6.1), and the simulated drive trains have far less friction and reflected "
-      "inertia than Domo's ballscrews, so even a small fraction of the Eq. 4.4 torque reaches that limit; at low "
-      "Kps the loop, whose damping also scales with Kps, overshoots. The motion detector is therefore sensitive "
-      "only to disturbances faster than about %.1f m/s here, which is why ContactDetect also runs the force "
-      "detector at low stiffness (docs/learning.md).\n\n",
-      v_hi, v_lo,
-      v_lo > v_hi + 0.02 ? "rises as the stiffness is lowered instead"
-                         : (v_lo < v_hi - 0.02 ? "falls as in the thesis, but only a little" : "hardly changes"),
-      std::min(v_hi, v_lo));
+  char trend[900];
+  std::snprintf(trend, sizeof trend,
+                "\n\nIn the thesis (Fig. 7-1) the maximum hand speed falls as the stiffness is lowered. On the "
+                "simulated arm g_v is %.2f m/s at Kps = 1 and %.2f m/s at Kps = 0.1: it %s. The plot shows the "
+                "thesis's pair of targets only; the runs of random targets move the hand faster (their vmax is in "
+                "`data/learning/contact_gv.samples.csv`). Why the curve has this shape, and how the detectors "
+                "then do on pushes, grabs and free reaching: [contact_detect.md](contact_detect.md).\n\n",
+                v_hi, v_lo,
+                v_lo > v_hi + 0.02 ? "rises as the stiffness is lowered instead"
+                                   : (v_lo < v_hi - 0.02 ? "falls as in the thesis" : "hardly changes"));
   md << trend << "## Torque-error histograms (§7.2.2, Fig. 7-4)\n\n"
      << fdesc.str() << "\n\n![error histograms](contact_histograms.png)\n\n"
      << "| joint | threshold (N m) | overlap of free and contact histograms | signals |\n|---|---|---|---|\n";

@@ -18,7 +18,9 @@ const char* kindName(TrialKind k) {
   return k == TrialKind::contact ? "contact" : k == TrialKind::free_reach ? "free_reach" : "ramp_move";
 }
 
-json outcome(const DetectorOutcome& o) { return {{"before", o.before}, {"detected", o.detected}, {"latency", o.latency}}; }
+json outcome(const DetectorOutcome& o) {
+  return {{"before", o.before}, {"detected", o.detected}, {"latency", o.latency}};
+}
 
 DetectorOutcome outcomeFrom(const json& j) {
   DetectorOutcome o;
@@ -62,6 +64,10 @@ json toJson(const TrialRecord& r) {
     j["motion_alarms"] = f.motion_alarms;
     j["force_alarms"] = f.force_alarms;
     j["combined_alarms"] = f.combined_alarms;
+    j["motion_contact"] = f.motion_contact;
+    j["force_contact"] = f.force_contact;
+    j["combined_contact"] = f.combined_contact;
+    j["contact_seconds"] = f.contact_seconds;
     j["motion_alarm_seconds"] = f.motion_alarm_seconds;
     j["force_alarm_seconds"] = f.force_alarm_seconds;
     j["peak_speed"] = f.peak_speed;
@@ -72,6 +78,7 @@ json toJson(const TrialRecord& r) {
     const RampMoveRecord& m = r.ramp;
     j["kps"] = m.spec.kps;
     j["variant"] = m.spec.variant;
+    j["pair"] = m.spec.pair;
     j["vmax_ab"] = m.vmax_ab;
     j["vmax_ba"] = m.vmax_ba;
     j["reach_ab"] = m.reach_ab;
@@ -123,6 +130,10 @@ TrialRecord fromJson(const json& j) {
     f.motion_alarms = j.at("motion_alarms").get<int>();
     f.force_alarms = j.at("force_alarms").get<int>();
     f.combined_alarms = j.at("combined_alarms").get<int>();
+    f.motion_contact = j.at("motion_contact").get<int>();
+    f.force_contact = j.at("force_contact").get<int>();
+    f.combined_contact = j.at("combined_contact").get<int>();
+    f.contact_seconds = j.at("contact_seconds").get<double>();
     f.motion_alarm_seconds = j.at("motion_alarm_seconds").get<double>();
     f.force_alarm_seconds = j.at("force_alarm_seconds").get<double>();
     f.peak_speed = j.at("peak_speed").get<double>();
@@ -134,6 +145,7 @@ TrialRecord fromJson(const json& j) {
     RampMoveRecord& m = r.ramp;
     m.spec.kps = j.at("kps").get<double>();
     m.spec.variant = j.at("variant").get<std::string>();
+    m.spec.pair = j.at("pair").get<int>();
     m.vmax_ab = j.at("vmax_ab").get<double>();
     m.vmax_ba = j.at("vmax_ba").get<double>();
     m.reach_ab = j.at("reach_ab").get<double>();
@@ -150,11 +162,12 @@ bool matches(const TrialRecord& r, const TrialSpec& spec) {
   if (r.kind == TrialKind::contact) {
     const ContactTrialSpec &a = r.contact.spec, &b = spec.contact;
     return a.action == b.action && a.condition == b.condition && a.kps == b.kps && a.direction == b.direction &&
-           a.reach == b.reach && (a.action == ContactAction::grab ? a.pull == b.pull
-                                                                    : a.force == b.force && a.on_palm == b.on_palm);
+           a.reach == b.reach &&
+           (a.action == ContactAction::grab ? a.pull == b.pull : a.force == b.force && a.on_palm == b.on_palm);
   }
   if (r.kind == TrialKind::free_reach) return r.free.spec.kps == spec.free.kps && r.free.spec.seed == spec.free.seed;
-  return r.ramp.spec.kps == spec.ramp.kps && r.ramp.spec.variant == spec.ramp.variant;
+  return r.ramp.spec.kps == spec.ramp.kps && r.ramp.spec.variant == spec.ramp.variant &&
+         r.ramp.spec.pair == spec.ramp.pair;
 }
 
 }  // namespace
@@ -195,7 +208,8 @@ std::vector<TrialRecord> readRecords(const std::filesystem::path& dir, const std
         throw std::runtime_error(where + ": trial " + std::to_string(r.id) +
                                  " is not in this experiment's list (records of other settings? remove them)");
       }
-      if (!by_id.emplace(r.id, r).second) throw std::runtime_error(where + ": trial " + std::to_string(r.id) + " twice");
+      if (!by_id.emplace(r.id, r).second)
+        throw std::runtime_error(where + ": trial " + std::to_string(r.id) + " twice");
     }
   }
   if (by_id.size() != expected.size()) {

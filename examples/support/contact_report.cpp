@@ -23,7 +23,9 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-std::string percent(int k, int n) { return n == 0 ? "–" : std::to_string(k) + "/" + std::to_string(n) + " (" + fmt("%.0f", 100.0 * k / n) + " %)"; }
+std::string percent(int k, int n) {
+  return n == 0 ? "–" : std::to_string(k) + "/" + std::to_string(n) + " (" + fmt("%.0f", 100.0 * k / n) + " %)";
+}
 
 double median(std::vector<double> v) {
   if (v.empty()) return NAN;
@@ -59,8 +61,10 @@ struct Tally {
     if (c.combined.detected) {
       latency.push_back(c.combined.latency);
       const bool m = c.motion.detected, f = c.force.detected;
-      if (m && (!f || c.motion.latency <= c.force.latency)) ++motion_first;
-      else if (f) ++force_first;
+      if (m && (!f || c.motion.latency <= c.force.latency))
+        ++motion_first;
+      else if (f)
+        ++force_first;
     }
     speed.push_back(c.peak_speed);
   }
@@ -70,7 +74,8 @@ struct Tally {
   }
 };
 
-const char* kTallyHeader = " | trials | motion detector | force detector | ContactDetect | median latency | median peak ‖JΘ̇‖ (m/s) |\n";
+const char* kTallyHeader =
+    " | trials | motion detector | force detector | ContactDetect | median latency | median peak ‖JΘ̇‖ (m/s) |\n";
 
 void plotGv(const std::vector<RampMoveRecord>& moves, const learning::ContactMotionDetector& gv,
             const std::filesystem::path& file) {
@@ -150,63 +155,90 @@ void writeReport(const std::vector<TrialRecord>& records, const OutputDir& repor
         "onset. Mid-reach contacts begin 0.3 s after a step to a canonical posture 0.25 m or more away. The "
         "motion detector only signals for Kps ≤ 0.5 (§7.2.1); the force detector signals at every stiffness "
         "(`ContactDetectParams::force_min_stiffness = 0`). Unstable physics in "
-        << unstable << " trials.\n\n";
+     << unstable << " trials.\n\n";
 
   // --- g_v -----------------------------------------------------------------------------------------
   plotGv(moves, gv, report.file("contact_gv_check.png"));
-  std::map<std::string, std::vector<double>> kx, vy;
-  std::map<double, std::map<std::string, const RampMoveRecord*>> by_k;
+  // Per variant and Kps: the largest vmax over the pairs and both moves (what g_v bounds), per pair.
+  std::map<std::string, std::map<double, double>> envelope;
+  std::map<double, std::map<int, double>> per_pair;
+  std::map<double, double> reference;
   for (const RampMoveRecord& m : moves) {
-    kx[m.spec.variant].push_back(m.spec.kps);
-    vy[m.spec.variant].push_back(0.5 * (m.vmax_ab + m.vmax_ba));
-    by_k[m.spec.kps][m.spec.variant] = &m;
+    const double v = std::max(m.vmax_ab, m.vmax_ba);
+    double& e = envelope[m.spec.variant][m.spec.kps];
+    e = std::max(e, v);
+    if (m.spec.variant == "shipped") {
+      per_pair[m.spec.kps][m.spec.pair] = v;
+      reference[m.spec.kps] = std::max(reference[m.spec.kps], m.reference_speed);
+    }
   }
-  md << "## g_v(Kps) and Fig. 7-1\n\nThe ramp experiment's two moves (wrist targets 0.5 m apart, 3 s each, "
-        "§7.2.1) at fixed stiffnesses, from rest. vmax is the mean over the two moves; the reference speed is the "
-        "largest wrist speed of the DSP's rate-limited joint reference (Eq. 4.4's θ_desired after the joint "
-        "speed limits). Two variants of the simulated arm explain the shape: without the HIC-derived speed "
-        "limits (§4.6.1), and with a joint-side drivetrain loss of "
+  md << "## g_v(Kps) and Fig. 7-1\n\ng_v is trained (domo_train_contact) on the largest hand speed, per Kps bin of "
+        "0.1, of the ramp experiment's moves: the thesis's pair of targets and eleven runs of random targets "
+        "among the canonical postures. Here, the ramp experiment's moves (§7.2.1: wrist targets 0.5 m apart, 3 s "
+        "each, from rest) at fixed stiffnesses, on "
+     << kRampPairs << " pairs of targets (";
+  for (int p = 0; p < kRampPairs; ++p) md << (p ? ", " : "") << rampPair(p).name;
+  md << ")). vmax is the largest ‖JΘ̇‖ of a pair's two moves; the envelope is the largest over the pairs, which "
+        "g_v(Kps) approximates. The reference speed is the largest wrist speed of the DSP's rate-limited joint "
+        "reference (Eq. 4.4's θ_desired after the joint speed limits). Two variants of the simulated arm show "
+        "what shapes the curve: without the HIC-derived speed limits (§4.6.1), and with a joint-side drivetrain "
+        "loss of "
      << fmt("%.1f", kFrictionVariantDamping)
-     << " N m s/rad (the shipped arm: 0.05), which the Kps-scaled torque of Eq. 4.4 must overcome.\n\n"
-     << "| Kps | g_v(Kps) | vmax | reference speed | wrist travel toward B (m) | vmax, no HIC limit | vmax, joint "
-        "friction |\n|---|---|---|---|---|---|---|\n";
-  for (const auto& [k, row] : by_k) {
-    auto v = [&](const std::string& name) {
-      return row.count(name) ? fmt("%.2f", 0.5 * (row.at(name)->vmax_ab + row.at(name)->vmax_ba)) : std::string("–");
-    };
-    const RampMoveRecord* s = row.count("shipped") ? row.at("shipped") : nullptr;
-    md << "| " << fmt("%.2f", k) << " | " << fmt("%.2f", gv.expectedSpeed(k)) << " | " << v("shipped") << " | "
-       << (s ? fmt("%.2f", s->reference_speed) : "–") << " | " << (s ? fmt("%.2f", s->reach_ab) : "–") << " | "
-       << v("no HIC speed limit") << " | " << v("joint friction") << " |\n";
+     << " N m s/rad (the shipped arm: 0.05) that the Kps-scaled torque of Eq. 4.4 must overcome.\n\n| Kps | g_v(Kps) "
+        "| envelope |";
+  for (int p = 0; p < kRampPairs; ++p) md << " " << rampPair(p).name << " |";
+  md << " reference speed | envelope, no HIC limit | envelope, joint friction |\n|---|---|---|";
+  for (int p = 0; p < kRampPairs; ++p) md << "---|";
+  md << "---|---|---|\n";
+  auto cell = [&](const std::string& variant, double k) {
+    return envelope.count(variant) && envelope[variant].count(k) ? fmt("%.2f", envelope[variant][k]) : std::string("–");
+  };
+  for (const auto& [k, pairs] : per_pair) {
+    md << "| " << fmt("%.2f", k) << " | " << fmt("%.2f", gv.expectedSpeed(k)) << " | " << cell("shipped", k) << " |";
+    for (int p = 0; p < kRampPairs; ++p) md << " " << (pairs.count(p) ? fmt("%.2f", pairs.at(p)) : "–") << " |";
+    md << " " << fmt("%.2f", reference[k]) << " | " << cell("no HIC speed limit", k) << " | "
+       << cell("joint friction", k) << " |\n";
   }
   std::vector<double> gk, gvv;
   for (int i = 1; i <= 10; ++i) {
     gk.push_back(0.1 * i);
     gvv.push_back(gv.expectedSpeed(0.1 * i));
   }
-  md << "\n![max hand speed against Kps](contact_gv_check.png)\n\n*Filled: A → B, open: B → A; red: the shipped "
-        "g_v.*\n\nLeast-squares slopes d vmax / d Kps (m/s per unit Kps): g_v "
-     << fmt("%+.3f", slope(gk, gvv));
-  for (const auto& [name, xs] : kx) md << "; " << name << " " << fmt("%+.3f", slope(xs, vy[name]));
-  const double s_ship = kx.count("shipped") ? slope(kx["shipped"], vy["shipped"]) : 0.0;
-  const double s_fric = kx.count("joint friction") ? slope(kx["joint friction"], vy["joint friction"]) : 0.0;
-  md << ".\n\nIn Fig. 7-1 the maximum hand speed falls as the stiffness is lowered (\"the maximum velocity of "
-        "the hand decreases with the manipulator stiffness\"), i.e. the slope is positive. On the shipped "
-        "simulated arm it is "
-     << fmt("%+.3f", s_ship)
-     << ": vmax " << (s_ship < -0.02 ? "rises slightly as the stiffness is lowered" : s_ship > 0.02 ? "falls with the stiffness, as in the thesis" : "hardly changes")
+  auto envelopeSlope = [&](const std::string& variant) {
+    std::vector<double> xs, ys;
+    if (!envelope.count(variant)) return 0.0;
+    for (const auto& [k, v] : envelope[variant]) {
+      xs.push_back(k);
+      ys.push_back(v);
+    }
+    return slope(xs, ys);
+  };
+  const double s_ship = envelopeSlope("shipped"), s_fric = envelopeSlope("joint friction");
+  md << "\n![max hand speed against Kps](contact_gv_check.png)\n\n*Each move's vmax (filled: A → B, open: B → A) "
+        "on the shipped arm and the two variants; red: the shipped g_v.*\n\nLeast-squares slopes d vmax / d Kps of "
+        "the envelopes (m/s per unit Kps): g_v "
+     << fmt("%+.3f", slope(gk, gvv)) << "; shipped arm " << fmt("%+.3f", s_ship) << "; no HIC speed limit "
+     << fmt("%+.3f", envelopeSlope("no HIC speed limit")) << "; joint friction " << fmt("%+.3f", s_fric)
+     << ".\n\nIn Fig. 7-1 the maximum hand speed falls as the stiffness is lowered (\"the maximum velocity of "
+        "the hand decreases with the manipulator stiffness\"): a positive slope. On the shipped simulated arm the "
+        "slope is "
+     << fmt("%+.3f", s_ship) << ": vmax "
+     << (s_ship < -0.02  ? "rises as the stiffness is lowered"
+         : s_ship > 0.02 ? "falls with the stiffness, as in the thesis"
+                         : "hardly changes")
      << ". The reason is the DSP's rate-limited reference: the arm tracks the reference, which moves at the joint "
         "speed limits (scaled down by the HIC-derived hand speed limit), and the simulated joints have almost no "
-        "loss after the force loop, so even a small Kps gives enough torque (Kps Kpp Kbp) to keep up; Eq. 4.4's "
-        "damping −Kps Kpd θ̇ shrinks with Kps, so at low stiffness the arm overshoots the reference and vmax "
-        "rises. Without the HIC limit the cap is higher but the curve stays flat. With the joint friction variant "
-        "the slope is "
+        "loss after the force loop, so even a small Kps gives enough torque (Kps Kpp Kbp) to keep up. Eq. 4.4's "
+        "damping −Kps Kpd θ̇ shrinks with Kps while the link inertia does not, so at low stiffness the arm "
+        "overshoots the moving reference and vmax rises above the reference speed. Without the HIC limit the "
+        "speeds are higher and the shape is the same. With the joint friction variant the slope is "
      << fmt("%+.3f", s_fric)
-     << ": once a drivetrain loss has to be overcome by the Kps-scaled torque, the maximum speed falls with the "
-        "stiffness as in Fig. 7-1. Domo's cable-driven, ballscrew arm has such losses; the simulated arm does "
-        "not (docs/learning.md). g_v is learned on the shipped simulated arm, so it is nearly flat and lies close "
-        "to the reference speed cap: the motion detector signals only when a contact moves the hand clearly "
-        "faster than the arm's own moves.\n\n";
+     << ": once a drivetrain loss has to be overcome by the Kps-scaled torque, the arm can no longer keep up "
+        "with the reference at low stiffness and the maximum speed falls with the stiffness, as in Fig. 7-1. "
+        "Domo's cable and ballscrew drive trains have such losses; the simulated arm has not (docs/learning.md). "
+        "g_v is learned on the shipped simulated arm, so here it does not fall with the stiffness, and it lies near "
+        "the HIC-derived hand speed limit (0.84 m/s) because some moves drive the hand at that limit: the motion "
+        "detector signals only a contact that moves the hand faster than the arm's own fastest moves.\n\n";
 
   // --- pushes --------------------------------------------------------------------------------------
   md << "## Pushes\n\n### By condition, stiffness and force\n\n| condition | Kps | force (N)" << kTallyHeader
@@ -273,9 +305,12 @@ void writeReport(const std::vector<TrialRecord>& records, const OutputDir& repor
   // --- false alarms --------------------------------------------------------------------------------
   md << "\n## False alarms during free reaching\n\nReaches between canonical postures in front of the body (a new "
         "target every 2 s, commanded as a step; the DSP ramps it), no contact. Signals per minute (rising edges "
-        "after two agreeing cycles); the motion detector is silent above Kps 0.5 by design.\n\n| Kps | minutes | "
-        "reaches | motion detector /min | force detector /min | ContactDetect /min | max ‖JΘ̇‖ (m/s) | g_v(Kps) | "
-        "max \\|e\\| pitch/yaw (N m) |\n|---|---|---|---|---|---|---|---|---|\n";
+        "after two agreeing cycles) with no contact in the simulation; the motion detector is silent above Kps "
+        "0.5 by design. Some steps between canonical postures bring the arm against its own body (a real contact, "
+        "labelled by the simulation): signals within 0.3 s of such a touch are counted apart, as detected touches, "
+        "not as false alarms.\n\n| Kps | minutes | reaches | motion detector /min | force detector /min | "
+        "ContactDetect /min | touches of the body (s) | ContactDetect signals at a touch | max ‖JΘ̇‖ (m/s) | "
+        "g_v(Kps) | max \\|e\\| pitch/yaw (N m) |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::map<double, FreeReachRecord> fk;
   for (const FreeReachRecord& f : frees) {
     FreeReachRecord& a = fk[f.spec.kps];
@@ -285,6 +320,8 @@ void writeReport(const std::vector<TrialRecord>& records, const OutputDir& repor
     a.motion_alarms += f.motion_alarms;
     a.force_alarms += f.force_alarms;
     a.combined_alarms += f.combined_alarms;
+    a.combined_contact += f.combined_contact;
+    a.contact_seconds += f.contact_seconds;
     a.peak_speed = std::max(a.peak_speed, f.peak_speed);
     a.peak_error = std::max(a.peak_error, f.peak_error);
   }
@@ -292,8 +329,9 @@ void writeReport(const std::vector<TrialRecord>& records, const OutputDir& repor
     const double minutes = a.seconds / 60.0;
     md << "| " << fmt("%.1f", k) << " | " << fmt("%.1f", minutes) << " | " << a.moves << " | "
        << fmt("%.2f", a.motion_alarms / minutes) << " | " << fmt("%.2f", a.force_alarms / minutes) << " | "
-       << fmt("%.2f", a.combined_alarms / minutes) << " | " << fmt("%.2f", a.peak_speed) << " | "
-       << fmt("%.2f", gv.expectedSpeed(k)) << " | " << fmt("%.2f", a.peak_error) << " |\n";
+       << fmt("%.2f", a.combined_alarms / minutes) << " | " << fmt("%.2f", a.contact_seconds) << " | "
+       << a.combined_contact << " | " << fmt("%.2f", a.peak_speed) << " | " << fmt("%.2f", gv.expectedSpeed(k)) << " | "
+       << fmt("%.2f", a.peak_error) << " |\n";
   }
   int before_m = 0, before_f = 0, reach_trials = 0;
   for (const ContactTrialRecord& c : contacts) {

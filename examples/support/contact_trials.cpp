@@ -16,13 +16,13 @@ namespace {
 using ArmVec = body::ArmModel::ArmVec;
 constexpr body::Side kSide = body::Side::right;
 constexpr std::size_t kArm0 = body::armBegin(kSide);
-constexpr double kCycle = 0.01;        // s: the detectors run at 100 Hz, as the Slate module
-constexpr int kAgreeingCycles = 2;     // ContactDetectModuleParams::min_cycles
-constexpr double kAfter = 0.3;         // s after the push or grab that a signal still counts
-constexpr double kRamp = 0.2;          // s: the person's force ramps (person_actions.cpp)
+constexpr double kCycle = 0.01;           // s: the detectors run at 100 Hz, as the Slate module
+constexpr int kAgreeingCycles = 2;        // ContactDetectModuleParams::min_cycles
+constexpr double kAfter = 0.3;            // s after the push or grab that a signal still counts
+constexpr double kRamp = 0.2;             // s: the person's force ramps (person_actions.cpp)
 constexpr double kGrabStiffness = 300.0;  // N/m: the person's grab_arm spring
-constexpr double kMaxForce = 60.0;     // N: the cap on the person's force
-constexpr double kScoreFrom = 0.5;     // s: the first half second after the posture is set is not scored
+constexpr double kMaxForce = 60.0;        // N: the cap on the person's force
+constexpr double kScoreFrom = 0.5;        // s: the first half second after the posture is set is not scored
 
 ArmVec field(const sim::SimRobot& r, int which) {
   ArmVec v;
@@ -138,8 +138,15 @@ bool ContactArm::solve(const Vec3& x, ArmVec& q) const {
   return s.ok();
 }
 
-Vec3 rampTargetA() { return Vec3(0.35, -0.42, 0.20); }
-Vec3 rampTargetB() { return Vec3(0.35, 0.08, 0.20); }
+RampPair rampPair(int index) {
+  switch (index) {
+    case 0: return {"lateral (the thesis's)", Vec3(0.35, -0.42, 0.20), Vec3(0.35, 0.08, 0.20)};
+    case 1: return {"vertical", Vec3(0.45, -0.19, 0.52), Vec3(0.36, -0.26, 0.03)};
+    case 2: return {"lateral, high", Vec3(0.34, -0.44, 0.56), Vec3(0.32, 0.05, 0.62)};
+    case 3: return {"diagonal", Vec3(0.25, -0.46, 0.70), Vec3(0.40, -0.32, 0.24)};
+    default: throw std::invalid_argument("rampPair: index out of range");
+  }
+}
 
 const char* toString(ContactAction a) noexcept { return a == ContactAction::push ? "push" : "grab"; }
 const char* toString(ArmCondition c) noexcept { return c == ArmCondition::still ? "still" : "reaching"; }
@@ -168,8 +175,8 @@ ContactTrialRecord runContactTrial(const ContactArm& arm, const ContactTrialSpec
   learning::ContactDetect detect = arm.detector();
   Signals sig;
   const bool reaching = spec.condition == ArmCondition::reaching;
-  const double reach_start = 1.0;                     // s: the reach toward `to` is commanded
-  const double onset = reaching ? 1.3 : 1.5;          // s: mid-reach, or after 1.5 s still
+  const double reach_start = 1.0;             // s: the reach toward `to` is commanded
+  const double onset = reaching ? 1.3 : 1.5;  // s: mid-reach, or after 1.5 s still
   const double end = onset + spec.duration;
   const Vec3 dir = contactDirection(spec.direction);
   const std::string body = spec.action == ContactAction::grab || spec.on_palm ? "right_palm" : "right_forearm";
@@ -235,6 +242,7 @@ FreeReachRecord runFreeReach(const ContactArm& arm, const FreeReachSpec& spec) {
   startAt(r, target);
   learning::ContactDetect detect = arm.detector();
   Signals sig;
+  double last_contact = -1e9;
   const int steps = static_cast<int>(std::lround(spec.seconds / kCycle));
   for (int i = 0; i < steps; ++i) {
     if (i > 0 && i % 200 == 0) {  // a new target every 2 s
@@ -245,11 +253,14 @@ FreeReachRecord runFreeReach(const ContactArm& arm, const FreeReachSpec& spec) {
     r.run(kCycle);
     const learning::ContactResult res = detect.update(field(r, 0), field(r, 1), field(r, 2), spec.kps, r.time());
     sig.update(res, spec.kps, detect.params());
+    if (r.contactCount() > 0) last_contact = r.time();  // the label: the arm touched its own body
     if (r.time() < kScoreFrom) continue;
     rec.seconds += kCycle;
-    rec.motion_alarms += sig.motion.rose;
-    rec.force_alarms += sig.force.rose;
-    rec.combined_alarms += sig.combined.rose;
+    const bool touching = r.time() - last_contact <= kAfter;
+    rec.contact_seconds += r.contactCount() > 0 ? kCycle : 0.0;
+    (touching ? rec.motion_contact : rec.motion_alarms) += sig.motion.rose;
+    (touching ? rec.force_contact : rec.force_alarms) += sig.force.rose;
+    (touching ? rec.combined_contact : rec.combined_alarms) += sig.combined.rose;
     rec.motion_alarm_seconds += sig.motion.on ? kCycle : 0.0;
     rec.force_alarm_seconds += sig.force.on ? kCycle : 0.0;
     rec.peak_speed = std::max(rec.peak_speed, res.motion.speed);
@@ -264,7 +275,8 @@ RampMoveRecord runRampMove(const ContactArm& arm, const RampMoveSpec& spec) {
   if (!(spec.kps > 0.0 && spec.kps <= 1.0)) throw std::invalid_argument("RampMoveSpec.kps: must be in (0, 1]");
   RampMoveRecord rec;
   rec.spec = spec;
-  const Vec3 xa = rampTargetA(), xb = rampTargetB();
+  const RampPair pair = rampPair(spec.pair);
+  const Vec3 xa = pair.a, xb = pair.b;
   ArmVec qa, qb;
   if (!arm.solve(xa, qa) || !arm.solve(xb, qb)) throw std::runtime_error("ramp targets are not reachable");
   sim::SimRobot r(sim::emptyScenario(), spec.params);

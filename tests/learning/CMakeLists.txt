@@ -6,7 +6,7 @@ domo_add_test(NAME learning LABEL learning
   LIBS domo::learning ${OpenCV_LIBS})
 if(TARGET domo_sim)
   domo_add_test(NAME learning_sim LABEL learning
-    SOURCES shipped_models_test.cpp
+    SOURCES shipped_models_test.cpp contact_sim_test.cpp
     LIBS domo::learning domo::sim domo_examples_rigs
     TIMEOUT 300)
 endif()

@@ -1,8 +1,8 @@
 // The shipped models of data/learning/ (written by domo_train_contact and domo_train_grasp_aperture
 // on the simulated robot) checked on fresh simulated data that they were not trained on: g_a(Θ) on
-// held-out cylinder diameters (§7.3: "within 10mm"), g_v(Kps) on new ramp moves (§7.2.1), the
-// force detector on new free reaching and on pushes (§7.2.2), GraspDetect on a real grasp and an
-// empty closed hand.
+// held-out cylinder diameters (§7.3: "within 10mm"), g_v(Kps) on new ramp moves (§7.2.1: a bound
+// on the arm's own speed that falls with Kps as the arm's does), the force detector on new free
+// reaching and on pushes (§7.2.2), GraspDetect on a real grasp and an empty closed hand.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +13,7 @@
 #include "domo/learning/contact_detect.hpp"
 #include "domo/learning/grasp_detect.hpp"
 #include "domo/sim/sim_robot.hpp"
+#include "support/contact_trials.hpp"
 #include "support/grasp_setup.hpp"
 
 using namespace domo;
@@ -114,34 +115,34 @@ TEST(ShippedModels, GraspDetectSignalsAHeldCylinderAndNotAnEmptyHand) {
   }
 }
 
-TEST(ShippedModels, MaxHandSpeedOfNewRampMovesIsNearTheLearnedBound) {
-  const learning::ContactMotionDetector gv = learning::ContactMotionDetector::loadDefault();
+TEST(ShippedModels, MaxHandSpeedOfNewRampMovesIsBoundedByGvAndFallsWithStiffnessAsGvDoes) {
+  // Fresh ramp-experiment moves (§7.2.1: targets 0.5 m apart, 3 s each) on four pairs of targets at
+  // fixed stiffnesses; g_v was trained on the thesis's pair and on random reaches while Kps ramped.
   const body::RobotModel& model = body::RobotModel::loadDefault();
-  const body::ArmModel armModel(model, kRight);
-  sim::SimRobot r(sim::emptyScenario(), examples::physicsOnlyParams());
-  // Two postures ~0.5 m apart at the hand (the ramp experiment's targets, from the swivel IK).
-  ArmVec qa, qb;
-  qa << 0.419, 0.726, 0.238, 1.071, 0.0, 0.0;
-  qb << 0.790, -0.180, 1.135, 0.912, 0.0, 0.0;
-  EXPECT_NEAR((armModel.handPose(qa).translation() - armModel.handPose(qb).translation()).norm(), 0.5, 0.02);
-  actuation::JointArray<double> start{};
-  for (int i = 0; i < 6; ++i) start[std::size_t(i)] = qa[i];
-  r.setPosture(start);
-  for (double kps : {0.9, 0.4}) {
-    for (int move = 0; move < 2; ++move) {
-      const ArmVec& q = move % 2 == 0 ? qb : qa;
-      double vmax = 0.0;
-      for (int i = 0; i < 300; ++i) {
-        actuation::JointArray<actuation::JointCommand> c{};
-        for (std::size_t j = 0; j < body::kJointCount; ++j) c[j] = {0.0, 1.0, 0.0, actuation::JointMode::angle};
-        for (int j = 0; j < 6; ++j) c[std::size_t(j)] = {q[j], kps, 0.0, actuation::JointMode::angle};
-        r.setCommands(c);
-        r.run(0.01);
-        vmax = std::max(vmax, learning::handSpeed(armModel, arm(r, 0), arm(r, 1)));
-      }
-      EXPECT_NEAR(vmax, gv.expectedSpeed(kps), 0.12) << "Kps " << kps << " move " << move;
+  const examples::ContactArm arm(model);
+  const learning::ContactMotionDetector& gv = arm.motion;
+  double vmax[2] = {0.0, 0.0};
+  const double kps[2] = {0.1, 0.5};
+  for (int k = 0; k < 2; ++k) {
+    for (int pair = 0; pair < examples::kRampPairs; ++pair) {
+      examples::RampMoveSpec spec;
+      spec.kps = kps[k];
+      spec.pair = pair;
+      spec.params = examples::physicsOnlyParams();
+      const examples::RampMoveRecord rec = examples::runRampMove(arm, spec);
+      EXPECT_GT(rec.reach_ab, 0.45) << "pair " << pair << " Kps " << kps[k];  // the move was made
+      vmax[k] = std::max({vmax[k], rec.vmax_ab, rec.vmax_ba});
     }
+    // g_v bounds the arm's own speed (no motion signal from its own moves) and is not loose.
+    EXPECT_LE(vmax[k], gv.expectedSpeed(kps[k]) + gv.params().threshold) << "Kps " << kps[k];
+    EXPECT_GT(vmax[k], gv.expectedSpeed(kps[k]) - 0.2) << "Kps " << kps[k];
   }
+  // The shape, which a constant g_v lacks: on the simulated arm the hand is faster at Kps 0.1 than at
+  // 0.5 (Eq. 4.4's damping shrinks with Kps and the arm overshoots its rate-limited reference), and
+  // g_v falls the same way (docs/experiments/contact_detect.md).
+  EXPECT_GT(vmax[0] - vmax[1], 0.04);
+  EXPECT_GT(gv.expectedSpeed(0.1) - gv.expectedSpeed(0.5), 0.04);
+  EXPECT_LT(gv.expectedSpeed(0.1) - gv.expectedSpeed(0.5), 3.0 * (vmax[0] - vmax[1]));
 }
 
 TEST(ShippedModels, ForceDetectorIsQuietWhileReachingFreelyAndFeelsAPush) {

@@ -16,6 +16,13 @@ foreach(src IN LISTS example_sources)
 endforeach()
 if(TARGET domo_contact_experiment)
   target_link_libraries(domo_contact_experiment PRIVATE domo_examples_contact)
+  # A smoke test of the contact experiment (12 trials, a few seconds): trials, records, report.
+  if(DOMO_BUILD_TESTS)
+    add_test(NAME examples.contact_experiment_quick
+      COMMAND domo_contact_experiment --quick --jobs 2 --records ${CMAKE_BINARY_DIR}/test-out/contact/records
+              --report ${CMAKE_BINARY_DIR}/test-out/contact)
+    set_tests_properties(examples.contact_experiment_quick PROPERTIES LABELS learning TIMEOUT 60)
+  endif()
 endif()
 
 # The README's main job, run as a test: AssistedGrasp on the simulated Domo must end with the bottle

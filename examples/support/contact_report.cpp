@@ -82,7 +82,7 @@ void plotGv(const std::vector<RampMoveRecord>& moves, const learning::ContactMot
   const int W = 760, H = 440;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
   const cv::Rect box(70, 30, W - 110, H - 100);
-  const double vtop = 1.0;
+  const double vtop = 1.2;
   auto px = [&](double k, double v) {
     return cv::Point(box.x + int(k * box.width), box.y + box.height - int(std::clamp(v / vtop, 0.0, 1.0) * box.height));
   };
@@ -155,7 +155,7 @@ void writeReport(const std::vector<TrialRecord>& records, const OutputDir& repor
         "onset. Mid-reach contacts begin 0.3 s after a step to a canonical posture 0.25 m or more away. The "
         "motion detector only signals for Kps ≤ 0.5 (§7.2.1); the force detector signals at every stiffness "
         "(`ContactDetectParams::force_min_stiffness = 0`). Unstable physics in "
-     << unstable << " trials.\n\n";
+     << unstable << " trials.\n\n@@SUMMARY@@";
 
   // --- g_v -----------------------------------------------------------------------------------------
   plotGv(moves, gv, report.file("contact_gv_check.png"));
@@ -177,9 +177,10 @@ void writeReport(const std::vector<TrialRecord>& records, const OutputDir& repor
         "among the canonical postures. Here, the ramp experiment's moves (§7.2.1: wrist targets 0.5 m apart, 3 s "
         "each, from rest) at fixed stiffnesses, on "
      << kRampPairs << " pairs of targets (";
-  for (int p = 0; p < kRampPairs; ++p) md << (p ? ", " : "") << rampPair(p).name;
-  md << ")). vmax is the largest ‖JΘ̇‖ of a pair's two moves; the envelope is the largest over the pairs, which "
-        "g_v(Kps) approximates. The reference speed is the largest wrist speed of the DSP's rate-limited joint "
+  for (int p = 0; p < kRampPairs; ++p) md << (p ? "; " : "") << rampPair(p).name;
+  md << "). vmax is the largest ‖JΘ̇‖ of a pair's two moves; the envelope is the largest over the pairs (the "
+        "free-reaching table below compares g_v with the fastest of many more moves). The reference speed is the "
+        "largest wrist speed of the DSP's rate-limited joint "
         "reference (Eq. 4.4's θ_desired after the joint speed limits). Two variants of the simulated arm show "
         "what shapes the curve: without the HIC-derived speed limits (§4.6.1), and with a joint-side drivetrain "
         "loss of "
@@ -285,6 +286,14 @@ void writeReport(const std::vector<TrialRecord>& records, const OutputDir& repor
        << fmt("%.2f", std::get<2>(key)) << t.row();
   }
 
+  int motion_on_release = 0, motion_detected = 0;
+  for (const ContactTrialRecord& c : contacts) {
+    motion_detected += c.motion.detected;
+    motion_on_release += c.motion.detected && c.motion.latency > c.spec.duration;
+  }
+  md << "\nOf the " << motion_detected << " contacts the motion detector signalled, " << motion_on_release
+     << " were signalled only after the force had ended: the compliant arm springs back when it is let go.\n";
+
   // --- which detector --------------------------------------------------------------------------------
   md << "\n## Which detector fired\n\nOf the contacts ContactDetect detected, the detector that signalled first "
         "(the motion detector when both signalled in the same cycle):\n\n| contact | detected | motion first | "
@@ -344,7 +353,33 @@ void writeReport(const std::vector<TrialRecord>& records, const OutputDir& repor
         "0.3 s) in "
      << before_m << " (motion) and " << before_f << " (force) of " << reach_trials
      << " trials; those trials still count as detected only if the detector signalled again after the onset.\n";
-  report.writeText("contact_detect.md", md.str());
+  // --- summary (placed after the introduction) -------------------------------------------------------
+  Tally strong_low;
+  for (const ContactTrialRecord& c : contacts) {
+    if (c.spec.action == ContactAction::push && c.spec.kps <= 0.2 && c.spec.force >= 10.0) strong_low.add(c);
+  }
+  double fa_low = 0.0, min_low = 0.0, fa_high = 0.0, min_high = 0.0, fam_low = 0.0;
+  for (const auto& [k, a] : fk) {
+    (k <= 0.5 ? fa_low : fa_high) += a.combined_alarms;
+    (k <= 0.5 ? min_low : min_high) += a.seconds / 60.0;
+    if (k <= 0.5) fam_low += a.motion_alarms;
+  }
+  std::ostringstream sum;
+  sum << "**Summary.** ContactDetect detected " << percent(all_push.combined, all_push.n) << " of the pushes (median "
+      << "latency " << ms(median(all_push.latency)) << ") and " << percent(all_grab.combined, all_grab.n)
+      << " of the grabs (" << ms(median(all_grab.latency)) << "). The force detector signalled first almost always; "
+      << "the motion detector, which only listens at Kps ≤ 0.5, detected " << percent(strong_low.motion, strong_low.n)
+      << " of the pushes of 10 N or more at Kps 0.2 and few weaker ones, because on the simulated arm g_v is high (the "
+      << "arm's own moves come near the HIC-derived hand speed limit, 0.84 m/s, at every stiffness; below). Free "
+         "reaching gave "
+      << fmt("%.1f", min_low > 0 ? fa_low / min_low : 0.0) << " false alarms per minute at Kps ≤ 0.5 (of them "
+      << fmt("%.1f", min_low > 0 ? fam_low / min_low : 0.0) << " from the motion detector) and "
+      << fmt("%.1f", min_high > 0 ? fa_high / min_high : 0.0)
+      << " at Kps 0.8 and 1 (from the force detector: fast stiff reaches give torque errors beyond its learned "
+         "thresholds).\n\n";
+  std::string text = md.str();
+  text.replace(text.find("@@SUMMARY@@"), 11, sum.str());
+  report.writeText("contact_detect.md", text);
 }
 
 }  // namespace domo::examples

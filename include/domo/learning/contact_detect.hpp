@@ -5,8 +5,9 @@
 //  * the motion detector (§7.2.1): at low stiffness a contact force becomes hand motion. g_v(Kps)
 //    is the learned maximum hand speed the arm produces by itself at stiffness Kps (an SVR fitted
 //    to the ramp experiment of Fig. 7-1: targets 0.5 m apart every 3 s while Kps is ramped from 1
-//    to 0); contact when ‖JΘ̇‖ − g_v(Kps) > threshold. Detections are ignored for Kps > 0.5, where
-//    the arm's own motion is too fast to tell from a disturbance;
+//    to 0, and random reaches, the largest speed per Kps bin); contact when ‖JΘ̇‖ − g_v(Kps) >
+//    threshold. Detections are ignored for Kps > 0.5, where the arm's own motion is too fast to
+//    tell from a disturbance;
 //  * the force detector (§7.2.2): the sensed SEA torques are compared with the prediction of a
 //    simplified dynamic model, τ_dyn = M(Θ)Θ̈ + G(Θ) (V(Θ, Θ̇) = 0, point masses). Per joint, two
 //    histograms of the error e = τ_dyn − τ_sense learned offline, during free reaching and during
@@ -16,9 +17,10 @@
 //
 // The thesis chooses the detector by the commanded stiffness (motion below 0.5, force above). Ours
 // runs the force detector at every stiffness by default (ContactDetectParams::force_min_stiffness
-// = 0), because on the simulated arm the learned g_v stays near the HIC speed cap down to very low
-// stiffness (docs/learning.md), so the motion detector alone would miss a gentle hand-over; set it
-// to 0.5 for the thesis's exclusive choice.
+// = 0), because on the simulated arm the arm's own hand speed, and so the learned g_v, stays near
+// the HIC-derived hand speed limit down to very low stiffness (docs/experiments/contact_detect.md):
+// the motion detector alone feels pushes of about 10 N and more at Kps 0.2 and would miss a gentle
+// hand-over; set it to 0.5 for the thesis's exclusive choice.
 //
 // Everything after construction is noexcept and allocation-free (100 Hz). Models come from
 // data/learning/ (written by examples/train_contact.cpp on the simulated robot).

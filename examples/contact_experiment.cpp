@@ -10,11 +10,11 @@
 //    against g_v(Kps), on the shipped simulated arm and on two variants that show why it is flat.
 //
 // Every trial runs on its own SimRobot; --jobs runs them in parallel threads and --shard i/n runs
-// every n-th trial (for several machines). Each trial writes one JSON line to
+// the i-th of n shards (for several machines; support/trials.hpp). Each trial writes one JSON line to
 // <records>/contact_trials.<i>of<n>.jsonl; the report docs/experiments/contact_detect.md and its
 // plot are generated from all the records in <records> (--report-only: from the records alone).
 //
-//   domo_contact_experiment [--jobs 2] [--shard 0/1] [--records docs/experiments/contact_detect_records]
+//   domo_contact_experiment [--jobs 2] [--shard 1/1] [--records docs/experiments/contact_detect_records]
 //                           [--report docs/experiments] [--report-only] [--quick]
 #include <algorithm>
 #include <atomic>
@@ -22,10 +22,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <mutex>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "domo/body/robot_model.hpp"
@@ -34,6 +32,7 @@
 #include "support/contact_trials.hpp"
 #include "support/grasp_setup.hpp"
 #include "support/output.hpp"
+#include "support/trials.hpp"
 
 using namespace domo;
 using namespace domo::examples;
@@ -43,7 +42,7 @@ namespace {
 
 struct Options {
   int jobs = 2;
-  std::string shard = "0/1";
+  std::string shard = "1/1";
   std::string records = DOMO_SOURCE_DATA_DIR "/../docs/experiments/contact_detect_records";
   std::string report = DOMO_SOURCE_DATA_DIR "/../docs/experiments";
   bool report_only = false;
@@ -137,65 +136,32 @@ std::vector<TrialSpec> trialList(bool quick) {
   return out;
 }
 
-bool parseShard(const std::string& s, int& index, int& count) {
-  const auto slash = s.find('/');
-  if (slash == std::string::npos) return false;
-  try {
-    index = std::stoi(s.substr(0, slash));
-    count = std::stoi(s.substr(slash + 1));
-  } catch (const std::exception&) {
-    return false;
-  }
-  return count >= 1 && index >= 0 && index < count;
-}
-
 int run(const Options& opt) {
-  int shard = 0, shards = 1;
-  if (!parseShard(opt.shard, shard, shards))
-    throw std::invalid_argument("--shard: " + opt.shard + ": must be i/n with 0 <= i < n");
+  const Shard shard = parseShard(opt.shard);
   const std::vector<TrialSpec> trials = trialList(opt.quick);
   const OutputDir records(opt.records);
   if (!opt.report_only) {
-    std::vector<const TrialSpec*> mine;
-    for (const TrialSpec& t : trials) {
-      if (t.id % shards == shard) mine.push_back(&t);
-    }
-    if (shards == 1) {  // a whole run replaces the records of earlier runs (of any sharding)
+    if (shard.count == 1) {  // a whole run replaces the records of earlier runs (of any sharding)
       for (const auto& e : fs::directory_iterator(records.path())) {
         if (e.is_regular_file() && e.path().extension() == ".jsonl") fs::remove(e.path());
       }
     }
     const body::RobotModel model = body::RobotModel::loadDefault();
-    const std::string file = "contact_trials." + std::to_string(shard) + "of" + std::to_string(shards) + ".jsonl";
-    std::ofstream out = records.open(file);
-    std::mutex out_mutex;
-    std::atomic<std::size_t> next{0};
+    const ContactArm arm(model);  // read-only, shared by the trials' threads
+    const std::string file =
+        "contact_trials." + std::to_string(shard.index) + "of" + std::to_string(shard.count) + ".jsonl";
     std::atomic<int> done{0};
-    std::string failure;
-    auto worker = [&] {
-      try {
-        const ContactArm arm(model);
-        for (std::size_t i = next++; i < mine.size(); i = next++) {
-          const std::string line = runTrial(arm, *mine[i]);
-          const std::lock_guard<std::mutex> lock(out_mutex);
-          out << line << "\n";
+    const std::vector<std::string> lines = runTrials(
+        trials.size(), shard, opt.jobs,
+        [&](std::size_t k) {
+          std::string line = runTrial(arm, trials[k]);
           const int n = ++done;
-          if (n % 25 == 0 || n == int(mine.size())) std::fprintf(stderr, "%d / %zu trials\n", n, mine.size());
-        }
-      } catch (const std::exception& e) {
-        const std::lock_guard<std::mutex> lock(out_mutex);
-        failure = e.what();
-        next = mine.size();
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int j = 0; j < std::max(1, opt.jobs); ++j) pool.emplace_back(worker);
-    for (std::thread& th : pool) th.join();
-    if (!failure.empty()) throw std::runtime_error(failure);
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + records.file(file).string());
-    std::fprintf(stderr, "%zu trial records in %s\n", mine.size(), records.file(file).c_str());
-    if (shards > 1) return 0;  // the report needs every shard: run --report-only once they are all in
+          if (n % 25 == 0) std::fprintf(stderr, "%d trials\n", n);
+          return line;
+        },
+        records.file(file).string());
+    std::fprintf(stderr, "%zu trial records in %s\n", lines.size(), records.file(file).c_str());
+    if (shard.count > 1) return 0;  // the report needs every shard: run --report-only once they are all in
   }
   const std::vector<TrialRecord> all = readRecords(records.path(), trials);
   const OutputDir report(opt.report);
@@ -213,7 +179,8 @@ int main(int argc, char** argv) {
   app.add_option("--jobs", opt.jobs, "parallel threads, each with its own simulated robot")
       ->check(wholeWithin(1, 64))
       ->capture_default_str();
-  app.add_option("--shard", opt.shard, "run only the trials i, i+n, i+2n, ... (i/n)")->capture_default_str();
+  app.add_option("--shard", opt.shard, "run only shard i of n of the trials (trial k is in shard k mod n + 1)")
+      ->capture_default_str();
   app.add_option("--records", opt.records, "folder of the per-trial records (JSON lines)")->capture_default_str();
   app.add_option("--report", opt.report, "folder for contact_detect.md and its plot")->capture_default_str();
   app.add_flag("--report-only", opt.report_only, "write the report from the records in --records, run nothing");

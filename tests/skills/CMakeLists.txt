@@ -18,7 +18,7 @@ if(TARGET domo_sim)
 endif()
 if(TARGET domo_sim)
   domo_add_test(NAME surface_skills_sim LABEL skills
-    SOURCES surface_sim_skill_test.cpp
+    SOURCES surface_sim_skill_test.cpp surface_handover_sim_test.cpp
     LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
     TIMEOUT 300)
 endif()

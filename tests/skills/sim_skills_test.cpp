@@ -15,7 +15,7 @@
 #include "domo/skills/cooperative_skills.hpp"
 #include "domo/skills/perception_runner.hpp"
 #include "domo/slate/process.hpp"
-#include "hold_bottle_util.hpp"
+#include "bottle_in_hand_fixture.hpp"
 
 using namespace domo;
 using namespace domo::skills;
@@ -40,10 +40,10 @@ PersonDetectorParams detectorParams(const body::RobotModel& model) {
 
 /// A holding fixture: raises PowerGrasp for the first second so that a bottle placed in the hand by
 /// the test stays held until GraspDetect has seen the grasp (then PowerGrasp holds it itself).
-class HoldAtStart final : public slate::Module {
+class HoldAtStartFixture final : public slate::Module {
  public:
-  HoldAtStart(slate::Process& p, robot::RobotBridge& bridge, const PowerGrasp& grasp)
-      : Module(p, "HoldAtStart"),
+  HoldAtStartFixture(slate::Process& p, robot::RobotBridge& bridge, const PowerGrasp& grasp)
+      : Module(p, "HoldAtStartFixture"),
         bridge_(bridge),
         grasp_(raises(bridge.arbitrator(robot::Resource::right_hand), grasp, 5.0, "hold the placed object")) {
     addThread("hold", 10, [this] {
@@ -73,18 +73,18 @@ struct SimRig {
       : robot(sim::loadScenario(dataPath("skills/scenarios/" + scenario)), simParams()),
         detector(detectorParams(robot.robotModel())),
         runner(robot, detector, percepts) {
-    if (holding) placeBottleInHand();
+    if (holding) fixtureBottleInHand();
     clock.attach(robot);
     process = std::make_unique<slate::Process>(clock);
     bridge = std::make_unique<robot::RobotBridge>(*process, robot);
     s = CooperativeSkills::declare(*process, *bridge, kit, percepts, params);
     take = &process->add<TaskRequest>("TakeRequest", *s.task, *s.assisted_grasp);
     give = &process->add<TaskRequest>("GiveRequest", *s.task, *s.assisted_give);
-    if (holding) process->add<HoldAtStart>(*bridge, *s.power_grasp);
+    if (holding) process->add<HoldAtStartFixture>(*bridge, *s.power_grasp);
     process->start();
   }
 
-  void placeBottleInHand() { domo::skills::test::placeBottleInRightHand(robot); }
+  void fixtureBottleInHand() { domo::skills::test::fixtureBottleInRightHand(robot); }
 
   void run(double seconds) { runWithPerception(*process, runner, seconds); }
   /// Runs until pred() holds (checked every cycle) or max_seconds pass; true if it held.

@@ -12,8 +12,7 @@
 #include "domo/slate/process.hpp"
 #include "allocation_counter.hpp"
 #include "surface_test_util.hpp"
-#include "hold_bottle_util.hpp"
-#include "support/tip_and_hold.hpp"
+#include "bottle_in_hand_fixture.hpp"
 
 using namespace domo;
 using namespace domo::skills;
@@ -42,7 +41,7 @@ struct SurfaceRig {
   SurfaceSkills s;
   TaskRequest* test = nullptr;
   TaskRequest* place = nullptr;
-  examples::TipAndHold* feed = nullptr;
+  skills::test::TipAndHoldFixture* feed = nullptr;
   ShelfDetector detector;
   ShelfPerceptionRunner runner;
 
@@ -50,7 +49,7 @@ struct SurfaceRig {
                       bool perfect_calibration = false)
       : robot(scenario, skills::test::shelfSimParams(160, 120, perfect_calibration)),
         runner(robot, detector, percepts) {
-    if (holding) placeBottleInHand();
+    if (holding) fixtureBottleInHand();
     clock = SteppedClock(robot.timeNs());
     clock.attach(robot);
     process = std::make_unique<slate::Process>(clock);
@@ -58,11 +57,11 @@ struct SurfaceRig {
     s = SurfaceSkills::declare(*process, *bridge, kit, percepts, params);
     test = &process->add<TaskRequest>("TestRequest", *s.task, *s.surface_test);
     place = &process->add<TaskRequest>("PlaceRequest", *s.task, *s.surface_place);
-    feed = &process->add<examples::TipAndHold>(*bridge, *s.surface_place, *s.power_grasp);
+    feed = &process->add<skills::test::TipAndHoldFixture>(*bridge, *s.surface_place, *s.power_grasp);
     process->start();
   }
 
-  void placeBottleInHand() { domo::skills::test::placeBottleInRightHand(robot); }
+  void fixtureBottleInHand() { domo::skills::test::fixtureBottleInRightHand(robot); }
 
   template <typename Pred>
   bool runUntil(Pred pred, double max_seconds) {

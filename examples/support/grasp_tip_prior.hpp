@@ -1,0 +1,55 @@
+#pragma once
+// GraspTipPrior: SurfacePlace's object tip (TipEstimate's output in the full system, thesis ch. 9)
+// from what the robot measured itself plus one item of prior knowledge, until TipEstimate exists:
+//
+//   * the grasp: GraspDetect's g_a(Θ) (GraspAperture, §7.3) puts the held object's axis g_a/2 out of
+//     the palm centre p_t along the palm normal x_H (the power grasp wraps the object there);
+//   * the prior: "the object is a bottle of length L, handed over upright along the grasp axis", so
+//     the tip x_t lies L/2 from that axis point along the grasp axis y_H, on the end of the axis that
+//     pointed up (in {W}, from the forward kinematics of the measured arm joints) when the grasp formed.
+//
+// It never looks at the simulator: the object's length is the example's prior, everything else is
+// the robot's own sensing. What it cannot know is the hand-over's orientation error (the person
+// matches the hand's orientation to about 9°, §8.3.1) and a grasp off the object's middle.
+#include "domo/core/types.hpp"
+#include "domo/skills/arm_primitives.hpp"
+#include "domo/skills/surface_place.hpp"
+#include "domo/slate/module.hpp"
+
+namespace domo::examples {
+
+struct GraspTipPriorParams {
+  double object_length = 0.18;  // m: the prior "a bottle of length L"
+  // p_t: the palm centre in {H} (SurfacePlace's)
+  Vec3 palm_point_H = skills::SurfacePlaceParams{}.palm_point_H;
+  int period_ms = 10;
+
+  void validate() const;
+};
+
+/// Writes SurfacePlace's tip wire every period: the prior tip while GraspDetect signals a grasp, an
+/// invalid tip (Status::no_estimate) otherwise.
+class GraspTipPrior final : public slate::Module {
+ public:
+  GraspTipPrior(slate::Process& p, const skills::ArmPrimitives& arm, skills::SurfacePlace& place,
+                const GraspTipPriorParams& params = {});
+
+  /// The last tip written with Status::ok (zero before the first grasp).
+  const Vec3& tipH() const noexcept { return tip_H_; }
+  /// +1 or −1: the end of y_H taken as the top for the current grasp (0 while nothing is held).
+  int axisSign() const noexcept { return sign_; }
+
+ private:
+  void update() noexcept;
+
+  GraspTipPriorParams params_;
+  robot::RobotBridge& bridge_;
+  body::Side side_;
+  const body::ArmModel& arm_;
+  slate::Reader<skills::GraspPercept> grasp_;
+  slate::Writer<skills::ObjectTip> tip_;
+  Vec3 tip_H_ = Vec3::Zero();
+  int sign_ = 0;
+};
+
+}  // namespace domo::examples

@@ -263,7 +263,8 @@ int main(int argc, char** argv) {
           "(ContactDetect's contact, GraspDetect's grasp and its aperture g_a), the hand's pose (forward "
           "kinematics of the measured joints; the camera poses carry the calibration error).\n\n"
        << "Prior knowledge: the object handed over is a bottle of length " << spec->length
-       << " m, handed upright along the grasp axis and held at its middle. SurfacePlace's tip x_t (TipEstimate's "
+       << " m, held at its middle along the grasp axis with its top on the end of the axis that is higher when the "
+          "grasp forms. SurfacePlace's tip x_t (TipEstimate's "
           "output, thesis ch. 9, not built yet) is that prior on the measured grasp: x_t = p_t + (g_a/2) x_H ± "
           "(L/2) y_H, the sign of the end of the grasp axis that pointed up when the grasp formed "
           "(support/grasp_tip_prior.hpp). The person's orientation error and any slip in the grasp are unknown "

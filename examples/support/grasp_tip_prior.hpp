@@ -4,9 +4,10 @@
 //
 //   * the grasp: GraspDetect's g_a(Θ) (GraspAperture, §7.3) puts the held object's axis g_a/2 out of
 //     the palm centre p_t along the palm normal x_H (the power grasp wraps the object there);
-//   * the prior: "the object is a bottle of length L, handed over upright along the grasp axis", so
-//     the tip x_t lies L/2 from that axis point along the grasp axis y_H, on the end of the axis that
-//     pointed up (in {W}, from the forward kinematics of the measured arm joints) when the grasp formed.
+//   * the prior: "the object is a bottle of length L, held at its middle along the grasp axis, its top
+//     on the end of the axis that is higher when the grasp forms", so the tip x_t lies L/2 from that
+//     axis point along the grasp axis y_H, on the end that pointed up (in {W}, from the forward
+//     kinematics of the measured arm joints) when GraspDetect first signalled the grasp.
 //
 // It never looks at the simulator: the object's length is the example's prior, everything else is
 // the robot's own sensing. What it cannot know is the hand-over's orientation error (the person

@@ -146,7 +146,8 @@ TEST(SurfaceSim, SurfacePlacePutsTheBottleUprightOnTheShelf) {
   // With perfect camera calibration. With CalibrationError::realistic() this run fails: after
   // SurfaceTest (which still succeeds, height error −1 mm) the bottle put into the hand tilts 26° in
   // the grasp during RetractArm, before SurfacePlace starts, and falls off the board at release (119°);
-  // docs/surface.md.
+  // docs/surface.md. The bottle and its tip come from test fixtures (TipAndHoldFixture); the run with the
+  // person's hand-over, the prior tip and the realistic error is in surface_handover_sim_test.cpp.
   const sim::Scenario sc = skills::test::shelfScenario();
   SurfaceRig rig(sc, false, {}, true);
   // SurfaceTest first, with the empty hand (PuttingStuffAway's order, §10.4).
@@ -155,7 +156,7 @@ TEST(SurfaceSim, SurfacePlacePutsTheBottleUprightOnTheShelf) {
   ASSERT_EQ(rig.s.surface_test->successes(), 1u) << toString(rig.s.surface_test->model().outcome);
   rig.test->set(false);
   ASSERT_TRUE(rig.runUntil([&] { return rig.s.retract->status().value().phase == MotorPhase::arrived; }, 6.0));
-  // The bottle placed in the hand (fixObjectToPalm while PowerGrasp closes), as if just handed over.
+  // Fixture: the bottle placed in the hand (fixObjectToPalm while PowerGrasp closes), as if just handed over.
   const Iso3 palm = rig.robot.bodyPose("right_palm");
   Iso3 T = Iso3::Identity();
   T.linear() = palm.rotation() * Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX()).toRotationMatrix();
@@ -169,7 +170,7 @@ TEST(SurfaceSim, SurfacePlacePutsTheBottleUprightOnTheShelf) {
   rig.feed->hold = false;
   ASSERT_TRUE(rig.s.grasp->output().value().grasped) << "the bottle was not held";
   ASSERT_TRUE(rig.robot.objectInHand("bottle", body::Side::right));
-  // TipEstimate's output: the bottle's top in {H}.
+  // Fixture for TipEstimate's output: the bottle's true top in {H}.
   rig.feed->tip_H = rig.robot.handPose(body::Side::right).inverse() * rig.robot.objectFeaturePoint("bottle");
   rig.feed->tip_valid = true;
   rig.place->set(true);

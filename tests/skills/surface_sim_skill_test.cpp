@@ -12,8 +12,7 @@
 #include "domo/slate/process.hpp"
 #include "allocation_counter.hpp"
 #include "surface_test_util.hpp"
-#include "hold_bottle_util.hpp"
-#include "support/tip_and_hold.hpp"
+#include "bottle_in_hand_fixture.hpp"
 
 using namespace domo;
 using namespace domo::skills;
@@ -42,7 +41,7 @@ struct SurfaceRig {
   SurfaceSkills s;
   TaskRequest* test = nullptr;
   TaskRequest* place = nullptr;
-  examples::TipAndHold* feed = nullptr;
+  skills::test::TipAndHoldFixture* feed = nullptr;
   ShelfDetector detector;
   ShelfPerceptionRunner runner;
 
@@ -50,7 +49,7 @@ struct SurfaceRig {
                       bool perfect_calibration = false)
       : robot(scenario, skills::test::shelfSimParams(160, 120, perfect_calibration)),
         runner(robot, detector, percepts) {
-    if (holding) placeBottleInHand();
+    if (holding) fixtureBottleInHand();
     clock = SteppedClock(robot.timeNs());
     clock.attach(robot);
     process = std::make_unique<slate::Process>(clock);
@@ -58,11 +57,11 @@ struct SurfaceRig {
     s = SurfaceSkills::declare(*process, *bridge, kit, percepts, params);
     test = &process->add<TaskRequest>("TestRequest", *s.task, *s.surface_test);
     place = &process->add<TaskRequest>("PlaceRequest", *s.task, *s.surface_place);
-    feed = &process->add<examples::TipAndHold>(*bridge, *s.surface_place, *s.power_grasp);
+    feed = &process->add<skills::test::TipAndHoldFixture>(*bridge, *s.surface_place, *s.power_grasp);
     process->start();
   }
 
-  void placeBottleInHand() { domo::skills::test::placeBottleInRightHand(robot); }
+  void fixtureBottleInHand() { domo::skills::test::fixtureBottleInRightHand(robot); }
 
   template <typename Pred>
   bool runUntil(Pred pred, double max_seconds) {
@@ -147,7 +146,8 @@ TEST(SurfaceSim, SurfacePlacePutsTheBottleUprightOnTheShelf) {
   // With perfect camera calibration. With CalibrationError::realistic() this run fails: after
   // SurfaceTest (which still succeeds, height error −1 mm) the bottle put into the hand tilts 26° in
   // the grasp during RetractArm, before SurfacePlace starts, and falls off the board at release (119°);
-  // docs/surface.md.
+  // docs/surface.md. The bottle and its tip come from test fixtures (TipAndHoldFixture); the run with the
+  // person's hand-over, the prior tip and the realistic error is in surface_handover_sim_test.cpp.
   const sim::Scenario sc = skills::test::shelfScenario();
   SurfaceRig rig(sc, false, {}, true);
   // SurfaceTest first, with the empty hand (PuttingStuffAway's order, §10.4).
@@ -156,7 +156,7 @@ TEST(SurfaceSim, SurfacePlacePutsTheBottleUprightOnTheShelf) {
   ASSERT_EQ(rig.s.surface_test->successes(), 1u) << toString(rig.s.surface_test->model().outcome);
   rig.test->set(false);
   ASSERT_TRUE(rig.runUntil([&] { return rig.s.retract->status().value().phase == MotorPhase::arrived; }, 6.0));
-  // The bottle placed in the hand (fixObjectToPalm while PowerGrasp closes), as if just handed over.
+  // Fixture: the bottle placed in the hand (fixObjectToPalm while PowerGrasp closes), as if just handed over.
   const Iso3 palm = rig.robot.bodyPose("right_palm");
   Iso3 T = Iso3::Identity();
   T.linear() = palm.rotation() * Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX()).toRotationMatrix();
@@ -170,7 +170,7 @@ TEST(SurfaceSim, SurfacePlacePutsTheBottleUprightOnTheShelf) {
   rig.feed->hold = false;
   ASSERT_TRUE(rig.s.grasp->output().value().grasped) << "the bottle was not held";
   ASSERT_TRUE(rig.robot.objectInHand("bottle", body::Side::right));
-  // TipEstimate's output: the bottle's top in {H}.
+  // Fixture for TipEstimate's output: the bottle's true top in {H}.
   rig.feed->tip_H = rig.robot.handPose(body::Side::right).inverse() * rig.robot.objectFeaturePoint("bottle");
   rig.feed->tip_valid = true;
   rig.place->set(true);

@@ -183,6 +183,11 @@ json runTrial(const TrialSpec& spec, double pause) {
       rec["time_to_grasp"] = process.now();
       rec["press_peak_n"] = robot.person().lastPressPeak();
       rec["press_felt_n"] = robot.person().lastPressApplied();
+      // What the robot felt (scored from the truth): the person's press, the box touching the hand
+      // before the press (e.g. on the way in), or nothing touching the hand (a false alarm).
+      rec["cause"] = robot.person().lastPressApplied() > 0.5
+                         ? "press"
+                         : (robot.objectInHand("box", body::Side::right, 1) ? "touch before the press" : "nothing");
     }
     if (s.assisted_grasp->successes() > 0 || s.assisted_grasp->failures() > 0) break;
     // A re-cue is answered as the thesis's subjects answered one: the box picked up if it fell, and
@@ -290,6 +295,7 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
   std::map<double, std::vector<double>> reached, robot_axis;
   int n = 0, grasps = 0, contact = 0, held = 0, released = 0, release_contact = 0, person_has = 0, offers = 0;
   std::vector<double> press_peak, press_felt;
+  std::map<std::string, int> causes;
   for (const json& r : recs) {
     Cell& c = cells[{r.at("axis_target_deg").get<double>(), r.at("presentation_deg").get<double>()}];
     ++c.n;
@@ -310,6 +316,7 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
       robot_axis[r.at("axis_target_deg").get<double>()].push_back(r.at("axis_robot_deg").get<double>());
       press_peak.push_back(r.at("press_peak_n").get<double>());
       press_felt.push_back(r.at("press_felt_n").get<double>());
+      if (r.at("trigger").get<std::string>() == "contact") ++causes[r.value("cause", "—")];
     }
     if (r.at("held").get<bool>()) c.final_alignment.push_back(r.at("final_alignment_deg").get<double>());
     if (r.contains("release_trigger")) {
@@ -355,7 +362,9 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
      << "| grasps formed | every trial | " << grasps << " of " << n << " trials confirmed by GraspDetect, " << held
      << " holding the box afterwards |\n"
      << "| what started the grasp | ContactDetect (Fig. 8-8's Detect) | ContactDetect in " << contact << " of " << n
-     << " trials (" << num(100.0 * contact / std::max(1, n), 0) << " %) |\n"
+     << " trials (" << num(100.0 * contact / std::max(1, n), 0) << " %): the person's press in " << causes["press"]
+     << ", the box touching the hand before the press in " << causes["touch before the press"]
+     << ", nothing touching the hand (a false alarm) in " << causes["nothing"] << " |\n"
      << "| press felt at the hand | — | " << num(mean(press_felt)) << " N mean (drawn peaks " << num(mean(press_peak))
      << " N mean) |\n"
      << "| release when offered back | after a 1 s pause, or the person takes it | " << released << " of " << offers
@@ -370,15 +379,18 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
         "to take the box back (the take-back rate, Fig. 8-12 right): the script always takes it. (3) Whether not "
         "having to pick up a dropped box is an incentive: a script has no incentive to model. These are findings "
         "about people; the thesis's numbers for them stand unchallenged here.\n\n"
-     << "## Trials\n\n| axis (°) | presentation (°) | rep | trigger | detector | cues | before (°) | after (°) | "
-        "axis reached (°) | held | released by | person has it |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+     << "## Trials\n\n| axis (°) | presentation (°) | rep | trigger | detector | felt | cues | before (°) | after (°) "
+        "| "
+        "axis reached (°) | held | released by | person has it "
+        "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const json& r : recs) {
     md << "| " << num(r.at("axis_target_deg").get<double>(), 0) << " | "
        << num(r.at("presentation_deg").get<double>(), 0) << " | " << r.at("rep").get<int>() << " | "
-       << r.at("trigger").get<std::string>() << " | " << r.value("detector", "—") << " | " << r.at("cues").get<int>()
-       << " | " << num(r.value("presented_alignment_deg", NAN)) << " | " << num(r.value("final_alignment_deg", NAN))
-       << " | " << num(r.value("axis_reached_deg", NAN)) << " | " << (r.at("held").get<bool>() ? "yes" : "no") << " | "
-       << r.value("release_trigger", "—") << " | " << (r.value("person_has_box", false) ? "yes" : "no") << " |\n";
+       << r.at("trigger").get<std::string>() << " | " << r.value("detector", "—") << " | " << r.value("cause", "—")
+       << " | " << r.at("cues").get<int>() << " | " << num(r.value("presented_alignment_deg", NAN)) << " | "
+       << num(r.value("final_alignment_deg", NAN)) << " | " << num(r.value("axis_reached_deg", NAN)) << " | "
+       << (r.at("held").get<bool>() ? "yes" : "no") << " | " << r.value("release_trigger", "—") << " | "
+       << (r.value("person_has_box", false) ? "yes" : "no") << " |\n";
   }
   std::printf("%d trials: %d grasps (%d by contact), %d held; %d of %d offers released (%d by contact)\n", n, grasps,
               contact, held, released, offers, release_contact);

@@ -91,10 +91,7 @@ struct Ik {
   explicit Ik(const body::RobotModel& m)
       : arm(m, kSide), ik(arm), postures(kinematics::CanonicalPostures::loadDefault(ik, m)) {}
   bool solve(const Vec3& x, ArmVec& q) const {
-    const kinematics::CanonicalMatch match = postures.nearest(x);
-    if (!match.ok()) return false;
-    const kinematics::IkSolution s =
-        ik.solveWithinLimits(x, match.phi, Vec2::Zero(), postures.postures()[std::size_t(match.index)].q);
+    const kinematics::IkSolution s = kinematics::solveAtNearestPosture(ik, postures, x);
     q = s.q;
     return s.ok();
   }

@@ -300,4 +300,16 @@ double SwivelSmoother::update(double target, double dt) noexcept {
   return value_;
 }
 
+IkSolution solveAtNearestPosture(const SwivelIK& ik, const CanonicalPostures& postures, const Vec3& x,
+                                 const Vec2& wrist) noexcept {
+  const CanonicalMatch m = postures.nearest(x);
+  if (!m.ok()) {
+    IkSolution none;
+    none.status = IkStatus::invalid_input;
+    none.target = x;
+    return none;
+  }
+  return ik.solveWithinLimits(x, m.phi, wrist, postures.postures()[static_cast<std::size_t>(m.index)].q);
+}
+
 }  // namespace domo::kinematics

@@ -134,18 +134,16 @@ bool PersonReach::reachTarget(const attention::SesPoint& face, Vec3& wrist_W, Ar
   x.x() = std::max(x.x(), params_.min_forward);
   Vec2 wrist = params_.wrist;
   if (has_orientation_ && orientation_->valid) wrist = orientation_->wrist;
-  const kinematics::CanonicalMatch m = postures.nearest(x);
-  if (!m.ok()) return false;
-  const kinematics::IkSolution sol =
-      ik.solveWithinLimits(x, m.phi, wrist, postures.postures()[static_cast<std::size_t>(m.index)].q);
+  const kinematics::IkSolution sol = kinematics::solveAtNearestPosture(ik, postures, x, wrist);
   if (!sol.reachable() || !sol.withinLimits()) return false;
   wrist_W = sol.reached;
   q = sol.q;
   // The wrist center does not move with the wrist joints: the roll turns the grasp axis. The elbow
-  // may also swing about the shoulder-wrist line (the swivel angle, §4.3.3), in 5° steps up to 60°
-  // either way: of the postures whose roll reaches the angle (within 1°), the one whose palm faces the
-  // person best wins (the person brings the object along the palm normal); if none reaches it, the
-  // nearest.
+  // may also swing about the shoulder-wrist line (the swivel angle, §4.3.3), in 5° steps up to 20°
+  // either way (the canonical postures are free of self-collision; swings of 40° and more bring the
+  // elbow into the torso at a hand-over reach): of the postures whose roll reaches the angle (within
+  // 1°), the one whose palm faces the person best wins (the person brings the object along the palm
+  // normal); if none reaches it, the nearest.
   if (has_orientation_ && orientation_->valid && orientation_->by_grasp_axis) {
     const double want = orientation_->grasp_axis_to_gravity;
     constexpr double kReached = 1.0 * M_PI / 180.0;
@@ -153,7 +151,7 @@ bool PersonReach::reachTarget(const attention::SesPoint& face, Vec3& wrist_W, Ar
     const double phi0 = ik.swivelAngle(sol.q);
     double best_err = 1e9, best_facing = -2.0;
     const ArmVec q0 = sol.q;
-    for (int k = -12; k <= 12; ++k) {
+    for (int k = -4; k <= 4; ++k) {
       ArmVec qq = q0;
       Vec3 reached = sol.reached;
       if (k != 0) {

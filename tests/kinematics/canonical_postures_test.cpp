@@ -141,6 +141,23 @@ TEST(CanonicalPostures, ComputesHandElbowAndSwivelOfEachPosture) {
   }
 }
 
+TEST(CanonicalPostures, SolvesAtTheSwivelAngleOfTheNearestPosture) {
+  const body::ArmModel arm(domo(), body::Side::right);
+  const SwivelIK ik(arm);
+  const CanonicalPostures table = CanonicalPostures::loadDefault(ik, domo());
+  // At a usable posture's own hand position the solution is that posture (its swivel angle, its wrist).
+  for (const CanonicalPosture& c : table.postures()) {
+    if (!c.usable()) continue;
+    const IkSolution s = solveAtNearestPosture(ik, table, c.hand, c.q.tail<2>());
+    ASSERT_TRUE(s.ok());
+    EXPECT_LT((arm.handPose(s.q).translation() - c.hand).norm(), 1e-9);
+    EXPECT_NEAR(ik.swivelAngle(s.q), table.nearest(c.hand).phi, 1e-6);
+    break;
+  }
+  const IkSolution bad = solveAtNearestPosture(ik, table, Vec3(NAN, 0, 0));
+  EXPECT_EQ(bad.status, IkStatus::invalid_input);
+}
+
 // Postures with the right arm pressed into the torso (shoulder roll at its inner limit, forearm
 // folded across the chest).
 std::vector<ArmVec> collidingPostures(const body::ArmModel& arm) {

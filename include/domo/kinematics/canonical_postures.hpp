@@ -160,4 +160,10 @@ class CanonicalSwivel {
   SwivelSmoother smoother_;
 };
 
+/// Solves the IK for the wrist at x at the swivel angle of the canonical posture nearest x, the first
+/// solution within the joint limits near it, ties broken toward that posture (§4.3.4: the posture
+/// chooses the redundancy). invalid_input when no canonical posture matches (e.g. a non-finite x).
+IkSolution solveAtNearestPosture(const SwivelIK& ik, const CanonicalPostures& postures, const Vec3& x,
+                                 const Vec2& wrist = Vec2::Zero()) noexcept;
+
 }  // namespace domo::kinematics

@@ -496,6 +496,10 @@ int train(const Options& opt) {
      << "Written by `domo_train_contact --seed " << opt.seed << " --minutes " << opt.minutes
      << "` (examples/train_contact.cpp). Models: `data/learning/contact_gv.json`, "
         "`data/learning/contact_force.json`.\n\n"
+     << "**What is simulated, and how.** The arm, its SEAs and its DSP controller are the simulated Domo (MuJoCo, 1 "
+        "kHz); the contact disturbances are scripted external forces, and a sample's label (free or contact) comes "
+        "from the simulation; the models see only the measured joint angles, rates and SEA torques and the commanded "
+        "Kps.\n\n"
      << "## g_v(Kps): the ramp experiment (§7.2.1, Fig. 7-1)\n\n"
      << gdesc.str() << " " << train_kps.size() << " pairs, " << gv.supportVectorCount()
      << " support vectors, training RMSE " << gv.provenance.train_rmse

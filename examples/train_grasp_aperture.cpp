@@ -239,6 +239,9 @@ int train(const Options& opt) {
   md << "# GraspAperture: g_a(Θ) on the simulated hand (thesis §7.3, Fig. 7-5)\n\n"
      << "Written by `domo_train_grasp_aperture --seed " << opt.seed << " --trials " << opt.trials
      << "` (examples/train_grasp_aperture.cpp); the model is `data/learning/grasp_aperture.json`.\n\n"
+     << "**What is simulated, and how.** The hand, its SEAs and the cylinders are the simulated Domo (MuJoCo, 1 kHz); "
+        "the disturbing pushes are scripted random forces on the cylinder; the cylinder diameters (the labels) are the "
+        "scenario's. g_a sees only the measured hand joint angles.\n\n"
      << "Training: " << desc.str() << " " << samples.size() << " samples, " << g.supportVectorCount()
      << " support vectors, training RMSE " << g.provenance.train_rmse * 1000 << " mm; " << dropped_trials << " of "
      << 5 * opt.trials << " trials lost the object during the pushes (their samples up to then are kept).\n\n"

@@ -64,21 +64,25 @@ std::vector<TrialSpec> trialList(bool quick) {
   const std::vector<double> forces = quick ? std::vector<double>{10.0} : std::vector<double>{2.0, 5.0, 10.0, 20.0};
   const int dirs = quick ? 1 : kContactDirections;
   int reach = 0;
+  auto contactTrial = [&](ContactAction action, ArmCondition c, double k, int d) {
+    TrialSpec t;
+    t.kind = TrialKind::contact;
+    t.contact.action = action;
+    t.contact.condition = c;
+    t.contact.kps = k;
+    t.contact.direction = d;
+    t.contact.reach = reach++ % 8;  // the reach targets in turn
+    t.contact.params = physicsOnlyParams();
+    return t;
+  };
   for (ArmCondition c : {ArmCondition::still, ArmCondition::reaching}) {
     for (double k : kps_detect) {
       for (bool palm : {true, false}) {
         for (double f : forces) {
           for (int d = 0; d < dirs; ++d) {
-            TrialSpec t;
-            t.kind = TrialKind::contact;
-            t.contact.action = ContactAction::push;
-            t.contact.condition = c;
-            t.contact.kps = k;
+            TrialSpec t = contactTrial(ContactAction::push, c, k, d);
             t.contact.on_palm = palm;
             t.contact.force = f;
-            t.contact.direction = d;
-            t.contact.reach = reach++ % 8;
-            t.contact.params = physicsOnlyParams();
             out.push_back(t);
           }
         }
@@ -86,16 +90,9 @@ std::vector<TrialSpec> trialList(bool quick) {
       for (double pull : {0.0, 0.05, 0.10}) {
         if (pull == 0.0 && c == ArmCondition::still) continue;  // holding a still wrist where it is exerts nothing
         for (int d = 0; d < (pull == 0.0 ? 1 : dirs); ++d) {
-          TrialSpec t;
-          t.kind = TrialKind::contact;
-          t.contact.action = ContactAction::grab;
-          t.contact.condition = c;
-          t.contact.kps = k;
+          TrialSpec t = contactTrial(ContactAction::grab, c, k, d);
           t.contact.pull = pull;
-          t.contact.direction = d;
           t.contact.duration = 1.0;
-          t.contact.reach = reach++ % 8;
-          t.contact.params = physicsOnlyParams();
           out.push_back(t);
         }
       }

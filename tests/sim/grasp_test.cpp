@@ -56,6 +56,15 @@ std::vector<RobotAction> extendAndGrasp() {
   return a;
 }
 
+/// The same extended open hand, which never grasps (the person's hand-over is left unanswered).
+std::vector<RobotAction> extendAndNeverGrasp() {
+  std::vector<RobotAction> a = extendAndGrasp();
+  a.resize(3);
+  a[2].type = RobotAction::Type::wait;
+  a[2].duration = 30.0;
+  return a;
+}
+
 void runScript(SimRobot& r, RobotScript& s, double seconds) {
   const int quanta = static_cast<int>(std::lround(seconds / 0.01));
   for (int i = 0; i < quanta; ++i) {
@@ -176,11 +185,7 @@ TEST(SimPerson, HandOverPressesWithTheConfiguredForceAndPresentationError) {
       {"action": "hand_over", "object": "bottle", "presentation_error_deg": 20, "press_force": [6, 6],
        "press_time": [0.3, 0.3], "timeout": 9}]}})");
   SimRobot r(s, physicsOnly());
-  std::vector<RobotAction> a = extendAndGrasp();
-  a.resize(3);
-  a[2].type = RobotAction::Type::wait;  // never grasps
-  a[2].duration = 30.0;
-  RobotScript script(r, a);
+  RobotScript script(r, extendAndNeverGrasp());
   runScript(r, script, 9.5);
   // The person regulates the force the palm and fingers feel from the bottle: it reaches the peak
   // (within 10 %, the low-passed contact force) against an arm that yields several centimetres.
@@ -235,11 +240,7 @@ TEST(SimPerson, HandOverPresentsTheObjectWithTheDrawnOrientationError) {
     "person": {"position": [1.1, -0.15, 0], "script": [
       {"action": "hand_over", "object": "bottle", "orientation_error_deg": 25, "timeout": 12}]}})");
   SimRobot r(s, physicsOnly());
-  std::vector<RobotAction> a = extendAndGrasp();
-  a.resize(3);
-  a[2].type = RobotAction::Type::wait;  // never grasps
-  a[2].duration = 30.0;
-  RobotScript script(r, a);
+  RobotScript script(r, extendAndNeverGrasp());
   // Wait for the approach to start, then for the object to arrive (2 s: approach + insert).
   double approach_start = -1.0;
   for (int i = 0; i < 800 && approach_start < 0; ++i) {

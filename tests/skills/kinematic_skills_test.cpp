@@ -165,7 +165,10 @@ TEST(KinematicSkills, PersonReachTurnsTheWristToTheThesisGraspAxisAngles) {
     rig.run(0.02);
     Vec3 wrist;
     ArmVec q;
-    ASSERT_TRUE(rig.s.reach->reachTarget(rig.frame.fromWorld(rig.face_W), wrist, q));
+    const attention::SesPoint face = rig.frame.fromWorld(rig.face_W);
+    const domo::test::AllocationCounter count;  // the search runs in PersonReach's 100 Hz thread
+    ASSERT_TRUE(rig.s.reach->reachTarget(face, wrist, q));
+    EXPECT_EQ(count.allocations(), 0u);
     EXPECT_LT((arm.handPose(q).translation() - wrist).norm(), 1e-6);
     ArmVec qq = q;
     const double reached = rig.s.reach->turnWristToGraspAxis(qq, deg * M_PI / 180.0);

@@ -2,6 +2,7 @@
 // The person's motion helpers and timing (internal to domo::sim): shared by the person's set-up
 // and body (person_model.cpp) and its behaviours (person_actions.cpp). No allocation.
 #include "domo/core/types.hpp"
+#include "person_model.hpp"  // minimumJerk
 #include "world.hpp"
 
 namespace domo::sim::detail {
@@ -27,13 +28,9 @@ inline constexpr double kRepressWait = 1.0;       // [s] after a press (or tug) 
 /// The force [N] a person presses with at time tp [s] into the press: a minimum-jerk rise to `peak`
 /// over `rise`, held as long, relaxed over `rise` to `support`, then held at `support`.
 inline double pressProfile(double tp, double peak, double rise, double support) noexcept {
-  auto mj = [](double tau) {
-    const double t = tau < 0 ? 0 : (tau > 1 ? 1 : tau);
-    return t * t * t * (10.0 - 15.0 * t + 6.0 * t * t);
-  };
-  if (tp < rise) return peak * mj(tp / rise);
+  if (tp < rise) return peak * minimumJerk(tp / rise);
   if (tp < 2.0 * rise) return peak;
-  return peak + (support - peak) * mj((tp - 2.0 * rise) / rise);
+  return peak + (support - peak) * minimumJerk((tp - 2.0 * rise) / rise);
 }
 
 inline Quat headingQuat(double h) { return Quat(Eigen::AngleAxisd(h, Vec3::UnitZ())); }

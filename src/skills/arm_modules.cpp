@@ -106,12 +106,21 @@ double PersonReach::turnWristToGraspAxis(ArmVec& q, double angle) const noexcept
   }
   double a = std::max(lo, best - (hi - lo) / kSamples), b = std::min(hi, best + (hi - lo) / kSamples);
   const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-  for (int i = 0; i < 30; ++i) {
-    const double c = b - g * (b - a), d = a + g * (b - a);
-    if (error(c) < error(d)) {
+  double c = b - g * (b - a), d = a + g * (b - a);
+  double ec = error(c), ed = error(d);
+  for (int i = 0; i < 30; ++i) {  // one new evaluation per step
+    if (ec < ed) {
       b = d;
+      d = c;
+      ed = ec;
+      c = b - g * (b - a);
+      ec = error(c);
     } else {
       a = c;
+      c = d;
+      ec = ed;
+      d = a + g * (b - a);
+      ed = error(d);
     }
   }
   if (error(0.5 * (a + b)) < best_err) best = 0.5 * (a + b);

@@ -33,6 +33,7 @@
 #include "domo/kinematics/swivel_ik.hpp"
 #include "domo/skills/joint_trajectory.hpp"
 #include "domo/skills/surface_test.hpp"
+#include "domo/skills/tip_percepts.hpp"
 
 namespace domo::skills {
 
@@ -60,11 +61,6 @@ PlacementDecision choosePlacement(double grasp_aperture, const Vec3& alignment_a
                                   const PlacementParams& p = {}) noexcept;
 
 // --- SurfacePlace ------------------------------------------------------------------------------------------
-
-/// The object's tip in {H} (TipEstimate's output, §9.1), on "SurfacePlace.<side>.Tip".
-struct ObjectTip {
-  Stamped<Vec3> tip_H;  // x_t in {H}, m
-};
 
 struct SurfacePlaceParams {
   double task_priority = 1.0;       // fixed priority on the task arbitrator
@@ -106,6 +102,7 @@ class SurfacePlace final : public slate::ManualSkill {
  public:
   SurfacePlace(slate::Process& p, const SurfaceModules& modules, slate::Wire<SurfaceModel>& surface,
                const SurfacePlaceParams& params = {});
+  /// The object's tip in {H} ("<name>.Tip"; TipEstimate's output in the full system).
   slate::Wire<ObjectTip>& tipWire() noexcept { return *tip_wire_; }
   const PlacementDecision& decision() const noexcept { return decision_; }
   /// Angle between a and its goal direction at the SurfaceReach posture (rad).

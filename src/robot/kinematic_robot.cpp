@@ -80,6 +80,7 @@ Status KinematicRobot::doGrabFrame(Eye eye, CameraFrame& out) {
   out.eye = eye;
   out.intrinsics = params_.camera;
   out.T_W_C = defaultCameraPose(eye);
+  out.joint_angles = state_.angle;
   out.image.create(params_.camera.height, params_.camera.width, CV_8UC3);  // reuses the buffer when the size matches
   if (camera_script_) {
     camera_script_(out.stamp, eye, state_, out);

@@ -63,6 +63,7 @@ void Eyes::renderInto(EyeBuffer& b, double now) noexcept {
   }
   b.stamp = now;
   b.T_W_C = body::linkPose(data_, b.link);  // forward kinematics of the measured angles (forward())
+  b.q = q29_;
   b.index = next_frame_;
 }
 
@@ -71,6 +72,7 @@ void Eyes::frameInto(const EyeBuffer& b, int e, robot::CameraFrame& f) const {
   f.index = b.index;
   f.eye = static_cast<robot::Eye>(e);
   f.T_W_C = b.T_W_C;
+  f.joint_angles = b.q;
   f.intrinsics = intrinsics_;
   const cv::Mat rgb(params_.image_height, params_.image_width, CV_8UC3, const_cast<std::uint8_t*>(b.rgb.data()));
   f.image.create(params_.image_height, params_.image_width, CV_8UC3);

@@ -64,6 +64,7 @@ class Eyes {
     double stamp = 0.0;
     std::int64_t index = -1;
     Iso3 T_W_C = Iso3::Identity();
+    robot::JointVector q = robot::JointVector::Zero();  // measured angles at capture
     int camera = -1;
     int link = -1;  // the {C} link in the body model
   };

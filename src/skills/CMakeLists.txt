@@ -12,6 +12,7 @@ domo_add_layer(skills
     cooperative_skills.cpp
     detect_modules.cpp
     face_detector.cpp
+    hand_eye.cpp
     hand_modules.cpp
     perception_runner.cpp
     person_detector.cpp
@@ -21,5 +22,7 @@ domo_add_layer(skills
     surface_place.cpp
     surface_skills.cpp
     surface_test.cpp
+    tip_estimate.cpp
+    wrist_wiggle.cpp
   DEPENDS domo::control domo::attention domo::learning domo::tip domo::kinematics domo::robot domo::slate domo::vision
   PRIVATE_LIBS ${OpenCV_LIBS})

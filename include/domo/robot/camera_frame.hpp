@@ -12,12 +12,14 @@
 namespace domo::robot {
 
 struct CameraFrame {
-  double stamp = 0.0;                   // capture time on the robot clock, s
-  std::int64_t index = -1;              // frame number of this eye (-1: no frame yet)
-  Eye eye = Eye::right;                 // which camera
-  cv::Mat image;                        // BGR, CV_8UC3, intrinsics.width x intrinsics.height
-  Iso3 T_W_C = Iso3::Identity();        // camera frame {C} in the world {W} at capture
-  vision::CameraIntrinsics intrinsics;  // of the camera that took the image
+  double stamp = 0.0;                              // capture time on the robot clock, s
+  std::int64_t index = -1;                         // frame number of this eye (-1: no frame yet)
+  Eye eye = Eye::right;                            // which camera
+  cv::Mat image;                                   // BGR, CV_8UC3, intrinsics.width x intrinsics.height
+  Iso3 T_W_C = Iso3::Identity();                   // camera frame {C} in the world {W} at capture
+  JointVector joint_angles = JointVector::Zero();  // the measured joint angles T_W_C was computed from, rad
+                                                   // (the arm's too: a hand seen in the image is at these)
+  vision::CameraIntrinsics intrinsics;             // of the camera that took the image
 };
 
 /// A synchronised pair (Domo's framegrabbers deliver synchronised pairs at 30 Hz, §5.1).

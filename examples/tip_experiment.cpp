@@ -80,6 +80,7 @@ struct ToolResult {
   int inliers = 0, test_samples = 0;
   double lm_us = 0, nm_us = 0, lm_nm_mm = 0;
   int lm_evals = 0, nm_evals = 0;
+  bool all_ok = false;  // the four estimates (motion and labelled, both refiners, exact model) were ok
   std::vector<TipObservation> labelled_train, motion_train;
 };
 
@@ -118,7 +119,8 @@ ToolResult runTool(const Tool& tool, int index, const WristRig& rig, const Wrist
   r.nm_evals = c.value.evaluations;
   r.lm_us = microseconds([&] { lm.estimate(motion); }, 400);
   r.nm_us = microseconds([&] { nm.estimate(motion); }, 100);
-  if (!a.ok() || !b.ok() || !c.ok() || !d.ok()) {
+  r.all_ok = a.ok() && b.ok() && c.ok() && d.ok();
+  if (!r.all_ok) {
     std::fprintf(stderr, "%s: estimate not ok (%s, %s, %s, %s)\n", tool.name.c_str(),
                  std::string(toString(a.status)).c_str(), std::string(toString(b.status)).c_str(),
                  std::string(toString(c.status)).c_str(), std::string(toString(d.status)).c_str());
@@ -470,6 +472,36 @@ int runExperiments(const std::filesystem::path& out_dir) {
   const double lm300 = microseconds([&] { lm.estimate(bench); }, 1000);
   const double nm300 = microseconds([&] { nm.estimate(bench); }, 200);
 
+  // The significance test (docs/tip.md, step 4): 50 sets of 150 false detections, uniform over the
+  // image, paired with the model poses of a wiggle — no tool at all.
+  const int tools_ok =
+      static_cast<int>(std::count_if(results.begin(), results.end(), [](const ToolResult& r) { return r.all_ok; }));
+  // The same estimators with the significance test switched off (the protocol before it existed).
+  auto withoutSignificance = [](TipEstimatorParams p) {
+    p.min_inliers = 3;
+    p.min_inlier_fraction = 0.0;
+    p.min_log_likelihood_ratio = -1e300;
+    p.log_likelihood_ratio_per_detection = 0.0;
+    p.min_inlier_rotation = 0.0;
+    return p;
+  };
+  TipEstimator lm_off(rig.camera().intrinsics(), withoutSignificance({}));
+  TipEstimator nm_off(rig.camera().intrinsics(), withoutSignificance(nelderMeadParams()));
+  int lm_rejected = 0, nm_rejected = 0, lm_off_ok = 0, nm_off_ok = 0;
+  double random_llr_max = 0.0;
+  for (int k = 0; k < 50; ++k) {
+    Rng rng(kSeed + 100 + k);
+    std::vector<TipObservation> noise;
+    for (const auto& s : rig.ramp(150, rng)) noise.push_back(detectTip(rig, s, tools[7].tip, {5.0, 1.0}, rng));
+    const auto a = lm.estimate(noise);
+    const auto b = nm.estimate(noise);
+    lm_rejected += a.status == Status::no_estimate;
+    nm_rejected += b.status == Status::no_estimate;
+    random_llr_max = std::max(random_llr_max, a.value.log_likelihood_ratio);
+    lm_off_ok += lm_off.estimate(noise).ok();
+    nm_off_ok += nm_off.estimate(noise).ok();
+  }
+
   // The report --------------------------------------------------------------------------------
   std::ofstream md = dir.open("tip_estimation.md");
   md << "# Tip estimation experiments (thesis chapter 9)\n\n"
@@ -544,7 +576,17 @@ int runExperiments(const std::filesystem::path& out_dir) {
   md << "\nNelder-Mead / Ceres CPU time: median " << fixed(median(ratio))
      << "× (a shared machine; `domo_bench_tip` measures\n"
      << "it with repetitions). On the benchmark's 300 detections: Ceres " << fixed(lm300, 0) << " µs, Nelder-Mead "
-     << fixed(nm300, 0) << " µs of CPU time.\n\n";
+     << fixed(nm300, 0) << " µs of CPU time.\n\n"
+     << "**Data without a tip.** On 50 sets of 150 false detections (uniform over the image, paired with the poses of "
+        "a wiggle; no tool), the significance test rejected "
+     << lm_rejected << "/50 with Ceres and " << nm_rejected << "/50 with Nelder-Mead (`no_estimate`; without the test "
+     << lm_off_ok << "/50 and " << nm_off_ok
+     << "/50 were `ok`). Their largest log-likelihood ratio against all-false was " << fixed(random_llr_max, 0)
+     << " nats (threshold " << fixed(lm.params().min_log_likelihood_ratio, 0) << " + "
+     << fixed(lm.params().log_likelihood_ratio_per_detection, 2) << " × 150 = "
+     << fixed(lm.params().min_log_likelihood_ratio + lm.params().log_likelihood_ratio_per_detection * 150, 1)
+     << "); on the tools above, " << tools_ok << " of " << results.size()
+     << " had all four estimates (motion and hand-labelled, both refiners, exact model) `ok`.\n\n";
 
   md << "## §9.3 Generalised tip and tip size (Fig. 9-10), synthetic detections\n\n"
      << "Per frame pair, InterestRegions' ten strongest regions are simulated — the tip's region (centre with 3 px\n"

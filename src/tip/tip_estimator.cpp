@@ -3,6 +3,7 @@
 #include "domo/tip/tip_estimator.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -39,6 +40,12 @@ void TipEstimatorParams::validate() const {
   if (!(min_baseline >= 0.0)) fail("min_baseline must be >= 0");
   if (!(max_stddev > 0.0)) fail("max_stddev must be > 0");
   if (min_inliers < 0) fail("min_inliers must be >= 0");
+  if (!(min_inlier_fraction >= 0.0 && min_inlier_fraction <= 1.0)) fail("min_inlier_fraction must be in [0, 1]");
+  if (!std::isfinite(min_log_likelihood_ratio)) fail("min_log_likelihood_ratio must be finite");
+  if (!(log_likelihood_ratio_per_detection >= 0.0 && std::isfinite(log_likelihood_ratio_per_detection))) {
+    fail("log_likelihood_ratio_per_detection must be finite and >= 0");
+  }
+  if (!(min_inlier_rotation >= 0.0 && min_inlier_rotation <= M_PI)) fail("min_inlier_rotation must be in [0, pi]");
 }
 
 namespace {
@@ -62,7 +69,7 @@ struct TipEstimator::Impl {
 
   Stamped<TipEstimate> estimate(const std::vector<TipObservation>& obs, const std::optional<Vec3>& x_q, double stamp) {
     TipEstimate est;
-    if (x_q && !x_q->allFinite()) return {stamp, Status::invalid_input, est};
+    if (x_q && !x_q->allFinite()) return reject(stamp, Status::invalid_input, TipRejection::invalid_input, est);
     const Status prepared = prepare(obs, est);
     if (prepared != Status::ok) return {stamp, prepared, est};
     const int ns = p_.seed_score_detections;
@@ -71,7 +78,7 @@ struct TipEstimator::Impl {
     candidates_.clear();
     if (x_q) candidates_.push_back({*x_q, -objective_.rankingCost(*x_q, ns), true});
     est.ranking_evaluations = (x_q ? 1 : 0) + addRayPairCandidates(obs, ns);
-    if (candidates_.empty()) return {stamp, Status::no_estimate, est};
+    if (candidates_.empty()) return reject(stamp, Status::no_estimate, TipRejection::no_start_point, est);
     // The prior start is always refined; the rest by rank, skipping near-duplicates.
     std::stable_sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) {
       if (a.prior != b.prior) return a.prior;
@@ -98,30 +105,42 @@ struct TipEstimator::Impl {
         est.from_prior = s.prior;
       }
     }
-    return {stamp, finish(est, best, at_best), est};
+    return {stamp, finish(obs, est, best, at_best), est};
   }
 
   Stamped<TipEstimate> refineFrom(const std::vector<TipObservation>& obs, const Vec3& x0, double stamp) {
     TipEstimate est;
-    if (!x0.allFinite()) return {stamp, Status::invalid_input, est};
+    if (!x0.allFinite()) return reject(stamp, Status::invalid_input, TipRejection::invalid_input, est);
     const Status prepared = prepare(obs, est);
     if (prepared != Status::ok) return {stamp, prepared, est};
     const TipObjective::Derivatives d = refineAndMeasure(x0, est);
     est.x_H = refined_;
-    return {stamp, finish(est, objective_.logLikelihoodBound() - d.cost, d), est};
+    return {stamp, finish(obs, est, objective_.logLikelihoodBound() - d.cost, d), est};
   }
 
   vision::PinholeCamera camera_;
   TipEstimatorParams p_;
 
  private:
-  // Validates the input, loads the objective and checks for two distinct views (§9.1.4).
+  static Stamped<TipEstimate> reject(double stamp, Status status, TipRejection why, TipEstimate& est) {
+    est.rejection = why;
+    return {stamp, status, est};
+  }
+
+  // Validates the input, loads the objective and checks for two distinct views (§9.1.4); sets
+  // est.rejection when it returns anything but ok.
   Status prepare(const std::vector<TipObservation>& obs, TipEstimate& est) {
     const int n = static_cast<int>(obs.size());
     est.detections = n;
     const Status loaded = objective_.setObservations(obs);  // rejects a non-finite detection or pose
-    if (loaded != Status::ok) return loaded;
-    if (n < 2) return Status::no_estimate;
+    if (loaded != Status::ok) {
+      est.rejection = TipRejection::invalid_input;
+      return loaded;
+    }
+    if (n < 2) {
+      est.rejection = TipRejection::too_few_detections;
+      return Status::no_estimate;
+    }
     // The focal point, seen from {H}, must move between views.
     origins_.resize(n);
     double baseline = 0.0;
@@ -129,7 +148,11 @@ struct TipEstimator::Impl {
       origins_[i] = -(obs[i].T_C_H.linear().transpose() * obs[i].T_C_H.translation());
       baseline = std::max(baseline, (origins_[i] - origins_[0]).norm());
     }
-    return baseline < p_.min_baseline ? Status::indeterminate : Status::ok;
+    if (baseline < p_.min_baseline) {
+      est.rejection = TipRejection::single_view;
+      return Status::indeterminate;
+    }
+    return Status::ok;
   }
 
   // Candidates triangulated from sampled pairs of detection rays (§9.4.1), scored on `ns` detections
@@ -182,8 +205,41 @@ struct TipEstimator::Impl {
     return d;
   }
 
-  // Determinacy from the Cramér-Rao bound of the probable detections (§9.1.4).
-  Status finish(TipEstimate& est, double log_posterior, const TipObjective::Derivatives& d) const {
+  // The spread of the hand rotations over the inlier views (w_i > 0.5 at x): the RMS angle between
+  // each inlier view's rotation R_i (of T_C_H) and their chordal mean — Σ R_i projected onto SO(3) by
+  // its SVD. An RMS rather than the largest pairwise rotation, so that one chance inlier far from the
+  // others (a false detection that happens to fall near T_c(x̂_t)) does not make a narrow set look wide.
+  double inlierRotation(const std::vector<TipObservation>& obs, const Vec3& x) {
+    const int n = static_cast<int>(obs.size());
+    weights_.resize(n);
+    objective_.tipProbabilities(x, weights_.data());
+    Mat3 sum = Mat3::Zero();
+    int k = 0;
+    for (int i = 0; i < n; ++i) {
+      if (!(weights_[i] > 0.5)) continue;
+      sum += obs[i].T_C_H.linear();
+      ++k;
+    }
+    if (k < 2) return 0.0;
+    const Eigen::JacobiSVD<Mat3> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Mat3 flip = Mat3::Identity();
+    flip(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
+    const Mat3 mean = svd.matrixU() * flip * svd.matrixV().transpose();
+    double sum_sq = 0.0;
+    for (int i = 0; i < n; ++i) {
+      if (!(weights_[i] > 0.5)) continue;
+      // The rotation between R_i and the mean: acos((tr(meanᵀ R_i) − 1) / 2).
+      const double c = 0.5 * (mean.cwiseProduct(obs[i].T_C_H.linear()).sum() - 1.0);
+      const double angle = std::acos(std::clamp(c, -1.0, 1.0));
+      sum_sq += angle * angle;
+    }
+    return std::sqrt(sum_sq / k);
+  }
+
+  // Significance (ours) and determinacy from the Cramér-Rao bound of the probable detections (§9.1.4).
+  // Every diagnostic is computed before any check decides, so a rejected estimate still reports them.
+  Status finish(const std::vector<TipObservation>& obs, TipEstimate& est, double log_posterior,
+                const TipObjective::Derivatives& d) {
     est.log_posterior = log_posterior;
     est.inliers = d.inliers;
     const Eigen::SelfAdjointEigenSolver<Mat3> eig(d.fisher);
@@ -193,15 +249,34 @@ struct TipEstimator::Impl {
       est.covariance =
           eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
     }
-    if (est.inliers < std::max(2, p_.min_inliers)) return Status::no_estimate;
-    if (!(est.worst_stddev <= p_.max_stddev)) return Status::indeterminate;
-    return Status::ok;
+    // Eq. 9.1 (§9.1.3)
+    // Against the model in which every detection is false, p(d_i) = m N(0, σ_f² I)(d_i): the
+    // log-likelihood ratio Eq. 9.5(x̂_t) − Σ_i log m N(0, σ_f² I)(d_i) (the prior term log p(x̂_t) ≤ 0).
+    est.log_likelihood_ratio = log_posterior - objective_.allFalseLogLikelihood();
+    est.inlier_rotation = inlierRotation(obs, est.x_H);
+    const double n = static_cast<double>(est.detections);
+    Status status = Status::ok;
+    auto fail = [&](Status s, TipRejection why) {
+      if (status != Status::ok) return;
+      status = s;
+      est.rejection = why;
+    };
+    if (est.inliers < std::max(2, p_.min_inliers) || est.inliers < p_.min_inlier_fraction * n) {
+      fail(Status::no_estimate, TipRejection::too_few_inliers);
+    }
+    if (!(est.log_likelihood_ratio >= p_.min_log_likelihood_ratio + p_.log_likelihood_ratio_per_detection * n)) {
+      fail(Status::no_estimate, TipRejection::not_significant);
+    }
+    if (est.inlier_rotation < p_.min_inlier_rotation) fail(Status::no_estimate, TipRejection::narrow_rotation);
+    if (!(est.worst_stddev <= p_.max_stddev)) fail(Status::indeterminate, TipRejection::undetermined);
+    return status;
   }
 
   TipObjective objective_;
   std::unique_ptr<LocalRefiner> refiner_;
   Vec3 refined_ = Vec3::Zero();
   std::vector<Vec3> origins_;
+  std::vector<double> weights_;  // tip probabilities at x̂_t (significance)
   std::vector<Candidate> candidates_, starts_;
 };
 

@@ -96,6 +96,7 @@ struct TipObjective::Data {
   PositionPriorParams prior;
   std::vector<FlatDetection> det;
   double sum_log_max = 0.0;  // Σ_i log_max
+  double sum_log_b = 0.0;    // Σ_i log b_i: all detections false
   // Contiguous columns for the vectorised part of setObservations (load-time scratch).
   std::vector<double> log_b, w0, omw0, log_max, h_far, u_far;
   // The image errors and tip probabilities of the last cost() evaluation, read by derivatives() at the
@@ -181,6 +182,7 @@ struct TipObjective::Data {
     cache.clear();
     cache_x.setConstant(std::numeric_limits<double>::quiet_NaN());
     sum_log_max = 0.0;
+    sum_log_b = 0.0;
   }
 };
 
@@ -207,6 +209,7 @@ Status TipObjective::setObservations(const std::vector<TipObservation>& obs) {
   const int n = static_cast<int>(obs.size());
   D.cache_x.setConstant(std::numeric_limits<double>::quiet_NaN());
   D.sum_log_max = 0.0;
+  D.sum_log_b = 0.0;
   D.det.resize(n);
   D.cache.resize(n);
   for (std::vector<double>* column : {&D.scratch_u, &D.log_b, &D.w0, &D.omw0, &D.log_max, &D.h_far, &D.u_far}) {
@@ -264,6 +267,7 @@ Status TipObjective::setObservations(const std::vector<TipObservation>& obs) {
     k.h_far = D.h_far[i];
     k.u_far = D.u_far[i];
     D.sum_log_max += k.log_max;
+    D.sum_log_b += D.log_b[i];
   }
   return Status::ok;
 }
@@ -309,6 +313,14 @@ double TipObjective::rankingCost(const Vec3& x, int count) const noexcept {
 }
 
 double TipObjective::logLikelihoodBound() const noexcept { return d_->sum_log_max; }
+
+double TipObjective::allFalseLogLikelihood() const noexcept { return d_->sum_log_b; }
+
+void TipObjective::tipProbabilities(const Vec3& x, double* w) const noexcept {
+  const Data& D = *d_;
+  if (!(x == D.cache_x)) cost(x);
+  for (int i = 0; i < D.n(); ++i) w[i] = D.cache[i].w;
+}
 
 int TipObjective::residualCount() const noexcept { return 2 * d_->n() + 1 + static_cast<int>(d_->prior.body.size()); }
 

@@ -9,4 +9,5 @@ domo_add_test(NAME tip LABEL tip
     online_tip_test.cpp
     tip_size_test.cpp
     tip_detection_test.cpp
+    tip_significance_test.cpp
   LIBS domo::tip)

@@ -43,6 +43,11 @@ class TipObjective {
   double rankingCost(const Vec3& x_H, int count) const noexcept;
   /// Σ_i log max_d p(d | x, c_i): logPosterior(x) = this − cost(x).
   double logLikelihoodBound() const noexcept;
+  /// Σ_i log[m N(0, σ_f² I)(d_i)]: the log-likelihood of the detections if all of them are false
+  /// (Eq. 9.1 with only its false term); −∞ when m = 0.
+  double allFalseLogLikelihood() const noexcept;
+  /// The posterior tip probability w_i of every detection at x into w (size() values).
+  void tipProbabilities(const Vec3& x_H, double* w) const noexcept;
 
   /// The square-root form used by Levenberg-Marquardt: residuals r (2 per detection, then one per
   /// prior constraint) with ½‖r‖² = −logPosterior(x) + Σ_i log max_d p(d | x, c_i), and optionally

@@ -21,5 +21,6 @@ domo_add_layer(skills
     surface_place.cpp
     surface_skills.cpp
     surface_test.cpp
+    watch_hand.cpp
   DEPENDS domo::control domo::attention domo::learning domo::tip domo::kinematics domo::robot domo::slate domo::vision
   PRIVATE_LIBS ${OpenCV_LIBS})

@@ -23,8 +23,8 @@ if(TARGET domo_sim)
     TIMEOUT 300)
 endif()
 if(TARGET domo_sim)
-  domo_add_test(NAME watch_hand_sim LABEL skills
-    SOURCES watch_hand_sim_test.cpp
-    LIBS domo::skills domo::sim
+  domo_add_test(NAME head_modules_sim LABEL skills
+    SOURCES watch_hand_sim_test.cpp visual_search_sim_test.cpp
+    LIBS domo::skills domo::sim ${OpenCV_LIBS}
     TIMEOUT 300)
 endif()

@@ -29,16 +29,16 @@
 namespace domo::skills {
 
 struct ShelfDetectorParams {
-  int hue_min = 45;                 // OpenCV hue (0-179) lower bound of the sticker green (ours)
-  int hue_max = 80;                 // upper bound (ours)
-  int saturation_min = 120;         // 0-255: saturated colour only (ours)
-  int value_min = 60;               // 0-255: not dark (ours)
-  double min_area_fraction = 2e-5;  // a blob must cover this fraction of the image (≈ 2 px at 320×240; ours)
-  double max_area_fraction = 0.05;  // ... and at most this (a large green thing is not a sticker; ours)
-  double fiducial_spacing = 0.30;   // m between the two sticker centres along the edge (the simulated shelf's)
-  double min_ray_drop = 0.05;       // rays must point down at least this (unit z in {W}) for the level-edge depth
-  double min_range = 0.15;          // m: estimates nearer than this to the camera are rejected
-  double max_range = 3.0;           // m: ... and farther than this
+  int hue_min = 45;                   // OpenCV hue (0-179) lower bound of the sticker green (ours)
+  int hue_max = 80;                   // upper bound (ours)
+  int saturation_min = 120;           // 0-255: saturated colour only (ours)
+  int value_min = 60;                 // 0-255: not dark (ours)
+  double min_area_fraction = 1.5e-4;  // a blob must cover this fraction of the image (≈ 3 px at 160×120; ours)
+  double max_area_fraction = 0.05;    // ... and at most this (a large green thing is not a sticker; ours)
+  double fiducial_spacing = 0.30;     // m between the two sticker centres along the edge (the simulated shelf's)
+  double min_ray_drop = 0.05;         // rays must point down at least this (unit z in {W}) for the level-edge depth
+  double min_range = 0.15;            // m: estimates nearer than this to the camera are rejected
+  double max_range = 3.0;             // m: ... and farther than this
 
   void validate() const;  ///< throws std::invalid_argument naming the field
 };

@@ -23,6 +23,7 @@ domo_add_layer(skills
     surface_skills.cpp
     surface_test.cpp
     tip_estimate.cpp
+    watch_hand.cpp
     wrist_wiggle.cpp
   DEPENDS domo::control domo::attention domo::learning domo::tip domo::kinematics domo::robot domo::slate domo::vision
   PRIVATE_LIBS ${OpenCV_LIBS})

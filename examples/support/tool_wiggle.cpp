@@ -80,7 +80,11 @@ ToolWiggleRig::ToolWiggleRig(const ToolWiggleSetup& s) : robot(toolScenario(s.ki
   double radius = 0.006;
   for (const sim::ObjectSpec& o : robot.scenario().objects)
     if (o.name == "tool") radius = 0.5 * o.diameter;
-  fixtureToolInRightHand(robot, q, radius, s.tilt, s.shift);
+  robot.setPosture(q);
+  const Mat3 R_W_P = robot.bodyPose("right_palm").rotation();
+  const Vec3 normal_P = R_W_P.transpose() * robot.handPose(body::Side::right).rotation().col(0);
+  const Mat3 tilt = Eigen::AngleAxisd(s.tilt, normal_P.normalized()).toRotationMatrix();
+  fixtureToolInRightHand(robot, q, radius, tilt, s.shift);
   clock = SteppedClock(robot.timeNs());
   clock.attach(robot);
   process = std::make_unique<slate::Process>(clock);
@@ -132,6 +136,9 @@ double ToolWiggleRig::wiggleUntilEstimated(double seconds) {
     worst = std::max(worst, (robot.bodyPose("right_wrist_roll_link").translation() - wrist0).norm());
   }
   fixture->wiggle = false;
+  // A wiggle that ended before enough detections: TipEstimate closes the collection, the front end
+  // estimates from what it has (or reports too few).
+  for (int i = 0; i < 10 && estimate->latest().sequence == before; ++i) cycle();
   return worst;
 }
 

@@ -54,8 +54,8 @@ class WiggleFixture final : public slate::Module {
 struct ToolWiggleSetup {
   std::string kind = "mixing_spoon";
   bool perfect_calibration = false;
-  double shift = 0.08;           // m along the tool's axis from its middle (the tip's side out)
-  Mat3 tilt = Mat3::Identity();  // the grasp's rotation in the palm
+  double shift = 0.08;  // m along the tool's axis from its middle (the tip's side out)
+  double tilt = 0.0;    // rad: the grasp turned about the palm normal (x_H)
   Vec3 wrist_W = Vec3(0.40, -0.05, 0.35);
   Vec2 wrist = Vec2(1.5, 0.4);
   Vec3 gaze_H = Vec3(0.0, 0.12, 0.0);  // the head fixates this point of {H}

@@ -16,10 +16,13 @@ domo_add_layer(skills
     perception_runner.cpp
     person_detector.cpp
     person_modules.cpp
+    pixel_target.cpp
     shelf_detect.cpp
     skin_model.cpp
     surface_place.cpp
     surface_skills.cpp
     surface_test.cpp
+    tip_pose_module.cpp
+    tip_servo.cpp
   DEPENDS domo::control domo::attention domo::learning domo::tip domo::kinematics domo::robot domo::slate domo::vision
   PRIVATE_LIBS ${OpenCV_LIBS})

@@ -1,0 +1,224 @@
+// TipPose (thesis §9.2.1), TipServo (§9.2.2) and PalmServo (§9.6.1) as Slate modules on the simulated Domo.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+
+#include "domo/robot/robot_bridge.hpp"
+#include "domo/skills/arm_primitives.hpp"
+#include "domo/skills/cooperative_skills.hpp"
+#include "domo/skills/pixel_target.hpp"
+#include "domo/skills/tip_modules.hpp"
+#include "domo/slate/process.hpp"
+#include "allocation_counter.hpp"
+#include "tip_fixtures.hpp"
+
+using namespace domo;
+using namespace domo::skills;
+
+namespace {
+
+// The spoon held up in front of the right eye (ours): the arm posture, and the fixed point the head looks at.
+actuation::JointArray<double> startPosture() {
+  actuation::JointArray<double> q{};
+  const double arm[6] = {0.6, 0.1, 0.0, 1.6, 0.0, 0.0};
+  for (int i = 0; i < 6; ++i) q[std::size_t(i)] = arm[i];
+  if (const char* e = std::getenv("TIP_Q"))
+    std::sscanf(e, "%lf %lf %lf %lf %lf %lf", &q[0], &q[1], &q[2], &q[3], &q[4], &q[5]);
+  return q;
+}
+Vec3 lookAtPoint() {
+  Vec3 p(0.36, -0.17, 0.45);
+  if (const char* e = std::getenv("TIP_LOOK")) std::sscanf(e, "%lf %lf %lf", &p[0], &p[1], &p[2]);
+  return p;
+}
+constexpr double kDepth = 0.35;  // m: Fig. 9-9's depth of the tip from the camera
+
+sim::SimParams tipSimParams(bool realistic_calibration) {
+  sim::SimParams p;
+  p.image_width = 320;
+  p.image_height = 240;
+  if (realistic_calibration) p.calibration = sim::CalibrationError::realistic();
+  return p;
+}
+
+struct TipRig {
+  sim::SimRobot robot;
+  kinematics::BodyKit kit{robot.robotModel()};
+  SteppedClock clock;
+  std::unique_ptr<slate::Process> process;
+  std::unique_ptr<robot::RobotBridge> bridge;
+  LatestValue<TipSighting> sightings;
+  slate::Wire<ObjectTip>* tip_wire = nullptr;
+  TipPoseModule* pose = nullptr;
+  TipServo* servo = nullptr;
+  TaskRequest* pose_request = nullptr;
+  TaskRequest* servo_request = nullptr;
+  skills::test::FixtureTipFeed* feed = nullptr;
+  skills::test::TargetWriter* pose_target = nullptr;
+  skills::test::TargetWriter* servo_target = nullptr;
+  std::unique_ptr<skills::test::FixtureTrueTipSightings> truth_sightings;
+  EyePoses eyes{robot.robotModel()};
+  Vec3 true_tip_H = Vec3::Zero();
+
+  explicit TipRig(bool realistic_calibration)
+      : robot(skills::test::spoonScenario(), tipSimParams(realistic_calibration)) {
+    skills::test::fixtureSpoonFixedInRightHand(robot, startPosture(), 0.0);
+    skills::test::holdArmsAndLookAt(robot, lookAtPoint(), 1.5);
+    true_tip_H = skills::test::fixtureTrueTip(robot);
+    clock = SteppedClock(robot.timeNs());
+    clock.attach(robot);
+    process = std::make_unique<slate::Process>(clock);
+    bridge = std::make_unique<robot::RobotBridge>(*process, robot);
+    const BodyModules body = BodyModules::declare(*process, *bridge, kit);
+    const ArmPrimitives arm = ArmPrimitives::declare(*process, body, body::Side::right);
+    tip_wire = &process->wire<ObjectTip>("TipEstimate.right.Tip");
+    pose = &process->add<TipPoseModule>(body, body::Side::right, *tip_wire);
+    servo = &process->add<TipServo>(body, body::Side::right, tip_wire, sightings, robot.eyeIntrinsics());
+    slate::Arbitrator& arm_arb = bridge->arbitrator(robot::Resource::right_arm);
+    pose_request = &process->add<TaskRequest>("PoseRequest", arm_arb, *pose);
+    servo_request = &process->add<TaskRequest>("ServoRequest", arm_arb, *servo);
+    feed = &process->add<skills::test::FixtureTipFeed>(*bridge, *tip_wire, arm.power_grasp);
+    pose_target = &process->add<skills::test::TargetWriter>("PoseTarget", pose->target());
+    servo_target = &process->add<skills::test::TargetWriter>("ServoTarget", servo->target());
+    truth_sightings = std::make_unique<skills::test::FixtureTrueTipSightings>(robot, sightings);
+    process->start();
+  }
+
+  /// T_W_C of the right eye from the forward kinematics of the measured joints.
+  Iso3 eyePose() {
+    robot::RobotState s;
+    robot.readState(s);
+    return eyes.pose(s.angle, robot::Eye::right);
+  }
+  /// The true tip's pixel in the right eye (the true camera): the score.
+  Vec2 trueTipPixel() const {
+    const vision::PinholeCamera truth(robot.trueEyeIntrinsics(robot::Eye::right));
+    return truth.project(robot.cameraPose(robot::Eye::right), robot.objectFeaturePoint("spoon"))
+        .value_or(Vec2(1e9, 1e9));
+  }
+  void run(double seconds, bool sightings_on = false) {
+    for (int i = 0; i < static_cast<int>(std::lround(seconds * 100)); ++i) {
+      process->runCycles(1);
+      if (sightings_on) truth_sightings->poll();
+      if (std::getenv("TIP_DEBUG") && i % 25 == 0) {
+        const TipControlStatus& s =
+            (servo->status().value().owns ? servo : static_cast<TipControlModule*>(pose))->lastStatus();
+        const ArmVec q = bridge->state().angle.head<6>();
+        const ArmVec l = (servo->status().value().owns ? servo : static_cast<TipControlModule*>(pose))->commanded() - q;
+        std::printf("q %.2f %.2f %.2f %.2f %.2f %.2f lead %.3f %.3f %.3f %.3f %.3f %.3f\n", q[0], q[1], q[2], q[3],
+                    q[4], q[5], l[0], l[1], l[2], l[3], l[4], l[5]);
+        std::printf("t %.2f phase %s src %s err %.4f dir %.3f tip_W %.3f %.3f %.3f true %.3f %.3f %.3f px %.1f %.1f\n",
+                    process->now(), toString(s.phase), toString(s.source), s.tip_error, s.direction_error, s.tip_W.x(),
+                    s.tip_W.y(), s.tip_W.z(), robot.objectFeaturePoint("spoon").x(),
+                    robot.objectFeaturePoint("spoon").y(), robot.objectFeaturePoint("spoon").z(), trueTipPixel().x(),
+                    trueTipPixel().y());
+      }
+    }
+  }
+  std::string owner() const {
+    const slate::ModuleId id = bridge->owner(robot::Resource::right_arm);
+    return id == slate::kNoModule ? "none" : process->moduleName(id);
+  }
+};
+
+TipTarget tipAt(const Vec3& p) {
+  TipTarget t;
+  t.valid = true;
+  t.tip_W = p;
+  return t;
+}
+
+/// Fig. 9-9's 100-pixel square in the 320 × 240 right-eye image, centred on the image.
+const Vec2 kSquare[4] = {Vec2(109.5, 69.5), Vec2(209.5, 69.5), Vec2(209.5, 169.5), Vec2(109.5, 169.5)};
+
+/// A 2 cm error of x̂_t, across the right eye's optical axis at the start posture (in {H}).
+Vec3 lateralError(TipRig& rig) {
+  const Iso3 T_W_C = rig.eyePose();
+  const Iso3 T_W_H = rig.kit.arm(body::Side::right).arm().handPose(rig.bridge->state().angle.head<6>());
+  return T_W_H.linear().transpose() * (T_W_C.linear() * Vec3(0.02, 0.0, 0.0));
+}
+
+struct SquareRun {
+  double mean_px = 0.0;  // mean over the corners of the true tip's pixel error at the end of each
+  double max_px = 0.0;
+};
+
+/// Traces the square with `module` raised through `request` and `target`, `dwell` seconds per corner.
+SquareRun traceSquare(TipRig& rig, TaskRequest& request, skills::test::TargetWriter& target, double dwell,
+                      bool sightings) {
+  SquareRun out;
+  request.set(true);
+  for (const Vec2& corner : kSquare) {
+    // The target from the pixel at Fig. 9-9's depth through the camera pose of the measured head joints.
+    target.target = tipAt(pixelDepthTarget(rig.robot.eyeIntrinsics(), rig.eyePose(), corner, kDepth));
+    rig.run(dwell, sightings);
+    const double e = (rig.trueTipPixel() - corner).norm();
+    out.mean_px += e / 4.0;
+    out.max_px = std::max(out.max_px, e);
+  }
+  request.set(false);
+  return out;
+}
+
+}  // namespace
+
+TEST(TipSkillsSim, TipPoseBringsTheSpoonTipToA3dTarget) {
+  TipRig rig(false);
+  rig.feed->tip_H = rig.true_tip_H;  // fixtureTrueTip: TipEstimate's output stand-in
+  rig.feed->valid = true;
+  const Vec3 target = pixelDepthTarget(rig.robot.eyeIntrinsics(), rig.eyePose(), Vec2(209.5, 69.5), kDepth);
+  rig.pose_target->target = tipAt(target);
+  rig.pose_request->set(true);
+  rig.run(5.0);
+  EXPECT_EQ(rig.owner(), "TipPose.right");
+  const TipControlStatus& s = rig.pose->lastStatus();
+  EXPECT_EQ(s.source, TipSource::estimate);
+  EXPECT_EQ(s.phase, TipControlPhase::arrived);
+  // The controller's own error (x̂_t through the forward kinematics of the measured arm): below the
+  // arrival threshold.
+  EXPECT_LT((s.tip_W - target).norm(), rig.pose->params().arrived_error);
+  // The true tip: that, plus how far the spoon sags in the simulated weld since the fixture measured x̂_t
+  // (the true tip against x̂_t through the true hand pose; measured here, about 4 mm).
+  const Vec3 tip = rig.robot.objectFeaturePoint("spoon");
+  const double sag = (rig.robot.handPose(body::Side::right) * rig.true_tip_H - tip).norm();
+  EXPECT_LT(sag, 0.005);
+  EXPECT_LT((tip - target).norm(), rig.pose->params().arrived_error + sag + 1e-3)
+      << "tip " << tip.transpose() << " target " << target.transpose();
+  RecordProperty("tip_error_mm", static_cast<int>(std::lround(1000 * (tip - target).norm())));
+  rig.pose_request->set(false);
+  rig.run(0.5);
+  EXPECT_EQ(rig.owner(), "RetractArm.right");
+}
+
+TEST(TipSkillsSim, TipServoTracesThePixelSquareBetterThanTipPoseWithA2cmTipError) {
+  // Fig. 9-9 with the realistic camera calibration error: x̂_t off by 2 cm across the optical axis.
+  // TipPose traces the square open loop; TipServo with the sightings of a perfect tracker stand-in
+  // (FixtureTrueTipSightings: the true tip through the true camera).
+  SquareRun open_loop, servo;
+  {
+    TipRig rig(true);
+    rig.feed->tip_H = rig.true_tip_H + lateralError(rig);
+    rig.feed->valid = true;
+    open_loop = traceSquare(rig, *rig.pose_request, *rig.pose_target, 3.0, false);
+  }
+  {
+    TipRig rig(true);
+    rig.feed->tip_H = rig.true_tip_H + lateralError(rig);
+    rig.feed->valid = true;
+    servo = traceSquare(rig, *rig.servo_request, *rig.servo_target, 3.0, true);
+    EXPECT_EQ(rig.servo->lastStatus().source, TipSource::online);
+    EXPECT_GT(rig.servo->lastStatus().sightings_used, 100u);
+    EXPECT_EQ(rig.servo->lastStatus().sightings_rejected, 0u);
+  }
+  RecordProperty("tippose_mean_px", static_cast<int>(std::lround(open_loop.mean_px)));
+  RecordProperty("tipservo_mean_px", static_cast<int>(std::lround(servo.mean_px)));
+  std::printf("TipPose %.1f px mean (max %.1f), TipServo %.1f px mean (max %.1f)\n", open_loop.mean_px,
+              open_loop.max_px, servo.mean_px, servo.max_px);
+  // 2 cm at 350 mm is 16 px at f = 277 px: TipPose is off by at least most of it.
+  EXPECT_GT(open_loop.mean_px, 10.0);
+  EXPECT_LT(servo.max_px, 4.0);
+  EXPECT_LT(servo.mean_px, 0.25 * open_loop.mean_px);
+}

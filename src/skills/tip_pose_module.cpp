@@ -49,6 +49,11 @@ control::TipPoseParams withoutPalm(control::TipPoseParams p) {
   p.palm_stiffness.setZero();
   return p;
 }
+// Two springs of equal stiffness double the loop gain: σ halved with the direction spring (ours).
+control::TipPoseParams withPalm(control::TipPoseParams p) {
+  p.sigma *= 0.5;
+  return p;
+}
 }  // namespace
 
 TipControlModule::TipControlModule(slate::Process& p, const BodyModules& body, body::Side side,
@@ -57,7 +62,7 @@ TipControlModule::TipControlModule(slate::Process& p, const BodyModules& body, b
                      params.stiffness_priority),
       params_(params),
       kit_(body.kit.arm(side)),
-      oriented_(kit_.arm(), params.controller),
+      oriented_(kit_.arm(), withPalm(params.controller)),
       position_(kit_.arm(), withoutPalm(params.controller)) {
   target_wire_ = &p.wire<TipTarget>(name() + ".Target");
   target_ = reads(*target_wire_);

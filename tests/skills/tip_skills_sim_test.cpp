@@ -25,13 +25,10 @@ actuation::JointArray<double> startPosture() {
   actuation::JointArray<double> q{};
   const double arm[6] = {0.6, 0.1, 0.0, 1.6, 0.0, 0.0};
   for (int i = 0; i < 6; ++i) q[std::size_t(i)] = arm[i];
-  if (const char* e = std::getenv("TIP_Q"))
-    std::sscanf(e, "%lf %lf %lf %lf %lf %lf", &q[0], &q[1], &q[2], &q[3], &q[4], &q[5]);
   return q;
 }
 Vec3 lookAtPoint() {
   Vec3 p(0.36, -0.17, 0.45);
-  if (const char* e = std::getenv("TIP_LOOK")) std::sscanf(e, "%lf %lf %lf", &p[0], &p[1], &p[2]);
   return p;
 }
 constexpr double kDepth = 0.35;  // m: Fig. 9-9's depth of the tip from the camera
@@ -63,9 +60,9 @@ struct TipRig {
   EyePoses eyes{robot.robotModel()};
   Vec3 true_tip_H = Vec3::Zero();
 
-  explicit TipRig(bool realistic_calibration)
+  explicit TipRig(bool realistic_calibration, const actuation::JointArray<double>& posture = startPosture())
       : robot(skills::test::spoonScenario(), tipSimParams(realistic_calibration)) {
-    skills::test::fixtureSpoonFixedInRightHand(robot, startPosture(), 0.0);
+    skills::test::fixtureSpoonFixedInRightHand(robot, posture, 0.0);
     skills::test::holdArmsAndLookAt(robot, lookAtPoint(), 1.5);
     true_tip_H = skills::test::fixtureTrueTip(robot);
     clock = SteppedClock(robot.timeNs());
@@ -99,9 +96,15 @@ struct TipRig {
     return truth.project(robot.cameraPose(robot::Eye::right), robot.objectFeaturePoint("spoon"))
         .value_or(Vec2(1e9, 1e9));
   }
-  void run(double seconds, bool sightings_on = false) {
+  /// Runs `seconds` of Slate cycles, the sightings fixture polled between them; counts what the cycles
+  /// allocate into `allocations` when given.
+  void run(double seconds, bool sightings_on = false, std::size_t* allocations = nullptr) {
     for (int i = 0; i < static_cast<int>(std::lround(seconds * 100)); ++i) {
-      process->runCycles(1);
+      {
+        const domo::test::AllocationCounter count;
+        process->runCycles(1);
+        if (allocations) *allocations += count.allocations();
+      }
       if (sightings_on) truth_sightings->poll();
       if (std::getenv("TIP_DEBUG") && i % 25 == 0) {
         const TipControlStatus& s =
@@ -137,7 +140,9 @@ const Vec2 kSquare[4] = {Vec2(109.5, 69.5), Vec2(209.5, 69.5), Vec2(209.5, 169.5
 /// A 2 cm error of x̂_t, across the right eye's optical axis at the start posture (in {H}).
 Vec3 lateralError(TipRig& rig) {
   const Iso3 T_W_C = rig.eyePose();
-  const Iso3 T_W_H = rig.kit.arm(body::Side::right).arm().handPose(rig.bridge->state().angle.head<6>());
+  robot::RobotState st;
+  rig.robot.readState(st);
+  const Iso3 T_W_H = rig.kit.arm(body::Side::right).arm().handPose(st.angle.head<6>());
   return T_W_H.linear().transpose() * (T_W_C.linear() * Vec3(0.02, 0.0, 0.0));
 }
 
@@ -221,4 +226,116 @@ TEST(TipSkillsSim, TipServoTracesThePixelSquareBetterThanTipPoseWithA2cmTipError
   EXPECT_GT(open_loop.mean_px, 10.0);
   EXPECT_LT(servo.max_px, 4.0);
   EXPECT_LT(servo.mean_px, 0.25 * open_loop.mean_px);
+}
+
+TEST(TipSkillsSim, TipServoTicksAllocateNothing) {
+  TipRig rig(true);
+  rig.feed->tip_H = rig.true_tip_H;
+  rig.feed->valid = true;
+  rig.servo_target->target = tipAt(pixelDepthTarget(rig.robot.eyeIntrinsics(), rig.eyePose(), kSquare[1], kDepth));
+  rig.servo_request->set(true);
+  rig.run(1.0, true);  // warm up: the module has taken the arm and y_t
+  std::size_t allocations = 0;
+  rig.run(3.0, true, &allocations);  // servoing on sightings, then holding
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(rig.servo->lastStatus().source, TipSource::online);
+  EXPECT_GT(rig.truth_sightings->written, 60);
+  EXPECT_EQ(rig.process->faults(), 0u);
+  // TipPose too.
+  rig.servo_request->set(false);
+  rig.pose_target->target = rig.servo_target->target;
+  rig.pose_request->set(true);
+  rig.run(0.5);
+  allocations = 0;
+  rig.run(2.0, false, &allocations);
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(rig.owner(), "TipPose.right");
+}
+
+TEST(TipSkillsSim, BadInputNeverBecomesAMotorCommand) {
+  TipRig rig(false);
+  rig.feed->tip_H = rig.true_tip_H;
+  rig.feed->valid = true;
+  const Vec3 target = pixelDepthTarget(rig.robot.eyeIntrinsics(), rig.eyePose(), kSquare[1], kDepth);
+  rig.servo_target->target = tipAt(target);
+  rig.servo_request->set(true);
+  rig.run(2.0, true);
+  ASSERT_EQ(rig.owner(), "TipServo.right");
+  const body::ArmModel& model = rig.kit.arm(body::Side::right).arm();
+  auto armCommandFinite = [&] {
+    for (std::size_t j = 0; j < 6; ++j) {
+      const auto& c = rig.robot.commands()[body::armBegin(body::Side::right) + j];
+      if (!std::isfinite(c.angle) || !std::isfinite(c.stiffness) || !std::isfinite(c.bias_torque)) return false;
+    }
+    return true;
+  };
+  // A NaN target: held where it is, reported.
+  rig.servo_target->target.tip_W.x() = std::nan("");
+  const Vec3 before = model.handPose(rig.bridge->state().angle.head<6>()).translation();
+  rig.run(1.0, true);
+  EXPECT_EQ(rig.servo->lastStatus().phase, TipControlPhase::invalid_input);
+  EXPECT_GT(rig.servo->lastStatus().invalid_inputs, 90u);
+  EXPECT_TRUE(armCommandFinite());
+  EXPECT_LT((model.handPose(rig.bridge->state().angle.head<6>()).translation() - before).norm(), 0.005);
+  EXPECT_EQ(rig.owner(), "TipServo.right");
+  // NaN sightings: rejected, y_t not updated (it goes stale after max_age and the controller falls back to x̂_t).
+  rig.servo_target->target = tipAt(target);
+  rig.truth_sightings->corrupt = true;
+  rig.run(0.05, true);  // the last good sighting, written before, is taken
+  const std::uint64_t used = rig.servo->lastStatus().sightings_used;
+  rig.run(1.5, true);
+  EXPECT_EQ(rig.servo->lastStatus().sightings_used, used);
+  EXPECT_GT(rig.servo->lastStatus().sightings_rejected, 30u);
+  EXPECT_EQ(rig.servo->lastStatus().source, TipSource::estimate);
+  EXPECT_TRUE(armCommandFinite());
+  // A NaN x̂_t from TipEstimate: TipPose holds and reports.
+  rig.servo_request->set(false);
+  rig.pose_target->target = tipAt(target);
+  rig.feed->tip_H.y() = std::nan("");
+  rig.pose_request->set(true);
+  rig.run(1.0);
+  EXPECT_EQ(rig.owner(), "TipPose.right");
+  EXPECT_EQ(rig.pose->lastStatus().phase, TipControlPhase::invalid_input);
+  EXPECT_TRUE(armCommandFinite());
+  // A NaN pixel target never makes a finite target.
+  EXPECT_FALSE(pixelDepthTarget(rig.robot.eyeIntrinsics(), rig.eyePose(), Vec2(std::nan(""), 3.0), kDepth).allFinite());
+  EXPECT_FALSE(pixelDepthTarget(rig.robot.eyeIntrinsics(), rig.eyePose(), kSquare[0], -0.1).allFinite());
+}
+
+TEST(TipSkillsSim, TipServoGatesFreshDetectionsAndTellsTheFrontEnd) {
+  // §9.2.2 steps 2-3: a fresh detection near x̂_t's projection (re)initialises the tracker, one far away
+  // does not; the decision goes back to the front end on feedback().
+  TipRig rig(false);
+  rig.feed->tip_H = rig.true_tip_H;
+  rig.feed->valid = true;
+  rig.servo_target->target = tipAt(pixelDepthTarget(rig.robot.eyeIntrinsics(), rig.eyePose(), kSquare[1], kDepth));
+  rig.servo_request->set(true);
+  rig.run(0.5);
+  robot::RobotState st;
+  rig.robot.readState(st);
+  TipSighting d;
+  d.stamp = rig.robot.time();
+  d.frame = 7;
+  d.status = Status::ok;
+  d.tracked = false;
+  d.T_C_H = rig.eyePose().inverse() * rig.kit.arm(body::Side::right).arm().handPose(st.angle.head<6>());
+  const vision::PinholeCamera cam(rig.robot.eyeIntrinsics());
+  d.pixel = *cam.project(d.T_C_H * rig.true_tip_H);
+  rig.sightings.write(d);
+  rig.run(0.02);
+  TipServoFeedback f;
+  ASSERT_TRUE(rig.servo->feedback().read(f));
+  EXPECT_TRUE(f.reinitialise);
+  EXPECT_EQ(f.frame, 7);
+  EXPECT_TRUE(f.x_hat_H.ok());
+  EXPECT_EQ(rig.servo->lastStatus().source, TipSource::online);
+  d.frame = 8;
+  d.pixel += Vec2(60.0, 0.0);  // 12 σ_t away: a false detection
+  const std::uint64_t rejected = rig.servo->lastStatus().sightings_rejected;
+  rig.sightings.write(d);
+  rig.run(0.02);
+  ASSERT_TRUE(rig.servo->feedback().read(f));
+  EXPECT_FALSE(f.reinitialise);
+  EXPECT_EQ(f.frame, 8);
+  EXPECT_EQ(rig.servo->lastStatus().sightings_rejected, rejected + 1);
 }

@@ -13,6 +13,7 @@ domo_add_layer(skills
     detect_modules.cpp
     face_detector.cpp
     hand_modules.cpp
+    palm_detector.cpp
     perception_runner.cpp
     person_detector.cpp
     person_modules.cpp

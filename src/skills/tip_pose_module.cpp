@@ -49,9 +49,11 @@ control::TipPoseParams withoutPalm(control::TipPoseParams p) {
   p.palm_stiffness.setZero();
   return p;
 }
-// Two springs of equal stiffness double the loop gain: σ halved with the direction spring (ours).
+// The direction spring adds its stiffness to the loop gain: σ scaled by K_t / (K_t + K_p) over the force
+// rows (halved for equal springs; ours: at the full σ the two springs oscillate on the simulated arm).
 control::TipPoseParams withPalm(control::TipPoseParams p) {
-  p.sigma *= 0.5;
+  const double kt = p.tip_stiffness.head<3>().mean(), kp = p.palm_stiffness.head<3>().mean();
+  if (kt + kp > 0.0) p.sigma *= kt / (kt + kp);
   return p;
 }
 }  // namespace

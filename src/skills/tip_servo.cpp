@@ -22,6 +22,9 @@ TipServoParams palmServoParams(const Vec3& palm_point_H) {
   // The axis oriented is the palm normal +x_H: the second spring sits 10 cm behind the palm (ours), so
   // TipTarget::direction_W toward the camera turns the open hand to face it (§9.6.1).
   p.pose.axis_point_H = palm_point_H - Vec3(0.10, 0.0, 0.0);
+  // The facing is approximate ("increasing the likelihood that the feature is visible"): a softer
+  // direction spring, so that the palm's position wins where Domo's 2-DOF wrist cannot do both (ours).
+  p.pose.controller.palm_stiffness = Vec6::Constant(30.0);
   // Motion cues see the palm only while it moves; y_t is kept while the error changes slowly across the
   // workspace ("yt need only be updated intermittently", §9.2.2), here for 5 s (ours).
   p.online.max_age = 5.0;

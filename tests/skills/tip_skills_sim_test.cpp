@@ -9,6 +9,7 @@
 #include "domo/robot/robot_bridge.hpp"
 #include "domo/skills/arm_primitives.hpp"
 #include "domo/skills/cooperative_skills.hpp"
+#include "domo/skills/palm_detector.hpp"
 #include "domo/skills/pixel_target.hpp"
 #include "domo/skills/tip_modules.hpp"
 #include "domo/slate/process.hpp"
@@ -338,4 +339,155 @@ TEST(TipSkillsSim, TipServoGatesFreshDetectionsAndTellsTheFrontEnd) {
   EXPECT_FALSE(f.reinitialise);
   EXPECT_EQ(f.frame, 8);
   EXPECT_EQ(rig.servo->lastStatus().sightings_rejected, rejected + 1);
+}
+
+namespace {
+
+// --- PalmServo (§9.6.1) ------------------------------------------------------------------------------------
+
+sim::Scenario palmScenario() {
+  sim::Scenario sc = sim::emptyScenario();
+  sc.name = "palm_servo";
+  sc.background.clutter = true;  // an everyday cluttered background behind the hand (Fig. 9-16)
+  sc.table.enabled = true;
+  return sc;
+}
+
+// The open right hand up in front of the right eye, the palm facing it (ours).
+actuation::JointArray<double> palmPosture() {
+  actuation::JointArray<double> q{};
+  const double arm[6] = {0.15, 0.45, 0.0, 2.0, -1.5, 0.0};
+  for (int i = 0; i < 6; ++i) q[std::size_t(i)] = arm[i];
+  return q;
+}
+
+struct PalmRig {
+  sim::SimRobot robot;
+  kinematics::BodyKit kit{robot.robotModel()};
+  SteppedClock clock;
+  std::unique_ptr<slate::Process> process;
+  std::unique_ptr<robot::RobotBridge> bridge;
+  LatestValue<TipSighting> sightings;
+  PalmServo* palm = nullptr;
+  TaskRequest* request = nullptr;
+  skills::test::TargetWriter* target = nullptr;
+  PalmDetector detector;
+  PalmPerceptionRunner runner;
+  EyePoses eyes{robot.robotModel()};
+  std::vector<PalmDetection> detections;
+
+  explicit PalmRig(bool realistic_calibration)
+      : robot(palmScenario(), tipSimParams(realistic_calibration)),
+        detector(robot.robotModel()),
+        runner(robot, detector, sightings) {
+    robot.setPosture(palmPosture());
+    skills::test::holdArmsAndLookAt(robot, Vec3(0.30, -0.25, 0.36), 1.5);
+    clock = SteppedClock(robot.timeNs());
+    clock.attach(robot);
+    process = std::make_unique<slate::Process>(clock);
+    bridge = std::make_unique<robot::RobotBridge>(*process, robot);
+    const BodyModules body = BodyModules::declare(*process, *bridge, kit);
+    ArmPrimitives::declare(*process, body, body::Side::right);  // GraspRelease keeps the hand open
+    palm = &process->add<PalmServo>(body, body::Side::right, sightings, robot.eyeIntrinsics());
+    request = &process->add<TaskRequest>("PalmRequest", bridge->arbitrator(robot::Resource::right_arm), *palm);
+    target = &process->add<skills::test::TargetWriter>("PalmTarget", palm->target());
+    process->start();
+  }
+  Iso3 eyePose() {
+    robot::RobotState s;
+    robot.readState(s);
+    return eyes.pose(s.angle, robot::Eye::right);
+  }
+  /// The true palm point's pixel in the true camera.
+  Vec2 truePalmPixel() const {
+    const vision::PinholeCamera truth(robot.trueEyeIntrinsics(robot::Eye::right));
+    const Vec3 p = robot.handPose(body::Side::right) * palm->servoParams().fixed_tip_H;
+    return truth.project(robot.cameraPose(robot::Eye::right), p).value_or(Vec2(1e9, 1e9));
+  }
+  void run(double seconds) {
+    for (int i = 0; i < static_cast<int>(std::lround(seconds * 100)); ++i) {
+      process->runCycles(1);
+      if (runner.poll() && detector.last().sighting.status == Status::ok) detections.push_back(detector.last());
+      if (std::getenv("TIP_DEBUG") && i % 25 == 0) {
+        const TipControlStatus& s = palm->lastStatus();
+        const PalmDetection& d = detector.last();
+        const ArmVec q = bridge->state().angle.head<6>();
+        std::printf("q %.2f %.2f %.2f %.2f %.2f %.2f\n", q[0], q[1], q[2], q[3], q[4], q[5]);
+        std::printf(
+            "t %.2f phase %s src %s err %.4f dir %.3f used %d rej %d | pred %.1f %.1f r %.1f mot %.1f regions %d cand "
+            "%d det %.1f %.1f | true %.1f %.1f\n",
+            process->now(), toString(s.phase), toString(s.source), s.tip_error, s.direction_error,
+            int(s.sightings_used), int(s.sightings_rejected), d.predicted.x(), d.predicted.y(), d.predicted_radius,
+            d.predicted_motion, d.regions, d.candidates, d.region.centre.x(), d.region.centre.y(), truePalmPixel().x(),
+            truePalmPixel().y());
+      }
+    }
+  }
+};
+
+}  // namespace
+
+TEST(TipSkillsSim, PalmServoBringsThePalmToAPixelTargetWithItsOwnDetector) {
+  PalmRig rig(true);
+  // The target: 40 px right and 30 px down of where the kinematics put the palm now, 3 cm nearer the eye.
+  robot::RobotState st;
+  rig.robot.readState(st);
+  const Iso3 T_W_C = rig.eyePose();
+  const Vec3 p0 =
+      rig.kit.arm(body::Side::right).arm().handPose(st.angle.head<6>()) * rig.palm->servoParams().fixed_tip_H;
+  const vision::PinholeCamera cam(rig.robot.eyeIntrinsics());
+  const Vec3 p0_C = T_W_C.inverse() * p0;
+  const Vec2 target_px = *cam.project(p0_C) + Vec2(40.0, 30.0);
+  TipTarget t;
+  t.valid = true;
+  t.tip_W = pixelDepthTarget(rig.robot.eyeIntrinsics(), T_W_C, target_px, p0_C.z() - 0.03);
+  t.orient = true;
+  t.direction_W = facingCamera(T_W_C, t.tip_W);  // the open hand faces the camera
+  rig.target->target = t;
+  rig.request->set(true);
+  // Detections while the hand moves; y_t is kept for max_age = 5 s after the last one (palmServoParams).
+  std::vector<double> all_bias_px,
+      bias_px;  // each sighting against the true palm point's pixel in the true camera at that time
+  for (int i = 0; i < 450; ++i) {
+    const std::size_t n = rig.detections.size();
+    rig.run(0.01);
+    if (rig.detections.size() > n) {
+      const TipSighting& d = rig.detections.back().sighting;
+      all_bias_px.push_back((d.pixel - rig.truePalmPixel()).norm());
+      // The sightings TipServo's gate lets through (p(d | p_t, c) > ε, §9.2.2), which move y_t.
+      if (rig.palm->onlineTip().shouldReinitialiseTracker(d.pixel, d.T_C_H)) bias_px.push_back(all_bias_px.back());
+    }
+  }
+  const TipControlStatus& s = rig.palm->lastStatus();
+  // The detector found the open hand: sightings passed the kinematic filter and landed on the hand, within
+  // 1.5 × the palm's predicted image radius of the true palm point (the open hand, fingers included, is about
+  // that large; the convex shape's centre is not exactly p_t), on average within the radius.
+  ASSERT_GE(all_bias_px.size(), 5u);
+  ASSERT_GE(bias_px.size(), 3u);
+  double mean_all = 0.0;
+  for (double b : all_bias_px) {
+    EXPECT_LT(b, 1.5 * rig.detections.back().predicted_radius);
+    mean_all += b / static_cast<double>(all_bias_px.size());
+  }
+  EXPECT_LT(mean_all, rig.detections.back().predicted_radius);
+  double mean_bias = 0.0;
+  for (double b : bias_px) mean_bias += b / static_cast<double>(bias_px.size());
+  EXPECT_GT(s.sightings_used, 3u);
+  // The visual loop closed: the controlled point y_t (through the measured arm) is at the target.
+  EXPECT_EQ(s.source, TipSource::online);
+  EXPECT_LT(s.tip_error, rig.palm->params().arrived_error);
+  // The true palm point: within the arrival threshold plus the detector's measured offset from p_t at the
+  // target's depth, plus 5 mm (the sightings' pixel noise and the hand still moving at the last one).
+  const Vec3 palm_true = rig.robot.handPose(body::Side::right) * rig.palm->servoParams().fixed_tip_H;
+  const double allowed = rig.palm->params().arrived_error + mean_bias * (p0_C.z() - 0.03) / cam.intrinsics().f + 0.005;
+  EXPECT_LT((palm_true - t.tip_W).norm(), allowed);
+  // In the image (the true camera): the same offset, plus 5 px.
+  EXPECT_LT((rig.truePalmPixel() - target_px).norm(), mean_bias + 5.0);
+  std::printf(
+      "PalmServo: %zu sightings (%d used, %d gated out), offset of the gated ones from p_t %.1f px mean; y_t %.1f mm "
+      "from the target, "
+      "the true palm %.1f mm (allowed %.1f), %.1f px in the image\n",
+      all_bias_px.size(), int(s.sightings_used), int(s.sightings_rejected), mean_bias, 1000 * s.tip_error,
+      1000 * (palm_true - t.tip_W).norm(), 1000 * allowed, (rig.truePalmPixel() - target_px).norm());
+  RecordProperty("palm_error_mm", static_cast<int>(std::lround(1000 * (palm_true - t.tip_W).norm())));
 }

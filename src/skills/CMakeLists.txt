@@ -14,15 +14,19 @@ domo_add_layer(skills
     face_detector.cpp
     hand_eye.cpp
     hand_modules.cpp
+    palm_detector.cpp
     perception_runner.cpp
     person_detector.cpp
     person_modules.cpp
+    pixel_target.cpp
     shelf_detect.cpp
     skin_model.cpp
     surface_place.cpp
     surface_skills.cpp
     surface_test.cpp
     tip_estimate.cpp
+    tip_pose_module.cpp
+    tip_servo.cpp
     watch_hand.cpp
     wrist_wiggle.cpp
   DEPENDS domo::control domo::attention domo::learning domo::tip domo::kinematics domo::robot domo::slate domo::vision

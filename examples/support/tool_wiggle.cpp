@@ -11,11 +11,12 @@
 
 namespace domo::examples {
 
-sim::Scenario toolScenario(const std::string& kind) {
+sim::Scenario toolScenario(const std::string& kind, double diameter) {
+  const std::string size = diameter > 0.0 ? R"(, "diameter": )" + std::to_string(diameter) : std::string();
   const std::string js = R"({"table": {"enabled": false}, "shelf": {"enabled": false},
     "background": {"clutter": true, "seed": 8},
     "objects": [{"name": "tool", "kind": ")" +
-                         kind + R"(", "position": [0.5, -0.3, 0.3]}]})";
+                         kind + R"(", "position": [0.5, -0.3, 0.3])" + size + "}]}";
   return sim::parseScenario(js, "tool_" + kind);
 }
 

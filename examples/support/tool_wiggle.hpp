@@ -21,8 +21,8 @@
 namespace domo::examples {
 
 /// A scene with one object of `kind` (scenario catalogue) named "tool", a cluttered background, no
-/// table and no shelf.
-sim::Scenario toolScenario(const std::string& kind);
+/// table and no shelf; `diameter` > 0 replaces the kind's (for a tool: its handle's) diameter, m.
+sim::Scenario toolScenario(const std::string& kind, double diameter = 0.0);
 
 /// The 29-joint posture with the right wrist at `wrist_W` and wrist angles `wrist` (swivel IK at the
 /// nearest canonical posture) and the head fixating the point `gaze_H` of the hand frame (converged

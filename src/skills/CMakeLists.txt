@@ -19,6 +19,7 @@ domo_add_layer(skills
     person_detector.cpp
     person_modules.cpp
     pixel_target.cpp
+    posture_move.cpp
     shelf_detect.cpp
     skin_model.cpp
     surface_place.cpp
@@ -26,7 +27,10 @@ domo_add_layer(skills
     surface_test.cpp
     tip_estimate.cpp
     tip_pose_module.cpp
+    tip_presentation.cpp
+    tip_priors.cpp
     tip_servo.cpp
+    tip_use.cpp
     watch_hand.cpp
     wrist_wiggle.cpp
   DEPENDS domo::control domo::attention domo::learning domo::tip domo::kinematics domo::robot domo::slate domo::vision

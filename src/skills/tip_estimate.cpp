@@ -187,14 +187,14 @@ void TipEstimateParams::validate() const {
 
 TipEstimate::TipEstimate(slate::Process& p, body::Side side, slate::Wire<WiggleStatus>& wiggle,
                          LatestValue<TipRequest>& requests, LatestValue<ObjectTip>& results,
-                         const TipEstimateParams& params)
+                         const TipEstimateParams& params, slate::Wire<ObjectTip>* prior)
     : Module(p, "TipEstimate." + std::string(body::sideName(side))),
       params_(params),
       requests_(requests),
       results_(results) {
   params_.validate();
   wiggle_ = reads(wiggle);
-  prior_wire_ = &p.wire<ObjectTip>(name() + ".Prior");
+  prior_wire_ = prior ? prior : &p.wire<ObjectTip>(name() + ".Prior");
   prior_ = reads(*prior_wire_);
   output_wire_ = &p.wire<ObjectTip>(name() + ".Tip");
   output_ = writes(*output_wire_);

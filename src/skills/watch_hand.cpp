@@ -33,6 +33,8 @@ WatchHand::WatchHand(slate::Process& p, robot::RobotBridge& bridge, const kinema
       controller_(arm.model(), params.head) {
   status_wire_ = &p.wire<WatchHandStatus>(name() + ".Status");
   status_ = writes(*status_wire_);
+  point_wire_ = &p.wire<Stamped<Vec3>>(name() + ".Point");
+  point_ = reads(*point_wire_);
   const auto h = static_cast<Eigen::Index>(body::kHeadBegin);
   lower_ = arm.model().lowerLimits().segment<9>(h);
   upper_ = arm.model().upperLimits().segment<9>(h);
@@ -61,7 +63,9 @@ void WatchHand::update() noexcept {
     return;
   }
   // The hand frame {H} in {W} by forward kinematics of the measured joint angles (body model).
-  s_.target_W = arm_.handPose(q_arm) * params_.point_H;
+  const Stamped<Vec3>& point = *point_;
+  const Vec3 point_H = point.ok() && point.value.allFinite() ? point.value : params_.point_H;
+  s_.target_W = arm_.handPose(q_arm) * point_H;
   const double dt = params_.period_ms * 1e-3;
   const kinematics::GazeCommand g = controller_.step(q, s_.target_W, dt);
   if (!s_.active) command_ = q;  // the command starts from the posture the head is in

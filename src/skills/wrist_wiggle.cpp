@@ -27,7 +27,8 @@ void WristWiggleParams::validate() const {
   if (period_ms <= 0) throw std::invalid_argument("WristWiggleParams.period_ms: must be > 0");
 }
 
-WristWiggle::WristWiggle(slate::Process& p, const BodyModules& body, body::Side side, const WristWiggleParams& params)
+WristWiggle::WristWiggle(slate::Process& p, const BodyModules& body, body::Side side, const WristWiggleParams& params,
+                         slate::Wire<ObjectTip>* prior)
     : ArmMotorModule(p, "WristWiggle", body, side, params.fixed_priority, params.stiffness_priority),
       params_(params),
       arm_(body.kit.arm(side).arm()),
@@ -35,7 +36,7 @@ WristWiggle::WristWiggle(slate::Process& p, const BodyModules& body, body::Side 
       camera_(params.camera),
       rng_(params.seed) {
   params_.validate();
-  prior_wire_ = &p.wire<ObjectTip>(name() + ".Prior");
+  prior_wire_ = prior ? prior : &p.wire<ObjectTip>(name() + ".Prior");
   prior_ = reads(*prior_wire_);
   wiggle_wire_ = &p.wire<WiggleStatus>(name() + ".Wiggle");
   wiggle_ = writes(*wiggle_wire_);

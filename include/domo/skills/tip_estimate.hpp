@@ -107,8 +107,10 @@ struct TipEstimateParams {
 
 class TipEstimate final : public slate::Module {
  public:
+  /// `prior`: the wire x_q comes on (TipPriors' output); null: the module's own "<name>.Prior".
   TipEstimate(slate::Process& p, body::Side side, slate::Wire<WiggleStatus>& wiggle, LatestValue<TipRequest>& requests,
-              LatestValue<ObjectTip>& results, const TipEstimateParams& params = {});
+              LatestValue<ObjectTip>& results, const TipEstimateParams& params = {},
+              slate::Wire<ObjectTip>* prior = nullptr);
 
   /// x̂_t ("TipEstimate.<side>.Tip"): status ok once a wiggle gave a tip.
   slate::Wire<ObjectTip>& output() noexcept { return *output_wire_; }

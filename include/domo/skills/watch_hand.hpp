@@ -56,6 +56,9 @@ class WatchHand final : public slate::Module {
   WatchHand(slate::Process&, robot::RobotBridge&, const kinematics::ArmKit&&, const WatchHandParams& = {}) = delete;
 
   slate::Wire<WatchHandStatus>& status() noexcept { return *status_wire_; }
+  /// The point of {H} to watch ("<name>.Point"; ok and finite: it replaces params().point_H), written
+  /// by the skill that raises WatchHand (TipUse watches the middle of the grasped object).
+  slate::Wire<Stamped<Vec3>>& pointWire() noexcept { return *point_wire_; }
   const WatchHandStatus& lastStatus() const noexcept { return s_; }
   body::Side side() const noexcept { return side_; }
   const WatchHandParams& params() const noexcept { return params_; }
@@ -71,6 +74,8 @@ class WatchHand final : public slate::Module {
   slate::Writer<robot::HeadCommand> head_;
   slate::Wire<WatchHandStatus>* status_wire_ = nullptr;
   slate::Writer<WatchHandStatus> status_;
+  slate::Wire<Stamped<Vec3>>* point_wire_ = nullptr;
+  slate::Reader<Stamped<Vec3>> point_;
   kinematics::HeadController controller_;
   WatchHandStatus s_;
   kinematics::HeadVec command_ = kinematics::HeadVec::Zero();  // the integrated head command

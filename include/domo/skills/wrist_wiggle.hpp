@@ -58,7 +58,9 @@ struct WiggleStatus {
 
 class WristWiggle final : public ArmMotorModule {
  public:
-  WristWiggle(slate::Process& p, const BodyModules& body, body::Side side, const WristWiggleParams& params = {});
+  /// `prior`: the wire x_q comes on (TipPriors' output); null: the module's own "<name>.Prior".
+  WristWiggle(slate::Process& p, const BodyModules& body, body::Side side, const WristWiggleParams& params = {},
+              slate::Wire<ObjectTip>* prior = nullptr);
 
   /// x_q, the predicted tip in {H} (TipPriors' output); a status other than ok means none.
   slate::Wire<ObjectTip>& priorWire() noexcept { return *prior_wire_; }

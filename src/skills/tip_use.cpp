@@ -120,6 +120,7 @@ StageResult TipUse::precondition() {
     return k && k->x() > mu && k->x() < params_.camera.width - mu && k->y() > mv && k->y() < params_.camera.height - mv;
   };
   const bool visible = inside(Vec3::Zero()) && inside(2.0 * presentation_.watch_H);
+
   if (arrived && (watch_status_->centred || visible)) {
     if (centred_since_ < 0.0) centred_since_ = now();
     if (now() - centred_since_ >= params_.centred_time) return StageResult::done();

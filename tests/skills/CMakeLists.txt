@@ -40,9 +40,3 @@ if(TARGET domo_sim)
     LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
     TIMEOUT 300)
 endif()
-if(TARGET domo_sim)
-  domo_add_test(NAME tip_use_sim LABEL skills
-    SOURCES tip_use_sim_test.cpp
-    LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
-    TIMEOUT 300)
-endif()

@@ -13,3 +13,9 @@ foreach(layer IN LISTS DOMO_LAYERS)
     endif()
   endif()
 endforeach()
+# The tool-use perception on rendered frames (frames and detections recorded from the simulated Domo
+# in set-up): needs domo::sim and the examples' ToolWiggleRig.
+if(TARGET domo_sim AND TARGET domo_examples_rigs)
+  domo_add_benchmark(tip_sim SOURCES tip_sim_bench.cpp LIBS domo::domo domo::skills domo::sim domo_examples_rigs
+                     ${OpenCV_LIBS})
+endif()

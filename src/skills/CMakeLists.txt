@@ -14,6 +14,7 @@ domo_add_layer(skills
     face_detector.cpp
     hand_eye.cpp
     hand_modules.cpp
+    hand_volume.cpp
     perception_runner.cpp
     person_detector.cpp
     person_modules.cpp
@@ -23,6 +24,7 @@ domo_add_layer(skills
     surface_skills.cpp
     surface_test.cpp
     tip_estimate.cpp
+    tip_regions.cpp
     watch_hand.cpp
     wrist_wiggle.cpp
   DEPENDS domo::control domo::attention domo::learning domo::tip domo::kinematics domo::robot domo::slate domo::vision

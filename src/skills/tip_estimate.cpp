@@ -18,6 +18,7 @@ void TipPerceptionParams::validate() const {
   if (detections_with_prior < 2) throw std::invalid_argument("TipPerceptionParams.detections_with_prior: must be >= 2");
   if (min_detections < 2) throw std::invalid_argument("TipPerceptionParams.min_detections: must be >= 2");
   if (!(settle_time >= 0.0)) throw std::invalid_argument("TipPerceptionParams.settle_time: must be >= 0");
+  if (generalised.enabled) generalised.validate();
 }
 
 struct TipPerception::Impl {
@@ -30,10 +31,14 @@ struct TipPerception::Impl {
         sightings(s),
         params(p),
         motion(p.motion),
-        estimator(vision::CameraIntrinsics{}, p.estimator) {}
+        estimator(vision::CameraIntrinsics{}, p.estimator) {
+    if (p.generalised.enabled) regions.emplace(p.generalised, p.estimator, model, side);
+  }
 
   void estimateNow(double stamp);
   void detect();
+  void detectRegions(const vision::MotionEstimate& m);
+  void publishGeneralised(ObjectTip& out, const std::optional<Vec3>& x_q, double stamp);
 
   robot::Robot& robot;
   HandEye hand_eye;
@@ -58,6 +63,7 @@ struct TipPerception::Impl {
   std::vector<tip::MotionEdge> edges;
   Stamped<tip::TipEstimate> last{0.0, Status::no_estimate, {}};
   double last_seconds = 0.0;
+  std::optional<TipRegionCollector> regions;  // §9.3, when params.generalised.enabled
 };
 
 void TipPerception::Impl::estimateNow(double stamp) {
@@ -85,6 +91,7 @@ void TipPerception::Impl::estimateNow(double stamp) {
   out.covariance = last.value.covariance;
   out.detections = last.value.detections;
   out.inliers = last.value.inliers;
+  if (regions) publishGeneralised(out, x_q, stamp);
   out.sequence = ++published;
   results.write(out);
 }
@@ -92,6 +99,7 @@ void TipPerception::Impl::estimateNow(double stamp) {
 void TipPerception::Impl::detect() {
   const vision::MotionEstimate& m = motion.estimate(prev.image, frame.image);
   if (m.status != Status::ok) return;
+  if (regions) detectRegions(m);
   Stamped<Vec2> d{frame.stamp, Status::no_estimate, Vec2::Zero()};
   if (params.detector == TipDetector::motion_weight) {
     // §9.1.2: "the fastest moving point in the image using the method of Kemp described in Section
@@ -148,6 +156,7 @@ bool TipPerception::poll() {
     s.collecting_sequence = rq.sequence;
     s.collecting = true;
     s.records.clear();
+    if (s.regions) s.regions->clear();
     s.have_prev = false;
   }
   if (s.robot.grabFrame(s.params.eye, s.frame) != Status::ok) return false;
@@ -158,7 +167,9 @@ bool TipPerception::poll() {
   if (usable && s.have_prev && s.frame.index == s.prev.index + 1) s.detect();
   if (s.collecting) {
     const int wanted = rq.prior.ok() ? s.params.detections_with_prior : s.params.detections;
-    if (static_cast<int>(s.records.size()) >= wanted || !rq.collect) s.estimateNow(s.frame.stamp);
+    const bool regions_done =
+        s.regions && static_cast<int>(s.regions->records().size()) >= s.params.generalised.detections;
+    if (static_cast<int>(s.records.size()) >= wanted || regions_done || !rq.collect) s.estimateNow(s.frame.stamp);
   }
   if (usable) {
     std::swap(s.prev, s.frame);  // keeps both buffers
@@ -178,6 +189,40 @@ const robot::CameraFrame& TipPerception::frame() const noexcept {
 std::int64_t TipPerception::framesProcessed() const noexcept { return impl_->processed; }
 std::uint32_t TipPerception::estimatesPublished() const noexcept { return impl_->published; }
 const TipPerceptionParams& TipPerception::params() const noexcept { return impl_->params; }
+
+// --- §9.3: the generalised tip (TipPerceptionParams::generalised) --------------------------------------
+
+void TipPerception::Impl::detectRegions(const vision::MotionEstimate& m) {
+  // The weighted edges are the first frame's (prev), so c_i is at prev's joint angles.
+  hand_eye.update(prev.joint_angles);
+  regions->add(m, prev.image.size(), hand_eye.T_C_H(), prev.index, prev.stamp);
+}
+
+void TipPerception::Impl::publishGeneralised(ObjectTip& out, const std::optional<Vec3>& x_q, double stamp) {
+  regions->estimate(estimator_camera, x_q, params.min_detections, frame.joint_angles, stamp);
+  const Stamped<tip::TipEstimate>& g = regions->lastEstimate();
+  out.tip_H = Stamped<Vec3>{stamp, g.status, g.value.x_H};
+  out.covariance = g.value.covariance;
+  out.detections = g.value.detections;
+  out.inliers = g.value.inliers;
+  out.radius = regions->lastSize().ok() ? 0.5 * regions->lastSize().value.diameter : 0.0;
+}
+
+namespace {
+const std::vector<TipRegionRecord> kNoRegions;
+const Stamped<tip::TipEstimate> kNoEstimate{0.0, Status::no_estimate, {}};
+const Stamped<tip::TipSize> kNoSize{0.0, Status::no_estimate, {}};
+}  // namespace
+
+const std::vector<TipRegionRecord>& TipPerception::interestDetections() const noexcept {
+  return impl_->regions ? impl_->regions->records() : kNoRegions;
+}
+const Stamped<tip::TipEstimate>& TipPerception::lastGeneralisedEstimate() const noexcept {
+  return impl_->regions ? impl_->regions->lastEstimate() : kNoEstimate;
+}
+const Stamped<tip::TipSize>& TipPerception::lastTipSize() const noexcept {
+  return impl_->regions ? impl_->regions->lastSize() : kNoSize;
+}
 
 // --- the module ----------------------------------------------------------------------------------------
 

@@ -24,7 +24,7 @@ if(TARGET domo_sim)
 endif()
 if(TARGET domo_sim)
   domo_add_test(NAME tip_skills_sim LABEL skills
-    SOURCES tip_estimate_sim_test.cpp
+    SOURCES tip_estimate_sim_test.cpp tip_size_sim_test.cpp
     LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
     TIMEOUT 300)
 endif()

@@ -24,6 +24,7 @@
 #include "domo/robot/robot.hpp"
 #include "domo/skills/latest_value.hpp"
 #include "domo/skills/tip_percepts.hpp"
+#include "domo/skills/tip_regions.hpp"
 #include "domo/skills/wrist_wiggle.hpp"
 #include "domo/slate/module.hpp"
 #include "domo/tip/tip_detection.hpp"
@@ -56,6 +57,8 @@ struct TipPerceptionParams {
   int detections_with_prior = 100;      // with x_q: "only 100 detections are used" (§9.5.2)
   int min_detections = 30;              // a wiggle that ends earlier is estimated only with at least these (ours)
   double settle_time = 0.1;             // s after `since` before frames count (ours: the first ramp starting)
+  GeneralisedTipOptions generalised{};  // §9.3: also InterestRegions' tip and its size (off by default);
+                                        // when on, ObjectTip carries the generalised x̂_t and its radius
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -93,6 +96,13 @@ class TipPerception {
   std::int64_t framesProcessed() const noexcept;
   std::uint32_t estimatesPublished() const noexcept;
   const TipPerceptionParams& params() const noexcept;
+
+  /// §9.3 (params().generalised.enabled): the interest-region detections of the current (or last)
+  /// collection, oldest first; empty when the option is off.
+  const std::vector<TipRegionRecord>& interestDetections() const noexcept;
+  /// The last generalised x̂_t and its size (no_estimate when the option is off).
+  const Stamped<tip::TipEstimate>& lastGeneralisedEstimate() const noexcept;
+  const Stamped<tip::TipSize>& lastTipSize() const noexcept;
 
  private:
   struct Impl;

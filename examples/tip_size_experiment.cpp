@@ -56,6 +56,7 @@ struct Options {
   skills::GeneralisedTipOptions generalised{};
   bool perfect_calibration = false;
   bool all_panels = false;
+  std::vector<std::string> objects = ex::broadTipKinds();
   std::string out = (fs::path(DOMO_SOURCE_DATA_DIR) / ".." / "docs" / "experiments").string();
   ex::TrialOptions trials;
 };
@@ -113,7 +114,7 @@ cv::Mat drawPanel(const robot::CameraFrame& frame, const Iso3& T_C_H, const Vec3
 }
 
 std::string runTrial(std::size_t k, const Options& o, const fs::path& panels) {
-  const std::vector<std::string>& kinds = ex::broadTipKinds();
+  const std::vector<std::string>& kinds = o.objects;
   const std::size_t obj_index = k / std::size_t(o.reps);
   const int rep = int(k % std::size_t(o.reps));
   const ex::BroadTipObject obj = ex::broadTipObject(kinds[obj_index]);
@@ -224,8 +225,8 @@ std::string runTrial(std::size_t k, const Options& o, const fs::path& panels) {
     he.update(shown.joint_angles);
     const auto t = true_px.find(shown.index);
     const double px_err = j["generalised"]["prediction_px"].get<double>();
-    const std::string caption = obj.kind + ": size " + fixed(1e3 * size.value.diameter, 0) + " mm (true " +
-                                fixed(1e3 * true_diameter, 0) + "), 3D error " +
+    const std::string caption = obj.kind + " " + fixed(1e3 * size.value.diameter, 0) + "/" +
+                                fixed(1e3 * true_diameter, 0) + " mm, off " +
                                 fixed(j["generalised"]["error_mm"].get<double>(), 0) + " mm";
     const std::string suffix = rep == 0 ? "" : "_" + std::to_string(rep);
     ex::writeImage(panels / ("tip_size_" + obj.kind + suffix + ".png"),
@@ -275,11 +276,15 @@ void writeReport(const std::vector<json>& records, const Options& o, const ex::O
      << "**Method (§9.3).** Per frame pair the motion model (§6.1) weights every edge by its Mahalanobis "
         "distance from the background motion; edges above 1.5 px vote in InterestRegions (§6.2, Eq. 6.4; 8 "
         "scales, radii 4-60 px at 320×240); of the top 10 regions the top 3 by response are detections d_i "
-        "with scale radius r_s and c_i = T_C_H at the first frame's joint angles. After 600 region detections "
-        "(200 frame pairs, 6.7 s; or 300 fastest-point detections, whichever comes first) x̂_t is estimated from the "
+        "with scale radius r_s and c_i = T_C_H at the first frame's joint angles. After "
+     << o.generalised.detections
+     << " region detections (3 per frame pair at 30 Hz; or 300 fastest-point detections, "
+        "whichever comes first) x̂_t is estimated from the "
         "region detections with the same "
         "`TipEstimator` (Eq. 9.5, Ceres; its prior excludes the palm and fingers, capsules over the body model's "
-        "collision shapes at the measured finger angles) and the size is 2 r_s z_i / f averaged over the detections "
+        "collision shapes at the measured finger angles grown by "
+     << fixed(1e3 * o.generalised.hand_margin, 0)
+     << " mm) and the size is 2 r_s z_i / f averaged over the detections "
         "with "
         "p(d_i | x̂_t, c_i) > ε = 4·10⁻⁵ px⁻². The point tip of the same wiggle (the motion model's most salient "
         "edge, §9.1.2) and a hand-labelled baseline (x̂_t from the true tip's pixel in the same frames, through "
@@ -293,7 +298,7 @@ void writeReport(const std::vector<json>& records, const Options& o, const ex::O
         "size error (median, %) | prediction error (px): hand-labelled / InterestRegions / fastest point | "
         "detections within 15 px: regions / fastest point (%) |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const std::string& kind : ex::broadTipKinds()) {
+  for (const std::string& kind : o.objects) {
     std::vector<double> eg, ep, el, size, size_err, pxl, pxg, pxp, true_size;
     int n = 0, ok = 0, succ = 0;
     double rn = 0, rd = 0, mn = 0, mdn = 0;
@@ -332,6 +337,47 @@ void writeReport(const std::vector<json>& records, const Options& o, const ex::O
        << cell(rd > 0 ? 100.0 * rn / rd : std::nan(""), 0) << " / "
        << cell(mdn > 0 ? 100.0 * mn / mdn : std::nan(""), 0) << " |\n";
   }
+  // What the records show, object by object.
+  md << "\n";
+  for (const std::string& kind : o.objects) {
+    std::vector<double> pg, pp, ratio, far_y, true_y;
+    int n = 0, point_ok = 0, far = 0;
+    for (const json& r : records) {
+      if (r["object"] != kind) continue;
+      ++n;
+      const json& g = r["generalised"];
+      if (g["status"] == "ok") pg.push_back(num(g["prediction_px"]));
+      if (r["point"]["status"] == "ok") {
+        ++point_ok;
+        pp.push_back(num(r["point"]["prediction_px"]));
+      }
+      if (r["size"]["status"] == "ok")
+        ratio.push_back(r["size"]["diameter"].get<double>() / r["true_diameter"].get<double>());
+      if (g["status"] == "ok" && num(g["error_mm"]) > 100.0) {
+        ++far;
+        far_y.push_back(1e3 * g["x_H"][1].get<double>());
+        true_y.push_back(1e3 * r["true_tip_H"][1].get<double>());
+      }
+    }
+    if (n == 0) continue;
+    md << "- **" << kind << "**: prediction error " << cell(mean(pg)) << " px from InterestRegions against "
+       << (pp.empty() ? std::string("no tip at all") : cell(mean(pp)) + " px")
+       << " from the fastest point (which gave a tip in " << point_ok << " of " << n << " trials); the size "
+       << cell(100.0 * mean(ratio), 0) << " % of the true size on "
+       << "average";
+    if (far > 0)
+      md << "; " << far << " of " << n << " trials more than 100 mm off, x̂_t there " << cell(median(far_y), 0)
+         << " mm along the object's axis from the palm centre (y_H, median) where the tip is "
+         << cell(median(true_y), 0) << " mm"
+         << (std::abs(median(far_y)) < 40.0
+                 ? ": by the fingers that wrap the object (they span about ±30 mm of y_H), not at its end"
+                 : "");
+    md << ".\n";
+  }
+  md << "\nThe sizes come out small on every object. A circle fitted to a foreshortened outline (the roller's end, "
+        "the cup's rim and the bottle's cap seen obliquely) is smaller than the true diameter, and the regions "
+        "also fire on smaller round things near the tip (fingertips, the cup's lower edge); which of these "
+        "dominates has not been measured.\n";
   md << "\nPrediction error: the mean distance, over the frames the region detections came from, between the "
         "estimate projected through the model and the true tip's pixel (Fig. 9-10's measure; in-sample here, the "
         "thesis used a held-out test set). Means over the trials whose estimate was ok.\n\n"
@@ -339,14 +385,16 @@ void writeReport(const std::vector<json>& records, const Options& o, const ex::O
         "only that the interest-region detector \"significantly improves the predicted location\" for the bottle, "
         "cup and brush over the fastest-moving point, that the hand-labelled tips bound what the kinematic model "
         "allows, that \"the detector can correctly extract the size of the tool tip\", and that a wiggle gave "
-        "\"about 200 detections over 5 seconds\" (ours: 600 over 6.7 s, 3 per frame pair at 30 Hz). Its bar chart's "
+        "\"about 200 detections over 5 seconds\" (ours: "
+     << o.generalised.detections
+     << ", 3 per frame pair at 30 Hz). Its bar chart's "
         "axis runs to 16 px. The thesis's objects were a bottle, a cup and a "
         "brush; the catalogue has no broad brush, so the paint roller stands in for it.\n\n"
      << "![Generalised tip](tip_size.png)\n\n"
      << "Fig. 9-10 analogue (trial 0 of each object): an eye frame of the wiggle with the generalised tip x̂_t "
         "projected through the model (green circle, its estimated size at x̂_t's depth), the true tip (red cross, "
         "as wide as twice the mean prediction error) and that frame's three interest-region detections "
-        "(yellow).\n\n";
+        "(yellow); the caption gives the estimated / true size and the 3D error.\n\n";
 
   md << "## Trials\n\n| trial | object | shift (mm) | tilt (°) | generalised | 3D error (mm) | size (mm) | true (mm) | "
         "probable / detections | point tip | 3D error (mm) | success "
@@ -366,8 +414,10 @@ void writeReport(const std::vector<json>& records, const Options& o, const ex::O
 
   // The picture: the panels the trials wrote, side by side.
   std::vector<cv::Mat> row;
-  for (const std::string& kind : ex::broadTipKinds()) {
-    const cv::Mat m = cv::imread(out.file("tip_size_" + kind + ".png").string());
+  for (const std::string& kind : o.objects) {
+    const fs::path panel = out.file("tip_size_" + kind + ".png");
+    if (!fs::exists(panel)) continue;
+    const cv::Mat m = cv::imread(panel.string());
     if (!m.empty()) row.push_back(m);
   }
   if (!row.empty()) ex::writeImage(out.file("tip_size.png"), ex::tile({row}));
@@ -379,7 +429,8 @@ int run(Options& o) {
   std::vector<std::string> lines;
   if (o.trials.from.empty()) {
     const ex::Shard shard = ex::parseShard(o.trials.shard);
-    const std::size_t count = ex::broadTipKinds().size() * std::size_t(o.reps);
+    for (const std::string& kind : o.objects) ex::broadTipObject(kind);  // throws for an unknown kind
+    const std::size_t count = o.objects.size() * std::size_t(o.reps);
     lines = ex::runTrials(
         count, shard, o.trials.jobs, [&](std::size_t k) { return runTrial(k, o, out.path()); }, records.string());
     if (shard.count > 1) return 0;  // the report needs every shard: run --from once they are all in
@@ -412,6 +463,10 @@ int main(int argc, char** argv) {
       ->check(ex::wholeWithin(2, 100000))
       ->capture_default_str();
   app.add_option("--min-edge-weight", o.generalised.min_edge_weight, "motion weight an edge needs to vote, px")
+      ->check(ex::nonNegative())
+      ->capture_default_str();
+  app.add_option("--objects", o.objects, "the objects (of paint_roller, bottle, paper_cup)")->capture_default_str();
+  app.add_option("--hand-margin", o.generalised.hand_margin, "the hand's volume in the prior grown by this, m")
       ->check(ex::nonNegative())
       ->capture_default_str();
   app.add_flag("--all-panels", o.all_panels, "a picture of every trial, not only of each object's first");

@@ -28,7 +28,9 @@ double trueDiameter(const examples::ToolWiggleRig& rig) {
 struct Outcome {
   Stamped<tip::TipEstimate> tip;
   Stamped<tip::TipSize> size;
-  double error = 0.0;  // m
+  double error = 0.0;               // m
+  Stamped<tip::TipEstimate> point;  // the fastest-point tip of the same wiggle
+  double point_error = 0.0;         // m
   double true_diameter = 0.0;
   int regions = 0;
 };
@@ -41,6 +43,8 @@ Outcome wiggle(const std::string& kind, bool perfect_calibration) {
   out.tip = rig.perception->lastGeneralisedEstimate();
   out.size = rig.perception->lastTipSize();
   out.error = (out.tip.value.x_H - rig.trueTipH()).norm();
+  out.point = rig.perception->lastEstimate();
+  out.point_error = (out.point.value.x_H - rig.trueTipH()).norm();
   out.true_diameter = trueDiameter(rig);
   out.regions = static_cast<int>(rig.perception->interestDetections().size());
   const ObjectTip& published = rig.estimate->latest();
@@ -48,31 +52,39 @@ Outcome wiggle(const std::string& kind, bool perfect_calibration) {
   EXPECT_DOUBLE_EQ(published.radius, out.size.ok() ? 0.5 * out.size.value.diameter : 0.0);
   std::printf(
       "%s (%s): %s, %.1f mm from the true tip, %d region detections, %d inliers; size %.1f mm (sd %.1f, %d "
-      "probable), true %.1f mm\n",
+      "probable), true %.1f mm; the point tip %s, %.1f mm\n",
       kind.c_str(), perfect_calibration ? "perfect calibration" : "realistic calibration",
       std::string(toString(out.tip.status)).c_str(), 1e3 * out.error, out.regions, out.tip.value.inliers,
-      1e3 * out.size.value.diameter, 1e3 * out.size.value.stddev, out.size.value.probable, 1e3 * out.true_diameter);
+      1e3 * out.size.value.diameter, 1e3 * out.size.value.stddev, out.size.value.probable, 1e3 * out.true_diameter,
+      std::string(toString(out.point.status)).c_str(), 1e3 * out.point_error);
   return out;
 }
 
 TEST(TipSizeSim, ThePaintRollersGeneralisedTipAndSizeFromRenderedFrames) {
-  // Perfect camera calibration: what is left is the detector's and the estimator's error. The roller
-  // is 100 mm wide and its feature point is the middle of its axis; the regions fire on the roller's
-  // outline and its ends, so x̂_t lies within half the roller's width of its middle (measured TBD).
+  // Perfect camera calibration: what is left is the detector's and the estimator's error. The feature
+  // point is the middle of the 100 mm wide roller; the regions fire on its outline and mostly on one of
+  // its ends, so x̂_t lies on the roller within half its width of the middle (measured 42 mm). The
+  // size comes out 24 % small (36.5 mm for 48 mm; 30 % small over the experiment's trials).
   const Outcome r = wiggle("paint_roller", true);
   ASSERT_TRUE(r.tip.ok()) << toString(r.tip.status) << " " << tip::toString(r.tip.value.rejection);
   EXPECT_EQ(r.regions, 600);
   EXPECT_LT(r.error, 0.05);
   ASSERT_TRUE(r.size.ok());
+  EXPECT_GT(r.size.value.probable, 100);
   EXPECT_NEAR(r.size.value.diameter, r.true_diameter, 0.3 * r.true_diameter);
 }
 
 TEST(TipSizeSim, TheBottlesGeneralisedTipAndSizeWithTheRealisticCalibrationError) {
+  // The hand-calibrated head and eyes alone put the hand-labelled tip 16 mm off (the experiment's
+  // median); the generalised tip is 22.5 mm off, its size 26 % small (20 mm for the 27 mm cap). The
+  // fastest point, on this wide object, gives no tip at all (as in every trial of the experiment) or a
+  // worse one: §9.3's "this feature detector outperforms our previous method".
   const Outcome r = wiggle("bottle", false);
   ASSERT_TRUE(r.tip.ok()) << toString(r.tip.status) << " " << tip::toString(r.tip.value.rejection);
-  EXPECT_LT(r.error, 0.04);
+  EXPECT_LT(r.error, 0.03);
   ASSERT_TRUE(r.size.ok());
-  EXPECT_NEAR(r.size.value.diameter, r.true_diameter, 0.4 * r.true_diameter);
+  EXPECT_NEAR(r.size.value.diameter, r.true_diameter, 0.3 * r.true_diameter);
+  EXPECT_TRUE(!r.point.ok() || r.point_error > r.error) << "the point tip is better";
 }
 
 TEST(TipSizeSim, WithTheOptionOffTheFrontEndKeepsToThePointTip) {

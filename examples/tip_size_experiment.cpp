@@ -389,7 +389,8 @@ void writeReport(const std::vector<json>& records, const Options& o, const ex::O
      << o.generalised.detections
      << ", 3 per frame pair at 30 Hz). Its bar chart's "
         "axis runs to 16 px. The thesis's objects were a bottle, a cup and a "
-        "brush; the catalogue has no broad brush, so the paint roller stands in for it.\n\n"
+        "brush; the catalogue's paint brush ends in a flat 35 × 13 mm block of bristles, not a round tip, so the "
+        "paint roller stands in for the brush.\n\n"
      << "![Generalised tip](tip_size.png)\n\n"
      << "Fig. 9-10 analogue (trial 0 of each object): an eye frame of the wiggle with the generalised tip x̂_t "
         "projected through the model (green circle, its estimated size at x̂_t's depth), the true tip (red cross, "

@@ -77,8 +77,9 @@ TEST(TipSizeSim, ThePaintRollersGeneralisedTipAndSizeFromRenderedFrames) {
 TEST(TipSizeSim, TheBottlesGeneralisedTipAndSizeWithTheRealisticCalibrationError) {
   // The hand-calibrated head and eyes alone put the hand-labelled tip 16 mm off (the experiment's
   // median); the generalised tip is 22.5 mm off, its size 26 % small (20 mm for the 27 mm cap). The
-  // fastest point, on this wide object, gives no tip at all (as in every trial of the experiment) or a
-  // worse one: §9.3's "this feature detector outperforms our previous method".
+  // fastest point, on this wide object, gave no tip in any of the experiment's 10 bottle trials; here
+  // it gives one, 26.6 mm off: §9.3's "this feature detector outperforms our previous method", by a
+  // little on this grasp.
   const Outcome r = wiggle("bottle", false);
   ASSERT_TRUE(r.tip.ok()) << toString(r.tip.status) << " " << tip::toString(r.tip.value.rejection);
   EXPECT_LT(r.error, 0.03);

@@ -34,7 +34,9 @@ struct GeneralisedTipOptions {
                                            // 5 seconds", §9.3.1), or the point tip's count, whichever first
   bool exclude_hand = true;                // p(x_t) ≈ 0 inside the palm and fingers (Eq. 9.5's body, from the
                                            // body model at the measured finger angles, hand_volume.hpp)
-  double hand_margin = 0.005;              // m, the hand's volume grown by this
+  double hand_margin = 0.02;               // m, the hand's volume grown by this (ours: with 5 mm, 5 of the
+                                           // experiment's 10 bottle trials put x̂_t by the fingers, with
+                                           // 20 mm 2; docs/tip.md)
   double min_edge_weight = 1.5;            // px: edges of lower motion weight do not vote (ours; the
                                            // motion model's salient threshold: background edges are
                                            // ~1 px from A and would otherwise outvote the tip)

@@ -15,6 +15,7 @@ domo_add_layer(skills
     hand_eye.cpp
     hand_modules.cpp
     palm_detector.cpp
+    hand_volume.cpp
     perception_runner.cpp
     person_detector.cpp
     person_modules.cpp
@@ -31,6 +32,7 @@ domo_add_layer(skills
     tip_priors.cpp
     tip_servo.cpp
     tip_use.cpp
+    tip_regions.cpp
     watch_hand.cpp
     wrist_wiggle.cpp
   DEPENDS domo::control domo::attention domo::learning domo::tip domo::kinematics domo::robot domo::slate domo::vision

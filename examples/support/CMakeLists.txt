@@ -21,7 +21,7 @@ target_include_directories(domo_examples_scenes INTERFACE ${CMAKE_CURRENT_SOURCE
 target_link_libraries(domo_examples_scenes INTERFACE domo::vision)
 
 if(TARGET domo_sim)
-  add_library(domo_examples_rigs STATIC contact_trials.cpp grasp_setup.cpp grasp_tip_prior.cpp tool_wiggle.cpp)
+  add_library(domo_examples_rigs STATIC contact_trials.cpp grasp_setup.cpp grasp_tip_prior.cpp tip_servo_trace.cpp tool_wiggle.cpp)
   target_include_directories(domo_examples_rigs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_link_libraries(domo_examples_rigs PUBLIC domo::skills domo::sim)
   domo_target_defaults(domo_examples_rigs)

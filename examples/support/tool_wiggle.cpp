@@ -98,6 +98,7 @@ ToolWiggleRig::ToolWiggleRig(const ToolWiggleSetup& s) : robot(toolScenario(s.ki
   fixture = &process->add<WiggleFixture>(*bridge, *wiggle, right.power_grasp, q);
   perception = std::make_unique<skills::TipPerception>(robot, robot.robotModel(), body::Side::right, requests, results,
                                                        s.perception);
+  if (s.add_modules) s.add_modules(*this, body, right);
   process->start();
 }
 

@@ -5,6 +5,7 @@
 // fixture (the simulator lays it across the palm, the fingers close on it), not handed over; the true
 // tip (SimRobot::objectFeaturePoint, true camera and intrinsics) is recorded only to score the run.
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -12,6 +13,7 @@
 #include "domo/kinematics/arm_kit.hpp"
 #include "domo/robot/robot_bridge.hpp"
 #include "domo/sim/sim_robot.hpp"
+#include "domo/skills/arm_primitives.hpp"
 #include "domo/skills/hand_modules.hpp"
 #include "domo/skills/latest_value.hpp"
 #include "domo/skills/tip_estimate.hpp"
@@ -51,6 +53,8 @@ class WiggleFixture final : public slate::Module {
   robot::HeadCommand head_cmd_{};
 };
 
+class ToolWiggleRig;
+
 struct ToolWiggleSetup {
   std::string kind = "mixing_spoon";
   bool perfect_calibration = false;
@@ -62,6 +66,8 @@ struct ToolWiggleSetup {
   std::uint64_t calibration_seed = 1;
   skills::WristWiggleParams wiggle{};
   skills::TipPerceptionParams perception{};
+  /// Called before the process starts, to add more modules to it (e.g. TipPose and TipServo).
+  std::function<void(ToolWiggleRig&, const skills::BodyModules&, const skills::ArmPrimitives&)> add_modules;
 };
 
 /// The robot, the process and the modules of one wiggle, and the truth that scores it.

@@ -27,6 +27,7 @@ domo_add_layer(skills
     tip_estimate.cpp
     tip_pose_module.cpp
     tip_servo.cpp
+    tip_tracker.cpp
     watch_hand.cpp
     wrist_wiggle.cpp
   DEPENDS domo::control domo::attention domo::learning domo::tip domo::kinematics domo::robot domo::slate domo::vision

@@ -36,7 +36,7 @@ if(TARGET domo_sim)
 endif()
 if(TARGET domo_sim)
   domo_add_test(NAME tip_control_sim LABEL skills
-    SOURCES tip_skills_sim_test.cpp
+    SOURCES tip_skills_sim_test.cpp tip_servo_perception_sim_test.cpp
     LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
     TIMEOUT 300)
 endif()

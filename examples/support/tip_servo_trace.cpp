@@ -152,14 +152,15 @@ TraceResult TipServoRig::lap(skills::TipControlModule& module, skills::TaskReque
   TraceResult out;
   active_ = &module;
   request.set(true);
-  if (servo) {
-    skills::TipRequest rq;
-    rq.prior = Stamped<Vec3>{0.0, Status::no_estimate, Vec3::Zero()};
-    rq.collect = true;
-    rq.sequence = 1;
+  skills::TipRequest rq;  // the continuous detections' request
+  rq.prior = Stamped<Vec3>{0.0, Status::no_estimate, Vec3::Zero()};
+  rq.sequence = 1;
+  auto detect = [&](bool on) {
+    rq.collect = on;
     rq.since = rig_->robot.time();
     stream_requests_.write(rq);
-  }
+  };
+  if (servo) detect(true);
   // x̂_t to the start point.
   target.target = targetAt(corners_[0]);
   run(setup_.approach_time, servo);
@@ -172,6 +173,7 @@ TraceResult TipServoRig::lap(skills::TipControlModule& module, skills::TaskReque
     run(setup_.servo_wiggle_time, servo);
     rig_->fixture->wiggle = false;
     prior_feed_->on = false;
+    if (!setup_.lap_detections) detect(false);
     run(setup_.approach_time, servo);
   }
   out.start_square_error = (trueTipPixel() - corners_[0]).norm();
@@ -202,9 +204,7 @@ TraceResult TipServoRig::lap(skills::TipControlModule& module, skills::TaskReque
   if (servo) {
     out.tracker = tracker_->stats();
     out.fresh_detections = static_cast<std::int64_t>(fresh_.written());
-    skills::TipRequest rq;  // the continuous detections stop
-    rq.prior = Stamped<Vec3>{0.0, Status::no_estimate, Vec3::Zero()};
-    stream_requests_.write(rq);
+    detect(false);
   }
   run(0.05, false);
   out.in_hand = rig_->robot.objectInHand("tool", body::Side::right);

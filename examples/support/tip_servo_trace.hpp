@@ -31,13 +31,17 @@ struct TipServoTraceSetup {
   // Fixture: the tool welded to the palm where the grasp put it (§9.2.3: "the robot rigidly grasped a long
   // spoon"; the simulated fingers alone let it turn in the hand when the wrist is wiggled).
   bool rigid_grasp = true;
-  double depth = 0.35;                 // m from the camera along its optical axis (§9.2.3)
-  double side_px = 100.0;              // the square's side (§9.2.3), centred on the principal point
-  double step_px = 5.0;                // the target moves along the square in steps of this many pixels (ours)
-  double step_time = 0.2;              // s per step: one lap of 400 px in 16 s (ours)
-  double approach_time = 3.0;          // s at the start corner before a lap (ours)
-  double servo_wiggle_time = 5.0;      // s of wrist motion that initialises y_t before TipServo's lap (§9.2.3)
-  double estimate_timeout = 20.0;      // s: the longest first wiggle (TipEstimate's x̂_t)
+  double depth = 0.35;             // m from the camera along its optical axis (§9.2.3)
+  double side_px = 100.0;          // the square's side (§9.2.3), centred on the principal point
+  double step_px = 5.0;            // the target moves along the square in steps of this many pixels (ours)
+  double step_time = 0.2;          // s per step: one lap of 400 px in 16 s (ours)
+  double approach_time = 5.0;      // s at the start corner before a lap (ours: the arm settles)
+  double servo_wiggle_time = 5.0;  // s of wrist motion that initialises y_t before TipServo's lap (§9.2.3)
+  double estimate_timeout = 20.0;  // s: the longest first wiggle (TipEstimate's x̂_t)
+  // Fresh detections also while the arm moves along the square (true: §9.2.3, "during this time, the
+  // spoon's motion was used to update y_t"), or only while the wrist is wiggled (false: the tracker
+  // alone updates y_t during the lap; measured worse, docs/tip.md).
+  bool lap_detections = true;
   skills::TipPoseModuleParams pose{};  // TipPose.right
   skills::TipServoParams servo{};      // TipServo.right
   skills::TipTrackerParams tracker{};

@@ -1,6 +1,7 @@
 // TipServo's visual feature tracker outside the Slate tick (tip_tracker.hpp; thesis §9.2.2 steps 3-4).
 #include "domo/skills/tip_tracker.hpp"
 
+#include <cmath>
 #include <cstdlib>
 #include <stdexcept>
 #include <vector>
@@ -8,12 +9,15 @@
 #include <opencv2/imgproc.hpp>
 
 #include "domo/skills/hand_eye.hpp"
+#include "domo/vision/pinhole_camera.hpp"
 
 namespace domo::skills {
 
 void TipTrackerParams::validate() const {
   block.validate();
   if (history < 1) throw std::invalid_argument("TipTrackerParams.history: must be >= 1");
+  if (!(drift_px > 0.0)) throw std::invalid_argument("TipTrackerParams.drift_px: must be > 0");
+  if (!(drift_fraction >= 0.0)) throw std::invalid_argument("TipTrackerParams.drift_fraction: must be >= 0");
 }
 
 namespace {
@@ -22,6 +26,8 @@ struct KeptFrame {
   double stamp = 0.0;
   cv::Mat grey;
   robot::JointVector angles = robot::JointVector::Zero();
+  Iso3 T_C_H = Iso3::Identity();  // the body model at `angles`
+  vision::CameraIntrinsics intrinsics{};
 };
 }  // namespace
 
@@ -43,6 +49,9 @@ struct TipTracker::Impl {
   void hold(const KeptFrame& f);
   /// Restarts the track at `fb` and follows it through the frames kept since.
   void restart(const TipServoFeedback& fb);
+  /// The tracker's pixel in `f` against x̂_t's predicted motion since the start; false: drifted.
+  bool movesWithTheHand(const KeptFrame& f) const;
+  Vec2 predicted(const KeptFrame& f) const;
 
   robot::Robot& robot;
   HandEye hand_eye;
@@ -61,7 +70,21 @@ struct TipTracker::Impl {
   bool has_pending = false;
   TipSighting pending;
   TipTrackerStats stats;
+  Vec3 x_hat = Vec3::Zero();  // TipServo's x̂_t at the track's start
+  Vec2 start_px = Vec2::Zero(), start_predicted = Vec2::Zero();
 };
+
+Vec2 TipTracker::Impl::predicted(const KeptFrame& f) const {
+  const vision::PinholeCamera cam(f.intrinsics);
+  return cam.project(f.T_C_H * x_hat).value_or(Vec2(std::nan(""), std::nan("")));
+}
+
+bool TipTracker::Impl::movesWithTheHand(const KeptFrame& f) const {
+  const Vec2 moved = tracker.last().value.pixel - start_px;
+  const Vec2 expected = predicted(f) - start_predicted;
+  if (!expected.allFinite()) return true;  // x̂_t behind the camera: no prediction to check against
+  return (moved - expected).norm() <= params.drift_px + params.drift_fraction * expected.norm();
+}
 
 const KeptFrame* TipTracker::Impl::find(std::int64_t index, bool& exact) const {
   const KeptFrame* best = nullptr;
@@ -74,13 +97,12 @@ const KeptFrame* TipTracker::Impl::find(std::int64_t index, bool& exact) const {
 }
 
 void TipTracker::Impl::hold(const KeptFrame& f) {
-  hand_eye.update(f.angles);  // c: the body model at the joint angles the frame was captured at
   pending = TipSighting{};
   pending.stamp = f.stamp;
   pending.frame = f.index;
   pending.status = Status::ok;
   pending.pixel = tracker.last().value.pixel;
-  pending.T_C_H = hand_eye.T_C_H();
+  pending.T_C_H = f.T_C_H;  // c: the body model at the joint angles the frame was captured at
   pending.tracked = true;
   has_pending = true;
   stats.pixel = pending.pixel;
@@ -98,6 +120,9 @@ void TipTracker::Impl::restart(const TipServoFeedback& f) {
   }
   ++stats.reinitialised;
   if (!exact) ++stats.frame_not_kept;
+  x_hat = f.x_hat_H.value;
+  start_px = tracker.last().value.pixel;
+  start_predicted = predicted(*start);
   has_pending = false;
   // Follow the block through the frames kept after the one it started on, oldest first.
   std::int64_t at = start->index;
@@ -110,6 +135,12 @@ void TipTracker::Impl::restart(const TipServoFeedback& f) {
     if (!tracker.update(following->grey, following->stamp).ok()) {
       if (!tracker.tracking()) ++stats.lost;
       tracker.stop();
+      return;
+    }
+    if (!movesWithTheHand(*following)) {
+      ++stats.drifted;
+      tracker.stop();
+      has_pending = false;
       return;
     }
     hold(*following);
@@ -141,6 +172,9 @@ bool TipTracker::poll() {
     k.index = s.frame.index;
     k.stamp = s.frame.stamp;
     k.angles = s.frame.joint_angles;
+    k.intrinsics = s.frame.intrinsics;
+    s.hand_eye.update(k.angles);
+    k.T_C_H = s.hand_eye.T_C_H();
     s.next = (s.next + 1) % s.kept.size();
     s.count = std::min(s.count + 1, s.kept.size());
     ++s.stats.frames;
@@ -151,7 +185,11 @@ bool TipTracker::poll() {
     s.restart(s.fb);
   } else if (fresh_frame != nullptr && s.tracker.tracking()) {
     const Stamped<attention::TrackState> t = s.tracker.update(fresh_frame->grey, fresh_frame->stamp);
-    if (t.ok()) {
+    if (t.ok() && !s.movesWithTheHand(*fresh_frame)) {
+      ++s.stats.drifted;
+      s.tracker.stop();
+      s.has_pending = false;
+    } else if (t.ok()) {
       s.hold(*fresh_frame);
     } else if (!s.tracker.tracking()) {
       ++s.stats.lost;

@@ -1,6 +1,8 @@
 // TipServo on real perception (thesis §9.2.2-9.2.3): x̂_t from TipEstimate on a rendered wiggle, the fresh
 // detections from TipPerception and the tracked pixels from TipTracker on the rendered frames, against
-// TipPose from the same x̂_t. The true tip scores the run only.
+// TipPose from the same x̂_t around Fig. 9-9's square. The true tip (the simulator's feature point through
+// the true camera) scores the run only. (A file of its own: tip_skills_sim_test.cpp is at its size limit;
+// the same binary, domo_test_tip_control_sim.)
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,56 +16,72 @@ using namespace domo;
 
 namespace {
 
-double mean(const std::vector<domo::examples::TraceSample>& s) {
+double meanSquareError(const std::vector<examples::TraceSample>& s) {
   double m = 0.0;
   for (const auto& x : s) m += x.square_error / static_cast<double>(s.size());
   return m;
 }
+/// The mean distance between the controlled tip's projection (the robot's model) and the true tip's pixel.
+double meanControlledOffset(const std::vector<examples::TraceSample>& s, bool online_only) {
+  double m = 0.0;
+  int n = 0;
+  for (const auto& x : s)
+    if (!online_only || x.online) {
+      m += (x.controlled_px - x.true_px).norm();
+      ++n;
+    }
+  return n ? m / n : -1.0;
+}
 
 }  // namespace
 
-TEST(TipSkillsSim, TipServoOnRenderedFramesTracesTheSquareBetterThanTipPose) {
+TEST(TipSkillsSim, TipServoOnRenderedFramesClosesTheLoopButDoesNotBeatTipPose) {
+  // The mixing spoon rigidly held, the realistic calibration error (seed 3), x̂_t from a rendered wiggle.
   examples::TipServoTraceSetup setup;
   setup.wiggle.calibration_seed = 3;
   setup.wiggle.wiggle.seed = 3;
   setup.verbose = std::getenv("TIP_DEBUG") != nullptr;
   examples::TipServoRig rig(setup);
   ASSERT_TRUE(rig.estimate());
-  if (std::getenv("TIP_DEBUG")) {
-    const Vec3 x = rig.rig().estimate->latest().tip_H.value, t = rig.rig().trueTipH();
-    std::printf("x_hat %.3f %.3f %.3f true %.3f %.3f %.3f: %.1f mm\n", x.x(), x.y(), x.z(), t.x(), t.y(), t.z(),
-                1000 * (x - t).norm());
-    const vision::PinholeCamera cam(rig.rig().robot.eyeIntrinsics());
-    for (const auto& d : rig.rig().perception->detections()) {
-      const auto it = rig.rig().trueTipPixels().find(d.frame);
-      if (it == rig.rig().trueTipPixels().end() || d.frame % 10) continue;
-      const Vec2 p = cam.project(d.observation.T_C_H * x).value_or(Vec2(0, 0));
-      std::printf("frame %lld det %.1f %.1f x_hat %.1f %.1f true %.1f %.1f\n", (long long)d.frame,
-                  d.observation.pixel.x(), d.observation.pixel.y(), p.x(), p.y(), it->second.x(), it->second.y());
-    }
-  }
+  const double x_hat_error = (rig.rig().estimate->latest().tip_H.value - rig.rig().trueTipH()).norm();
   const examples::TraceResult pose = rig.tracePose();
   const examples::TraceResult servo = rig.traceServo();
-  if (std::getenv("TIP_DEBUG")) {
-    const Vec3 x = rig.rig().estimate->latest().tip_H.value, t = rig.rig().trueTipH();
-    std::printf("x_hat %.3f %.3f %.3f true %.3f %.3f %.3f\n", x.x(), x.y(), x.z(), t.x(), t.y(), t.z());
-    for (const auto* r : {&pose, &servo})
-      for (std::size_t i = 0; i < r->samples.size(); i += 15) {
-        const auto& s = r->samples[i];
-        std::printf("t %.2f want %.0f %.0f true %.1f %.1f ctl %.1f %.1f online %d err %.1f\n", s.t, s.desired.x(),
-                    s.desired.y(), s.true_px.x(), s.true_px.y(), s.controlled_px.x(), s.controlled_px.y(),
-                    int(s.online), s.square_error);
-      }
-  }
-  ASSERT_FALSE(pose.samples.empty());
-  ASSERT_FALSE(servo.samples.empty());
+  ASSERT_GT(pose.samples.size(), 400u);  // 16 s at 30 Hz
+  ASSERT_GT(servo.samples.size(), 400u);
+  EXPECT_TRUE(servo.in_hand);
   int online = 0;
   for (const auto& s : servo.samples) online += s.online;
+  const double e_pose = meanSquareError(pose.samples), e_servo = meanSquareError(servo.samples);
+  // What each controller believed against the truth: x̂_t's projection (TipPose) and y_t's (TipServo,
+  // the frames it used y_t) against the true tip's pixel.
+  const double off_pose = meanControlledOffset(pose.samples, false);
+  const double off_servo = meanControlledOffset(servo.samples, true);
   std::printf(
-      "TipPose %.1f px mean (start %.1f), TipServo %.1f px mean (start %.1f); online %d/%zu; tracker: %lld "
-      "detections, %lld reinit, %lld tracked, %lld lost, %lld not kept; used %llu rejected %llu\n",
-      mean(pose.samples), pose.start_square_error, mean(servo.samples), servo.start_square_error, online,
-      servo.samples.size(), (long long)servo.tracker.detections, (long long)servo.tracker.reinitialised,
-      (long long)servo.tracker.tracked, (long long)servo.tracker.lost, (long long)servo.tracker.frame_not_kept,
-      (unsigned long long)servo.status.sightings_used, (unsigned long long)servo.status.sightings_rejected);
+      "x̂_t %.1f mm from the truth; TipPose %.1f px mean from the square, TipServo %.1f px; x̂_t's projection %.1f px "
+      "from the true tip, y_t's %.1f px; y_t used in %d of %zu frames; tracker: %lld detections forwarded, %lld "
+      "tracks started, %lld tracked pixels, %lld dropped for drifting; TipServo used %llu sightings, rejected %llu\n",
+      1000 * x_hat_error, e_pose, e_servo, off_pose, off_servo, online, servo.samples.size(),
+      (long long)servo.tracker.detections, (long long)servo.tracker.reinitialised, (long long)servo.tracker.tracked,
+      (long long)servo.tracker.drifted, (unsigned long long)servo.status.sightings_used,
+      (unsigned long long)servo.status.sightings_rejected);
+  RecordProperty("tippose_mean_px", static_cast<int>(std::lround(e_pose)));
+  RecordProperty("tipservo_mean_px", static_cast<int>(std::lround(e_servo)));
+
+  // The perception is in the loop: detections reach TipServo through the tracker, its gate re-initialises
+  // the tracker, tracked pixels follow, and TipServo controls y_t for most of the lap.
+  EXPECT_GT(servo.tracker.detections, 300);
+  EXPECT_GT(servo.tracker.reinitialised, 30);
+  EXPECT_GT(servo.tracker.tracked, 150);
+  EXPECT_EQ(servo.tracker.frame_not_kept, 0);
+  EXPECT_GT(servo.status.sightings_used, 200u);
+  EXPECT_GT(online, static_cast<int>(servo.samples.size()) / 2);
+  // x̂_t's own error shows in TipPose's lap (measured: 13.0 px mean with x̂_t 34 mm off).
+  EXPECT_GT(e_pose, 8.0);
+  // TipServo does not beat TipPose here (measured: 14.0 px against 13.0 px), and why: y_t is no nearer the
+  // true tip than x̂_t is. x̂_t's projection is 10-25 px from the true tip around the square, beyond the
+  // ~15 px within which Eq. 9.1's tip term exceeds ε (3 σ_t), so the gate admits the moving edges near
+  // x̂_t's projection — the spoon's shaft and the hand as often as its tip — and y_t, the point of their
+  // rays nearest x̂_t, stays about as far from the truth as x̂_t (docs/tip.md "TipServo on rendered frames").
+  EXPECT_GT(off_servo, 0.6 * off_pose);
+  EXPECT_LT(e_servo, 1.3 * e_pose);  // nor much worse: the gate and the drift check keep the loop stable
 }

@@ -39,6 +39,12 @@ struct TipTrackerParams {
   // Frames kept to start a track on the detection's own frame: TipServo answers within a tick or two
   // (10 ms each) of the detection, 8 frames are 0.27 s at 30 Hz (ours).
   int history = 8;
+  // A track must move with the hand (ours): the block's displacement since it started is compared with
+  // the displacement of x̂_t's projection over the same frames (TipServo's x̂_t through the frames' T_C_H);
+  // once they differ by more than drift_px + drift_fraction × the predicted displacement, the block is
+  // on something else (the background behind the tip) and the track is dropped.
+  double drift_px = 8.0;
+  double drift_fraction = 0.25;
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -53,6 +59,7 @@ struct TipTrackerStats {
   std::int64_t frame_not_kept = 0;  // of the starts, those on a frame other than the detection's
   std::int64_t tracked = 0;         // tracked sightings written
   std::int64_t lost = 0;            // tracks lost (confidence low for too long)
+  std::int64_t drifted = 0;         // tracks dropped for not moving with the hand
   bool tracking = false;            // a track is running
   Vec2 pixel = Vec2::Zero();        // its last pixel
   std::int64_t pixel_frame = -1;    // and that pixel's frame

@@ -238,6 +238,27 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
      << "| TipPose | " << num(mean(ep)) << " | " << num(quantile(ep, 0.5)) << " | " << num(quantile(ep, 0.95)) << " |\n"
      << "| TipServo | " << num(mean(es)) << " | " << num(quantile(es, 0.5)) << " | " << num(quantile(es, 0.95))
      << " |\n\n";
+  // What the controllers believed against the truth: the controlled tip's projection through the robot's
+  // model (x̂_t for TipPose; y_t in TipServo's frames that used it) against the true tip's pixel.
+  std::vector<double> belief_pose, belief_servo, xerr;
+  for (const json* r : done) {
+    xerr.push_back(r->at("x_hat_error_mm"));
+    for (const json& x : r->at("tippose").at("samples"))
+      belief_pose.push_back(
+          std::hypot(x[4].get<double>() - x[2].get<double>(), x[5].get<double>() - x[3].get<double>()));
+    for (const json& x : r->at("tipservo").at("samples"))
+      if (x[6].get<int>() == 1)
+        belief_servo.push_back(
+            std::hypot(x[4].get<double>() - x[2].get<double>(), x[5].get<double>() - x[3].get<double>()));
+  }
+  md << "What each controller servoed against the truth — the controlled tip's projection through the robot's "
+        "own model against the true tip's pixel, over the same frames: x̂_t (TipPose) "
+     << num(mean(belief_pose)) << " px mean, median " << num(quantile(belief_pose, 0.5)) << " px; y_t (TipServo, the "
+     << belief_servo.size() << " frames it used y_t) " << num(mean(belief_servo)) << " px mean, median "
+     << num(quantile(belief_servo, 0.5))
+     << " px. A y_t from the tip itself would be a few pixels from it (the "
+        "calibration error between the model's and the true camera); one no nearer than x̂_t means the gate let "
+        "through something else.\n\n";
   md << "Per trial (pixel errors: the lap's mean distance of the true tip from the square; **x̂_t image error**: "
         "x̂_t's projection against the true tip at TipPose's start corner, what the gate must bridge; **gate**: "
         "fresh detections and tracked pixels TipServo used / rejected; **online**: frames of the lap in which "
@@ -276,6 +297,22 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
      << within_p.size() << " trials, TipPose " << num(mean(within_p)) << " px and TipServo " << num(mean(within_s))
      << " px mean; beyond it " << beyond_p.size() << " trials, TipPose " << num(mean(beyond_p)) << " px and TipServo "
      << num(mean(beyond_s)) << " px.\n\n";
+  if (mean(es) >= 0.9 * mean(ep)) {
+    md << "**Why TipServo is not better here.** Measured: x̂_t from the rendered wiggle is " << num(quantile(xerr, 0.5))
+       << " mm (median) from the true tip, and during TipPose's lap its projection is " << num(mean(belief_pose))
+       << " px (mean) from the true tip's pixel; during TipServo's lap y_t's projection is " << num(mean(belief_servo))
+       << " px from it — y_t is no nearer the truth than x̂_t, so servoing it cannot do better. The mechanism "
+          "(not separately measured here): Eq. 9.1 with σ_t = 5 px and m = 0.5 puts p(d | x̂_t, c) above ε only "
+          "within about 15 px of x̂_t's projection, comparable to x̂_t's own image error, so the gate admits "
+          "whatever moving edge lies near x̂_t's projection — as the arm translates along the square the "
+          "motion model's most salient edge is on the shaft or the hand as often as on the tip — and the "
+          "tip's detections on the far side of the error are rejected; y_t, the point of the admitted rays "
+          "nearest x̂_t, inherits x̂_t's error, and the frequent re-initialisations add motion of their own "
+          "(the 95th percentile). The thesis's result needs x̂_t's image error well inside the gate and fresh "
+          "detections that are the tip; with a perfect tracker stand-in the same controller traces the "
+          "square's corners within 1.4 px against TipPose's 25.9 px "
+          "(`TipSkillsSim.TipServoTracesThePixelSquareBetterThanTipPoseWithA2cmTipError`).\n\n";
+  }
   md << "**The thesis** (Fig. 9-9, traces and histograms without printed values): \"As the results show, the "
         "visual feedback significantly reduced the feedforward controller error. Inspection of the results for "
         "the TipPose controller shows a horizontal error in the estimation of x̂_t. The TipServo controller "
@@ -283,7 +320,7 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
   md << "![Fig. 9-9 on the simulated Domo](tip_servo.png)\n\n"
      << "Left: the first trial's laps — the square (blue), the controlled tip (x̂_t for TipPose, y_t or x̂_t for "
         "TipServo) through the robot's own model (red), the true tip (black). Right: the histograms of the true "
-        "tip's distance from the square over every frame of every trial.\n";
+        "tip's distance from the square over every frame of every trial (the last bin holds everything beyond).\n";
   out.writeText("tip_servo.md", md.str());
 }
 

@@ -102,13 +102,16 @@ class TipServoRig {
   void build(ToolWiggleRig& rig, const skills::BodyModules& body);
   /// One 10 ms cycle; with `servo_perception` the continuous detections and the tracker are polled.
   void step(bool servo_perception);
-  skills::TipControlModule* active_ = nullptr;
-  std::int64_t cycles_ = 0;
   void run(double seconds, bool servo_perception);
   TraceResult lap(skills::TipControlModule& module, skills::TaskRequest& request, TargetWriter& target, bool servo);
   skills::TipTarget targetAt(const Vec2& px);
 
   TipServoTraceSetup setup_;
+  // Declared before the rig: its modules hold references to them.
+  skills::LatestValue<skills::TipSighting> servo_sightings_;  // what TipServo reads
+  skills::LatestValue<skills::TipSighting> fresh_;            // the continuous TipPerception's detections
+  skills::LatestValue<skills::TipRequest> stream_requests_;
+  skills::LatestValue<skills::ObjectTip> stream_results_;
   std::unique_ptr<ToolWiggleRig> rig_;
   std::unique_ptr<skills::EyePoses> eyes_;
   skills::TipPoseModule* pose_ = nullptr;
@@ -118,13 +121,11 @@ class TipServoRig {
   TargetWriter* pose_target_ = nullptr;
   TargetWriter* servo_target_ = nullptr;
   PriorFeed* prior_feed_ = nullptr;
-  skills::LatestValue<skills::TipSighting> servo_sightings_;  // what TipServo reads
-  skills::LatestValue<skills::TipSighting> fresh_;            // the continuous TipPerception's detections
-  skills::LatestValue<skills::TipRequest> stream_requests_;
-  skills::LatestValue<skills::ObjectTip> stream_results_;
   std::unique_ptr<skills::TipPerception> stream_;
   std::unique_ptr<skills::TipTracker> tracker_;
   std::vector<Vec2> corners_, waypoints_;
+  skills::TipControlModule* active_ = nullptr;  // the module of the lap under way (verbose output)
+  std::int64_t cycles_ = 0;
 };
 
 }  // namespace domo::examples

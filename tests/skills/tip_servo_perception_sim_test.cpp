@@ -69,19 +69,20 @@ TEST(TipSkillsSim, TipServoOnRenderedFramesClosesTheLoopButDoesNotBeatTipPose) {
 
   // The perception is in the loop: detections reach TipServo through the tracker, its gate re-initialises
   // the tracker, tracked pixels follow, and TipServo controls y_t for most of the lap.
-  EXPECT_GT(servo.tracker.detections, 300);
-  EXPECT_GT(servo.tracker.reinitialised, 30);
-  EXPECT_GT(servo.tracker.tracked, 150);
+  EXPECT_GT(servo.tracker.detections, 500);    // 870
+  EXPECT_GT(servo.tracker.reinitialised, 60);  // measured 118
+  EXPECT_GT(servo.tracker.tracked, 250);       // 422
   EXPECT_EQ(servo.tracker.frame_not_kept, 0);
-  EXPECT_GT(servo.status.sightings_used, 200u);
-  EXPECT_GT(online, static_cast<int>(servo.samples.size()) / 2);
+  EXPECT_GT(servo.status.sightings_used, 350u);                     // 539
+  EXPECT_GT(online, static_cast<int>(0.7 * servo.samples.size()));  // 419 of 480
   // x̂_t's own error shows in TipPose's lap (measured: 13.0 px mean with x̂_t 34 mm off).
   EXPECT_GT(e_pose, 8.0);
   // TipServo does not beat TipPose here (measured: 14.0 px against 13.0 px), and why: y_t is no nearer the
-  // true tip than x̂_t is. x̂_t's projection is 10-25 px from the true tip around the square, beyond the
-  // ~15 px within which Eq. 9.1's tip term exceeds ε (3 σ_t), so the gate admits the moving edges near
-  // x̂_t's projection — the spoon's shaft and the hand as often as its tip — and y_t, the point of their
-  // rays nearest x̂_t, stays about as far from the truth as x̂_t (docs/tip.md "TipServo on rendered frames").
-  EXPECT_GT(off_servo, 0.6 * off_pose);
-  EXPECT_LT(e_servo, 1.3 * e_pose);  // nor much worse: the gate and the drift check keep the loop stable
+  // true tip than x̂_t is (measured: y_t's projection 23.5 px from the true tip, x̂_t's 22.5 px). x̂_t's
+  // projection is farther from the tip than the ~15 px within which Eq. 9.1's tip term exceeds ε
+  // (3 σ_t), so the gate admits the moving edges near x̂_t's projection — the spoon's shaft and the hand as
+  // often as its tip — and y_t, the point of their rays nearest x̂_t, stays about as far from the truth as
+  // x̂_t (docs/tip.md "TipServo on rendered frames").
+  EXPECT_GT(off_servo, 0.8 * off_pose);
+  EXPECT_LT(e_servo, 1.2 * e_pose);  // nor much worse: the gate and the drift check keep the loop stable
 }

@@ -107,6 +107,11 @@ json runTrial(const Spec& spec) {
                   {"lost", servo.tracker.lost},
                   {"drifted", servo.tracker.drifted},
                   {"frame_not_kept", servo.tracker.frame_not_kept}};
+  r["gate"] = {{"detections", servo.gate_detections},
+               {"near_tip", servo.gate_near_tip},
+               {"admitted", servo.gate_admitted},
+               {"admitted_near_tip", servo.gate_admitted_near_tip},
+               {"near_px", servo.near_px}};
   return r;
 }
 
@@ -259,6 +264,24 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
      << " px. A y_t from the tip itself would be a few pixels from it (the "
         "calibration error between the model's and the true camera); one no nearer than x̂_t means the gate let "
         "through something else.\n\n";
+  {
+    int n = 0, near = 0, adm = 0, adm_near = 0;
+    for (const json* r : done) {
+      if (!r->contains("gate")) continue;
+      const json& g = r->at("gate");
+      n += g.at("detections").get<int>();
+      near += g.at("near_tip").get<int>();
+      adm += g.at("admitted").get<int>();
+      adm_near += g.at("admitted_near_tip").get<int>();
+    }
+    if (n > 0)
+      md << "The gate against the truth, over TipServo's whole runs (approach, wiggle, lap): of " << n
+         << " fresh detections, " << near << " (" << num(100.0 * near / n, 0)
+         << " %) were within 10 px of the true tip's pixel in their frame; the gate p(d | x̂_t, c) > ε admitted " << adm
+         << ", of which " << adm_near << " (" << num(adm ? 100.0 * adm_near / adm : -1.0, 0)
+         << " %) were near the tip; of the detections near the tip it admitted "
+         << num(near ? 100.0 * adm_near / near : -1.0, 0) << " %.\n\n";
+  }
   md << "Per trial (pixel errors: the lap's mean distance of the true tip from the square; **x̂_t image error**: "
         "x̂_t's projection against the true tip at TipPose's start corner, what the gate must bridge; **gate**: "
         "fresh detections and tracked pixels TipServo used / rejected; **online**: frames of the lap in which "
@@ -298,20 +321,33 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
      << " px mean; beyond it " << beyond_p.size() << " trials, TipPose " << num(mean(beyond_p)) << " px and TipServo "
      << num(mean(beyond_s)) << " px.\n\n";
   if (mean(es) >= 0.9 * mean(ep)) {
-    md << "**Why TipServo is not better here.** Measured: x̂_t from the rendered wiggle is " << num(quantile(xerr, 0.5))
-       << " mm (median) from the true tip, and during TipPose's lap its projection is " << num(mean(belief_pose))
-       << " px (mean) from the true tip's pixel; during TipServo's lap y_t's projection is " << num(mean(belief_servo))
-       << " px from it — y_t is no nearer the truth than x̂_t, so servoing it cannot do better. The mechanism "
-          "(not separately measured here): Eq. 9.1 with σ_t = 5 px and m = 0.5 puts p(d | x̂_t, c) above ε only "
-          "within about 15 px of x̂_t's projection, comparable to x̂_t's own image error, so the gate admits "
-          "whatever moving edge lies near x̂_t's projection — as the arm translates along the square the "
-          "motion model's most salient edge is on the shaft or the hand as often as on the tip — and the "
-          "tip's detections on the far side of the error are rejected; y_t, the point of the admitted rays "
-          "nearest x̂_t, inherits x̂_t's error, and the frequent re-initialisations add motion of their own "
-          "(the 95th percentile). The thesis's result needs x̂_t's image error well inside the gate and fresh "
-          "detections that are the tip; with a perfect tracker stand-in the same controller traces the "
-          "square's corners within 1.4 px against TipPose's 25.9 px "
-          "(`TipSkillsSim.TipServoTracesThePixelSquareBetterThanTipPoseWithA2cmTipError`).\n\n";
+    int n = 0, near = 0, adm = 0, adm_near = 0;
+    for (const json* r : done) {
+      if (!r->contains("gate")) continue;
+      n += r->at("gate").at("detections").get<int>();
+      near += r->at("gate").at("near_tip").get<int>();
+      adm += r->at("gate").at("admitted").get<int>();
+      adm_near += r->at("gate").at("admitted_near_tip").get<int>();
+    }
+    md << "**Why TipServo is not better here** (measured). x̂_t from the rendered wiggle is " << num(quantile(xerr, 0.5))
+       << " mm (median) from the true tip; during TipPose's lap its projection is " << num(mean(belief_pose))
+       << " px (mean) from the true tip's pixel, and during TipServo's lap y_t's is " << num(mean(belief_servo))
+       << " px — y_t is no nearer the truth than x̂_t, so servoing it cannot do better. The fresh detections are "
+          "rarely the tip: "
+       << num(n ? 100.0 * near / n : -1.0, 0)
+       << " % of them were within 10 px of it (the motion model's most salient moving edge is mostly somewhere else). "
+          "The gate p(d | x̂_t, c) > ε (within about 15 px of "
+          "x̂_t's projection, 3 σ_t of Eq. 9.1) admitted "
+       << num(near ? 100.0 * adm_near / near : -1.0, 0)
+       << " % of the tip's detections but also as many others: " << num(adm ? 100.0 * (adm - adm_near) / adm : -1.0, 0)
+       << " % of the admitted detections were not the tip, because x̂_t's image error is itself about as large "
+          "as the gate. Each admitted detection re-initialises the tracker there, so y_t — the point of the "
+          "tracked ray nearest x̂_t — is taken from something other than the tip about as often as from it, "
+          "and the re-initialisations add motion of their own (the 95th percentile). The thesis's result "
+          "needs fresh detections that are the tip and an x̂_t whose image error is well inside the gate; "
+          "with a perfect tracker stand-in the same controller traces the square's corners within 1.4 px "
+          "against TipPose's 25.9 px (`TipSkillsSim.TipServoTracesThePixelSquareBetterThanTipPoseWithA2cmTipError`)."
+          "\n\n";
   }
   md << "**The thesis** (Fig. 9-9, traces and histograms without printed values): \"As the results show, the "
         "visual feedback significantly reduced the feedforward controller error. Inspection of the results for "

@@ -123,6 +123,8 @@ void TipServoRig::step(bool servo_perception) {
   if (servo_perception) {
     stream_->poll();
     tracker_->poll();
+    const std::int64_t f = rig_->robot.latestFrameIndex(robot::Eye::right);
+    if (!true_px_.count(f)) true_px_[f] = trueTipPixel();  // scoring only
   }
   if (setup_.verbose && active_ != nullptr && ++cycles_ % 25 == 0) {
     const skills::TipControlStatus& st = active_->lastStatus();
@@ -204,6 +206,16 @@ TraceResult TipServoRig::lap(skills::TipControlModule& module, skills::TaskReque
   if (servo) {
     out.tracker = tracker_->stats();
     out.fresh_detections = static_cast<std::int64_t>(fresh_.written());
+    for (const skills::TipDetectionRecord& d : stream_->detections()) {
+      const auto it = true_px_.find(d.frame);
+      if (it == true_px_.end()) continue;
+      const bool near = (d.observation.pixel - it->second).norm() < out.near_px;
+      const bool admitted = servo_->onlineTip().shouldReinitialiseTracker(d.observation.pixel, d.observation.T_C_H);
+      ++out.gate_detections;
+      out.gate_near_tip += near;
+      out.gate_admitted += admitted;
+      out.gate_admitted_near_tip += near && admitted;
+    }
     detect(false);
   }
   run(0.05, false);

@@ -15,6 +15,7 @@
 // The true tip (the simulator's feature point through the true camera) only scores the run: every new
 // frame of a trace is a TraceSample.
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -65,7 +66,12 @@ struct TraceResult {
   double start_square_error = 0.0;    // px, the true tip at the start corner before the lap
   skills::TipTrackerStats tracker{};  // TipServo only
   std::int64_t fresh_detections = 0;  // TipServo only: the continuous TipPerception's detections
-  bool in_hand = true;                // the tool was still in the hand at the end (simulator; scoring)
+  // TipServo only, the gate against the truth (scoring): of the fresh detections of the whole servo run
+  // (approach, wiggle, lap), those within `near_px` of the true tip's pixel in their frame, those the
+  // gate p(d | x̂_t, c) > ε admits (recomputed with TipServo's OnlineTip: x̂_t does not change), and both.
+  double near_px = 10.0;
+  int gate_detections = 0, gate_near_tip = 0, gate_admitted = 0, gate_admitted_near_tip = 0;
+  bool in_hand = true;  // the tool was still in the hand at the end (simulator; scoring)
 };
 
 class TipServoRig {
@@ -124,6 +130,7 @@ class TipServoRig {
   std::unique_ptr<skills::TipPerception> stream_;
   std::unique_ptr<skills::TipTracker> tracker_;
   std::vector<Vec2> corners_, waypoints_;
+  std::map<std::int64_t, Vec2> true_px_;        // the true tip's pixel per frame of the servo run (scoring)
   skills::TipControlModule* active_ = nullptr;  // the module of the lap under way (verbose output)
   std::int64_t cycles_ = 0;
 };

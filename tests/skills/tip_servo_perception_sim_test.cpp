@@ -64,6 +64,8 @@ TEST(TipSkillsSim, TipServoOnRenderedFramesClosesTheLoopButDoesNotBeatTipPose) {
       (long long)servo.tracker.detections, (long long)servo.tracker.reinitialised, (long long)servo.tracker.tracked,
       (long long)servo.tracker.drifted, (unsigned long long)servo.status.sightings_used,
       (unsigned long long)servo.status.sightings_rejected);
+  std::printf("gate: %d fresh detections, %d near the true tip, %d admitted, %d of them near the tip\n",
+              servo.gate_detections, servo.gate_near_tip, servo.gate_admitted, servo.gate_admitted_near_tip);
   RecordProperty("tippose_mean_px", static_cast<int>(std::lround(e_pose)));
   RecordProperty("tipservo_mean_px", static_cast<int>(std::lround(e_servo)));
 
@@ -78,11 +80,13 @@ TEST(TipSkillsSim, TipServoOnRenderedFramesClosesTheLoopButDoesNotBeatTipPose) {
   // x̂_t's own error shows in TipPose's lap (measured: 13.0 px mean with x̂_t 34 mm off).
   EXPECT_GT(e_pose, 8.0);
   // TipServo does not beat TipPose here (measured: 14.0 px against 13.0 px), and why: y_t is no nearer the
-  // true tip than x̂_t is (measured: y_t's projection 23.5 px from the true tip, x̂_t's 22.5 px). x̂_t's
-  // projection is farther from the tip than the ~15 px within which Eq. 9.1's tip term exceeds ε
-  // (3 σ_t), so the gate admits the moving edges near x̂_t's projection — the spoon's shaft and the hand as
-  // often as its tip — and y_t, the point of their rays nearest x̂_t, stays about as far from the truth as
-  // x̂_t (docs/tip.md "TipServo on rendered frames").
+  // true tip than x̂_t is (measured: y_t's projection 23.5 px from the true tip, x̂_t's 22.5 px). Few fresh
+  // detections are the tip, and with x̂_t's image error about as large as the ~15 px within which Eq. 9.1's
+  // tip term exceeds ε (3 σ_t), most of what the gate admits is not the tip; the tracker restarts
+  // there and y_t inherits x̂_t's error (docs/tip.md "TipServo on rendered frames"). Measured on this seed:
+  // 32 of 870 fresh detections within 10 px of the true tip; the gate admitted 118, 3 of them the tip.
+  EXPECT_LT(servo.gate_near_tip, servo.gate_detections / 10);
+  EXPECT_LT(servo.gate_admitted_near_tip, servo.gate_admitted / 4);
   EXPECT_GT(off_servo, 0.8 * off_pose);
   EXPECT_LT(e_servo, 1.2 * e_pose);  // nor much worse: the gate and the drift check keep the loop stable
 }

@@ -33,6 +33,7 @@ domo_add_layer(skills
     tip_servo.cpp
     tip_use.cpp
     tip_regions.cpp
+    tip_tracker.cpp
     watch_hand.cpp
     wrist_wiggle.cpp
   DEPENDS domo::control domo::attention domo::learning domo::tip domo::kinematics domo::robot domo::slate domo::vision

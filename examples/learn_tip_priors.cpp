@@ -105,7 +105,8 @@ int main(int argc, char** argv) {
        << train
        << " of each tool are its category's training objects (§9.4.2: the ray pairs of each object's detections, "
           "k_ray = 10 mm, 15° apart; the 2-means drops the cluster nearest the hand; a 64³ histogram over a 0.5 m "
-          "cube); wiggles whose tool slid out of the fixture's grasp (the records say so) are left out. x_q is the prior's maximal bin. **to the true tips**: the distance from x_q to the median of "
+          "cube); wiggles whose tool slid out of the fixture's grasp (the records say so) are left out. x_q is the "
+          "prior's maximal bin. **to the true tips**: the distance from x_q to the median of "
           "the true tips of all that tool's trials (the grasps vary by ±50 mm along the axis and ±20°, so a "
           "category prior cannot be closer than that spread); **spread**: the median distance of those true tips "
           "from their median.\n\n"

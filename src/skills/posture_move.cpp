@@ -6,7 +6,8 @@
 namespace domo::skills {
 
 void PostureMoveParams::validate() const {
-  if (!(stiffness >= 0.0 && stiffness <= 1.0)) throw std::invalid_argument("PostureMoveParams.stiffness: must be in [0, 1]");
+  if (!(stiffness >= 0.0 && stiffness <= 1.0))
+    throw std::invalid_argument("PostureMoveParams.stiffness: must be in [0, 1]");
   if (!(max_speed > 0.0)) throw std::invalid_argument("PostureMoveParams.max_speed: must be > 0");
   if (!(min_duration >= 0.0)) throw std::invalid_argument("PostureMoveParams.min_duration: must be >= 0");
   if (!(arrived_tolerance > 0.0)) throw std::invalid_argument("PostureMoveParams.arrived_tolerance: must be > 0");

@@ -11,7 +11,8 @@ namespace domo::skills {
 
 void TipPresentationParams::validate() const {
   if (!(min_depth > 0.0)) throw std::invalid_argument("TipPresentationParams.min_depth: must be > 0");
-  if (!(fov_margin > 0.0 && fov_margin <= 1.0)) throw std::invalid_argument("TipPresentationParams.fov_margin: must be in (0, 1]");
+  if (!(fov_margin > 0.0 && fov_margin <= 1.0))
+    throw std::invalid_argument("TipPresentationParams.fov_margin: must be in (0, 1]");
   if (!(wrist_clearance >= 0.0)) throw std::invalid_argument("TipPresentationParams.wrist_clearance: must be >= 0");
   if (!(azimuth_max >= azimuth_min) || !(elevation_max >= elevation_min))
     throw std::invalid_argument("TipPresentationParams: empty direction range");
@@ -31,18 +32,20 @@ TipPresentation presentTip(const kinematics::ArmKit& kit, const Vec3& eye_W, con
   double best_score = -1e9;
   for (int a = 0; a < p.directions; ++a) {
     for (int e = 0; e < p.directions; ++e) {
-      const double az = p.directions > 1 ? p.azimuth_min + (p.azimuth_max - p.azimuth_min) * a / (p.directions - 1)
-                                         : p.azimuth_min;
+      const double az =
+          p.directions > 1 ? p.azimuth_min + (p.azimuth_max - p.azimuth_min) * a / (p.directions - 1) : p.azimuth_min;
       const double el = p.directions > 1
                             ? p.elevation_min + (p.elevation_max - p.elevation_min) * e / (p.directions - 1)
                             : p.elevation_min;
       const Vec3 dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
       for (int i = 0; i < p.wrist_steps; ++i) {
         for (int j = 0; j < p.wrist_steps; ++j) {
-          const double w0 = lo[4] + p.wrist_clearance +
-                            (hi[4] - lo[4] - 2 * p.wrist_clearance) * (p.wrist_steps > 1 ? double(i) / (p.wrist_steps - 1) : 0.5);
-          const double w1 = lo[5] + p.wrist_clearance +
-                            (hi[5] - lo[5] - 2 * p.wrist_clearance) * (p.wrist_steps > 1 ? double(j) / (p.wrist_steps - 1) : 0.5);
+          const double w0 =
+              lo[4] + p.wrist_clearance +
+              (hi[4] - lo[4] - 2 * p.wrist_clearance) * (p.wrist_steps > 1 ? double(i) / (p.wrist_steps - 1) : 0.5);
+          const double w1 =
+              lo[5] + p.wrist_clearance +
+              (hi[5] - lo[5] - 2 * p.wrist_clearance) * (p.wrist_steps > 1 ? double(j) / (p.wrist_steps - 1) : 0.5);
           // The object's midpoint goes to eye + z_c dir; the wrist is placed from the hand's orientation
           // at these wrist angles, found by one fixed-point step from the wrist at that point.
           Vec3 wrist_W = eye_W + z_c * dir;

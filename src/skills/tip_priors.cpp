@@ -30,8 +30,8 @@ bool TipPriors::setCategory(const std::string& category) {
   const tip::TaskPrior* prior = library_.find(category);
   const bool known = prior && prior->expectedTip().has_value();
   // x_q = argmax p(x_t | q) (Eq. 9.12, §9.5.2)
-  prediction_.tip_H = Stamped<Vec3>{now(), known ? Status::ok : Status::no_estimate,
-                                    known ? *prior->expectedTip() : Vec3::Zero()};
+  prediction_.tip_H =
+      Stamped<Vec3>{now(), known ? Status::ok : Status::no_estimate, known ? *prior->expectedTip() : Vec3::Zero()};
   ++prediction_.sequence;
   return known;
 }

@@ -87,7 +87,8 @@ void TipUse::onEnter(Stage s) {
       presentation_.ok = sol.ok() && sol.withinLimits();
       presentation_.q = sol.q;
       presentation_.watch_H = 0.5 * x_q;
-      presentation_.depth = (m_.arm.kit.arm().handPose(sol.q) * presentation_.watch_H - eyes_.T_W_C().translation()).norm();
+      presentation_.depth =
+          (m_.arm.kit.arm().handPose(sol.q) * presentation_.watch_H - eyes_.T_W_C().translation()).norm();
     }
     posture_.valid = presentation_.ok;
     posture_.q = presentation_.q;

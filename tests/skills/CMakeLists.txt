@@ -2,7 +2,7 @@
 # (arbitration, re-cueing, giving up, no allocation in the tick), and — when domo::sim is built —
 # PersonDetect/PersonSeek on rendered images and AssistedGrasp/AssistedGive end to end on SimRobot.
 domo_add_test(NAME skills LABEL skills
-  SOURCES perception_units_test.cpp kinematic_skills_test.cpp
+  SOURCES perception_units_test.cpp kinematic_skills_test.cpp tool_modules_test.cpp
   LIBS domo::skills ${OpenCV_LIBS} Threads::Threads)
 if(TARGET domo_sim)
   domo_add_test(NAME skills_sim LABEL skills

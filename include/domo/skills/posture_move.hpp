@@ -14,7 +14,7 @@ namespace domo::skills {
 /// Where PostureMove goes ("PostureMove.<side>.Goal").
 struct PostureGoal {
   bool valid = false;
-  ArmVec q = ArmVec::Zero();  // rad, arm order
+  ArmVec q = ArmVec::Zero();   // rad, arm order
   std::uint32_t sequence = 0;  // a new sequence starts a new move
 };
 

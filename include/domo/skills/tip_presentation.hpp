@@ -13,25 +13,25 @@
 namespace domo::skills {
 
 struct TipPresentationParams {
-  double min_depth = 0.30;         // m: the object's midpoint at least this far from the eye (ours)
-  double fov_margin = 0.6;         // the hand and the tip within this fraction of the half field of view (ours)
-  double broadside = 0.8;          // the preferred sin of the angle between the object and the line of sight (ours)
-  double wrist_clearance = 0.52;   // rad: the wrist angles this far inside their limits (ours: WristWiggle's ±30°)
-  double azimuth_min = -0.6;       // rad: directions from the eye searched, about z of {W} (ours; right arm)
+  double min_depth = 0.30;        // m: the object's midpoint at least this far from the eye (ours)
+  double fov_margin = 0.6;        // the hand and the tip within this fraction of the half field of view (ours)
+  double broadside = 0.8;         // the preferred sin of the angle between the object and the line of sight (ours)
+  double wrist_clearance = 0.52;  // rad: the wrist angles this far inside their limits (ours: WristWiggle's ±30°)
+  double azimuth_min = -0.6;      // rad: directions from the eye searched, about z of {W} (ours; right arm)
   double azimuth_max = 0.1;
-  double elevation_min = -0.5;     // rad, below the horizon (ours: the gaze reaches it)
+  double elevation_min = -0.5;  // rad, below the horizon (ours: the gaze reaches it)
   double elevation_max = -0.1;
-  int directions = 4;              // per angle
-  int wrist_steps = 6;             // per wrist joint
+  int directions = 4;   // per angle
+  int wrist_steps = 6;  // per wrist joint
   void validate() const;
 };
 
 struct TipPresentation {
   bool ok = false;
-  ArmVec q = ArmVec::Zero();       // the arm posture
-  Vec3 watch_H = Vec3::Zero();     // the midpoint of hand and x_q in {H}: where the gaze should go
-  double depth = 0.0;              // m: the midpoint's distance from the eye
-  double broadside = 0.0;          // sin of the angle between the object's axis and the line of sight
+  ArmVec q = ArmVec::Zero();    // the arm posture
+  Vec3 watch_H = Vec3::Zero();  // the midpoint of hand and x_q in {H}: where the gaze should go
+  double depth = 0.0;           // m: the midpoint's distance from the eye
+  double broadside = 0.0;       // sin of the angle between the object's axis and the line of sight
 };
 
 /// The presentation posture for predicted tip x_q (in {H}) seen from the eye at eye_W with intrinsics `camera`.

@@ -51,11 +51,11 @@ struct TipUseGoal {
 };
 
 struct TipUseParams {
-  double task_priority = 1.0;    // fixed priority on the task arbitrator
-  double present_boost = 3.0;    // raise of PostureMove on the arm
-  double watch_boost = 2.0;      // raise of WatchHand on the head
-  double wiggle_boost = 3.0;     // raise of WristWiggle on the arm
-  double servo_boost = 3.0;      // raise of TipServo on the arm
+  double task_priority = 1.0;                 // fixed priority on the task arbitrator
+  double present_boost = 3.0;                 // raise of PostureMove on the arm
+  double watch_boost = 2.0;                   // raise of WatchHand on the head
+  double wiggle_boost = 3.0;                  // raise of WristWiggle on the arm
+  double servo_boost = 3.0;                   // raise of TipServo on the arm
   Vec3 default_tip_H = Vec3(0.0, 0.2, 0.05);  // m: x_q when TipPriors has none (ours: a 20 cm tool past the fingers)
   // The presentation (ours, docs/tip.md): by default the measured posture of the wiggle experiments — the
   // wrist at present_wrist_W with wrist angles present_wrist, the gaze on the middle of hand and x_q; with
@@ -66,10 +66,10 @@ struct TipUseParams {
   bool search_presentation = false;
   TipPresentationParams presentation{};
   vision::CameraIntrinsics camera{};  // the eye's (nominal) intrinsics
-  double centred_time = 0.3;    // s the gaze must be centred, or hand and predicted tip in view, before the wiggle (ours)
-  double view_margin = 0.15;    // of the image size kept free at the border for "in view" (ours)
-  int max_estimates = 3;        // wiggles before giving up (ours)
-  double arrived_time = 0.3;    // s TipServo must report arrived at a final goal (ours)
+  double centred_time = 0.3;  // s the gaze must be centred, or hand and predicted tip in view, before the wiggle (ours)
+  double view_margin = 0.15;  // of the image size kept free at the border for "in view" (ours)
+  int max_estimates = 3;      // wiggles before giving up (ours)
+  double arrived_time = 0.3;  // s TipServo must report arrived at a final goal (ours)
   double servo_timeout = 10.0;  // s without arriving → re-estimate once (ours)
   slate::ManualSkillParams skill{};
   void validate() const;

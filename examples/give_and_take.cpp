@@ -42,6 +42,7 @@
 #include "support/images.hpp"
 #include "support/output.hpp"
 #include "support/text.hpp"
+#include "support/records.hpp"
 #include "support/trials.hpp"
 
 using namespace domo;
@@ -442,10 +443,7 @@ int main(int argc, char** argv) {
     } else {
       lines = examples::readRecords(trials.from);
     }
-    std::vector<json> recs;
-    for (const std::string& l : lines) recs.push_back(json::parse(l));
-    std::sort(recs.begin(), recs.end(),
-              [](const json& a, const json& b) { return a.at("trial").get<int>() < b.at("trial").get<int>(); });
+    const std::vector<json> recs = examples::parseRecords(lines);
     std::ostringstream cmd;
     cmd << "domo_give_and_take --reps " << reps << " --pause " << pause;
     writeReport(recs, cmd.str(), wall, out);

@@ -29,6 +29,7 @@
 #include "support/output.hpp"
 #include "support/text.hpp"
 #include "support/tool_wiggle.hpp"
+#include "support/records.hpp"
 #include "support/trials.hpp"
 
 using namespace domo;
@@ -340,10 +341,7 @@ int main(int argc, char** argv) {
     } else {
       lines = examples::readRecords(trials.from);
     }
-    std::vector<json> recs;
-    for (const std::string& l : lines) recs.push_back(json::parse(l));
-    std::sort(recs.begin(), recs.end(),
-              [](const json& a, const json& b) { return a.at("trial").get<int>() < b.at("trial").get<int>(); });
+    const std::vector<json> recs = examples::parseRecords(lines);
     std::ostringstream cmd;
     cmd << "domo_tip_wiggle_experiment --reps " << reps << " --seed " << seed;
     writeReport(recs, cmd.str(), wall, out);

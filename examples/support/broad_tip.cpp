@@ -34,7 +34,7 @@ ToolWiggleSetup broadTipSetup(const BroadTipObject& object, double shift, double
   s.perfect_calibration = perfect_calibration;
   s.calibration_seed = calibration_seed;
   s.shift = shift;
-  s.tilt = tilt;  // about the palm normal
+  s.tilt = tilt;                                                          // about the palm normal
   const double palm_to_tip = 0.5 * object.length + object.nominal_shift;  // along y_H, expected
   s.gaze_H = Vec3(0.0, 0.5 * palm_to_tip, 0.0);
   // The tip up before the face (the spoon's presentation turned over), the wrist 8 cm farther out than

@@ -158,7 +158,9 @@ StageResult TipUse::control() {
   servo_target_.write(g.target);
   servo_raise_.raise();
   const TipControlStatus& s = *servo_status_;
-  if (g.target.valid && g.final && s.phase == TipControlPhase::arrived) {
+  const bool near = s.phase == TipControlPhase::arrived ||
+                    (s.phase == TipControlPhase::moving && s.tip_error < params_.goal_tolerance);
+  if (g.target.valid && g.final && near) {
     if (arrived_since_ < 0.0) arrived_since_ = now();
     if (now() - arrived_since_ >= params_.arrived_time) return StageResult::done();
   } else {

@@ -69,9 +69,9 @@ struct TipUseParams {
   double centred_time = 0.3;  // s the gaze must be centred, or hand and predicted tip in view, before the wiggle (ours)
   double view_margin = 0.15;  // of the image size kept free at the border for "in view" (ours)
   int max_estimates = 3;      // wiggles before giving up (ours)
-  double arrived_time = 0.3;    // s TipServo must report arrived, or be within goal_tolerance, at a final goal (ours)
+  double arrived_time = 0.3;  // s TipServo must report arrived, or be within goal_tolerance, at a final goal (ours)
   double goal_tolerance = 0.01;  // m: the controlled tip this close to a final goal counts as there (ours)
-  double servo_timeout = 10.0;  // s without arriving → re-estimate once (ours)
+  double servo_timeout = 10.0;   // s without arriving → re-estimate once (ours)
   slate::ManualSkillParams skill{};
   void validate() const;
 };

@@ -48,7 +48,7 @@ TipServoRig::TipServoRig(const TipServoTraceSetup& setup) : setup_(setup) {
   };
   rig_ = std::make_unique<ToolWiggleRig>(w);
   if (setup.rigid_grasp) rig_->robot.fixObjectToPalm("tool", body::Side::right, true);
-  eyes_ = std::make_unique<skills::EyePoses>(rig_->robot.robotModel());
+  eyes_ = std::make_unique<skills::HandEye>(rig_->robot.robotModel(), body::Side::right, robot::Eye::right);
   // The continuous detections (§9.2.2 step 1: "whenever the wrist rotates"): a second TipPerception
   // that always collects and never estimates (TipPerception detects only while a request says collect).
   skills::TipPerceptionParams sp = setup.wiggle.perception;
@@ -91,7 +91,8 @@ bool TipServoRig::estimate() {
 Iso3 TipServoRig::eyePose() {
   robot::RobotState s;
   rig_->robot.readState(s);
-  return eyes_->pose(s.angle, robot::Eye::right);
+  eyes_->update(s.angle);
+  return eyes_->T_W_C();
 }
 
 Vec2 TipServoRig::trueTipPixel() const {

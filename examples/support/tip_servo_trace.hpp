@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "domo/skills/cooperative_skills.hpp"
+#include "domo/skills/hand_eye.hpp"
 #include "domo/skills/pixel_target.hpp"
 #include "domo/skills/tip_modules.hpp"
 #include "domo/skills/tip_tracker.hpp"
@@ -119,7 +120,7 @@ class TipServoRig {
   skills::LatestValue<skills::TipRequest> stream_requests_;
   skills::LatestValue<skills::ObjectTip> stream_results_;
   std::unique_ptr<ToolWiggleRig> rig_;
-  std::unique_ptr<skills::EyePoses> eyes_;
+  std::unique_ptr<skills::HandEye> eyes_;
   skills::TipPoseModule* pose_ = nullptr;
   skills::TipServo* servo_ = nullptr;
   skills::TaskRequest* pose_request_ = nullptr;

@@ -19,7 +19,6 @@ domo_add_layer(skills
     perception_runner.cpp
     person_detector.cpp
     person_modules.cpp
-    pixel_target.cpp
     posture_move.cpp
     shelf_detect.cpp
     skin_model.cpp

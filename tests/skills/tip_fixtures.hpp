@@ -21,6 +21,7 @@
 #include "domo/sim/sim_robot.hpp"
 #include "domo/skills/hand_modules.hpp"
 #include "domo/skills/latest_value.hpp"
+#include "domo/skills/hand_eye.hpp"
 #include "domo/skills/pixel_target.hpp"
 #include "domo/skills/tip_modules.hpp"
 #include "domo/skills/tip_percepts.hpp"
@@ -121,7 +122,10 @@ class TargetWriter final : public slate::Module {
 class FixtureTrueTipSightings {
  public:
   FixtureTrueTipSightings(sim::SimRobot& robot, LatestValue<TipSighting>& out)
-      : robot_(robot), out_(out), arm_(robot.robotModel(), body::Side::right), eyes_(robot.robotModel()) {}
+      : robot_(robot),
+        out_(out),
+        arm_(robot.robotModel(), body::Side::right),
+        eyes_(robot.robotModel(), body::Side::right, robot::Eye::right) {}
 
   void poll() {
     const std::int64_t index = robot_.latestFrameIndex(robot::Eye::right);
@@ -129,8 +133,9 @@ class FixtureTrueTipSightings {
     last_ = index;
     robot::RobotState s;
     robot_.readState(s);
-    const Iso3 T_W_C = eyes_.pose(s.angle, robot::Eye::right);  // FK of the measured head joints
-    const Iso3 T_W_H = arm_.handPose(s.angle.head<6>());        // FK of the measured arm
+    eyes_.update(s.angle);
+    const Iso3 T_W_C = eyes_.T_W_C();                     // FK of the measured head joints
+    const Iso3 T_W_H = arm_.handPose(s.angle.head<6>());  // FK of the measured arm
     TipSighting t;
     t.stamp = robot_.time();
     t.frame = index;
@@ -152,7 +157,7 @@ class FixtureTrueTipSightings {
   sim::SimRobot& robot_;
   LatestValue<TipSighting>& out_;
   body::ArmModel arm_;
-  EyePoses eyes_;
+  HandEye eyes_;
   std::int64_t last_ = -1;
 };
 

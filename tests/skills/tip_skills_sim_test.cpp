@@ -58,7 +58,7 @@ struct TipRig {
   skills::test::TargetWriter* pose_target = nullptr;
   skills::test::TargetWriter* servo_target = nullptr;
   std::unique_ptr<skills::test::FixtureTrueTipSightings> truth_sightings;
-  EyePoses eyes{robot.robotModel()};
+  HandEye eyes{robot.robotModel(), body::Side::right, robot::Eye::right};
   Vec3 true_tip_H = Vec3::Zero();
 
   explicit TipRig(bool realistic_calibration, const actuation::JointArray<double>& posture = startPosture())
@@ -89,7 +89,8 @@ struct TipRig {
   Iso3 eyePose() {
     robot::RobotState s;
     robot.readState(s);
-    return eyes.pose(s.angle, robot::Eye::right);
+    eyes.update(s.angle);
+    return eyes.T_W_C();
   }
   /// The true tip's pixel in the right eye (the true camera): the score.
   Vec2 trueTipPixel() const {
@@ -373,7 +374,7 @@ struct PalmRig {
   skills::test::TargetWriter* target = nullptr;
   PalmDetector detector;
   PalmPerceptionRunner runner;
-  EyePoses eyes{robot.robotModel()};
+  HandEye eyes{robot.robotModel(), body::Side::right, robot::Eye::right};
   std::vector<PalmDetection> detections;
 
   explicit PalmRig(bool realistic_calibration)
@@ -396,7 +397,8 @@ struct PalmRig {
   Iso3 eyePose() {
     robot::RobotState s;
     robot.readState(s);
-    return eyes.pose(s.angle, robot::Eye::right);
+    eyes.update(s.angle);
+    return eyes.T_W_C();
   }
   /// The true palm point's pixel in the true camera.
   Vec2 truePalmPixel() const {

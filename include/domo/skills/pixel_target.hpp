@@ -2,11 +2,9 @@
 // Targets given in an eye image (thesis §9.2.3, Fig. 9-9: the tip traced around a 100-pixel square of
 // a 320 × 240 image at a fixed depth of 350 mm from the camera): a pixel and a depth along the optical
 // axis become a point in {W} through the camera pose T_W_C, which comes from the forward kinematics of
-// the measured head joints (EyePoses), never from the simulator's camera.
+// the measured head joints (skills::HandEye), never from the simulator's camera.
 #include <limits>
 
-#include "domo/body/kinematics.hpp"
-#include "domo/body/robot_model.hpp"
 #include "domo/core/types.hpp"
 #include "domo/robot/types.hpp"
 #include "domo/vision/pinhole_camera.hpp"
@@ -31,21 +29,5 @@ inline Vec3 facingCamera(const Iso3& T_W_C, const Vec3& p_W) noexcept {
   if (!d.allFinite() || !(d.norm() > 1e-9)) return Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   return d.normalized();
 }
-
-/// Eye camera poses T_W_C from the forward kinematics of measured joint angles (the URDF camera chains,
-/// as robot frames carry them). Allocates once, at construction; pose() does not allocate.
-class EyePoses {
- public:
-  explicit EyePoses(const body::RobotModel& model);
-  explicit EyePoses(const body::RobotModel&&) = delete;  // referenced, not copied
-
-  /// T_W_C of `eye` for the 29 measured joint angles (joints.hpp order).
-  Iso3 pose(const robot::JointVector& angles, robot::Eye eye) noexcept;
-
- private:
-  const body::RobotModel* model_;
-  body::RobotData data_;
-  int right_ = -1, left_ = -1;
-};
 
 }  // namespace domo::skills

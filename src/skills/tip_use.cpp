@@ -21,12 +21,18 @@ const char* toString(TipUseOutcome o) noexcept {
   return "unknown";
 }
 
+TipServoParams tipUseServoParams() {
+  TipServoParams p;
+  p.pose.controller.sigma = 0.002;
+  return p;
+}
+
 void TipUseParams::validate() const {
   presentation.validate();
   if (!default_tip_H.allFinite()) throw std::invalid_argument("TipUseParams.default_tip_H: must be finite");
   if (!(camera.f > 0.0)) throw std::invalid_argument("TipUseParams.camera: focal length must be > 0");
   if (max_estimates < 1) throw std::invalid_argument("TipUseParams.max_estimates: must be >= 1");
-  if (!(centred_time >= 0.0) || !(arrived_time >= 0.0) || !(servo_timeout > 0.0))
+  if (!(centred_time >= 0.0) || !(arrived_time >= 0.0) || !(servo_timeout > 0.0) || !(grasp_grace >= 0.0))
     throw std::invalid_argument("TipUseParams: times must be >= 0 (servo_timeout > 0)");
 }
 
@@ -63,8 +69,10 @@ bool TipUse::activated() {
 }
 
 bool TipUse::ready() {
-  // "Wait for GraspDetect to signal a power grasp on an object."
-  return grasp_->grasped;
+  // "Wait for GraspDetect to signal a power grasp on an object." (held through a drop out shorter than
+  // grasp_grace, ours)
+  if (grasp_->grasped) grasped_at_ = now();
+  return grasped_at_ >= 0.0 && now() - grasped_at_ <= params_.grasp_grace;
 }
 
 void TipUse::onEnter(Stage s) {
@@ -171,9 +179,9 @@ StageResult TipUse::control() {
       outcome_ = TipUseOutcome::lost;
       return StageResult::failed();
     }
-    re_estimated_ = true;  // the tip is not where x̂_t says: estimate it again
+    re_estimated_ = true;  // the tip is not where x̂_t says: present the object and estimate it again
     ++re_estimates_;
-    return StageResult::backTo(Stage::detect);
+    return StageResult::backTo(Stage::precondition);
   }
   return StageResult::running();
 }

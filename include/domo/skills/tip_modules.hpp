@@ -76,7 +76,9 @@ struct TipServoFeedback {
 struct TipPoseModuleParams {
   static control::TipPoseParams defaultController() noexcept {
     control::TipPoseParams c;
-    c.sigma = 0.003;  // rad/(N m) (ours: at 0.005 the simulated arm's lag makes the accumulated command oscillate)
+    // rad/(N m) (ours: at 0.005 the simulated arm's lag makes the accumulated command oscillate; TipUse's
+    // servo uses less, tipUseServoParams())
+    c.sigma = 0.003;
     return c;
   }
   std::string name = "TipPose";  // module "<name>.<side>"

@@ -18,7 +18,7 @@
 // written by the task that uses the tool); Success: TipServo reports the tip arrived at a goal marked
 // final. Recovery: an estimate that says "no tip" wiggles again (at most max_estimates times, then the
 // skill fails); losing the grasp returns to Ready (the template's readiness rule); TipServo not
-// arriving within servo_timeout re-estimates the tip (back to Detect), once per goal.
+// arriving within servo_timeout re-estimates the tip (back to Precondition: present, wiggle again), once.
 // Activation: raised on the arm's task arbitrator, like the other task skills. Ticks never allocate.
 #include <cstdint>
 
@@ -72,9 +72,16 @@ struct TipUseParams {
   double arrived_time = 0.3;  // s TipServo must report arrived, or be within goal_tolerance, at a final goal (ours)
   double goal_tolerance = 0.01;  // m: the controlled tip this close to a final goal counts as there (ours)
   double servo_timeout = 10.0;   // s without arriving → re-estimate once (ours)
+  // s: a grasp GraspDetect stopped signalling this recently still counts (ours: its knuckle-speed rule
+  // drops for ~0.1 s when the arm stops hard at the edge of its reach)
+  double grasp_grace = 0.3;
   slate::ManualSkillParams skill{};
   void validate() const;
 };
+
+/// TipServo's parameters for TipUse: σ = 0.002 rad/(N m) (ours: with the spoon held at the presentation
+/// posture the default 0.003 oscillates and diverges for 2 of 8 estimated tips, docs/tip.md "TipUse").
+TipServoParams tipUseServoParams();
 
 enum class TipUseOutcome : std::uint8_t { none, arrived, no_presentation, no_tip, lost };
 const char* toString(TipUseOutcome o) noexcept;
@@ -127,6 +134,7 @@ class TipUse final : public slate::ManualSkill {
   int estimates_ = 0;
   int re_estimates_ = 0;
   bool re_estimated_ = false;
+  double grasped_at_ = -1.0;
   double centred_since_ = -1.0;
   double arrived_since_ = -1.0;
   bool finished_ = false;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "domo/kinematics/canonical_postures.hpp"
 #include "domo/kinematics/head_controller.hpp"
@@ -95,8 +96,17 @@ ToolWiggleRig::ToolWiggleRig(const ToolWiggleSetup& s) : robot(toolScenario(s.ki
   const skills::ArmPrimitives right = skills::ArmPrimitives::declare(*process, body, body::Side::right);
   skills::WristWiggleParams w = s.wiggle;
   w.camera = robot.eyeIntrinsics();
-  wiggle = &process->add<skills::WristWiggle>(body, body::Side::right, w);
-  estimate = &process->add<skills::TipEstimate>(body::Side::right, wiggle->wiggleStatus(), requests, results);
+  slate::Wire<skills::ObjectTip>* prior = nullptr;
+  if (!s.prior_category.empty()) {
+    priors = skills::shippedTipPriors();
+    tip_priors = &process->add<skills::TipPriors>(body::Side::right, priors);
+    if (!tip_priors->setCategory(s.prior_category))
+      throw std::invalid_argument("ToolWiggleSetup.prior_category: no shipped prior for '" + s.prior_category + "'");
+    prior = &tip_priors->output();
+  }
+  wiggle = &process->add<skills::WristWiggle>(body, body::Side::right, w, prior);
+  estimate = &process->add<skills::TipEstimate>(body::Side::right, wiggle->wiggleStatus(), requests, results,
+                                                skills::TipEstimateParams{}, prior);
   fixture = &process->add<WiggleFixture>(*bridge, *wiggle, right.power_grasp, q, s.hold_head);
   perception = std::make_unique<skills::TipPerception>(robot, robot.robotModel(), body::Side::right, requests, results,
                                                        s.perception);

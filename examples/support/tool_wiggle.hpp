@@ -17,6 +17,7 @@
 #include "domo/skills/hand_modules.hpp"
 #include "domo/skills/latest_value.hpp"
 #include "domo/skills/tip_estimate.hpp"
+#include "domo/skills/tip_priors.hpp"
 #include "domo/skills/wrist_wiggle.hpp"
 #include "domo/slate/process.hpp"
 
@@ -60,6 +61,9 @@ struct ToolWiggleSetup {
   std::string kind = "mixing_spoon";
   double diameter = 0.0;  // m, > 0: replaces the kind's (handle) diameter
   bool hold_head = true;  // the fixture holds the head at the presentation posture (false: WatchHand moves it)
+  // The task category whose shipped prior x_q TipPriors gives WristWiggle and TipEstimate ("": none, the
+  // free wiggle)
+  std::string prior_category;
   bool perfect_calibration = false;
   double shift = 0.08;  // m along the tool's axis from its middle (the tip's side out)
   double tilt = 0.0;    // rad: the grasp turned about the palm normal (x_H)
@@ -98,6 +102,8 @@ class ToolWiggleRig {
   std::unique_ptr<robot::RobotBridge> bridge;
   skills::LatestValue<skills::TipRequest> requests;
   skills::LatestValue<skills::ObjectTip> results;
+  tip::TaskPriorLibrary priors;             // the shipped priors (with a prior_category)
+  skills::TipPriors* tip_priors = nullptr;  // with a prior_category
   skills::WristWiggle* wiggle = nullptr;
   skills::TipEstimate* estimate = nullptr;
   WiggleFixture* fixture = nullptr;

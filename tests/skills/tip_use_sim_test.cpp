@@ -51,7 +51,8 @@ struct TipUseRig {
     s.wrist = Vec2(0.0, 0.0);
     s.gaze_H = Vec3::Zero();
     s.add_modules = [this](examples::ToolWiggleRig& r, const BodyModules& body, const ArmPrimitives& arm) {
-      prior = &r.process->wire<ObjectTip>("TipUseTest.NoPrior");  // no task prior: the free wiggle
+      // TipPriors' x_q with a prior_category, else a wire that never has one (the free wiggle)
+      prior = r.tip_priors ? &r.tip_priors->output() : &r.process->wire<ObjectTip>("TipUseTest.NoPrior");
       present = &r.process->add<PostureMove>(body, body::Side::right);
       WatchHandParams wp;
       wp.head.reference_width = r.robot.eyeIntrinsics().width;

@@ -19,6 +19,7 @@ option(DOMO_BUILD_BENCHMARKS   "Build the Google Benchmark suites" ON)
 option(DOMO_BUILD_EXAMPLES     "Build the example programs" ON)
 option(DOMO_WITH_SIM           "Build domo::sim (MuJoCo)" ON)
 option(DOMO_WITH_SPEECH        "Build the speech layer (pocketsphinx, espeak-ng)" ON)
+option(DOMO_WITH_DDS           "Build the Cyclone DDS transport of domo::ports when Cyclone DDS is found" ON)
 option(DOMO_SANITIZE           "Build with AddressSanitizer and UBSan" OFF)
 
 find_program(DOMO_CCACHE ccache)
@@ -45,6 +46,7 @@ set(DOMO_LAYERS
   actuation   # SEA model and joint control, §4.2-4.3
   safety      # HIC analysis and the safety monitor, §4.6.1
   slate       # the behavior architecture, §5.2
+  ports       # Slate ports across processes and machines (Cyclone DDS), §5.1
   vision      # camera model, motion model, InterestRegions, detectors
   robot       # the pluggable robot interface
   kinematics  # swivel IK, canonical postures, head and gaze control

@@ -30,6 +30,21 @@ if(DOMO_WITH_SPEECH)
   pkg_check_modules(ESPEAKNG REQUIRED IMPORTED_TARGET espeak-ng)
 endif()
 
+# Optional: the DDS transport of domo::ports (cyclonedds-dev, cyclonedds-tools for idlc). Without it
+# domo::ports has the local transport only (docs/ports.md).
+set(DOMO_PORTS_WITH_DDS OFF)
+if(DOMO_WITH_DDS)
+  find_package(CycloneDDS 0.10 QUIET)
+  find_program(DOMO_IDLC idlc)
+  if(CycloneDDS_FOUND AND DOMO_IDLC)
+    enable_language(C)  # idlc generates C
+    set(DOMO_PORTS_WITH_DDS ON)
+    message(STATUS "domo::ports: Cyclone DDS ${CycloneDDS_VERSION} found, building the DDS transport")
+  else()
+    message(STATUS "domo::ports: Cyclone DDS or idlc not found, building without the DDS transport")
+  endif()
+endif()
+
 if(DOMO_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)

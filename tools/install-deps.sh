@@ -16,6 +16,8 @@ PACKAGES=(
   liburdfdom-dev libfcl-dev
   # simulation (CPU offscreen rendering through OSMesa)
   libmujoco-dev libosmesa6-dev
+  # Slate ports across processes (optional: without it domo::ports has no DDS transport; idlc is in -tools)
+  cyclonedds-dev cyclonedds-tools
   # scenario and parameter files
   nlohmann-json3-dev
   # speech

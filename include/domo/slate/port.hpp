@@ -4,7 +4,8 @@
 // through a static naming scheme"). The interface is transport-neutral: an OutPort<T> publishes on a
 // named topic, every InPort<T> subscribed to that topic receives the messages in order, and a
 // Transport moves encoded bytes. LocalTransport (local_transport.hpp) connects processes in one
-// program; a network transport implements the same Transport interface.
+// program; ports::DdsTransport (domo/ports/dds_transport.hpp) carries them across processes and
+// machines over DDS.
 //
 // Messages are fixed-size: PortCodec<T> encodes T into sizeof-like fixed bytes. The default codec
 // copies trivially copyable types; specialise PortCodec<T> for other types (e.g. Eigen matrices).
@@ -52,6 +53,16 @@ class PortWriterChannel {
   virtual bool write(const std::byte* message, std::int64_t stamp_ns) noexcept = 0;
 };
 
+/// What a subscriber knows of its topic's publishers. A transport that cannot tell (LocalTransport)
+/// reports `alive` and zero counts.
+struct PortLink {
+  bool alive = true;                  // a publisher is there and its messages arrive within the deadline
+  std::int32_t publishers = -1;       // matched publishers (-1: unknown)
+  std::uint64_t deadline_missed = 0;  // deadline periods that passed without a message
+  std::uint64_t stale = 0;            // messages discarded as older than the port's maximum age
+  std::uint64_t rejected = 0;         // messages discarded as malformed, oversized or of another type
+};
+
 /// The receiving end of a topic on some transport (one subscriber).
 class PortReaderChannel {
  public:
@@ -62,6 +73,8 @@ class PortReaderChannel {
   virtual std::size_t available() const noexcept = 0;
   /// Messages dropped because this subscriber's queue was full.
   virtual std::uint64_t dropped() const noexcept = 0;
+  /// The publishers' liveliness and the messages discarded on the way (network transports).
+  virtual PortLink link() const noexcept { return {}; }
 };
 
 /// Moves messages between ports. Opening channels happens at setup time and may allocate or throw
@@ -138,6 +151,8 @@ class InPort final : public PortBase {
   /// Stamp of the last message received (ns on the sender's clock; -1 before the first).
   std::int64_t lastStampNs() const noexcept { return last_stamp_ns_; }
   std::uint64_t dropped() const noexcept { return channel_->dropped(); }
+  /// Whether the publisher is alive and what was discarded (stale, malformed); see PortLink.
+  PortLink link() const noexcept { return channel_->link(); }
   bool isOutput() const noexcept override { return false; }
 
  private:

@@ -22,3 +22,11 @@ if(TARGET domo_sim AND TARGET domo_examples_rigs)
   domo_add_benchmark(tip_sim SOURCES tip_sim_bench.cpp LIBS domo::domo domo::skills domo::sim domo_examples_rigs
                      ${OpenCV_LIBS})
 endif()
+# Slate ports across processes: DdsTransport, the bare Cyclone DDS C API and LocalTransport in one
+# binary; the other process is the tests' peer program (tests/ports/ports_peer.cpp).
+if(TARGET domo_ports_peer)
+  domo_add_benchmark(ports SOURCES ports_bench.cpp LIBS domo::ports domo::body domo_ports_idl_headers)
+  target_include_directories(domo_bench_ports PRIVATE ${PROJECT_SOURCE_DIR}/tests/ports)
+  target_compile_definitions(domo_bench_ports PRIVATE DOMO_PORTS_PEER="$<TARGET_FILE:domo_ports_peer>")
+  add_dependencies(domo_bench_ports domo_ports_peer)
+endif()

@@ -109,7 +109,7 @@ class DdsReader final : public slate::PortReaderChannel {
       if (ok) {
         if (stamp_ns != nullptr) *stamp_ns = stamp;
         dds_requested_deadline_missed_status_t dl;
-        if (dds_get_requested_deadline_missed_status(reader_, &dl) == DDS_RETCODE_OK) {
+        if (qos_.deadline_ns > 0 && dds_get_requested_deadline_missed_status(reader_, &dl) == DDS_RETCODE_OK) {
           missed_at_read_.store(dl.total_count, std::memory_order_relaxed);
         }
         received_.store(true, std::memory_order_relaxed);

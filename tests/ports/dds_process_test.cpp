@@ -109,9 +109,10 @@ TEST(DdsProcesses, AKilledPublisherIsNoticedWithinItsDeadlineAndThereIsNoReading
 
   const double lost_after = killAndTimeLoss(peer, in);
   std::printf("publisher lost %.1f ms after its last message (deadline %.0f ms)\n", 1e3 * lost_after, 1e3 * deadline);
-  // The deadline timer starts at the last message's arrival; our clock starts when we read it (up
-  // to 5 ms later at 200 Hz); 20 ms of scheduling slack on a loaded machine.
-  EXPECT_GE(lost_after, deadline - 0.010);
+  // The deadline timer starts at the last message's arrival; our clock starts when we read it,
+  // which may be a message that arrived up to a period (5 ms) earlier, plus scheduling delays on a
+  // loaded machine: 15 ms below and 20 ms above the deadline (measured: 42-49 ms).
+  EXPECT_GE(lost_after, deadline - 0.015);
   EXPECT_LE(lost_after, deadline + 0.020);
   EXPECT_FALSE(in.link().alive);
   EXPECT_GE(in.link().deadline_missed, 1u);

@@ -26,7 +26,8 @@ endif()
 # binary; the other process is the tests' peer program (tests/ports/ports_peer.cpp).
 if(TARGET domo_ports_peer)
   domo_add_benchmark(ports SOURCES ports_bench.cpp LIBS domo::ports domo::body domo_ports_idl_headers)
-  target_include_directories(domo_bench_ports PRIVATE ${PROJECT_SOURCE_DIR}/tests/ports)
+  # the peer helpers of the tests, and the private codecs for BM_JointStateCodec
+  target_include_directories(domo_bench_ports PRIVATE ${PROJECT_SOURCE_DIR}/tests/ports ${PROJECT_SOURCE_DIR}/src/ports)
   target_compile_definitions(domo_bench_ports PRIVATE DOMO_PORTS_PEER="$<TARGET_FILE:domo_ports_peer>")
   add_dependencies(domo_bench_ports domo_ports_peer)
 endif()

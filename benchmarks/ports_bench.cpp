@@ -7,6 +7,8 @@
 // the iteration ends when that pong is read. Both sides poll (read, else yield), as Slate reads
 // ports once per cycle. Counters: rtt_median_us, rtt_p99_us (the one-way latency is about half).
 // *Throughput: 16 round trips in flight over reliable topics; items_per_second is messages echoed.
+// BM_JointStateCodec: libdomo's own work per message without DDS (port bytes → DDS sample → port
+// bytes), the part of the layer's cost that the noisy round trips cannot resolve.
 #include <benchmark/benchmark.h>
 #include <dds/dds.h>
 
@@ -17,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "dds_codecs.hpp"
 #include "domo/ports/dds_transport.hpp"
 #include "domo/ports/messages.hpp"
 #include "domo/slate/local_transport.hpp"
@@ -281,8 +284,25 @@ void BM_RawDdsRobotStateThroughput(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
+// --- libdomo's conversion alone ------------------------------------------------------------------
+
+void BM_JointStateCodec(benchmark::State& state) {
+  const slate::PortType type = slate::PortCodec<ports::JointState>::type();
+  auto codec = ports::dds::makeJointStateCodec(type);
+  const auto m = std::make_unique<ports::JointState>(ports::test::sampleJointState(0));
+  std::vector<std::byte> in(sizeof(ports::JointState)), out(sizeof(ports::JointState));
+  slate::PortCodec<ports::JointState>::encode(*m, in.data());
+  std::int64_t stamp = 0;
+  for (auto _ : state) {
+    const void* sample = codec->encode(in.data(), 123);
+    benchmark::DoNotOptimize(codec->decode(sample, 0, out.data(), &stamp));
+    benchmark::ClobberMemory();
+  }
+}
+
 }  // namespace
 
+BENCHMARK(BM_JointStateCodec);
 BENCHMARK(BM_LocalRobotStateRoundTrip)->Iterations(20000)->UseRealTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DdsRobotStateRoundTrip)->Iterations(5000)->UseRealTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RawDdsRobotStateRoundTrip)->Iterations(5000)->UseRealTime()->Unit(benchmark::kMicrosecond);

@@ -43,6 +43,8 @@ if(DOMO_WITH_DDS)
   else()
     message(STATUS "domo::ports: Cyclone DDS or idlc not found, building without the DDS transport")
   endif()
+else()
+  message(STATUS "domo::ports: DOMO_WITH_DDS is OFF, building without the DDS transport")
 endif()
 
 if(DOMO_BUILD_TESTS)

@@ -182,19 +182,21 @@ void validate(const PortQos& q, const std::string& topic) {
 
 struct DdsTransport::Impl {
   struct Topic {
+    std::string port_topic;  // as first opened
     slate::PortType type;
     dds_entity_t topic = 0;
     bool has_writer = false;
   };
   std::uint32_t domain_id = 0;
   dds_entity_t participant = 0;
-  mutable std::mutex mutex;  // setup only
-  std::map<std::string, PortQos> qos;
-  std::map<std::string, Topic> topics;
+  mutable std::mutex mutex;             // setup only
+  std::map<std::string, PortQos> qos;   // by DDS topic name
+  std::map<std::string, Topic> topics;  // by DDS topic name
 
+  // Keyed by the DDS name, so "/a/b" and "a/b" are one topic.
   Topic& topicFor(const std::string& port_topic, const slate::PortType& type) {
     const std::string name = ddsTopicName(port_topic);
-    auto it = topics.find(port_topic);
+    auto it = topics.find(name);
     if (it != topics.end()) {
       if (!(it->second.type == type)) {
         throw DeclarationError("port topic '" + port_topic + "' carries " + it->second.type.name + " (" +
@@ -209,7 +211,7 @@ struct DdsTransport::Impl {
       throw DeclarationError(ddsError("dds_create_topic", t) + " for '" + name + "' as " + ddsTypeName(type) +
                              " (is the topic open with another type in this process?)");
     }
-    return topics.emplace(port_topic, Topic{type, t, false}).first->second;
+    return topics.emplace(name, Topic{port_topic, type, t, false}).first->second;
   }
 };
 
@@ -238,15 +240,16 @@ DdsTransport::~DdsTransport() {
 }
 
 void DdsTransport::setQos(const std::string& topic, const PortQos& qos) {
-  ddsTopicName(topic);
+  const std::string name = ddsTopicName(topic);
   validate(qos, topic);
   std::lock_guard<std::mutex> lock(impl_->mutex);
-  impl_->qos[topic] = qos;
+  impl_->qos[name] = qos;
 }
 
 PortQos DdsTransport::qos(const std::string& topic, const slate::PortType& type) const {
+  const std::string name = ddsTopicName(topic);
   std::lock_guard<std::mutex> lock(impl_->mutex);
-  auto it = impl_->qos.find(topic);
+  auto it = impl_->qos.find(name);
   return it != impl_->qos.end() ? it->second : defaultQos(type);
 }
 
@@ -282,7 +285,7 @@ std::uint32_t DdsTransport::domainId() const noexcept { return impl_->domain_id;
 std::vector<std::string> DdsTransport::topics() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   std::vector<std::string> out;
-  for (const auto& [name, t] : impl_->topics) out.push_back(name);
+  for (const auto& [name, t] : impl_->topics) out.push_back(t.port_topic);
   return out;
 }
 

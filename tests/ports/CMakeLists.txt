@@ -1,7 +1,7 @@
 # domo::ports: the transport chosen by configuration; with Cyclone DDS, DdsTransport within one
 # process and between processes (the peer program below is the other process).
 domo_add_test(NAME ports_config LABEL ports
-  SOURCES transport_config_test.cpp
+  SOURCES transport_config_test.cpp ros2_msgs_test.cpp
   LIBS domo::ports)
 if(DOMO_PORTS_WITH_DDS)
   add_executable(domo_ports_peer ports_peer.cpp)

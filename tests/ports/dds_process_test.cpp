@@ -138,6 +138,25 @@ TEST(DdsProcesses, ARestartedPublisherIsPickedUpAgain) {
   EXPECT_TRUE(in.link().alive);
 }
 
+TEST(DdsProcesses, APublisherThatExitsIsGoneAtOnceEvenWithoutADeadline) {
+  // A process that ends normally unregisters its writers: the link goes down when DDS tells, not
+  // after a deadline or the 2 s lease. Here the port has no deadline.
+  DdsTransport t(domain(77));
+  PortQos q = DdsTransport::defaultQos(slate::PortCodec<JointState>::type());
+  q.deadline_ns = 0;
+  t.setQos("robot/joint_state", q);
+  InPort<JointState> in(t, "robot/joint_state", 1);
+  PeerProcess peer({"state", "77", "robot/joint_state", "200", "1.0", "1"});  // ends after 1 s
+  JointState m;
+  ASSERT_TRUE(waitAlive(in, m, 5.0));
+  ASSERT_EQ(peer.wait(), 0);
+  const Clock::time_point exited = Clock::now();
+  ASSERT_TRUE(waitFor([&] { return !in.link().alive; }, 5.0));
+  std::printf("publisher that exited gone %.1f ms after its exit\n", 1e3 * since(exited));
+  EXPECT_LT(since(exited), 0.5);  // well before the 2 s lease
+  EXPECT_EQ(in.link().publishers, 0);
+}
+
 TEST(DdsProcesses, SystemsOnDifferentDomainIdsDoNotHearEachOther) {
   DdsTransport same(domain(74));   // the peer's system
   DdsTransport other(domain(75));  // another system on the same machine

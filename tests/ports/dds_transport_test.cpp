@@ -148,6 +148,7 @@ TEST(DdsTransport, QosIsCheckedAndDefaultsFollowTheMessageType) {
   mine.history_depth = 3;
   t.setQos("mine", mine);
   EXPECT_EQ(t.qos("mine", PortCodec<JointState>::type()).history_depth, 3u);
+  EXPECT_EQ(t.qos("/mine", PortCodec<JointState>::type()).history_depth, 3u);
   EXPECT_EQ(t.qos("other", PortCodec<JointState>::type()).history_depth, 1u);
 }
 
@@ -155,6 +156,7 @@ TEST(DdsTransport, OneTypeAndOnePublisherPerTopicInATransport) {
   DdsTransport t(domain(55));
   OutPort<JointState> out(t, "robot/state");
   EXPECT_THROW((OutPort<JointState>(t, "robot/state")), DeclarationError);
+  EXPECT_THROW((OutPort<JointState>(t, "/robot/state")), DeclarationError);  // the same DDS topic
   try {
     InPort<SkillStatus> wrong(t, "robot/state");
     FAIL() << "no exception";

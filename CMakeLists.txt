@@ -59,6 +59,7 @@ set(DOMO_LAYERS
   sim         # MuJoCo Domo, domo::sim
 )
 add_subdirectory(src)
+add_subdirectory(tools)  # installed programs (domo_ports_monitor)
 # What the example programs share with each other and with the tests (examples/support/CMakeLists.txt).
 if(DOMO_BUILD_EXAMPLES OR DOMO_BUILD_TESTS)
   add_subdirectory(examples/support)

@@ -14,4 +14,12 @@ if(DOMO_PORTS_WITH_DDS)
     LIBS domo::ports domo::body domo_ports_idl_headers)
   target_compile_definitions(domo_test_ports PRIVATE DOMO_PORTS_PEER="$<TARGET_FILE:domo_ports_peer>")
   add_dependencies(domo_test_ports domo_ports_peer)
+  if(TARGET domo_ports_monitor)
+    domo_add_test(NAME ports_monitor LABEL ports TIMEOUT 60
+      SOURCES dds_monitor_test.cpp
+      LIBS domo::ports)
+    target_compile_definitions(domo_test_ports_monitor PRIVATE DOMO_PORTS_PEER="$<TARGET_FILE:domo_ports_peer>"
+                                                               DOMO_PORTS_MONITOR="$<TARGET_FILE:domo_ports_monitor>")
+    add_dependencies(domo_test_ports_monitor domo_ports_peer domo_ports_monitor)
+  endif()
 endif()

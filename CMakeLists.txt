@@ -46,9 +46,9 @@ set(DOMO_LAYERS
   actuation   # SEA model and joint control, §4.2-4.3
   safety      # HIC analysis and the safety monitor, §4.6.1
   slate       # the behavior architecture, §5.2
-  ports       # Slate ports across processes and machines (Cyclone DDS), §5.1
   vision      # camera model, motion model, InterestRegions, detectors
   robot       # the pluggable robot interface
+  ports       # Slate ports across processes and machines (Cyclone DDS), the robot over ports, §5.1
   kinematics  # swivel IK, canonical postures, head and gaze control
   attention   # Sensory EgoSphere and spatial distributions
   tip         # tip estimation, chapter 9

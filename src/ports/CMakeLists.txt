@@ -1,6 +1,7 @@
 # Slate ports across processes and machines (docs/ports.md): the transport chosen by configuration,
-# the port messages, and — when Cyclone DDS is found — DdsTransport with its idlc-generated types.
-set(ports_sources transport_config.cpp)
+# the port messages, the robot over ports (RobotServer, RemoteRobot), and — when Cyclone DDS is
+# found — DdsTransport with its idlc-generated types.
+set(ports_sources robot_link.cpp transport_config.cpp)
 if(DOMO_PORTS_WITH_DDS)
   # src/ports/idl/*.idl -> <build>/src/ports/idl/*.{c,h} by idlc at build time.
   set(idl_names builtin_interfaces std_msgs geometry_msgs sensor_msgs domo_msgs)
@@ -32,7 +33,7 @@ endif()
 
 domo_add_layer(ports
   SOURCES ${ports_sources}
-  DEPENDS domo::slate)
+  DEPENDS domo::slate domo::robot)
 if(DOMO_PORTS_WITH_DDS)
   target_sources(domo_ports PRIVATE $<TARGET_OBJECTS:domo_ports_idl>)
   target_include_directories(domo_ports PRIVATE ${gen_dir})

@@ -3,6 +3,9 @@
 domo_add_test(NAME ports_config LABEL ports
   SOURCES transport_config_test.cpp ros2_msgs_test.cpp
   LIBS domo::ports)
+domo_add_test(NAME ports_robot LABEL ports TIMEOUT 60
+  SOURCES robot_link_test.cpp
+  LIBS domo::ports domo::robot)
 if(DOMO_PORTS_WITH_DDS)
   add_executable(domo_ports_peer ports_peer.cpp)
   target_link_libraries(domo_ports_peer PRIVATE domo::ports domo::body domo_ports_idl_headers)

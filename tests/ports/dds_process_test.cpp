@@ -80,19 +80,23 @@ bool waitAlive(InPort<JointState>& in, JointState& m, double seconds) {
   return waitFor([&] { return in.latest(m) && in.link().alive; }, seconds);
 }
 
-/// Kill the publisher and measure how long after its last message the reader says it is gone.
+/// Kill the publisher right after a message was read and measure how long after its last message
+/// (that one, or one still read after the kill) the reader says it is gone.
 double killAndTimeLoss(PeerProcess& peer, InPort<JointState>& in) {
   JointState m;
   while (in.latest(m)) {
   }
-  peer.kill();
+  while (!in.receive(m)) std::this_thread::yield();  // a message has just arrived
   Clock::time_point last = Clock::now();
+  peer.signalKill();
   while (in.link().alive) {
     if (in.latest(m)) last = Clock::now();
     std::this_thread::sleep_for(std::chrono::microseconds(200));
     if (since(last) > 5.0) break;
   }
-  return since(last);
+  const double lost_after = since(last);
+  peer.kill();  // reap
+  return lost_after;
 }
 
 TEST(DdsProcesses, AKilledPublisherIsNoticedWithinItsDeadlineAndThereIsNoReading) {
@@ -109,10 +113,9 @@ TEST(DdsProcesses, AKilledPublisherIsNoticedWithinItsDeadlineAndThereIsNoReading
 
   const double lost_after = killAndTimeLoss(peer, in);
   std::printf("publisher lost %.1f ms after its last message (deadline %.0f ms)\n", 1e3 * lost_after, 1e3 * deadline);
-  // The deadline timer starts at the last message's arrival; our clock starts when we read it,
-  // which may be a message that arrived up to a period (5 ms) earlier, plus scheduling delays on a
-  // loaded machine: 15 ms below and 20 ms above the deadline (measured: 42-49 ms).
-  EXPECT_GE(lost_after, deadline - 0.015);
+  // The deadline timer starts at the last message's arrival, which we read at once; 5 ms below and
+  // 20 ms above the deadline for polling and scheduling delays on a loaded machine.
+  EXPECT_GE(lost_after, deadline - 0.005);
   EXPECT_LE(lost_after, deadline + 0.020);
   EXPECT_FALSE(in.link().alive);
   EXPECT_GE(in.link().deadline_missed, 1u);

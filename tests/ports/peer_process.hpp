@@ -31,6 +31,10 @@ class PeerProcess {
   PeerProcess(const PeerProcess&) = delete;
   PeerProcess& operator=(const PeerProcess&) = delete;
 
+  /// SIGKILL without waiting for the process to be reaped (that can take long, e.g. under ASan).
+  void signalKill() {
+    if (pid_ > 0) ::kill(pid_, SIGKILL);
+  }
   /// SIGKILL and reap; returns at once if it already ended.
   void kill() {
     if (pid_ <= 0) return;

@@ -22,8 +22,10 @@ namespace domo::ports {
 
 struct DdsTransportParams {
   std::uint32_t domain_id = 0;  // systems on different domain ids do not hear each other (0-232)
-  /// Cyclone DDS configuration: XML, or "file://..." URIs, as CYCLONEDDS_URI takes them. Empty: the
-  /// single-machine configuration loopbackConfig().
+  /// Cyclone DDS configuration: XML, or "file://..." URIs, as CYCLONEDDS_URI takes them. Empty:
+  /// CYCLONEDDS_URI if it is set, else the single-machine configuration loopbackConfig(). A domain
+  /// exists once per process: further transports on the same domain id share the first one's
+  /// configuration.
   std::string config;
 };
 

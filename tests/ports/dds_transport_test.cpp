@@ -9,6 +9,7 @@
 #include <memory>
 #include <thread>
 
+#include "allocation_counter.hpp"
 #include "domo/core/clock.hpp"
 #include "domo/ports/messages.hpp"
 #include "domo/slate/common.hpp"
@@ -208,6 +209,40 @@ TEST(DdsTransport, AnotherPortTypeOnABlobTopicIsRejected) {
       },
       5.0));
   EXPECT_FALSE(in.receive(got));
+}
+
+TEST(DdsTransport, SendReceiveAndLinkMakeNoAllocationInLibdomo) {
+  // The counter sees operator new, i.e. libdomo's (and the standard library's) allocations;
+  // Cyclone DDS allocates with malloc inside dds_write and dds_take, which it does not count.
+  DdsTransport a(domain(59)), b(domain(59));
+  OutPort<JointState> out(a, "t/alloc");
+  InPort<JointState> in(b, "t/alloc", 4);
+  OutPort<Other16> blob_out(a, "t/alloc_blob");
+  InPort<Other16> blob_in(b, "t/alloc_blob", 4);
+  const JointState m = test::sampleJointState(1);
+  JointState got;
+  Other16 o;
+  ASSERT_TRUE(waitFor(
+      [&] {
+        out.send(m, 1);
+        blob_out.send(Other16{1, 2}, 1);
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        return in.receive(got) && blob_in.receive(o);
+      },
+      5.0));
+  std::size_t received = 0;
+  domo::test::AllocationCounter count;
+  for (int i = 0; i < 200; ++i) {
+    out.send(m, i);
+    blob_out.send(Other16{i, i}, i);
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+    while (in.receive(got)) ++received;
+    while (blob_in.receive(o)) ++received;
+    (void)in.link();
+    (void)in.available();
+  }
+  EXPECT_EQ(count.allocations(), 0u);
+  EXPECT_GT(received, 100u);
 }
 
 // --- the same module code on either transport ------------------------------------------------------

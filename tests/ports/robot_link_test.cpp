@@ -9,6 +9,7 @@
 #include <memory>
 #include <thread>
 
+#include "allocation_counter.hpp"
 #include "domo/core/clock.hpp"
 #include "domo/robot/kinematic_robot.hpp"
 #include "domo/robot/robot_bridge.hpp"
@@ -181,6 +182,31 @@ TEST_P(Split, ABehaviorProcessCommandsARobotServedByAnotherThroughPorts) {
   EXPECT_EQ(server.commandsRefused(), 0u);
   EXPECT_GT(server.commandsApplied(), 0u);
   EXPECT_EQ(remote.malformedStates(), 0u);
+}
+
+TEST_P(Split, ServingAndReadingTheRobotMakeNoAllocation) {
+  // operator new only (libdomo's code); on DDS, Cyclone's own malloc calls are not counted.
+  auto transport = makeTransport(GetParam(), 80);
+  if (!transport) GTEST_SKIP() << "built without Cyclone DDS";
+  robot::KinematicRobot kinematic;
+  SteppedClock robot_clock;
+  robot_clock.attach(kinematic);
+  RobotServer server(kinematic, *transport);
+  RemoteRobot remote(*transport);
+  RobotCommand c;
+  c.set(Joint::neck_pan, {0.2, 0.5, 0.0, JointMode::angle});
+  RobotState s;
+  domo::test::AllocationCounter count;
+  for (int i = 0; i < 100; ++i) {
+    robot_clock.advanceNs(10000000);
+    server.step();
+    if (GetParam()) std::this_thread::sleep_for(std::chrono::microseconds(500));
+    remote.readState(s);
+    remote.command(c);
+  }
+  EXPECT_EQ(count.allocations(), 0u);
+  EXPECT_GT(server.statesPublished(), 90u);
+  EXPECT_GT(server.commandsApplied(), 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Transport, Split, ::testing::Values(false, true),

@@ -13,6 +13,7 @@
 #include "domo/ports/messages.hpp"
 #include "domo_msgs.h"
 #include "sample_messages.hpp"
+#include "test_topics.hpp"
 #include "sensor_msgs.h"
 #include "std_msgs.h"
 
@@ -91,9 +92,9 @@ struct RawJointState {
 
 TEST(DdsMalformed, JointStatesThatDoNotFitAreRejectedAndGoodOnesStillArrive) {
   DdsTransport t(DdsTransportParams{61, ""});
-  t.setQos("bad/joint_state", reliable());
-  InPort<JointState> in(t, "bad/joint_state", 64);
-  RawWriter w(61, &sensor_msgs_msg_dds__JointState__desc, "rt/bad/joint_state");
+  t.setQos(test::T("bad/joint_state"), reliable());
+  InPort<JointState> in(t, test::T("bad/joint_state"), 64);
+  RawWriter w(61, &sensor_msgs_msg_dds__JointState__desc, "rt/" + test::T("bad/joint_state"));
   ASSERT_TRUE(w.ok());
   ASSERT_TRUE(waitFor([&] { return w.matched(); }, 5.0));
 
@@ -127,9 +128,9 @@ TEST(DdsMalformed, JointStatesThatDoNotFitAreRejectedAndGoodOnesStillArrive) {
 
 TEST(DdsMalformed, ImagesWhoseSizeDisagreesOrIsTooLargeAreRejected) {
   DdsTransport t(DdsTransportParams{62, ""});
-  t.setQos("bad/image", reliable());
-  InPort<Image> in(t, "bad/image", 8);
-  RawWriter w(62, &sensor_msgs_msg_dds__Image__desc, "rt/bad/image");
+  t.setQos(test::T("bad/image"), reliable());
+  InPort<Image> in(t, test::T("bad/image"), 8);
+  RawWriter w(62, &sensor_msgs_msg_dds__Image__desc, "rt/" + test::T("bad/image"));
   ASSERT_TRUE(waitFor([&] { return w.matched(); }, 5.0));
 
   std::vector<std::uint8_t> big(640 * 480 * 3, 9);  // a VGA frame: 4x kMaxImageBytes
@@ -158,9 +159,9 @@ TEST(DdsMalformed, ImagesWhoseSizeDisagreesOrIsTooLargeAreRejected) {
 
 TEST(DdsMalformed, CommandsWithAnUnknownModeOrMissingFieldsAreRejected) {
   DdsTransport t(DdsTransportParams{63, ""});
-  t.setQos("bad/cmd", reliable());
-  InPort<JointCommands> in(t, "bad/cmd", 8);
-  RawWriter w(63, &domo_msgs_msg_dds__JointCommand__desc, "rt/bad/cmd");
+  t.setQos(test::T("bad/cmd"), reliable());
+  InPort<JointCommands> in(t, test::T("bad/cmd"), 8);
+  RawWriter w(63, &domo_msgs_msg_dds__JointCommand__desc, "rt/" + test::T("bad/cmd"));
   ASSERT_TRUE(waitFor([&] { return w.matched(); }, 5.0));
   char name[] = "right_elbow_pitch";
   char* names[] = {name};
@@ -191,9 +192,9 @@ TEST(DdsMalformed, BlobsOfAnotherTypeOrSizeAreRejected) {
     double a = 0, b = 0;
   };
   DdsTransport t(DdsTransportParams{64, ""});
-  InPort<Pair> in(t, "bad/blob", 8);
+  InPort<Pair> in(t, test::T("bad/blob"), 8);
   const std::string my_type = slate::PortCodec<Pair>::type().name;
-  RawWriter w(64, &domo_msgs_msg_dds__Blob__desc, "rt/bad/blob");
+  RawWriter w(64, &domo_msgs_msg_dds__Blob__desc, "rt/" + test::T("bad/blob"));
   ASSERT_TRUE(waitFor([&] { return w.matched(); }, 5.0));
   Pair p{1.5, -2.5};
   domo_msgs_msg_dds__Blob_ s{};
@@ -217,8 +218,8 @@ TEST(DdsMalformed, AnotherDdsTypeOnTheTopicNeverMatches) {
   // A std_msgs/String writer on a JointState topic: DDS does not match them (the type names
   // differ), so nothing arrives and the reader counts no publisher.
   DdsTransport t(DdsTransportParams{65, ""});
-  InPort<JointState> in(t, "bad/typed", 8);
-  RawWriter w(65, &std_msgs_msg_dds__String__desc, "rt/bad/typed");
+  InPort<JointState> in(t, test::T("bad/typed"), 8);
+  RawWriter w(65, &std_msgs_msg_dds__String__desc, "rt/" + test::T("bad/typed"));
   ASSERT_TRUE(w.ok());
   std_msgs_msg_dds__String_ s{const_cast<char*>("hello")};
   JointState got;
@@ -238,9 +239,9 @@ TEST(DdsMalformed, StaleMessagesAreNoReading) {
   PortQos q = DdsTransport::defaultQos(slate::PortCodec<JointState>::type());
   q.reliability = Reliability::reliable;  // the raw writer is reliable and offers no deadline:
   q.deadline_ns = 0;                      // a requested one would not match it
-  t.setQos("bad/stale", q);
-  InPort<JointState> in(t, "bad/stale", 8);
-  RawWriter w(66, &sensor_msgs_msg_dds__JointState__desc, "rt/bad/stale");
+  t.setQos(test::T("bad/stale"), q);
+  InPort<JointState> in(t, test::T("bad/stale"), 8);
+  RawWriter w(66, &sensor_msgs_msg_dds__JointState__desc, "rt/" + test::T("bad/stale"));
   ASSERT_TRUE(waitFor([&] { return w.matched(); }, 5.0));
   RawJointState m(2, 2);
   w.writeAt(m.get(), dds_time() - DDS_MSECS(200));

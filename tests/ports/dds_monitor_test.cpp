@@ -11,6 +11,7 @@
 #include "domo/ports/dds_transport.hpp"
 #include "domo/ports/messages.hpp"
 #include "peer_process.hpp"
+#include "test_topics.hpp"
 
 namespace domo::ports {
 namespace {
@@ -25,8 +26,8 @@ TEST(DdsMonitor, ShowsEveryTopicOfAnotherProcessWithoutPublishing) {
   DdsTransportParams params;
   params.domain_id = 78;
   DdsTransport t(params);
-  slate::InPort<JointState> in(t, "peer/joint_state", 1);
-  test::PeerProcess peer({"all", "78", "peer", "5", "20"});
+  slate::InPort<JointState> in(t, test::T("peer/joint_state"), 1);
+  test::PeerProcess peer({"all", "78", test::T("peer"), "5", "20"});
   JointState m;
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   while (!in.receive(m) && std::chrono::steady_clock::now() < end)
@@ -45,17 +46,18 @@ TEST(DdsMonitor, ShowsEveryTopicOfAnotherProcessWithoutPublishing) {
   ASSERT_EQ(pclose(p), 0) << out;
   const std::string report = lastReport(out);
   std::printf("%s", report.c_str());
-  EXPECT_NE(report.find("domain 78  8 topics"), std::string::npos) << out;
-  const char* expected[][2] = {{"/peer/joint_state", "sensor_msgs/msg/JointState"},
-                               {"/peer/joint_commands", "domo_msgs/msg/JointCommand"},
-                               {"/peer/ses_targets", "domo_msgs/msg/SesTargets"},
-                               {"/peer/camera_frame", "domo_msgs/msg/CameraFrame"},
-                               {"/peer/image", "sensor_msgs/msg/Image"},
-                               {"/peer/skill_status", "domo_msgs/msg/SkillStatus"},
-                               {"/peer/trace", "std_msgs/msg/String"},
-                               {"/peer/speech_command", "domo_msgs/msg/SpeechCommand"}};
-  for (const auto& [topic, type] : expected) {
-    const auto line_start = report.find(std::string("  ") + topic + " ");
+  EXPECT_NE(report.find("domain 78  "), std::string::npos) << out;  // other runs may add topics
+  const char* expected[][2] = {{"joint_state", "sensor_msgs/msg/JointState"},
+                               {"joint_commands", "domo_msgs/msg/JointCommand"},
+                               {"ses_targets", "domo_msgs/msg/SesTargets"},
+                               {"camera_frame", "domo_msgs/msg/CameraFrame"},
+                               {"image", "sensor_msgs/msg/Image"},
+                               {"skill_status", "domo_msgs/msg/SkillStatus"},
+                               {"trace", "std_msgs/msg/String"},
+                               {"speech_command", "domo_msgs/msg/SpeechCommand"}};
+  for (const auto& [name, type] : expected) {
+    const std::string topic = "/" + test::T(std::string("peer/") + name);
+    const auto line_start = report.find("  " + topic + " ");
     ASSERT_NE(line_start, std::string::npos) << topic << "\n" << out;
     const std::string line = report.substr(line_start, report.find('\n', line_start) - line_start);
     EXPECT_NE(line.find(type), std::string::npos) << line;

@@ -12,6 +12,7 @@
 #include "domo/ports/messages.hpp"
 #include "message_compare.hpp"
 #include "peer_process.hpp"
+#include "test_topics.hpp"
 #include "sample_messages.hpp"
 
 namespace domo::ports {
@@ -54,15 +55,15 @@ void expectArrives(InPort<T>& in, const T& expected, int seed) {
 
 TEST(DdsProcesses, EveryMessageTypeCrossesFromAnotherProcess) {
   DdsTransport t(domain(71));
-  InPort<JointState> js(t, "peer/joint_state", 4);
-  InPort<JointCommands> jc(t, "peer/joint_commands", 4);
-  InPort<SesTargets> ses(t, "peer/ses_targets", 4);
-  InPort<CameraFrameInfo> cam(t, "peer/camera_frame", 4);
-  InPort<Image> img(t, "peer/image", 2);
-  InPort<SkillStatus> skill(t, "peer/skill_status", 4);
-  InPort<TraceLine> trace(t, "peer/trace", 4);
-  InPort<SpeechCommand> speech(t, "peer/speech_command", 4);
-  PeerProcess peer({"all", "71", "peer", "5", "20"});
+  InPort<JointState> js(t, test::T("peer/joint_state"), 4);
+  InPort<JointCommands> jc(t, test::T("peer/joint_commands"), 4);
+  InPort<SesTargets> ses(t, test::T("peer/ses_targets"), 4);
+  InPort<CameraFrameInfo> cam(t, test::T("peer/camera_frame"), 4);
+  InPort<Image> img(t, test::T("peer/image"), 2);
+  InPort<SkillStatus> skill(t, test::T("peer/skill_status"), 4);
+  InPort<TraceLine> trace(t, test::T("peer/trace"), 4);
+  InPort<SpeechCommand> speech(t, test::T("peer/speech_command"), 4);
+  PeerProcess peer({"all", "71", test::T("peer"), "5", "20"});
   expectArrives(js, test::sampleJointState(5), 5);
   expectArrives(jc, test::sampleJointCommands(5), 5);
   expectArrives(ses, test::sampleSesTargets(5), 5);
@@ -101,11 +102,11 @@ double killAndTimeLoss(PeerProcess& peer, InPort<JointState>& in) {
 
 TEST(DdsProcesses, AKilledPublisherIsNoticedWithinItsDeadlineAndThereIsNoReading) {
   DdsTransport t(domain(72));
-  InPort<JointState> in(t, "robot/joint_state", 1);
+  InPort<JointState> in(t, test::T("robot/joint_state"), 1);
   const double deadline =
       1e-9 * static_cast<double>(DdsTransport::defaultQos(slate::PortCodec<JointState>::type()).deadline_ns);
   ASSERT_DOUBLE_EQ(deadline, 0.050);
-  PeerProcess peer({"state", "72", "robot/joint_state", "200", "30", "1"});
+  PeerProcess peer({"state", "72", test::T("robot/joint_state"), "200", "30", "1"});
   JointState m;
   ASSERT_TRUE(waitAlive(in, m, 5.0));
   EXPECT_TRUE(test::same(test::sampleJointState(1), m));
@@ -124,17 +125,17 @@ TEST(DdsProcesses, AKilledPublisherIsNoticedWithinItsDeadlineAndThereIsNoReading
 
 TEST(DdsProcesses, ARestartedPublisherIsPickedUpAgain) {
   DdsTransport t(domain(73));
-  InPort<JointState> in(t, "robot/joint_state", 1);
+  InPort<JointState> in(t, test::T("robot/joint_state"), 1);
   JointState m;
-  auto first =
-      std::make_unique<PeerProcess>(std::vector<std::string>{"state", "73", "robot/joint_state", "200", "30", "1"});
+  auto first = std::make_unique<PeerProcess>(
+      std::vector<std::string>{"state", "73", test::T("robot/joint_state"), "200", "30", "1"});
   ASSERT_TRUE(waitAlive(in, m, 5.0));
   EXPECT_EQ(m.position[0], test::sampleJointState(1).position[0]);
   killAndTimeLoss(*first, in);
   ASSERT_FALSE(in.link().alive);
 
   const Clock::time_point restart = Clock::now();
-  PeerProcess second({"state", "73", "robot/joint_state", "200", "30", "2"});
+  PeerProcess second({"state", "73", test::T("robot/joint_state"), "200", "30", "2"});
   ASSERT_TRUE(waitAlive(in, m, 5.0));
   std::printf("restarted publisher picked up %.0f ms after its start\n", 1e3 * since(restart));
   EXPECT_TRUE(test::same(test::sampleJointState(2), m));  // the new process's messages
@@ -147,9 +148,9 @@ TEST(DdsProcesses, APublisherThatExitsIsGoneAtOnceEvenWithoutADeadline) {
   DdsTransport t(domain(77));
   PortQos q = DdsTransport::defaultQos(slate::PortCodec<JointState>::type());
   q.deadline_ns = 0;
-  t.setQos("robot/joint_state", q);
-  InPort<JointState> in(t, "robot/joint_state", 1);
-  PeerProcess peer({"state", "77", "robot/joint_state", "200", "1.0", "1"});  // ends after 1 s
+  t.setQos(test::T("robot/joint_state"), q);
+  InPort<JointState> in(t, test::T("robot/joint_state"), 1);
+  PeerProcess peer({"state", "77", test::T("robot/joint_state"), "200", "1.0", "1"});  // ends after 1 s
   JointState m;
   ASSERT_TRUE(waitAlive(in, m, 5.0));
   ASSERT_EQ(peer.wait(), 0);
@@ -163,9 +164,9 @@ TEST(DdsProcesses, APublisherThatExitsIsGoneAtOnceEvenWithoutADeadline) {
 TEST(DdsProcesses, SystemsOnDifferentDomainIdsDoNotHearEachOther) {
   DdsTransport same(domain(74));   // the peer's system
   DdsTransport other(domain(75));  // another system on the same machine
-  InPort<JointState> heard(same, "robot/joint_state", 1);
-  InPort<JointState> unheard(other, "robot/joint_state", 1);
-  PeerProcess peer({"state", "74", "robot/joint_state", "200", "30", "1"});
+  InPort<JointState> heard(same, test::T("robot/joint_state"), 1);
+  InPort<JointState> unheard(other, test::T("robot/joint_state"), 1);
+  PeerProcess peer({"state", "74", test::T("robot/joint_state"), "200", "30", "1"});
   JointState m;
   ASSERT_TRUE(waitAlive(heard, m, 5.0));  // the peer is publishing
   std::uint64_t n = 0;
@@ -184,8 +185,8 @@ TEST(DdsProcesses, AMistypedPublisherInAnotherProcessIsRejectedWithoutHarm) {
     std::int64_t x = 0, y = 0;
   };
   DdsTransport t(domain(76));
-  InPort<Expected> in(t, "peer/blob", 8);
-  PeerProcess peer({"blob", "76", "peer/blob", "30"});
+  InPort<Expected> in(t, test::T("peer/blob"), 8);
+  PeerProcess peer({"blob", "76", test::T("peer/blob"), "30"});
   Expected e;
   ASSERT_TRUE(waitFor([&] { return in.receive(e) || in.link().rejected >= 5; }, 5.0));
   EXPECT_GE(in.link().rejected, 5u);

@@ -18,6 +18,7 @@
 #include "domo/slate/process.hpp"
 #include "message_compare.hpp"
 #include "sample_messages.hpp"
+#include "test_topics.hpp"
 
 namespace domo::ports {
 namespace {
@@ -93,26 +94,26 @@ TEST(DdsTransport, TypeNamesAreRos2OnesWhereAStandardMessageFits) {
 
 TEST(DdsTransport, EveryMessageTypeArrivesUnchangedWithItsStamp) {
   DdsTransport a(domain(51)), b(domain(51));  // two participants of one domain in this process
-  roundTrip(a, b, "t/joint_state", test::sampleJointState(3), 1700000000123456789LL);
-  roundTrip(a, b, "t/joint_commands", test::sampleJointCommands(3), 42);
-  roundTrip(a, b, "t/ses_targets", test::sampleSesTargets(3), 0);
-  roundTrip(a, b, "t/camera_frame", test::sampleCameraFrame(3), 5000000000LL);
-  roundTrip(a, b, "t/image", *std::make_unique<Image>(test::sampleImage(3)), 7);
-  roundTrip(a, b, "t/skill_status", test::sampleSkillStatus(3), 8);
-  roundTrip(a, b, "t/speech_command", test::sampleSpeechCommand(3), 9);
-  roundTrip(a, b, "t/other", Other16{-5, 77}, 10);
+  roundTrip(a, b, test::T("t/joint_state"), test::sampleJointState(3), 1700000000123456789LL);
+  roundTrip(a, b, test::T("t/joint_commands"), test::sampleJointCommands(3), 42);
+  roundTrip(a, b, test::T("t/ses_targets"), test::sampleSesTargets(3), 0);
+  roundTrip(a, b, test::T("t/camera_frame"), test::sampleCameraFrame(3), 5000000000LL);
+  roundTrip(a, b, test::T("t/image"), *std::make_unique<Image>(test::sampleImage(3)), 7);
+  roundTrip(a, b, test::T("t/skill_status"), test::sampleSkillStatus(3), 8);
+  roundTrip(a, b, test::T("t/speech_command"), test::sampleSpeechCommand(3), 9);
+  roundTrip(a, b, test::T("t/other"), Other16{-5, 77}, 10);
 }
 
 TEST(DdsTransport, NegativeStampsRoundTripThroughTheHeaderTime) {
   // builtin_interfaces/Time keeps sec and nanosec ∈ [0, 1e9): -1.5 s is {-2, 5e8}.
   DdsTransport a(domain(52)), b(domain(52));
-  roundTrip(a, b, "t/neg", test::sampleJointState(0), -1500000000LL);
+  roundTrip(a, b, test::T("t/neg"), test::sampleJointState(0), -1500000000LL);
 }
 
 TEST(DdsTransport, TheTraceTravelsAsAStdMsgsStringStampedWithTheWriteTime) {
   DdsTransport a(domain(53)), b(domain(53));
-  OutPort<TraceLine> out(a, "t/trace");
-  InPort<TraceLine> in(b, "t/trace", 4);
+  OutPort<TraceLine> out(a, test::T("t/trace"));
+  InPort<TraceLine> in(b, test::T("t/trace"), 4);
   const TraceLine line = test::sampleTraceLine(1);
   TraceLine got;
   const std::int64_t before = dds_time();
@@ -155,26 +156,26 @@ TEST(DdsTransport, QosIsCheckedAndDefaultsFollowTheMessageType) {
 
 TEST(DdsTransport, OneTypeAndOnePublisherPerTopicInATransport) {
   DdsTransport t(domain(55));
-  OutPort<JointState> out(t, "robot/state");
-  EXPECT_THROW((OutPort<JointState>(t, "robot/state")), DeclarationError);
-  EXPECT_THROW((OutPort<JointState>(t, "/robot/state")), DeclarationError);  // the same DDS topic
+  OutPort<JointState> out(t, test::T("robot/state"));
+  EXPECT_THROW((OutPort<JointState>(t, test::T("robot/state"))), DeclarationError);
+  EXPECT_THROW((OutPort<JointState>(t, "/" + test::T("robot/state"))), DeclarationError);  // the same DDS topic
   try {
-    InPort<SkillStatus> wrong(t, "robot/state");
+    InPort<SkillStatus> wrong(t, test::T("robot/state"));
     FAIL() << "no exception";
   } catch (const DeclarationError& e) {
     EXPECT_NE(std::string(e.what()).find("domo_ports/JointState"), std::string::npos) << e.what();
   }
-  EXPECT_THROW((InPort<JointState>(t, "robot/state", 0)), DeclarationError);
-  EXPECT_EQ(t.topics(), std::vector<std::string>{"robot/state"});
+  EXPECT_THROW((InPort<JointState>(t, test::T("robot/state"), 0)), DeclarationError);
+  EXPECT_EQ(t.topics(), std::vector<std::string>{test::T("robot/state")});
 }
 
 TEST(DdsTransport, AMessageThatCannotBeEncodedIsNotSent) {
   DdsTransport a(domain(56)), b(domain(56));
   PortQos q;  // reliable, so a sent message is not lost
-  a.setQos("t/big", q);
-  b.setQos("t/big", q);
-  OutPort<JointState> out(a, "t/big");
-  InPort<JointState> in(b, "t/big", 4);
+  a.setQos(test::T("t/big"), q);
+  b.setQos(test::T("t/big"), q);
+  OutPort<JointState> out(a, test::T("t/big"));
+  InPort<JointState> in(b, test::T("t/big"), 4);
   ASSERT_TRUE(waitFor([&] { return in.link().publishers == 1; }, 5.0));
   JointState m = test::sampleJointState(0);
   m.count = kMaxJoints + 1;
@@ -197,8 +198,8 @@ TEST(DdsTransport, AnotherPortTypeOnABlobTopicIsRejected) {
   };
   static_assert(sizeof(Mistyped) == sizeof(Other16));
   DdsTransport a(domain(57)), b(domain(57));
-  OutPort<Mistyped> out(a, "t/blob");
-  InPort<Other16> in(b, "t/blob", 4);
+  OutPort<Mistyped> out(a, test::T("t/blob"));
+  InPort<Other16> in(b, test::T("t/blob"), 4);
   Other16 got;
   ASSERT_TRUE(waitFor(
       [&] {
@@ -215,10 +216,10 @@ TEST(DdsTransport, SendReceiveAndLinkMakeNoAllocationInLibdomo) {
   // The counter sees operator new, i.e. libdomo's (and the standard library's) allocations;
   // Cyclone DDS allocates with malloc inside dds_write and dds_take, which it does not count.
   DdsTransport a(domain(59)), b(domain(59));
-  OutPort<JointState> out(a, "t/alloc");
-  InPort<JointState> in(b, "t/alloc", 4);
-  OutPort<Other16> blob_out(a, "t/alloc_blob");
-  InPort<Other16> blob_in(b, "t/alloc_blob", 4);
+  OutPort<JointState> out(a, test::T("t/alloc"));
+  InPort<JointState> in(b, test::T("t/alloc"), 4);
+  OutPort<Other16> blob_out(a, test::T("t/alloc_blob"));
+  InPort<Other16> blob_in(b, test::T("t/alloc_blob"), 4);
   const JointState m = test::sampleJointState(1);
   JointState got;
   Other16 o;
@@ -249,7 +250,7 @@ TEST(DdsTransport, SendReceiveAndLinkMakeNoAllocationInLibdomo) {
 
 class Sender : public slate::Module {
  public:
-  Sender(slate::Process& p, slate::Transport& t) : Module(p, "Sender"), out_(t, "sys/joint_state") {
+  Sender(slate::Process& p, slate::Transport& t) : Module(p, "Sender"), out_(t, test::T("sys/joint_state")) {
     addThread("send", 10, [this] {
       JointState m = test::sampleJointState(0);
       m.position[0] = static_cast<double>(n_++);
@@ -264,7 +265,7 @@ class Sender : public slate::Module {
 
 class Receiver : public slate::Module {
  public:
-  Receiver(slate::Process& p, slate::Transport& t) : Module(p, "Receiver"), in_(t, "sys/joint_state", 8) {
+  Receiver(slate::Process& p, slate::Transport& t) : Module(p, "Receiver"), in_(t, test::T("sys/joint_state"), 8) {
     addThread("read", 10, [this] {
       while (in_.receive(m_)) {
         if (m_.position[0] <= last) in_order = false;

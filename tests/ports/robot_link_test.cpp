@@ -15,6 +15,7 @@
 #include "domo/robot/robot_bridge.hpp"
 #include "domo/slate/local_transport.hpp"
 #include "domo/slate/process.hpp"
+#include "test_topics.hpp"
 #ifdef DOMO_PORTS_WITH_DDS
 #include "domo/ports/dds_transport.hpp"
 #endif
@@ -151,9 +152,10 @@ TEST_P(Split, ABehaviorProcessCommandsARobotServedByAnotherThroughPorts) {
   robot::KinematicRobot kinematic(kp);
   SteppedClock robot_clock;
   robot_clock.attach(kinematic);
-  RobotServer server(kinematic, *transport);
+  const RobotLinkTopics topics{test::T("robot/joint_state"), test::T("robot/joint_commands")};
+  RobotServer server(kinematic, *transport, topics);
   // The behavior side: a RobotBridge and a module on the RemoteRobot, as on a local robot.
-  RemoteRobot remote(*transport);
+  RemoteRobot remote(*transport, topics);
   SteppedClock clock;
   slate::Process behavior(clock, slate::ProcessParams{"behavior"});
   robot::RobotBridge bridge(behavior, remote);
@@ -191,8 +193,9 @@ TEST_P(Split, ServingAndReadingTheRobotMakeNoAllocation) {
   robot::KinematicRobot kinematic;
   SteppedClock robot_clock;
   robot_clock.attach(kinematic);
-  RobotServer server(kinematic, *transport);
-  RemoteRobot remote(*transport);
+  const RobotLinkTopics topics{test::T("alloc/joint_state"), test::T("alloc/joint_commands")};
+  RobotServer server(kinematic, *transport, topics);
+  RemoteRobot remote(*transport, topics);
   RobotCommand c;
   c.set(Joint::neck_pan, {0.2, 0.5, 0.0, JointMode::angle});
   RobotState s;

@@ -161,6 +161,28 @@ TEST(DdsProcesses, APublisherThatExitsIsGoneAtOnceEvenWithoutADeadline) {
   EXPECT_EQ(in.link().publishers, 0);
 }
 
+TEST(DdsProcesses, WithoutADeadlineAKilledPublisherIsLostWhenItsLeaseExpires) {
+  // The shipped configurations give every participant a 2 s lease: a killed process's writers are
+  // dropped 2 s after the last sign of life from it, the only notice a port without a deadline gets.
+  DdsTransport t(domain(81));
+  PortQos q = DdsTransport::defaultQos(slate::PortCodec<JointState>::type());
+  q.deadline_ns = 0;
+  q.max_age_ns = 0;
+  t.setQos(test::T("robot/joint_state"), q);
+  InPort<JointState> in(t, test::T("robot/joint_state"), 1);
+  PeerProcess peer({"state", "81", test::T("robot/joint_state"), "200", "30", "1"});
+  JointState m;
+  ASSERT_TRUE(waitAlive(in, m, 5.0));
+  const Clock::time_point killed = Clock::now();
+  peer.signalKill();
+  ASSERT_TRUE(waitFor([&] { return !in.link().alive; }, 6.0));
+  const double lost_after = since(killed);
+  std::printf("publisher without a deadline lost %.2f s after the kill (lease 2 s)\n", lost_after);
+  EXPECT_GE(lost_after, 1.5);
+  EXPECT_LE(lost_after, 3.0);
+  EXPECT_EQ(in.link().publishers, 0);
+}
+
 TEST(DdsProcesses, SystemsOnDifferentDomainIdsDoNotHearEachOther) {
   DdsTransport same(domain(74));   // the peer's system
   DdsTransport other(domain(75));  // another system on the same machine

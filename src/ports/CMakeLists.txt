@@ -1,7 +1,7 @@
 # Slate ports across processes and machines (docs/ports.md): the transport chosen by configuration,
 # the port messages, the robot over ports (RobotServer, RemoteRobot), and — when Cyclone DDS is
 # found — DdsTransport with its idlc-generated types.
-set(ports_sources robot_link.cpp transport_config.cpp)
+set(ports_sources robot_link.cpp slate_messages.cpp transport_config.cpp)
 if(DOMO_PORTS_WITH_DDS)
   # src/ports/idl/*.idl -> <build>/src/ports/idl/*.{c,h} by idlc at build time.
   set(idl_names builtin_interfaces std_msgs geometry_msgs sensor_msgs domo_msgs)

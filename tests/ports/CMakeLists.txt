@@ -3,6 +3,9 @@
 domo_add_test(NAME ports_config LABEL ports
   SOURCES transport_config_test.cpp ros2_msgs_test.cpp
   LIBS domo::ports)
+domo_add_test(NAME ports_slate LABEL ports
+  SOURCES slate_messages_test.cpp
+  LIBS domo::ports)
 domo_add_test(NAME ports_robot LABEL ports TIMEOUT 60
   SOURCES robot_link_test.cpp
   LIBS domo::ports domo::robot)

@@ -19,6 +19,7 @@ option(DOMO_BUILD_BENCHMARKS   "Build the Google Benchmark suites" ON)
 option(DOMO_BUILD_EXAMPLES     "Build the example programs" ON)
 option(DOMO_WITH_SIM           "Build domo::sim (MuJoCo)" ON)
 option(DOMO_WITH_SPEECH        "Build the speech layer (pocketsphinx, espeak-ng)" ON)
+option(DOMO_WITH_DDS           "Build the Cyclone DDS transport of domo::ports when Cyclone DDS is found" ON)
 option(DOMO_SANITIZE           "Build with AddressSanitizer and UBSan" OFF)
 
 find_program(DOMO_CCACHE ccache)
@@ -47,6 +48,7 @@ set(DOMO_LAYERS
   slate       # the behavior architecture, §5.2
   vision      # camera model, motion model, InterestRegions, detectors
   robot       # the pluggable robot interface
+  ports       # Slate ports across processes and machines (Cyclone DDS), the robot over ports, §5.1
   kinematics  # swivel IK, canonical postures, head and gaze control
   attention   # Sensory EgoSphere and spatial distributions
   tip         # tip estimation, chapter 9
@@ -57,6 +59,7 @@ set(DOMO_LAYERS
   sim         # MuJoCo Domo, domo::sim
 )
 add_subdirectory(src)
+add_subdirectory(tools)  # installed programs (domo_ports_monitor)
 # What the example programs share with each other and with the tests (examples/support/CMakeLists.txt).
 if(DOMO_BUILD_EXAMPLES OR DOMO_BUILD_TESTS)
   add_subdirectory(examples/support)

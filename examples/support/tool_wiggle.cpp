@@ -70,6 +70,10 @@ WiggleFixture::WiggleFixture(slate::Process& p, robot::RobotBridge& bridge, cons
 namespace {
 sim::SimParams wiggleSimParams(const ToolWiggleSetup& s) {
   sim::SimParams p;
+  if (s.image_width > 0) {
+    p.image_width = s.image_width;
+    p.image_height = s.image_width * 3 / 4;
+  }
   if (!s.perfect_calibration) {
     p.calibration = sim::CalibrationError::realistic();
     p.calibration.seed = s.calibration_seed;

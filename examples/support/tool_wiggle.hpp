@@ -65,6 +65,7 @@ struct ToolWiggleSetup {
   // free wiggle)
   std::string prior_category;
   bool perfect_calibration = false;
+  int image_width = 0;  // > 0: the eyes' width (height 3/4 of it); 0: SimParams' default
   double shift = 0.08;  // m along the tool's axis from its middle (the tip's side out)
   double tilt = 0.0;    // rad: the grasp turned about the palm normal (x_H)
   Vec3 wrist_W = Vec3(0.40, -0.05, 0.35);

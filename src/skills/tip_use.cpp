@@ -165,6 +165,11 @@ StageResult TipUse::control() {
   const TipUseGoal& g = *goal_;
   servo_target_.write(g.target);
   servo_raise_.raise();
+  // Ours: WatchHand keeps the gaze on x̂_t, so that the controlled tip stays in view.
+  if (params_.watch_tip) {
+    watch_point_.write(Stamped<Vec3>{now(), Status::ok, tip_.tip_H.value});
+    watch_raise_.raise();
+  }
   const TipControlStatus& s = *servo_status_;
   const bool near = s.phase == TipControlPhase::arrived ||
                     (s.phase == TipControlPhase::moving && s.tip_error < params_.goal_tolerance);

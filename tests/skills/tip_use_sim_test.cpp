@@ -11,123 +11,47 @@
 #include <memory>
 #include <string>
 
-#include "domo/skills/cooperative_skills.hpp"
-#include "domo/skills/posture_move.hpp"
-#include "domo/skills/tip_modules.hpp"
-#include "domo/skills/tip_use.hpp"
-#include "domo/skills/watch_hand.hpp"
 #include "allocation_counter.hpp"
-#include "support/tool_wiggle.hpp"
+#include "support/tip_use_rig.hpp"
 
 using namespace domo;
 using namespace domo::skills;
 
 namespace {
 
-/// What a task using the tool writes on TipUse's goal wire: a fixed goal in {W}.
-class GoalWriter final : public slate::Module {
- public:
-  GoalWriter(slate::Process& p, slate::Wire<TipUseGoal>& wire) : Module(p, "GoalWriter") {
-    w_ = writes(wire);
-    addThread("write", 10, [this] { w_.write(goal); });
-  }
-  TipUseGoal goal;
-
- private:
-  slate::Writer<TipUseGoal> w_;
-};
-
-/// The spoon (its handle 22 mm thick, so that GraspDetect's aperture of 20 mm sees a grasp, §7.3) in the
-/// right hand with TipUse and the modules it coordinates.
-struct TipUseRig {
-  examples::ToolWiggleSetup setup(std::uint64_t seed) {
-    examples::ToolWiggleSetup s;
-    s.calibration_seed = seed;
-    s.kind = "mixing_spoon";
-    s.diameter = 0.022;
-    s.hold_head = false;  // WatchHand moves the head
-    s.perfect_calibration = false;
-    s.wrist_W = Vec3(0.36, -0.20, 0.20);  // the hand starts away from the presentation posture
-    s.wrist = Vec2(0.0, 0.0);
-    s.gaze_H = Vec3::Zero();
-    s.add_modules = [this](examples::ToolWiggleRig& r, const BodyModules& body, const ArmPrimitives& arm) {
-      // TipPriors' x_q with a prior_category, else a wire that never has one (the free wiggle)
-      prior = r.tip_priors ? &r.tip_priors->output() : &r.process->wire<ObjectTip>("TipUseTest.NoPrior");
-      present = &r.process->add<PostureMove>(body, body::Side::right);
-      WatchHandParams wp;
-      wp.head.reference_width = r.robot.eyeIntrinsics().width;
-      watch = &r.process->add<WatchHand>(*r.bridge, r.kit.arm(body::Side::right), wp);
-      servo =
-          &r.process->add<TipServo>(body, body::Side::right, &r.estimate->output(), sightings, r.robot.eyeIntrinsics());
-      TipUseParams tp = params;
-      tp.camera = r.robot.eyeIntrinsics();
-      use = &r.process->add<TipUse>(TipUseModules{arm, *prior, *present, *watch, *r.wiggle, *r.estimate, *servo}, tp);
-      grasp = &arm.grasp.output();
-      request = &r.process->add<TaskRequest>("TipUseRequest", arm.task, *use);
-      goal = &r.process->add<GoalWriter>(use->goal());
-    };
+/// The shared set-up (examples/support/tip_use_rig.hpp) and a trace for debugging (TIP_USE_DEBUG).
+struct TipUseTestRig : examples::TipUseRig {
+  explicit TipUseTestRig(const TipUseParams& p = {}) : examples::TipUseRig(setup(p)) {}
+  static examples::TipUseSetup setup(const TipUseParams& p) {
+    examples::TipUseSetup s;
+    s.params = p;
     return s;
   }
-
-  explicit TipUseRig(std::uint64_t seed = 1, const TipUseParams& p = {}) : params(p), rig(setup(seed)) {}
-
-  /// Runs until TipUse is in Control; false after `seconds`.
-  bool untilControl(double seconds) {
-    return runUntil(seconds, [&] { return use->stage() == slate::Stage::control; });
-  }
-  /// x̂_t in {W} through the forward kinematics of the measured arm.
-  Vec3 estimatedTipW() {
-    robot::RobotState s;
-    rig.robot.readState(s);
-    return rig.kit.arm(body::Side::right).arm().handPose(s.angle.head<6>()) * use->tip().tip_H.value;
-  }
-  void setGoal(const Vec3& tip_W, bool final) {
-    goal->goal.target.valid = true;
-    goal->goal.target.tip_W = tip_W;
-    goal->goal.final = final;
-  }
-  /// Who drives the right arm.
-  std::string armOwner() const {
-    const slate::ModuleId id = rig.bridge->owner(robot::Resource::right_arm);
-    return id == slate::kNoModule ? "none" : rig.process->moduleName(id);
-  }
-
-  /// Runs until `done` or `seconds`; prints the trace every 0.5 s with TIP_USE_DEBUG set.
   template <class Done>
   bool runUntil(double seconds, Done done) {
     for (int i = 0; i < static_cast<int>(std::lround(seconds * 100)); ++i) {
-      rig.cycle();
-      if (std::getenv("TIP_USE_DEBUG") && (i % 50 == 0 || std::getenv("TIP_USE_EVERY"))) trace();
+      cycle();
+      if (std::getenv("TIP_USE_DEBUG") && i % 50 == 0) trace();
       if (done()) return true;
     }
     return false;
   }
+  bool untilControl(double seconds) {
+    return runUntil(seconds, [&] { return use->stage() == slate::Stage::control; });
+  }
   void trace() const {
     const TipControlStatus& s = servo->lastStatus();
     const GraspPercept& g = grasp->value();
-    std::printf(
-        "t %.2f grasp %d %.4f %.3f stage %s outcome %s servo %s err %.4f tip_W %.3f %.3f %.3f true %.3f %.3f %.3f\n",
-        rig.process->now(), g.grasped, g.aperture, g.net_torque, std::string(slate::toString(use->stage())).c_str(),
-        toString(use->outcome()), toString(s.phase), s.tip_error, s.tip_W.x(), s.tip_W.y(), s.tip_W.z(),
-        rig.robot.objectFeaturePoint("tool").x(), rig.robot.objectFeaturePoint("tool").y(),
-        rig.robot.objectFeaturePoint("tool").z());
+    const Vec3 truth = trueTipW();
+    std::printf("t %.2f grasp %d stage %s outcome %s servo %s err %.4f tip_W %.3f %.3f %.3f true %.3f %.3f %.3f\n",
+                rig.process->now(), g.grasped, std::string(slate::toString(use->stage())).c_str(),
+                toString(use->outcome()), toString(s.phase), s.tip_error, s.tip_W.x(), s.tip_W.y(), s.tip_W.z(),
+                truth.x(), truth.y(), truth.z());
   }
-
-  TipUseParams params;
-  LatestValue<TipSighting> sightings;  // no tracker: TipServo controls x̂_t
-  slate::Wire<ObjectTip>* prior = nullptr;
-  PostureMove* present = nullptr;
-  WatchHand* watch = nullptr;
-  TipServo* servo = nullptr;
-  TipUse* use = nullptr;
-  TaskRequest* request = nullptr;
-  GoalWriter* goal = nullptr;
-  slate::Wire<GraspPercept>* grasp = nullptr;
-  examples::ToolWiggleRig rig;
 };
 
 TEST(TipUseSim, FindsTheSpoonTipAndServoesItToAGoal) {
-  TipUseRig t;
+  TipUseTestRig t;
   t.request->set(true);
   ASSERT_TRUE(t.untilControl(40.0)) << "stage " << slate::toString(t.use->stage()) << " outcome "
                                     << toString(t.use->outcome());
@@ -140,7 +64,7 @@ TEST(TipUseSim, FindsTheSpoonTipAndServoesItToAGoal) {
   EXPECT_EQ(t.use->estimates(), 1);
   // The task's goal: 3 cm toward the body and 5 cm below where the tip is now (through x̂_t).
   const Vec3 goal = t.estimatedTipW() + Vec3(-0.03, 0.0, -0.05);
-  const double start = (t.rig.robot.objectFeaturePoint("tool") - goal).norm();
+  const double start = (t.trueTipW() - goal).norm();
   t.setGoal(goal, true);
   const bool finished = t.runUntil(20.0, [&] { return t.use->outcome() != TipUseOutcome::none; });
   t.trace();
@@ -149,7 +73,7 @@ TEST(TipUseSim, FindsTheSpoonTipAndServoesItToAGoal) {
   EXPECT_EQ(t.use->reEstimates(), 0);
   // The controlled tip x̂_t arrived within goal_tolerance (1 cm); the true tip is off by what x̂_t is off
   // (measured 41.2 mm from the goal, 58 mm at the start).
-  const double final_error = (t.rig.robot.objectFeaturePoint("tool") - goal).norm();
+  const double final_error = (t.trueTipW() - goal).norm();
   std::printf("the true tip %.1f mm from the goal (%.1f mm at the start)\n", 1000 * final_error, 1000 * start);
   EXPECT_LT(final_error, estimate_error + t.use->params().goal_tolerance);
   EXPECT_TRUE(t.rig.robot.objectInHand("tool", body::Side::right));
@@ -159,7 +83,7 @@ TEST(TipUseSim, FindsTheSpoonTipAndServoesItToAGoal) {
 TEST(TipUseSim, AGoalOutOfReachIsReEstimatedOnceThenReportedLost) {
   TipUseParams p;
   p.servo_timeout = 4.0;
-  TipUseRig t(1, p);
+  TipUseTestRig t(p);
   t.request->set(true);
   ASSERT_TRUE(t.untilControl(40.0));
   t.setGoal(t.estimatedTipW() + Vec3(0.6, 0.0, 0.0), true);  // 60 cm farther out: beyond the arm's reach
@@ -179,7 +103,7 @@ TEST(TipUseSim, AGoalOutOfReachIsReEstimatedOnceThenReportedLost) {
 }
 
 TEST(TipUseSim, LosingTheSpoonReturnsToReadyAndStopsServoing) {
-  TipUseRig t;
+  TipUseTestRig t;
   t.request->set(true);
   ASSERT_TRUE(t.untilControl(40.0));
   t.setGoal(t.estimatedTipW() + Vec3(-0.03, 0.0, -0.05), false);
@@ -196,7 +120,7 @@ TEST(TipUseSim, LosingTheSpoonReturnsToReadyAndStopsServoing) {
 }
 
 TEST(TipUseSim, TicksAllocateNothing) {
-  TipUseRig t;
+  TipUseTestRig t;
   t.request->set(true);
   std::size_t allocations = 0;
   // Through the presentation, the wiggle and into Control (the perception front end, outside the tick,

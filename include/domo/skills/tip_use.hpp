@@ -15,7 +15,7 @@
 // presentTip finds for x_q at depth z_c = ‖x_q‖ f/u — TipPose's role with the 2-DOF wrist; the head
 // holds its WatchHand posture while the wrist wiggles ("the arm and head maintain this posture but the
 // wrist is allowed to move"). The desired trajectory is the goal wire "TipUse.<side>.Goal" (TipTarget,
-// written by the task that uses the tool); Success: TipServo reports the tip arrived at a goal marked
+// written by the task that uses the tool), with WatchHand's gaze on x̂_t (ours, watch_tip); Success: TipServo reports the tip arrived at a goal marked
 // final. Recovery: an estimate that says "no tip" wiggles again (at most max_estimates times, then the
 // skill fails); losing the grasp returns to Ready (the template's readiness rule); TipServo not
 // arriving within servo_timeout re-estimates the tip (back to Precondition: present, wiggle again), once.
@@ -72,6 +72,7 @@ struct TipUseParams {
   double arrived_time = 0.3;  // s TipServo must report arrived, or be within goal_tolerance, at a final goal (ours)
   double goal_tolerance = 0.01;  // m: the controlled tip this close to a final goal counts as there (ours)
   double servo_timeout = 10.0;   // s without arriving → re-estimate once (ours)
+  bool watch_tip = true;         // Control: WatchHand keeps the gaze on x̂_t (ours)
   // s: a grasp GraspDetect stopped signalling this recently still counts (ours: its knuckle-speed rule
   // drops for ~0.1 s when the arm stops hard at the edge of its reach)
   double grasp_grace = 0.3;

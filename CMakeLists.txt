@@ -34,9 +34,12 @@ include(DomoWarnings)
 include(DomoDependencies)
 include(DomoHelpers)
 
-# Where programs look for data/ (URDF, scenes, learned models) when run from the build tree.
+# Where the data (URDF, scenes, learned models) is found (domo::dataDirectory(), data_path.hpp):
+# share/domo beside the installed library (the relative path below, so an install tree can be
+# moved), else the source tree's data/ when run from the build tree, else the configured prefix.
 set(DOMO_SOURCE_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
 set(DOMO_INSTALL_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/domo")
+file(RELATIVE_PATH DOMO_LIBDIR_TO_DATA_DIR "${CMAKE_INSTALL_FULL_LIBDIR}" "${CMAKE_INSTALL_FULL_DATADIR}/domo")
 
 # The layers, in dependency order (thesis §5.1, Fig. 5-1; docs/architecture.md).
 set(DOMO_LAYERS

@@ -13,7 +13,8 @@ function(domo_target_defaults target)
   target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:domo_warnings>)
   target_compile_definitions(${target} PRIVATE
     DOMO_SOURCE_DATA_DIR="${DOMO_SOURCE_DATA_DIR}"
-    DOMO_INSTALL_DATA_DIR="${DOMO_INSTALL_DATA_DIR}")
+    DOMO_INSTALL_DATA_DIR="${DOMO_INSTALL_DATA_DIR}"
+    DOMO_LIBDIR_TO_DATA_DIR="${DOMO_LIBDIR_TO_DATA_DIR}")
 endfunction()
 
 function(domo_add_layer layer)

@@ -4,5 +4,5 @@ project(domo_consumer LANGUAGES CXX)
 find_package(domo REQUIRED)
 add_executable(domo_consumer main.cpp)
 target_link_libraries(domo_consumer PRIVATE domo::domo)
-# domo_DATA_DIR (set by domoConfig.cmake) is the installed share/domo with domo.urdf
-target_compile_definitions(domo_consumer PRIVATE DOMO_DATA_DIR="${domo_DATA_DIR}")
+# libdomo finds its own data (domo::dataDirectory(): share/domo beside the installed library);
+# domo_DATA_DIR (set by domoConfig.cmake) is that directory for CMake code that needs it.

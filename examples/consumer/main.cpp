@@ -1,19 +1,20 @@
 // Uses libdomo through find_package(domo): prints the force-moment transform of a wrench, then
-// loads the installed data/domo.urdf and computes the right hand's pose and gravity torques.
+// loads the installed data/domo.urdf (found by the library itself, domo::dataDirectory()) and
+// computes the right hand's pose and gravity torques.
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <string>
 
 #include "domo/body/arm_model.hpp"
 #include "domo/body/joints.hpp"
 #include "domo/body/robot_model.hpp"
+#include "domo/core/data_path.hpp"
 #include "domo/core/se3.hpp"
 
-#ifndef DOMO_DATA_DIR
-#error "DOMO_DATA_DIR (domo_DATA_DIR from find_package(domo)) must be defined"
-#endif
+namespace {
 
-int main() {
+int run() {
   domo::Vec6 wrench;
   wrench << 10, 0, 0, 0, 0, 0;  // 10 N along x at 0.5 m along y
   const domo::Vec6 about_origin = domo::forceMomentTransform(domo::Mat3::Identity(), domo::Vec3(0, 0.5, 0)) * wrench;
@@ -22,8 +23,9 @@ int main() {
               std::string(domo::body::kJointNames[3]).c_str());
   if (about_origin[5] != -5.0) return 1;
 
-  const std::string urdf = std::string(DOMO_DATA_DIR) + "/domo.urdf";
-  const domo::body::RobotModel model = domo::body::RobotModel::fromFile(urdf);
+  std::printf("data directory: %s\n", domo::dataDirectory().c_str());
+  const std::string urdf = domo::dataPath("domo.urdf");
+  const domo::body::RobotModel model = domo::body::RobotModel::loadDefault();
   const domo::body::ArmModel arm(model, domo::body::Side::right);
   domo::body::ArmModel::ArmVec q = domo::body::ArmModel::ArmVec::Zero();
   q[3] = M_PI / 2;  // elbow flexed: forearm forward
@@ -33,4 +35,15 @@ int main() {
               model.links().size(), T_W_H.translation().x(), T_W_H.translation().y(), T_W_H.translation().z(), G[3]);
   // the forearm points forward by l2 = arm.forearmLength() from the elbow
   return std::abs(T_W_H.translation().x() - arm.forearmLength()) < 1e-9 && G[3] > 0.0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main() {
+  try {
+    return run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "domo_consumer: %s\n", e.what());
+    return 2;
+  }
 }

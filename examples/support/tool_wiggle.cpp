@@ -51,18 +51,17 @@ void fixtureToolInRightHand(sim::SimRobot& robot, const actuation::JointArray<do
 }
 
 WiggleFixture::WiggleFixture(slate::Process& p, robot::RobotBridge& bridge, const skills::WristWiggle& wiggler,
-                             const skills::PowerGrasp& grasp, const actuation::JointArray<double>& posture,
-                             bool hold_head)
+                             const skills::PowerGrasp& grasp, const actuation::JointArray<double>& posture)
     : Module(p, "WiggleFixture"),
       wiggle_(raises(bridge.arbitrator(robot::Resource::right_arm), wiggler, 5.0, "wiggle the tool")),
       grasp_(raises(bridge.arbitrator(robot::Resource::right_hand), grasp, 5.0, "hold the tool")) {
   for (std::size_t i = 0; i < body::kHeadDof; ++i)
     head_cmd_.joints[i] = robot::JointCommand{posture[body::kHeadBegin + i], 1.0, 0.0, robot::JointMode::angle};
-  if (hold_head) head_ = bridge.claimHead(*this, 5.0);
-  addThread("fixture", 10, [this, hold_head] {
+  head_ = bridge.claimHead(*this, 5.0);
+  addThread("fixture", 10, [this] {
     if (wiggle) wiggle_.raise();
     grasp_.raise();
-    if (hold_head) head_.write(head_cmd_);
+    head_.write(head_cmd_);
   });
 }
 
@@ -77,7 +76,7 @@ sim::SimParams wiggleSimParams(const ToolWiggleSetup& s) {
 }
 }  // namespace
 
-ToolWiggleRig::ToolWiggleRig(const ToolWiggleSetup& s) : robot(toolScenario(s.kind, s.diameter), wiggleSimParams(s)) {
+ToolWiggleRig::ToolWiggleRig(const ToolWiggleSetup& s) : robot(toolScenario(s.kind), wiggleSimParams(s)) {
   const actuation::JointArray<double> q = presentationPosture(kit, s.wrist_W, s.wrist, s.gaze_H);
   double radius = 0.006;
   for (const sim::ObjectSpec& o : robot.scenario().objects)
@@ -97,7 +96,7 @@ ToolWiggleRig::ToolWiggleRig(const ToolWiggleSetup& s) : robot(toolScenario(s.ki
   w.camera = robot.eyeIntrinsics();
   wiggle = &process->add<skills::WristWiggle>(body, body::Side::right, w);
   estimate = &process->add<skills::TipEstimate>(body::Side::right, wiggle->wiggleStatus(), requests, results);
-  fixture = &process->add<WiggleFixture>(*bridge, *wiggle, right.power_grasp, q, s.hold_head);
+  fixture = &process->add<WiggleFixture>(*bridge, *wiggle, right.power_grasp, q);
   perception = std::make_unique<skills::TipPerception>(robot, robot.robotModel(), body::Side::right, requests, results,
                                                        s.perception);
   if (s.add_modules) s.add_modules(*this, body, right);

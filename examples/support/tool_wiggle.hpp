@@ -42,9 +42,8 @@ void fixtureToolInRightHand(sim::SimRobot& robot, const actuation::JointArray<do
 /// head at the posture it was given (the stand-in for TipUse and WatchHand in these set-ups).
 class WiggleFixture final : public slate::Module {
  public:
-  /// `hold_head` false: the head is left to the modules that compete for it (WatchHand under TipUse).
   WiggleFixture(slate::Process& p, robot::RobotBridge& bridge, const skills::WristWiggle& wiggler,
-                const skills::PowerGrasp& grasp, const actuation::JointArray<double>& posture, bool hold_head = true);
+                const skills::PowerGrasp& grasp, const actuation::JointArray<double>& posture);
   bool wiggle = false;
 
  private:
@@ -58,8 +57,6 @@ class ToolWiggleRig;
 
 struct ToolWiggleSetup {
   std::string kind = "mixing_spoon";
-  double diameter = 0.0;  // m, > 0: replaces the kind's (handle) diameter
-  bool hold_head = true;  // the fixture holds the head at the presentation posture (false: WatchHand moves it)
   bool perfect_calibration = false;
   double shift = 0.08;  // m along the tool's axis from its middle (the tip's side out)
   double tilt = 0.0;    // rad: the grasp turned about the palm normal (x_H)

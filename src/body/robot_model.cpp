@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -15,6 +16,7 @@
 #include <sstream>
 
 #include "domo/core/data_path.hpp"
+#include "urdf_prescan.hpp"
 
 namespace domo::body {
 
@@ -57,6 +59,12 @@ bool finite(const urdf::Pose& p) {
          std::isfinite(x) && std::isfinite(y) && std::isfinite(z) && std::isfinite(w);
 }
 
+// finite and within ±UrdfLimits::max_coordinate in every component
+bool bounded(const urdf::Vector3& v) {
+  const double L = UrdfLimits::max_coordinate;
+  return std::abs(v.x) <= L && std::abs(v.y) <= L && std::abs(v.z) <= L;  // false for NaN
+}
+
 std::string q(const std::string& s) { return "'" + s + "'"; }
 
 std::string fmt(double v) {
@@ -78,7 +86,22 @@ struct RobotModelBuilder {
     throw ModelError(src, element, problem);
   }
 
+  // A finite pose whose position is within ±UrdfLimits::max_coordinate.
+  void checkPose(const urdf::Pose& p, const std::string& element, const std::string& what) const {
+    if (!finite(p)) fail(element, what + " is not finite");
+    if (!bounded(p.position)) {
+      fail(element, what + " xyz is beyond ±" + fmt(UrdfLimits::max_coordinate) + " m (" + fmt(p.position.x) + " " +
+                        fmt(p.position.y) + " " + fmt(p.position.z) + ")");
+    }
+  }
+
   RobotModel build(const std::string& xml, const RobotModelOptions& options) const {
+    // Before urdfdom sees it: its XML parser recurses per nested element (a deep document would
+    // overflow the stack) and holds the whole document.
+    if (const std::string problem = detail::urdfPrescanProblem(xml, UrdfLimits::max_bytes, UrdfLimits::max_depth);
+        !problem.empty()) {
+      fail("XML document", "refused before parsing: " + problem);
+    }
     urdf::ModelInterfaceSharedPtr um;
     std::vector<std::string> errors;
     {
@@ -109,7 +132,9 @@ struct RobotModelBuilder {
     m.source_ = src;
     m.gravity_ = options.gravity;
     m.coupling_ = CableCoupling(options.cable_coupling);
-    if (!options.gravity.allFinite()) fail("RobotModelOptions", "gravity is not finite");
+    if (!options.gravity.allFinite() || options.gravity.cwiseAbs().maxCoeff() > 1e3) {
+      fail("RobotModelOptions", "gravity must be finite and within ±1000 m/s^2 per component");
+    }
 
     // Links root first (breadth first), each link after its parent; joint k has child link k + 1.
     const urdf::LinkConstSharedPtr root = um->getRoot();
@@ -142,21 +167,35 @@ struct RobotModelBuilder {
         const urdf::Inertial& in = *ul->inertial;
         if (!std::isfinite(in.mass)) fail(le, "<inertial><mass> is not finite");
         if (in.mass < 0.0) fail(le, "<inertial><mass> is negative (" + fmt(in.mass) + " kg)");
-        if (!finite(in.origin)) fail(le, "<inertial><origin> is not finite");
+        if (!(in.mass > 0.0)) fail(le, "<inertial><mass> must be > 0 (a massless link has no <inertial>)");
+        if (in.mass > UrdfLimits::max_mass) {
+          fail(le,
+               "<inertial><mass> " + fmt(in.mass) + " kg is above the limit of " + fmt(UrdfLimits::max_mass) + " kg");
+        }
+        checkPose(in.origin, le, "<inertial><origin>");
         li.mass = in.mass;
         const Iso3 Tc = toIso(in.origin);
         li.com = Tc.translation();
         Mat3 I;
         I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
         if (!I.allFinite()) fail(le, "<inertial><inertia> is not finite");
+        if (I.cwiseAbs().maxCoeff() > UrdfLimits::max_inertia) {
+          fail(le, "<inertial><inertia> has an element beyond ±" + fmt(UrdfLimits::max_inertia) + " kg m^2");
+        }
         const Eigen::SelfAdjointEigenSolver<Mat3> es(I);
-        if (es.eigenvalues().minCoeff() < -1e-12) fail(le, "<inertial><inertia> is not positive semi-definite");
+        const Vec3 e = es.eigenvalues();  // ascending
+        if (e[0] < -1e-12) fail(le, "<inertial><inertia> is not positive semi-definite");
+        // A rigid body's principal moments obey I1 + I2 >= I3 (each is a sum of two second moments).
+        if (e[0] + e[1] < e[2] * (1.0 - 1e-3) - 1e-15) {  // 0.1 %: a flat disk's rounded moments pass
+          fail(le, "<inertial><inertia> is not physical: principal moments " + fmt(e[0]) + ", " + fmt(e[1]) + ", " +
+                       fmt(e[2]) + " violate the triangle inequality");
+        }
         li.inertia = Tc.linear() * I * Tc.linear().transpose();
       }
       for (const auto& uc : ul->collision_array) {
         if (!uc || !uc->geometry) continue;
         CollisionShape cs;
-        if (!finite(uc->origin)) fail(le, "<collision><origin> is not finite");
+        checkPose(uc->origin, le, "<collision><origin>");
         cs.origin = toIso(uc->origin);
         switch (uc->geometry->type) {
           case urdf::Geometry::BOX: {
@@ -182,6 +221,9 @@ struct RobotModelBuilder {
         if (!cs.size.allFinite() || (cs.size.array() < 0.0).any() || cs.size.maxCoeff() <= 0.0) {
           fail(le, "<collision> geometry has a non-positive or non-finite size");
         }
+        if (cs.size.maxCoeff() > UrdfLimits::max_coordinate) {
+          fail(le, "<collision> geometry is larger than " + fmt(UrdfLimits::max_coordinate) + " m");
+        }
         li.collisions.push_back(cs);
       }
       if (i == 0) continue;
@@ -197,7 +239,7 @@ struct RobotModelBuilder {
       ji.parent_link = link_index.at(uj->parent_link_name);
       li.parent_joint = k;
       li.parent_link = ji.parent_link;
-      if (!finite(uj->parent_to_joint_origin_transform)) fail(je, "<origin> is not finite");
+      checkPose(uj->parent_to_joint_origin_transform, je, "<origin>");
       ji.origin = toIso(uj->parent_to_joint_origin_transform);
       switch (uj->type) {
         case urdf::Joint::REVOLUTE: ji.type = JointType::revolute; break;
@@ -209,8 +251,12 @@ struct RobotModelBuilder {
       if (ji.isMovable()) {
         const Vec3 a(uj->axis.x, uj->axis.y, uj->axis.z);
         if (!a.allFinite()) fail(je, "<axis> is not finite");
-        if (a.norm() < 1e-9) fail(je, "<axis> is zero");
-        ji.axis = a.normalized();
+        // Scaled by its largest component first: the norm of (0, -1e200, 0) overflows to inf and
+        // normalising by it would give a zero axis.
+        const double largest = a.cwiseAbs().maxCoeff();
+        if (!(largest >= 1e-9)) fail(je, "<axis> is zero");
+        ji.axis = (a / largest).normalized();
+        if (!ji.axis.allFinite() || std::abs(ji.axis.norm() - 1.0) > 1e-12) fail(je, "<axis> cannot be normalised");
         if (ji.type == JointType::continuous) {
           ji.limits.lower = -std::numeric_limits<double>::infinity();
           ji.limits.upper = std::numeric_limits<double>::infinity();
@@ -219,12 +265,18 @@ struct RobotModelBuilder {
           const urdf::JointLimits& L = *uj->limits;
           if (ji.type != JointType::continuous) {
             if (!std::isfinite(L.lower) || !std::isfinite(L.upper)) fail(je, "<limit> lower/upper is not finite");
+            if (std::abs(L.lower) > UrdfLimits::max_joint_limit || std::abs(L.upper) > UrdfLimits::max_joint_limit) {
+              fail(je, "<limit> lower/upper is beyond ±" + fmt(UrdfLimits::max_joint_limit));
+            }
             if (L.lower > L.upper)
               fail(je, "<limit> lower (" + fmt(L.lower) + ") is above upper (" + fmt(L.upper) + ")");
             ji.limits.lower = L.lower;
             ji.limits.upper = L.upper;
           }
           if (!(L.velocity >= 0.0) || !(L.effort >= 0.0)) fail(je, "<limit> velocity and effort must be non-negative");
+          if (!(L.velocity <= UrdfLimits::max_rate_or_effort) || !(L.effort <= UrdfLimits::max_rate_or_effort)) {
+            fail(je, "<limit> velocity and effort must be finite and at most " + fmt(UrdfLimits::max_rate_or_effort));
+          }
           ji.limits.velocity = L.velocity;
           ji.limits.effort = L.effort;
         } else if (ji.type != JointType::continuous) {
@@ -267,6 +319,10 @@ struct RobotModelBuilder {
         const std::string target = uj->mimic->joint_name;
         if (!std::isfinite(uj->mimic->multiplier) || !std::isfinite(uj->mimic->offset)) {
           fail(je, "<mimic> multiplier/offset is not finite");
+        }
+        if (std::abs(uj->mimic->multiplier) > UrdfLimits::max_mimic_factor ||
+            std::abs(uj->mimic->offset) > UrdfLimits::max_mimic_factor) {
+          fail(je, "<mimic> multiplier/offset is beyond ±" + fmt(UrdfLimits::max_mimic_factor));
         }
         off = mult * uj->mimic->offset + off;
         mult *= uj->mimic->multiplier;
@@ -353,6 +409,13 @@ RobotModel RobotModel::fromString(const std::string& urdf_xml, const std::string
 RobotModel RobotModel::fromFile(const std::string& path, const RobotModelOptions& options) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ModelError(path, "", "cannot open the file");
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > UrdfLimits::max_bytes) {
+    throw ModelError(path, "XML document",
+                     "refused before parsing: the file is " + std::to_string(bytes) +
+                         " bytes, more than the limit of " + std::to_string(UrdfLimits::max_bytes) + " bytes");
+  }
   std::ostringstream ss;
   ss << in.rdbuf();
   return fromString(ss.str(), path, options);

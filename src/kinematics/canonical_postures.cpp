@@ -173,9 +173,15 @@ std::vector<ArmVec> readPostureFile(const std::string& path, body::Side side) {
         throw std::runtime_error(where + "value " + std::to_string(col + 1) + " ('" + v + "') is not a number");
       }
       if (!std::isfinite(x)) throw std::runtime_error(where + "value " + std::to_string(col + 1) + " is not finite");
+      if (std::abs(x) > kMaxPostureAngle) {
+        throw std::runtime_error(where + "value " + std::to_string(col + 1) + " is beyond ±2π rad");
+      }
       q[col++] = x;
     }
     if (col != 6) throw std::runtime_error(where + "expected 6 values, got " + std::to_string(col));
+    if (out.size() >= kMaxPostureRows) {
+      throw std::runtime_error(where + "more than " + std::to_string(kMaxPostureRows) + " postures");
+    }
     out.push_back(q);
   }
   if (!header) throw std::runtime_error(path + ": no header row (expected '" + expected + "')");

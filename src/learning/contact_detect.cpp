@@ -148,35 +148,37 @@ void ContactForceModel::save(const std::string& path) const {
 }
 
 ContactForceModel ContactForceModel::load(const std::string& path) {
-  const json j = detail::readModelFile(path, "domo-contact-histograms");
-  ContactForceModel m;
-  for (const char* key : {"free", "contact", "signals", "threshold"}) {
-    if (!j.contains(key)) throw ModelError(path, key, "is missing");
-    if (!j[key].is_array() || j[key].size() != 6)
-      throw ModelError(path, key, "must be an array of 6 (one per arm joint)");
-  }
-  for (std::size_t i = 0; i < 6; ++i) {
-    const std::string idx = "[" + std::to_string(i) + "]";
-    m.free[i] = histogramFrom(j["free"][i], "free" + idx, path);
-    m.contact[i] = histogramFrom(j["contact"][i], "contact" + idx, path);
-    if (!j["signals"][i].is_boolean()) throw ModelError(path, "signals" + idx, "must be true or false");
-    m.signals[i] = j["signals"][i].get<bool>();
-    if (!j["threshold"][i].is_number() || !(j["threshold"][i].get<double>() >= 0.0) ||
-        !std::isfinite(j["threshold"][i].get<double>())) {
-      throw ModelError(path, "threshold" + idx, "must be a finite number >= 0");
+  return detail::guardJson(path, [&]() -> ContactForceModel {
+    const json j = detail::readModelFile(path, "domo-contact-histograms");
+    ContactForceModel m;
+    for (const char* key : {"free", "contact", "signals", "threshold"}) {
+      if (!j.contains(key)) throw ModelError(path, key, "is missing");
+      if (!j[key].is_array() || j[key].size() != 6)
+        throw ModelError(path, key, "must be an array of 6 (one per arm joint)");
     }
-    m.threshold[i] = j["threshold"][i].get<double>();
-  }
-  if (j.contains("provenance") && j["provenance"].is_object()) {
-    const json& p = j["provenance"];
-    if (p.contains("program") && p["program"].is_string()) m.provenance.program = p["program"].get<std::string>();
-    if (p.contains("seed") && p["seed"].is_number_unsigned()) m.provenance.seed = p["seed"].get<std::uint64_t>();
-    if (p.contains("description") && p["description"].is_string())
-      m.provenance.description = p["description"].get<std::string>();
-    if (p.contains("samples") && p["samples"].is_number_unsigned())
-      m.provenance.samples = p["samples"].get<std::size_t>();
-  }
-  return m;
+    for (std::size_t i = 0; i < 6; ++i) {
+      const std::string idx = "[" + std::to_string(i) + "]";
+      m.free[i] = histogramFrom(j["free"][i], "free" + idx, path);
+      m.contact[i] = histogramFrom(j["contact"][i], "contact" + idx, path);
+      if (!j["signals"][i].is_boolean()) throw ModelError(path, "signals" + idx, "must be true or false");
+      m.signals[i] = j["signals"][i].get<bool>();
+      if (!j["threshold"][i].is_number() || !(j["threshold"][i].get<double>() >= 0.0) ||
+          !std::isfinite(j["threshold"][i].get<double>())) {
+        throw ModelError(path, "threshold" + idx, "must be a finite number >= 0");
+      }
+      m.threshold[i] = j["threshold"][i].get<double>();
+    }
+    if (j.contains("provenance") && j["provenance"].is_object()) {
+      const json& p = j["provenance"];
+      if (p.contains("program") && p["program"].is_string()) m.provenance.program = p["program"].get<std::string>();
+      if (p.contains("seed") && p["seed"].is_number_unsigned()) m.provenance.seed = p["seed"].get<std::uint64_t>();
+      if (p.contains("description") && p["description"].is_string())
+        m.provenance.description = p["description"].get<std::string>();
+      if (p.contains("samples") && p["samples"].is_number_unsigned())
+        m.provenance.samples = p["samples"].get<std::size_t>();
+    }
+    return m;
+  });
 }
 
 // --- force ------------------------------------------------------------------------------------------

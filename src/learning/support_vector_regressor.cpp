@@ -254,59 +254,66 @@ std::vector<std::string> stringArray(const json& j, const std::string& key, cons
 }  // namespace
 
 SupportVectorRegressor SupportVectorRegressor::load(const std::string& path, int expected_inputs) {
-  const json j = detail::readModelFile(path, "domo-svr");
-  const json& kernel = need(j, "kernel", path);
-  if (!kernel.is_string() || kernel.get<std::string>() != "rbf") throw ModelError(path, "kernel", "must be \"rbf\"");
-  const double gamma = number(j, "gamma", path);
-  const double rho = number(j, "rho", path);
-  VecX mean = numberArray(j, "input_mean", path);
-  VecX scale = numberArray(j, "input_scale", path);
-  VecX coef = numberArray(j, "coefficients", path);
-  const json& svs = need(j, "support_vectors", path);
-  if (!svs.is_array()) throw ModelError(path, "support_vectors", "must be an array of arrays");
-  MatX S(static_cast<Eigen::Index>(svs.size()), mean.size());
-  for (std::size_t i = 0; i < svs.size(); ++i) {
-    const std::string key = "support_vectors[" + std::to_string(i) + "]";
-    if (!svs[i].is_array()) throw ModelError(path, key, "must be an array of numbers");
-    if (static_cast<Eigen::Index>(svs[i].size()) != mean.size()) {
-      throw ModelError(path, key,
-                       "has " + std::to_string(svs[i].size()) + " entries, expected " + std::to_string(mean.size()));
+  return detail::guardJson(path, [&]() -> SupportVectorRegressor {
+    const json j = detail::readModelFile(path, "domo-svr");
+    const json& kernel = need(j, "kernel", path);
+    if (!kernel.is_string() || kernel.get<std::string>() != "rbf") throw ModelError(path, "kernel", "must be \"rbf\"");
+    const double gamma = number(j, "gamma", path);
+    const double rho = number(j, "rho", path);
+    VecX mean = numberArray(j, "input_mean", path);
+    VecX scale = numberArray(j, "input_scale", path);
+    VecX coef = numberArray(j, "coefficients", path);
+    const json& svs = need(j, "support_vectors", path);
+    if (!svs.is_array()) throw ModelError(path, "support_vectors", "must be an array of arrays");
+    // Every row's size is checked before the matrix is allocated: its size is then bounded by the
+    // numbers actually in the file (a short file cannot ask for rows × columns of memory).
+    for (std::size_t i = 0; i < svs.size(); ++i) {
+      const std::string key = "support_vectors[" + std::to_string(i) + "]";
+      if (!svs[i].is_array()) throw ModelError(path, key, "must be an array of numbers");
+      if (static_cast<Eigen::Index>(svs[i].size()) != mean.size()) {
+        throw ModelError(path, key,
+                         "has " + std::to_string(svs[i].size()) + " entries, expected " + std::to_string(mean.size()));
+      }
     }
-    for (std::size_t c = 0; c < svs[i].size(); ++c) {
-      if (!svs[i][c].is_number()) throw ModelError(path, key + "[" + std::to_string(c) + "]", "must be a number");
-      S(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) = svs[i][c].get<double>();
+    MatX S(static_cast<Eigen::Index>(svs.size()), mean.size());
+    for (std::size_t i = 0; i < svs.size(); ++i) {
+      const std::string key = "support_vectors[" + std::to_string(i) + "]";
+      for (std::size_t c = 0; c < svs[i].size(); ++c) {
+        if (!svs[i][c].is_number()) throw ModelError(path, key + "[" + std::to_string(c) + "]", "must be a number");
+        S(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) = svs[i][c].get<double>();
+      }
     }
-  }
-  if (expected_inputs > 0 && mean.size() != expected_inputs) {
-    throw ModelError(
-        path, "input_mean",
-        "the model has " + std::to_string(mean.size()) + " inputs, expected " + std::to_string(expected_inputs));
-  }
-  SupportVectorRegressor r =
-      fromParts(std::move(S), std::move(coef), rho, gamma, std::move(mean), std::move(scale), path);
-  r.input_names = stringArray(j, "input_names", path);
-  if (!r.input_names.empty() && static_cast<int>(r.input_names.size()) != r.inputDimension()) {
-    throw ModelError(
-        path, "input_names",
-        "has " + std::to_string(r.input_names.size()) + " names for " + std::to_string(r.inputDimension()) + " inputs");
-  }
-  if (j.contains("output_name")) {
-    if (!j["output_name"].is_string()) throw ModelError(path, "output_name", "must be a string");
-    r.output_name = j["output_name"].get<std::string>();
-  }
-  if (j.contains("provenance")) {
-    const json& p = j["provenance"];
-    if (!p.is_object()) throw ModelError(path, "provenance", "must be an object");
-    if (p.contains("program") && p["program"].is_string()) r.provenance.program = p["program"].get<std::string>();
-    if (p.contains("seed") && p["seed"].is_number_unsigned()) r.provenance.seed = p["seed"].get<std::uint64_t>();
-    if (p.contains("description") && p["description"].is_string())
-      r.provenance.description = p["description"].get<std::string>();
-    if (p.contains("train_rmse") && p["train_rmse"].is_number())
-      r.provenance.train_rmse = p["train_rmse"].get<double>();
-    if (p.contains("samples") && p["samples"].is_number_unsigned())
-      r.provenance.samples = p["samples"].get<std::size_t>();
-  }
-  return r;
+    if (expected_inputs > 0 && mean.size() != expected_inputs) {
+      throw ModelError(
+          path, "input_mean",
+          "the model has " + std::to_string(mean.size()) + " inputs, expected " + std::to_string(expected_inputs));
+    }
+    SupportVectorRegressor r =
+        fromParts(std::move(S), std::move(coef), rho, gamma, std::move(mean), std::move(scale), path);
+    r.input_names = stringArray(j, "input_names", path);
+    if (!r.input_names.empty() && static_cast<int>(r.input_names.size()) != r.inputDimension()) {
+      throw ModelError(path, "input_names",
+                       "has " + std::to_string(r.input_names.size()) + " names for " +
+                           std::to_string(r.inputDimension()) + " inputs");
+    }
+    if (j.contains("output_name")) {
+      if (!j["output_name"].is_string()) throw ModelError(path, "output_name", "must be a string");
+      r.output_name = j["output_name"].get<std::string>();
+    }
+    if (j.contains("provenance")) {
+      const json& p = j["provenance"];
+      if (!p.is_object()) throw ModelError(path, "provenance", "must be an object");
+      if (p.contains("program") && p["program"].is_string()) r.provenance.program = p["program"].get<std::string>();
+      if (p.contains("seed") && p["seed"].is_number_unsigned()) r.provenance.seed = p["seed"].get<std::uint64_t>();
+      if (p.contains("description") && p["description"].is_string())
+        r.provenance.description = p["description"].get<std::string>();
+      if (p.contains("train_rmse") && p["train_rmse"].is_number())
+        r.provenance.train_rmse = p["train_rmse"].get<double>();
+      if (p.contains("samples") && p["samples"].is_number_unsigned())
+        r.provenance.samples = p["samples"].get<std::size_t>();
+    }
+    return r;
+  });
 }
 
 SvrSelection selectSvrParams(const MatX& X, const VecX& y, const SvrParams& base, const std::vector<double>& C_grid,

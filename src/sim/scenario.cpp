@@ -2,13 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <system_error>
 
 #include <nlohmann/json.hpp>
 
 #include "domo/body/joints.hpp"
+#include "../common/json_input.hpp"
 #include "scenario_reader.hpp"
 
 namespace domo::sim {
@@ -504,18 +507,32 @@ void validate(const Scenario& s) {
 }
 
 Scenario parseScenario(const std::string& text, const std::string& source_name) {
+  if (text.size() > kMaxScenarioBytes) {
+    throw ScenarioError(
+        source_name, "",
+        std::to_string(text.size()) + " bytes is more than the limit of " + std::to_string(kMaxScenarioBytes));
+  }
   json root;
   try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw ScenarioError(source_name, "", std::string("invalid JSON: ") + e.what());
+    root = domo::detail::parseJson(text);
+  } catch (const domo::detail::JsonInputError& e) {
+    throw ScenarioError(source_name, e.key, "invalid JSON: " + e.problem);
   }
-  return parse(root, source_name);
+  try {
+    return parse(root, source_name);
+  } catch (const json::exception& e) {  // a check the reader missed: still the documented error
+    throw ScenarioError(source_name, "", std::string("unexpected JSON content: ") + e.what());
+  }
 }
 
 Scenario loadScenario(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw ScenarioError(path, "", "cannot open the file");
+  std::error_code ec;
+  if (const auto bytes = std::filesystem::file_size(path, ec); !ec && bytes > kMaxScenarioBytes) {
+    throw ScenarioError(
+        path, "", std::to_string(bytes) + " bytes is more than the limit of " + std::to_string(kMaxScenarioBytes));
+  }
   std::stringstream ss;
   ss << in.rdbuf();
   return parseScenario(ss.str(), path);

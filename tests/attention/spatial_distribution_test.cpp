@@ -123,6 +123,29 @@ TEST(SpatialDistribution, LoadRejectsOtherFilesNamingThem) {
   std::filesystem::remove(other);
 }
 
+TEST(SpatialDistribution, LoadRejectsExpiredDetectionsAndHugeCounts) {
+  // A face seen at t = 0 with Δw = 0.02/s has expired (weight 0.01) at 49.5 s; a file whose clock
+  // is 60 s cannot hold it. Saved files only hold live detections.
+  const std::string axes = "-1.5707963267948966 1.5707963267948966 100\n-1.5707963267948966 1.5707963267948966 100\n";
+  const std::string path = tempPath("expired.txt");
+  { std::ofstream(path) << "domo-decaying-histogram 1 2\n" << axes << "0.02 0.01 65536 60\n1\n5050 1 0\n"; }
+  try {
+    SpatialDistribution::load(path);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("had expired"), std::string::npos) << e.what();
+  }
+  // a capacity of 10^9 detections is refused, not allocated
+  { std::ofstream(path) << "domo-decaying-histogram 1 2\n" << axes << "0.02 0.01 1000000000 0\n0\n"; }
+  EXPECT_THROW(SpatialDistribution::load(path), std::runtime_error);
+  std::filesystem::remove(path);
+  // and so is a 100 000 × 100 000 distribution in code
+  SpatialDistributionParams p;
+  p.bins = 100000;
+  EXPECT_THROW(SpatialDistribution{p}, std::invalid_argument);
+}
+
 TEST(SpatialDistribution, AddingDoesNotAllocate) {
   SpatialDistribution d;
   d.add(SesPoint{0, 0, 1}, 0.0);

@@ -54,7 +54,7 @@ INSTANTIATE_TEST_SUITE_P(
                            "link 'left_camera', which does not exist"},
                       Case{"unknown_mimic.urdf", "joint 'right_finger2_knuckle2'", "names an unknown joint"},
                       Case{"unparsable.urdf", "XML document", "unparsable XML"},
-                      Case{"massless_moving_link.urdf", "link 'neck_roll_link'", "no positive <inertial><mass>"},
+                      Case{"massless_moving_link.urdf", "link 'neck_roll_link'", "<inertial><mass> must be > 0"},
                       Case{"unactuated_joint.urdf", "joint 'tail_wag'", "neither one of Domo's 29"}),
     [](const ::testing::TestParamInfo<Case>& info) {
       std::string n = info.param.file;

@@ -1,5 +1,5 @@
-# Installs libdomo into a temporary prefix, builds examples/consumer against it with
-# find_package(domo) and runs it.
+# Installs libdomo into a temporary prefix, moves it, builds examples/consumer against it with
+# find_package(domo) and runs it without access to the source tree's data (run_consumer.cmake).
 add_test(NAME install.consumer
   COMMAND ${CMAKE_COMMAND}
     -DDOMO_BINARY_DIR=${CMAKE_BINARY_DIR}

@@ -1,16 +1,27 @@
-# cmake -P script: install, configure + build the consumer, run it. Fails on any error.
+# cmake -P script: installs libdomo, moves the install tree to another prefix (the first is gone),
+# configures + builds the consumer against the moved tree and runs it with DOMO_DATA_DIR unset and
+# DOMO_DATA_NO_FALLBACK=1, so the data can only come from share/domo beside the moved library (the
+# source tree and the configured prefix are not tried). Then, with that share/domo renamed away,
+# the consumer must fail naming the directory it tried. Fails on any error.
 file(REMOVE_RECURSE ${WORK_DIR})
-set(prefix ${WORK_DIR}/prefix)
+set(staging ${WORK_DIR}/staging)
+set(prefix ${WORK_DIR}/moved/prefix)
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   message(STATUS "${out}")
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "command failed (${rc}): ${ARGN}\n${out}\n${err}")
   endif()
+  set(run_output "${out}" PARENT_SCOPE)
 endfunction()
-run(${CMAKE_COMMAND} --install ${DOMO_BINARY_DIR} --prefix ${prefix})
+run(${CMAKE_COMMAND} --install ${DOMO_BINARY_DIR} --prefix ${staging})
+file(MAKE_DIRECTORY ${WORK_DIR}/moved)
+file(RENAME ${staging} ${prefix})
+if(EXISTS ${staging})
+  message(FATAL_ERROR "${staging} still exists after the move")
+endif()
 foreach(f lib/cmake/domo/domoConfig.cmake lib/cmake/domo/domoConfigVersion.cmake lib/pkgconfig/domo.pc
-          include/domo/core/se3.hpp share/domo)
+          include/domo/core/se3.hpp share/domo/domo.urdf)
   if(NOT EXISTS ${prefix}/${f})
     message(FATAL_ERROR "install is missing ${f}")
   endif()
@@ -18,4 +29,23 @@ endforeach()
 run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE_DIR} -B ${WORK_DIR}/build -G ${GENERATOR}
     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
-run(${WORK_DIR}/build/domo_consumer)
+set(isolated ${CMAKE_COMMAND} -E env --unset=DOMO_DATA_DIR DOMO_DATA_NO_FALLBACK=1)
+run(${isolated} ${WORK_DIR}/build/domo_consumer)
+file(REAL_PATH ${prefix}/share/domo expected_data)
+string(FIND "${run_output}" "data directory: ${expected_data}\n" at)
+if(at LESS 0)
+  message(FATAL_ERROR "the consumer did not use ${expected_data}:\n${run_output}")
+endif()
+# Without share/domo beside the library nothing else may be found.
+file(RENAME ${prefix}/share/domo ${prefix}/share/domo.hidden)
+execute_process(COMMAND ${isolated} ${WORK_DIR}/build/domo_consumer
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+file(RENAME ${prefix}/share/domo.hidden ${prefix}/share/domo)
+if(rc EQUAL 0)
+  message(FATAL_ERROR "the consumer ran without its data directory:\n${out}")
+endif()
+string(FIND "${err}" "libdomo data directory not found: tried ${expected_data}" at)
+if(at LESS 0)
+  message(FATAL_ERROR "unexpected failure without the data directory (${rc}):\n${out}\n${err}")
+endif()
+message(STATUS "relocated install: data found at ${expected_data}; without it: ${err}")

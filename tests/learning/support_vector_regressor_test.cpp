@@ -211,7 +211,7 @@ TEST(SupportVectorRegressor, LoadNamesTheFileTheKeyAndTheProblem) {
   } catch (const ModelError& e) {
     EXPECT_EQ(e.key(), "<file>");
   }
-  expectError("malformed.json", "{\"format\": ", "<json>", "malformed JSON");
+  expectError("malformed.json", "{\"format\": ", "format", "malformed JSON");  // the value of "format" is cut off
   expectError("format.json", replace("\"domo-svr\"", "\"other\""), "format", "domo-svr");
   expectError("version.json", replace("\"version\": 1", "\"version\": 2"), "version", "must be 1");
   expectError("gamma.json", replace("\"gamma\": ", "\"gamma\": -1, \"x\": "), "gamma", "> 0");

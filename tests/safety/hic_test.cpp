@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "domo/core/random.hpp"
 
@@ -59,7 +61,7 @@ TEST(Hic, InverseRoundTrip) {
     EXPECT_NEAR(headInjuryCriterion(m, kcov, moper, speedForHic(m, kcov, moper, 100.0)), 100.0, 1e-9);
     EXPECT_NEAR(robotMassForHic(kcov, moper, v, h), m, 1e-8 * m);
   }
-  EXPECT_TRUE(std::isnan(speedForHic(HicParams{}, -1.0)));
+  EXPECT_THROW(speedForHic(HicParams{}, -1.0), std::invalid_argument);
   EXPECT_DOUBLE_EQ(speedForHic(HicParams{}, 0.0), 0.0);
 }
 
@@ -72,6 +74,45 @@ TEST(Hic, RobotMassAndStiffnessThatGiveAFigure) {
   EXPECT_NEAR(driveStiffnessForMass(m, p.link_mass, p.rotor_mass, p.joint_stiffness), 120.0e3, 1e-6);
   // Below Mlink no stiffness can give the mass.
   EXPECT_TRUE(std::isnan(driveStiffnessForMass(2.0, p.link_mass, p.rotor_mass, p.joint_stiffness)));
+}
+
+// Negative or non-finite masses and stiffnesses used to give finite HIC figures (a negative link
+// mass, a NaN override silently ignored); every entry point now throws naming the argument.
+TEST(Hic, RejectsNegativeAndNonFiniteInputs) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const auto throwsNaming = [](auto f, const std::string& name) {
+    try {
+      f();
+      ADD_FAILURE() << name << ": no exception";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  };
+  const auto withField = [](double HicParams::*field, double v) {
+    HicParams p;
+    p.*field = v;
+    return p;
+  };
+  throwsNaming([&] { effectiveRobotMass(withField(&HicParams::link_mass, -2.8)); }, "link_mass");
+  throwsNaming([&] { effectiveRobotMass(withField(&HicParams::rotor_mass, -12.0)); }, "rotor_mass");
+  throwsNaming([&] { effectiveRobotMass(withField(&HicParams::drive_stiffness, -1.0)); }, "drive_stiffness");
+  throwsNaming([&] { effectiveRobotMass(withField(&HicParams::joint_stiffness, 0.0)); }, "joint_stiffness");
+  throwsNaming([&] { effectiveRobotMass(withField(&HicParams::robot_mass_override, nan)); }, "robot_mass_override");
+  throwsNaming([&] { effectiveRobotMass(withField(&HicParams::robot_mass_override, -25.0)); }, "robot_mass_override");
+  throwsNaming([&] { headInjuryCriterion(withField(&HicParams::covering_stiffness, -25e3), 1.0); },
+               "covering_stiffness");
+  throwsNaming([&] { headInjuryCriterion(withField(&HicParams::operator_mass, nan), 1.0); }, "operator_mass");
+  throwsNaming([&] { headInjuryCriterion(-3.0, 25e3, 4.0, 1.0); }, "robot_mass");
+  throwsNaming([&] { headInjuryCriterion(3.0, 25e3, 4.0, -1.0); }, "speed");
+  throwsNaming([&] { headInjuryCriterion(3.0, 25e3, 4.0, inf); }, "speed");
+  throwsNaming([&] { speedForHic(3.0, 25e3, -4.0, 100.0); }, "operator_mass");
+  throwsNaming([&] { robotMassForHic(25e3, 4.0, 0.0, 100.0); }, "speed");
+  throwsNaming([&] { driveStiffnessForMass(3.0, 2.8, -12.0, 3e6); }, "rotor_mass");
+  throwsNaming([&] { rotorCoupling(nan, 3e6); }, "drive_stiffness");
+  // The documented no-solution cases still return NaN for valid inputs, and Ks = +inf stays valid.
+  EXPECT_TRUE(std::isnan(robotMassForHic(25e3, 4.0, 1.0, 0.0)));
+  EXPECT_DOUBLE_EQ(effectiveRobotMass(withField(&HicParams::drive_stiffness, inf)), 14.8);
 }
 
 TEST(Hic, Fig413Configurations) {

@@ -13,4 +13,8 @@ if(TARGET domo_sim)
       lsan_suppressions.cpp
     LIBS domo::sim ${OpenCV_LIBS}
     TIMEOUT 300)
+  # The scenario reader's bad-input checks need no MuJoCo world: a small binary of their own.
+  domo_add_test(NAME sim_input LABEL sim
+    SOURCES scenario_input_test.cpp
+    LIBS domo::sim)
 endif()

@@ -39,8 +39,4 @@ if(TARGET domo_sim)
     SOURCES tip_skills_sim_test.cpp tip_servo_perception_sim_test.cpp
     LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
     TIMEOUT 300)
-  domo_add_test(NAME tip_use_sim LABEL skills
-    SOURCES tip_use_sim_test.cpp
-    LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
-    TIMEOUT 300)
 endif()

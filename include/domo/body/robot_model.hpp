@@ -31,6 +31,20 @@ class ModelError : public std::runtime_error {
   std::string element_;
 };
 
+/// What RobotModel refuses in a URDF (a ModelError names the file, the element and the limit);
+/// docs/reliability.md "Bad input". The bounds are far outside any humanoid's values: they catch
+/// corrupt or hostile files, whose numbers would otherwise load and give NaN or infinite dynamics.
+struct UrdfLimits {
+  static constexpr std::size_t max_bytes = std::size_t{16} << 20;  // the whole document (domo.urdf: 38 kB)
+  static constexpr int max_depth = 64;               // element nesting, checked before parsing (URDF uses ~5)
+  static constexpr double max_coordinate = 1e3;      // m: every |x|, |y|, |z| of an <origin>, every shape size
+  static constexpr double max_mass = 1e4;            // kg per link; an <inertial> mass must also be > 0
+  static constexpr double max_inertia = 1e4;         // kg m²: every |element| of an <inertia>
+  static constexpr double max_joint_limit = 1e3;     // rad (m): |lower|, |upper| of a <limit>
+  static constexpr double max_rate_or_effort = 1e6;  // rad/s (m/s) and N m (N): <limit> velocity, effort
+  static constexpr double max_mimic_factor = 1e3;    // |multiplier|, |offset| of a <mimic>
+};
+
 enum class JointType { revolute, continuous, prismatic, fixed };
 
 struct JointLimits {
@@ -98,9 +112,13 @@ struct RobotModelOptions {
 
 class RobotModel {
  public:
-  /// Loads and validates a URDF file. Throws ModelError naming the file and the element.
+  /// Loads and validates a URDF file. Throws ModelError naming the file and the element; a file
+  /// larger than UrdfLimits::max_bytes is refused before it is read.
   static RobotModel fromFile(const std::string& path, const RobotModelOptions& options = {});
-  /// Loads from URDF text; source_name is used in error messages in place of a file name.
+  /// Loads from URDF text; source_name is used in error messages in place of a file name. Text
+  /// larger than UrdfLimits::max_bytes or nested deeper than UrdfLimits::max_depth is refused
+  /// before parsing; every number must be finite and within UrdfLimits; inertias must be positive
+  /// semi-definite and satisfy the triangle inequality of principal moments.
   static RobotModel fromString(const std::string& urdf_xml, const std::string& source_name = "<string>",
                                const RobotModelOptions& options = {});
   /// data/domo.urdf, located with domo::dataPath().

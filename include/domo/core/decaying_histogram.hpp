@@ -45,6 +45,12 @@ class DecayingHistogram {
                                       // closest to expiry is dropped
   };
 
+  /// Bounds checked before anything is allocated (the bins take 24 bytes each, the live
+  /// detections 40 bytes each), so a bad Params or file fails with a clear error, not bad_alloc.
+  static constexpr std::size_t kMaxBins = std::size_t{1} << 22;      // all bins together (4 194 304)
+  static constexpr std::size_t kMaxCapacity = std::size_t{1} << 22;  // live detections
+  static constexpr double kMaxWeight = 1e6;                          // w0 of one detection (1 in §6.3.2)
+
   explicit DecayingHistogram(const Params& p) : p_(p) {
     std::size_t total = 1;
     for (int d = 0; d < N; ++d) {
@@ -53,14 +59,22 @@ class DecayingHistogram {
         throw std::invalid_argument("DecayingHistogram: axis " + std::to_string(d) +
                                     " needs bins > 0 and a finite range with max > min");
       }
+      if (static_cast<std::size_t>(a.bins) > kMaxBins / total) {
+        throw std::invalid_argument("DecayingHistogram: more than " + std::to_string(kMaxBins) + " bins in all (axis " +
+                                    std::to_string(d) + " has " + std::to_string(a.bins) + ")");
+      }
       stride_[d] = total;
       total *= static_cast<std::size_t>(a.bins);
     }
     if (!(p_.decay_per_second >= 0.0) || !std::isfinite(p_.decay_per_second)) {
       throw std::invalid_argument("DecayingHistogram: decay_per_second must be finite and >= 0");
     }
-    if (!(p_.min_weight >= 0.0)) {
-      throw std::invalid_argument("DecayingHistogram: min_weight must be >= 0");
+    if (!(p_.min_weight >= 0.0) || !std::isfinite(p_.min_weight)) {
+      throw std::invalid_argument("DecayingHistogram: min_weight must be finite and >= 0");
+    }
+    if (p_.capacity > kMaxCapacity) {
+      throw std::invalid_argument("DecayingHistogram: capacity " + std::to_string(p_.capacity) + " is more than " +
+                                  std::to_string(kMaxCapacity));
     }
     bins_.assign(total, Bin{});
     if (decaying()) heap_.reserve(p_.capacity);
@@ -97,9 +111,9 @@ class DecayingHistogram {
 
   /// Adds a detection at x seen at time t with initial weight w0 (1.0 in §6.3.2). Advances the
   /// clock to t first. Returns false (and adds nothing) if x is outside the range, or w0 is not a
-  /// positive finite number. Never allocates.
+  /// positive number of at most kMaxWeight. Never allocates.
   bool add(const Point& x, double t, double w0 = 1.0) noexcept {
-    if (!std::isfinite(t) || !(w0 > 0.0) || !std::isfinite(w0)) return false;
+    if (!std::isfinite(t) || !(w0 > 0.0) || !(w0 <= kMaxWeight)) return false;
     const auto idx = binOf(x);
     if (!idx) return false;
     advance(t);
@@ -214,7 +228,10 @@ class DecayingHistogram {
   }
 
   /// Reads a histogram written by save(). Throws std::runtime_error naming the file and the
-  /// problem (wrong header, dimension, malformed numbers, a bin out of range).
+  /// problem (wrong header, dimension, malformed numbers, a bin out of range, more bins or
+  /// capacity than kMaxBins / kMaxCapacity, more rows than bins or capacity, a repeated bin, a
+  /// weight that is not in (0, kMaxWeight], a detection later than the file's clock or already
+  /// expired at it, a total weight that disagrees with the bins).
   static DecayingHistogram load(const std::string& path) {
     std::ifstream in(path);
     auto fail = [&](const std::string& what) -> void {
@@ -233,6 +250,7 @@ class DecayingHistogram {
     }
     double now = 0.0;
     if (!(in >> p.decay_per_second >> p.min_weight >> p.capacity >> now)) fail("malformed parameter line");
+    if (!std::isfinite(now)) fail("the clock is not finite");
     DecayingHistogram h = [&] {
       try {
         return DecayingHistogram(p);
@@ -244,27 +262,53 @@ class DecayingHistogram {
     h.now_ = now;
     std::size_t rows = 0;
     if (!(in >> rows)) fail("missing row count");
+    if (h.decaying() && rows > p.capacity) {
+      fail(std::to_string(rows) + " detections is more than the capacity " + std::to_string(p.capacity));
+    }
+    if (!h.decaying() && rows > h.bins_.size()) {
+      fail(std::to_string(rows) + " bin rows is more than the " + std::to_string(h.bins_.size()) + " bins");
+    }
     for (std::size_t r = 0; r < rows; ++r) {
       std::size_t bin = 0;
+      const std::string row = std::to_string(r);
       if (h.decaying()) {
         double w0 = 0, t = 0;
-        if (!(in >> bin >> w0 >> t)) fail("malformed detection row " + std::to_string(r));
-        if (bin >= h.bins_.size() || !(w0 > 0) || !std::isfinite(t)) fail("bad detection row " + std::to_string(r));
-        if (h.heap_.size() >= p.capacity) fail("more detections than capacity");
-        h.heap_.push_back(Live{t + (w0 - p.min_weight) / p.decay_per_second, bin, w0, t});
+        if (!(in >> bin >> w0 >> t)) fail("malformed detection row " + row);
+        if (bin >= h.bins_.size() || !(w0 > 0) || !std::isfinite(t)) fail("bad detection row " + row);
+        if (!(w0 >= p.min_weight && w0 <= kMaxWeight)) {
+          fail("detection row " + row + ": weight must be in [min_weight, " + std::to_string(kMaxWeight) + "]");
+        }
+        if (t > now) fail("detection row " + row + " is later than the file's clock");
+        const double expiry = t + (w0 - p.min_weight) / p.decay_per_second;
+        if (expiry < now) fail("detection row " + row + " had expired before the file's clock");
+        h.heap_.push_back(Live{expiry, bin, w0, t});
         std::push_heap(h.heap_.begin(), h.heap_.end(), Later{});
         h.insert(bin, w0, t);
       } else {
         long n = 0;
         double w0 = 0;
-        if (!(in >> bin >> n >> w0)) fail("malformed bin row " + std::to_string(r));
-        if (bin >= h.bins_.size() || n <= 0 || !(w0 > 0)) fail("bad bin row " + std::to_string(r));
+        if (!(in >> bin >> n >> w0)) fail("malformed bin row " + row);
+        if (bin >= h.bins_.size() || n <= 0 || !(w0 > 0)) fail("bad bin row " + row);
+        if (n > (1L << 40) || !(w0 <= static_cast<double>(n) * kMaxWeight)) {
+          fail("bin row " + row + ": more than 2^40 detections or more than " + std::to_string(kMaxWeight) +
+               " per detection");
+        }
+        if (h.bins_[bin].n != 0) fail("bin row " + row + " repeats bin " + std::to_string(bin));
         h.bins_[bin].n = n;
         h.bins_[bin].w0 = w0;
         h.total_.n += n;
         h.total_.w0 += w0;
         h.count_ += static_cast<std::size_t>(n);
       }
+    }
+    // Every row went into its bin and into the total; their sums must agree.
+    double sum = 0.0, scale = 0.0;
+    for (const Bin& b : h.bins_) {
+      sum += h.weightOf(b);
+      scale += b.w0;
+    }
+    if (!std::isfinite(sum) || std::abs(sum - h.totalWeight()) > 1e-9 * scale + 1e-12) {
+      fail("the total weight disagrees with the bins");
     }
     return h;
   }

@@ -10,6 +10,8 @@
 //
 // nearest() and CanonicalSwivel::update() are noexcept and allocation-free (100 Hz); construction,
 // learning and file I/O allocate and throw.
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -53,7 +55,10 @@ std::vector<ArmVec> clusterPostures(const std::vector<ArmVec>& samples, const Po
 /// Posture files (data/postures/*.csv): '#' comment lines, a header row naming the arm's six joints
 /// (joints.hpp names, e.g. right_shoulder_pitch,...), then one posture per row in radians.
 /// readPostureFile throws std::runtime_error naming the file, the line and the problem, including a
-/// header for the other arm.
+/// header for the other arm, a value that is not finite or beyond ±kMaxPostureAngle, and more than
+/// kMaxPostureRows postures.
+inline constexpr double kMaxPostureAngle = 2.0 * M_PI;  // rad; Domo's joints turn well within ±π
+inline constexpr std::size_t kMaxPostureRows = 100000;  // the recorded samples are 4000 rows
 std::vector<ArmVec> readPostureFile(const std::string& path, body::Side side);
 void writePostureFile(const std::string& path, body::Side side, const std::vector<ArmVec>& postures,
                       const std::vector<std::string>& comment_lines, int decimals = 9);

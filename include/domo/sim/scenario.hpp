@@ -7,6 +7,7 @@
 //
 // Frames: every position is in {W}, the robot's torso base frame of data/domo.urdf (x forward,
 // y left, z up). The floor is at z = −robot.base_height.
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <array>
@@ -241,7 +242,12 @@ struct Scenario {
   const ObjectSpec* findObject(const std::string& name) const noexcept;
 };
 
-/// Loads and validates a scenario file. Throws ScenarioError("<path>", key, reason).
+/// Scenario files (and texts) larger than this are refused before parsing.
+inline constexpr std::size_t kMaxScenarioBytes = std::size_t{16} << 20;
+
+/// Loads and validates a scenario file. Throws ScenarioError("<path>", key, reason) and nothing
+/// else for any content: malformed JSON and numbers no double holds (1e400) name the key where
+/// they occur (docs/reliability.md).
 Scenario loadScenario(const std::string& path);
 /// Parses scenario JSON text; source_name is used in errors in place of a file name.
 Scenario parseScenario(const std::string& json_text, const std::string& source_name = "<string>");

@@ -177,14 +177,15 @@ struct Tool {
 
 /// The tools of the §9.1.4 experiment (Fig. 9-3), tip positions in {H} (palm centre) for a power
 /// grasp.
-inline std::vector<Tool> thesisTools() {
-  return {
+inline const std::vector<Tool>& thesisTools() {
+  static const std::vector<Tool> v{
       {"pen", Vec3(0.000, 0.110, 0.005), 0.004},          {"finger", Vec3(0.075, 0.025, 0.030), 0.018},
       {"pliers", Vec3(0.005, 0.160, 0.020), 0.010},       {"electrical plug", Vec3(0.030, 0.080, 0.030), 0.020},
       {"scissors", Vec3(-0.010, 0.150, -0.020), 0.006},   {"bottle", Vec3(0.000, 0.170, 0.000), 0.030},
       {"hot-glue gun", Vec3(0.100, 0.070, 0.000), 0.008}, {"screwdriver", Vec3(0.010, 0.200, 0.000), 0.005},
       {"hammer", Vec3(0.040, 0.270, 0.000), 0.030},       {"brush", Vec3(0.020, 0.230, 0.040), 0.040},
   };
+  return v;
 }
 
 /// The four task categories of §9.4.2, three objects each; every tip lies within the k_d = 500 mm
@@ -194,8 +195,8 @@ struct TaskCategory {
   std::vector<Tool> objects;
 };
 
-inline std::vector<TaskCategory> thesisTaskCategories() {
-  return {
+inline const std::vector<TaskCategory>& thesisTaskCategories() {
+  static const std::vector<TaskCategory> v{
       {"shelf_place",
        {{"mug", Vec3(-0.005, 0.100, 0.010), 0.08},
         {"paper cup", Vec3(0.000, 0.110, 0.000), 0.07},
@@ -213,12 +214,14 @@ inline std::vector<TaskCategory> thesisTaskCategories() {
         {"small stirring spoon", Vec3(0.000, 0.200, -0.025), 0.03},
         {"condiment bottle", Vec3(0.005, 0.190, -0.035), 0.02}}},
   };
+  return v;
 }
 
 /// Points of the hand that the motion detector fires on when the object's tip is hidden (§9.4.2):
 /// the knuckles and a fingertip, in {H}.
-inline std::vector<Vec3> handFeatures() {
-  return {Vec3(0.035, -0.020, 0.040), Vec3(0.060, 0.020, 0.045), Vec3(0.030, 0.030, 0.035)};
+inline const std::vector<Vec3>& handFeatures() {
+  static const std::vector<Vec3> v{Vec3(0.035, -0.020, 0.040), Vec3(0.060, 0.020, 0.045), Vec3(0.030, 0.030, 0.035)};
+  return v;
 }
 
 /// One detection for the §9.4.2 protocol (see PriorDetectionMix).

@@ -1,0 +1,21 @@
+#pragma once
+// Internal to domo::body: a cheap scan of URDF text before urdfdom parses it. urdfdom's XML parser
+// recurses once per nested element, so a deeply nested document overflows the stack (40 000 levels
+// kill the process) or takes seconds; this scan measures the size and the element nesting depth in
+// one pass without recursion, so RobotModel can refuse such a document with a ModelError.
+#include <cstddef>
+#include <string>
+
+namespace domo::body::detail {
+
+/// The deepest element nesting of an XML text (the root element is depth 1). Comments, CDATA,
+/// processing instructions, <!DOCTYPE ...> and quoted attribute values are skipped; end tags and
+/// self-closing tags are honoured. It is not a validator: malformed text gives some depth and is
+/// left to the parser. Stops counting once max_depth is exceeded and returns max_depth + 1.
+int xmlNestingDepth(const std::string& xml, int max_depth);
+
+/// The reason a URDF text is refused before parsing ("" if it is not): larger than max_bytes, or
+/// nested deeper than max_depth.
+std::string urdfPrescanProblem(const std::string& xml, std::size_t max_bytes, int max_depth);
+
+}  // namespace domo::body::detail

@@ -111,6 +111,35 @@ TEST(PostureFile, RoundTripsAndNamesTheProblem) {
   EXPECT_THROW(readPostureFile(tempFile("does_not_exist.csv"), body::Side::right), std::runtime_error);
 }
 
+TEST(PostureFile, AbsurdAnglesAndRowCountsAreRefused) {
+  const std::string header =
+      "right_shoulder_pitch,right_shoulder_roll,right_shoulder_yaw,right_elbow_pitch,"
+      "right_wrist_roll,right_wrist_pitch\n";
+  const std::string bad = tempFile("postures_absurd.csv");
+  // 1e300 rad is finite but no posture; 1e400 overflows strtod to inf
+  for (const char* v : {"1e300", "-6.2832", "1e400"}) {
+    writeText(bad, header + "0,0,0," + v + ",0,0\n");
+    try {
+      readPostureFile(bad, body::Side::right);
+      ADD_FAILURE() << v << " accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(bad + ":2: value 4"), std::string::npos) << e.what();
+    }
+  }
+  writeText(bad, header + "0,0,0,6.2831,0,0\n");  // just inside 2π
+  EXPECT_EQ(readPostureFile(bad, body::Side::right).size(), 1u);
+  std::string many = header;
+  for (std::size_t i = 0; i <= kMaxPostureRows; ++i) many += "0,0,0,0,0,0\n";
+  writeText(bad, many);
+  try {
+    readPostureFile(bad, body::Side::right);
+    ADD_FAILURE() << "accepted " << kMaxPostureRows + 1 << " rows";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("more than 100000 postures"), std::string::npos) << e.what();
+  }
+  std::remove(bad.c_str());
+}
+
 TEST(CanonicalPostures, ShippedSetFollowsFromTheShippedSamples) {
   for (body::Side side : {body::Side::right, body::Side::left}) {
     const std::vector<ArmVec> samples = readPostureFile(dataPath(CanonicalPostures::samplesFile(side)), side);

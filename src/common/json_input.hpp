@@ -103,8 +103,8 @@ inline nlohmann::json parseJson(const std::string& text) {
   }
   if (!ok) {
     if (tracker.tooDeep()) {
-      throw JsonInputError{"", "objects and arrays are nested more than " +
-                                   std::to_string(JsonKeyPathTracker::kMaxDepth) + " deep"};
+      throw JsonInputError{
+          "", "objects and arrays are nested more than " + std::to_string(JsonKeyPathTracker::kMaxDepth) + " deep"};
     }
     throw JsonInputError{tracker.error.key, tracker.error.problem.empty() ? "malformed JSON" : tracker.error.problem};
   }

@@ -58,8 +58,7 @@ std::string readText(const std::string& path) {
 }
 
 std::string scratch(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("domo_faults_" + std::to_string(::getpid()) + "_" + name))
-      .string();
+  return (std::filesystem::temp_directory_path() / ("domo_faults_" + std::to_string(::getpid()) + "_" + name)).string();
 }
 
 struct Tally {
@@ -160,8 +159,7 @@ TEST(LoaderMutation, Scenario) {
   }
   ASSERT_GE(seeds.size(), 5u);
   const Tally t = campaign<sim::ScenarioError, sim::Scenario>(
-      "scenario", seeds, 7,
-      [](const std::string& text) { return sim::parseScenario(text, "mutant.json"); },
+      "scenario", seeds, 7, [](const std::string& text) { return sim::parseScenario(text, "mutant.json"); },
       [](const sim::Scenario& s) -> std::string {
         for (const sim::ObjectSpec& o : s.objects) {
           if (!o.position.allFinite() || !o.rpy.allFinite() || !o.size.allFinite() || !std::isfinite(o.diameter) ||

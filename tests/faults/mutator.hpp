@@ -32,9 +32,9 @@ class Mutator {
   static std::vector<std::pair<std::size_t, std::size_t>> numbers(const std::string& s) {
     std::vector<std::pair<std::size_t, std::size_t>> out;
     for (std::size_t i = 0; i < s.size();) {
-      const bool start = std::isdigit(static_cast<unsigned char>(s[i])) ||
-                         ((s[i] == '-' || s[i] == '.') && i + 1 < s.size() &&
-                          std::isdigit(static_cast<unsigned char>(s[i + 1])));
+      const bool start =
+          std::isdigit(static_cast<unsigned char>(s[i])) ||
+          ((s[i] == '-' || s[i] == '.') && i + 1 < s.size() && std::isdigit(static_cast<unsigned char>(s[i + 1])));
       if (!start || (i > 0 && (std::isalnum(static_cast<unsigned char>(s[i - 1])) || s[i - 1] == '_'))) {
         ++i;
         continue;
@@ -50,10 +50,28 @@ class Mutator {
   }
 
   void once(std::string& s) {
-    static const std::array<const char*, 22> extremes = {
-        "1e400", "-1e400", "1e308",  "-1.7976931348623157e308", "nan", "NaN", "inf", "-inf", "0", "-0", "1e-320",
-        "4294967297", "18446744073709551616", "-9223372036854775809", "-1", "1e9", "1e200", "-1e200", "1.5.3", "",
-        "0x10", "1e"};
+    static const std::array<const char*, 22> extremes = {"1e400",
+                                                         "-1e400",
+                                                         "1e308",
+                                                         "-1.7976931348623157e308",
+                                                         "nan",
+                                                         "NaN",
+                                                         "inf",
+                                                         "-inf",
+                                                         "0",
+                                                         "-0",
+                                                         "1e-320",
+                                                         "4294967297",
+                                                         "18446744073709551616",
+                                                         "-9223372036854775809",
+                                                         "-1",
+                                                         "1e9",
+                                                         "1e200",
+                                                         "-1e200",
+                                                         "1.5.3",
+                                                         "",
+                                                         "0x10",
+                                                         "1e"};
     static const char structural[] = "{}[]<>\"',:/= \n-.e0123456789";
     switch (rng_.uniformInt(0, 6)) {
       case 0:

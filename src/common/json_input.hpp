@@ -57,7 +57,10 @@ class JsonKeyPathTracker : public nlohmann::json_sax<nlohmann::json> {
   }
   bool open(bool array) {
     value();
-    if (stack_.size() >= kMaxDepth) return false;  // reported by parse_json below
+    if (stack_.size() >= kMaxDepth) {
+      too_deep_ = true;  // sax_parse stops; parseJson() reports it
+      return false;
+    }
     stack_.push_back(Frame{array, 0, {}});
     return true;
   }
@@ -83,17 +86,18 @@ class JsonKeyPathTracker : public nlohmann::json_sax<nlohmann::json> {
     return p;
   }
   std::vector<Frame> stack_;
+  bool too_deep_ = false;
 
  public:
   static constexpr std::size_t kMaxDepth = 128;  // objects/arrays nested deeper are refused
-  bool tooDeep() const noexcept { return stack_.size() >= kMaxDepth; }
+  bool tooDeep() const noexcept { return too_deep_; }
 };
 
 /// Parses text into a json value; throws JsonInputError (never an nlohmann exception).
 inline nlohmann::json parseJson(const std::string& text) {
   using json = nlohmann::json;
-  // nlohmann's DOM parser recurses once per nesting level: the depth is checked first, by the
-  // non-recursive SAX pass, which also finds the key path of any error.
+  // A first SAX pass bounds the nesting depth and finds the key path of any error; only a text
+  // that passes it is built into a json value.
   JsonKeyPathTracker tracker;
   bool ok = false;
   try {

@@ -118,6 +118,33 @@ TEST(UrdfLimits, DeeplyNestedDocumentIsRefusedBeforeParsing) {
   EXPECT_EQ(loadError(ok), "");
 }
 
+TEST(UrdfPrescan, FindsJointCycles) {
+  using detail::urdfJointCycle;
+  const std::string two =
+      "<robot name='r'><link name='a'/><link name='b'/>"
+      "<joint name='j1' type='fixed'><parent link='a'/><child link='b'/></joint>"
+      "<joint name='j2' type='fixed'><parent link=\"b\"/><child link = 'a'/></joint></robot>";
+  EXPECT_NE(urdfJointCycle(two).find("cycle through link"), std::string::npos);
+  EXPECT_EQ(urdfJointCycle(minimal()), "");
+  // a tree where a link has two children is no cycle; <parent> outside a <joint> is not a joint's
+  EXPECT_EQ(urdfJointCycle("<robot><joint><parent link='a'/><child link='b'/></joint>"
+                           "<joint><parent link='a'/><child link='c'/></joint><x><parent link='c'/><child "
+                           "link='a'/></x></robot>"),
+            "");
+}
+
+TEST(UrdfLimits, JointCycleIsRefusedBeforeUrdfdom) {
+  // urdfdom refuses a cycle ("No root link found") but leaks the links (1104 bytes for two links,
+  // LeakSanitizer); RobotModel refuses it before urdfdom reads it.
+  std::string xml = minimal();
+  xml.insert(xml.find("<link name=\"torso\"/>"),
+             R"(<joint name="loop" type="fixed"><parent link="right_arm1"/><child link="torso"/></joint>)");
+  const std::string msg = loadError(xml);
+  EXPECT_NE(msg.find("edited.urdf: XML document: refused before parsing: the joints form a cycle through link"),
+            std::string::npos)
+      << msg;
+}
+
 TEST(UrdfLimits, OversizedDocumentIsRefusedBeforeParsing) {
   std::string xml = minimal();
   xml.insert(xml.find("<robot"), "<!--" + std::string(UrdfLimits::max_bytes, ' ') + "-->");

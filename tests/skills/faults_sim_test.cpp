@@ -16,6 +16,7 @@
 #include "domo/skills/cooperative_skills.hpp"
 #include "domo/skills/perception_runner.hpp"
 #include "domo/slate/process.hpp"
+#include "handover_sim_params.hpp"
 
 using namespace domo;
 using namespace domo::skills;
@@ -23,21 +24,6 @@ using robot::FrameFault;
 using robot::ReadingFault;
 
 namespace {
-
-sim::SimParams simParams() {
-  sim::SimParams p;
-  p.image_width = 160;
-  p.image_height = 120;
-  p.camera_rate_hz = 15.0;
-  p.calibration = sim::CalibrationError::realistic();
-  return p;
-}
-
-PersonDetectorParams detectorParams(const body::RobotModel& model) {
-  PersonDetectorParams p;
-  p.ses_origin_W = egoSphereOrigin(model);
-  return p;
-}
 
 /// AssistedGrasp in the short hand-over scenario, the skills talking to the robot through the injector.
 struct FaultRig {
@@ -56,8 +42,8 @@ struct FaultRig {
   int zero_force_cycles = 0;              // cycles the robot's DSP watchdog held the arms limp
 
   FaultRig()
-      : robot(sim::loadScenario(dataPath("skills/scenarios/handover_short.json")), simParams()),
-        detector(detectorParams(robot.robotModel())),
+      : robot(sim::loadScenario(dataPath("skills/scenarios/handover_short.json")), skills::test::handoverSimParams()),
+        detector(skills::test::handoverDetectorParams(robot.robotModel())),
         runner(faults, detector, percepts) {
     clock.attach(robot);
     process = std::make_unique<slate::Process>(clock);

@@ -15,6 +15,7 @@
 #include "domo/skills/cooperative_skills.hpp"
 #include "domo/skills/perception_runner.hpp"
 #include "domo/slate/process.hpp"
+#include "handover_sim_params.hpp"
 #include "bottle_in_hand_fixture.hpp"
 
 using namespace domo;
@@ -22,21 +23,6 @@ using namespace domo::skills;
 using robot::Resource;
 
 namespace {
-
-sim::SimParams simParams() {
-  sim::SimParams p;
-  p.image_width = 160;
-  p.image_height = 120;
-  p.camera_rate_hz = 15.0;
-  p.calibration = sim::CalibrationError::realistic();  // docs/sim.md, "Camera poses and calibration error"
-  return p;
-}
-
-PersonDetectorParams detectorParams(const body::RobotModel& model) {
-  PersonDetectorParams p;
-  p.ses_origin_W = egoSphereOrigin(model);
-  return p;
-}
 
 /// A holding fixture: raises PowerGrasp for the first second so that a bottle placed in the hand by
 /// the test stays held until GraspDetect has seen the grasp (then PowerGrasp holds it itself).
@@ -70,8 +56,8 @@ struct SimRig {
   PerceptionRunner runner;
 
   explicit SimRig(const std::string& scenario, CooperativeSkillsParams params = {}, bool holding = false)
-      : robot(sim::loadScenario(dataPath("skills/scenarios/" + scenario)), simParams()),
-        detector(detectorParams(robot.robotModel())),
+      : robot(sim::loadScenario(dataPath("skills/scenarios/" + scenario)), skills::test::handoverSimParams()),
+        detector(skills::test::handoverDetectorParams(robot.robotModel())),
         runner(robot, detector, percepts) {
     if (holding) fixtureBottleInHand();
     clock.attach(robot);

@@ -60,10 +60,12 @@ WiggleFixture::WiggleFixture(slate::Process& p, robot::RobotBridge& bridge, cons
   for (std::size_t i = 0; i < body::kHeadDof; ++i)
     head_cmd_.joints[i] = robot::JointCommand{posture[body::kHeadBegin + i], 1.0, 0.0, robot::JointMode::angle};
   if (hold_head) head_ = bridge.claimHead(*this, 5.0);
-  addThread("fixture", 10, [this, hold_head] {
+  robot::RobotBridge* b = &bridge;
+  addThread("fixture", 10, [this, hold_head, b] {
     if (wiggle) wiggle_.raise();
-    grasp_.raise();
-    if (hold_head) head_.write(head_cmd_);
+    if (hold) grasp_.raise();
+    if (hold_head && hold) head_.write(head_cmd_);
+    if (hold_head && !hold) release(b->arbitrator(robot::Resource::head));
   });
 }
 

@@ -47,6 +47,9 @@ class WiggleFixture final : public slate::Module {
   WiggleFixture(slate::Process& p, robot::RobotBridge& bridge, const skills::WristWiggle& wiggler,
                 const skills::PowerGrasp& grasp, const actuation::JointArray<double>& posture, bool hold_head = true);
   bool wiggle = false;
+  /// false: the fixture lets go of the hand and the head (PowerGrasp's own hold keeps a grasped tool;
+  /// a skill that needs the head or the hand, e.g. SwitchHands, can then take them).
+  bool hold = true;
 
  private:
   slate::Raise wiggle_;

@@ -8,6 +8,7 @@ domo_add_layer(skills
     arm_modules.cpp
     motor_module.cpp
     arm_primitives.cpp
+    compliant_lower_module.cpp
     assisted_grasp.cpp
     cooperative_skills.cpp
     detect_modules.cpp
@@ -25,6 +26,8 @@ domo_add_layer(skills
     surface_place.cpp
     surface_skills.cpp
     surface_test.cpp
+    switch_hands.cpp
+    switch_hands_plan.cpp
     tip_estimate.cpp
     tip_pose_module.cpp
     tip_presentation.cpp

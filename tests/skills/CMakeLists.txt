@@ -43,4 +43,8 @@ if(TARGET domo_sim)
     SOURCES tip_use_sim_test.cpp
     LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
     TIMEOUT 300)
+  domo_add_test(NAME switch_hands_sim LABEL skills
+    SOURCES switch_hands_sim_test.cpp
+    LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
+    TIMEOUT 300)
 endif()

@@ -1,0 +1,60 @@
+#pragma once
+// CompliantLower as a Slate module on one arm (thesis §7.4, Appendix A 8: "Lowers the hand through force
+// control"; its user here is SwitchHands, §10.1: "CompliantLowerL brings the left hand down onto the
+// object"). The controller is control::CompliantLower (Kps = 0 with τ_bias = Jᵀ[0, 0, −f_z, 0, 0, 0]ᵀ);
+// as in SurfacePlace (docs/surface.md) the arm also follows a target descending at `speed` at low
+// stiffness, so that the unmodelled hand does not swing. Every time it takes the arm it starts from the
+// measured posture; the descent is measured by forward kinematics of the measured joints. Status on
+// "CompliantLower.<side>.Status" (MotorStatus: moving while lowering, failed past max_descent) and
+// "CompliantLower.<side>.Lower" (CompliantLowerStatus). Competes at fixed priority 0: acts only while a
+// skill raises it. The tick never allocates.
+#include "domo/control/compliant_lower.hpp"
+#include "domo/kinematics/arm_kit.hpp"
+#include "domo/skills/body_modules.hpp"
+#include "domo/skills/motor_module.hpp"
+
+namespace domo::skills {
+
+struct CompliantLowerModuleParams {
+  control::CompliantLowerParams lower{};  // f_z, max_descent
+  double speed = 0.04;                    // m/s of the descending target (ours)
+  double arm_stiffness = 0.2;             // Kps of the shoulder and elbow while lowering (ours)
+  double wrist_stiffness = 0.4;           // Kps of the wrist while lowering (ours)
+  double fixed_priority = 0.0;            // on the arm arbitrator: acts only when raised
+  double stiffness_priority = 2.0;
+  int period_ms = 10;
+  void validate() const;
+};
+
+struct CompliantLowerStatus {
+  control::CompliantLower::Phase phase = control::CompliantLower::Phase::idle;
+  double descent = 0.0;        // m the hand is below where the lowering started
+  double hand_speed_z = 0.0;   // m/s of the {H} origin, measured (positive up)
+  Vec3 hand_W = Vec3::Zero();  // {H} origin
+  double since = -1.0;         // process time the lowering started, s
+};
+
+class CompliantLowerModule final : public MotorModule {
+ public:
+  CompliantLowerModule(slate::Process& p, const BodyModules& body, body::Side side,
+                       const CompliantLowerModuleParams& params = {});
+  slate::Wire<CompliantLowerStatus>& lowerStatus() noexcept { return *lower_wire_; }
+  const CompliantLowerModuleParams& params() const noexcept { return params_; }
+
+ private:
+  void update() noexcept;
+
+  CompliantLowerModuleParams params_;
+  const kinematics::ArmKit& kit_;
+  control::CompliantLower lower_;
+  control::ArmStiffnessRequest stiffness_;
+  slate::Writer<robot::ArmCommand> arm_;
+  slate::Wire<CompliantLowerStatus>* lower_wire_ = nullptr;
+  slate::Writer<CompliantLowerStatus> lower_out_;
+  CompliantLowerStatus ls_;
+  ArmVec start_q_ = ArmVec::Zero();
+  Vec3 start_x_ = Vec3::Zero();
+  double last_z_ = 0.0;
+};
+
+}  // namespace domo::skills

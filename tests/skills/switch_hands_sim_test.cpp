@@ -1,0 +1,186 @@
+// SwitchHands (thesis §10.1, Fig. 10-2) on the simulated Domo: the mixing spoon (handle 22 mm) passes
+// from the right hand to the left. Fixture: the spoon is put into the right hand by
+// fixtureToolInRightHand (ToolWiggleRig). x̂_t comes from TipEstimate on the rendered frames of the
+// fixture's wiggle (WristWiggle + TipPerception), as in TipUse's Detect; every decision of SwitchHands
+// comes from the measured joints and x̂_t. The simulator's truth (objectInHand, objectPose,
+// objectFeaturePoint) only scores the run.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <string>
+
+#include "domo/skills/compliant_lower_module.hpp"
+#include "domo/skills/cooperative_skills.hpp"
+#include "domo/skills/posture_move.hpp"
+#include "domo/skills/switch_hands.hpp"
+#include "domo/skills/tip_modules.hpp"
+#include "domo/skills/watch_hand.hpp"
+#include "allocation_counter.hpp"
+#include "support/tool_wiggle.hpp"
+
+using namespace domo;
+using namespace domo::skills;
+
+namespace {
+
+struct SwitchRig {
+  examples::ToolWiggleSetup setup(std::uint64_t seed) {
+    examples::ToolWiggleSetup s;
+    s.calibration_seed = seed;
+    s.kind = "mixing_spoon";
+    s.diameter = 0.022;  // GraspDetect's aperture needs ≥ 20 mm (§7.3)
+    s.shift = 0.08;
+    s.perfect_calibration = false;
+    // The wiggle at the holder's canonical wrist position with the wrist angles that point a spoon held
+    // this way across the body: the hand-over's own move of the holder is then small (a long move of the
+    // wrist turns the light spoon in the grasp, which no estimate made before it can know).
+    s.wrist_W = SwitchHandsParams{}.holder_wrist_W;
+    s.wrist = Vec2(1.2, 1.0);
+    s.add_modules = [this](examples::ToolWiggleRig& r, const BodyModules& body, const ArmPrimitives& right) {
+      left.emplace(ArmPrimitives::declare(*r.process, body, body::Side::left));
+      PostureMoveParams hp;
+      hp.arrived_tolerance = 0.1;  // the wrist sags ~0.06 rad under the spoon at Kps 0.7
+      holder_move = &r.process->add<PostureMove>(body, body::Side::right, hp);
+      receiver_move = &r.process->add<PostureMove>(body, body::Side::left);
+      palm = &r.process->add<PalmServo>(body, body::Side::left, palm_sightings, r.robot.eyeIntrinsics());
+      WatchHandParams wp;
+      wp.head.reference_width = r.robot.eyeIntrinsics().width;
+      watch = &r.process->add<WatchHand>(*r.bridge, r.kit.arm(body::Side::left), wp);
+      lower = &r.process->add<CompliantLowerModule>(body, body::Side::left);
+      sw = &r.process->add<SwitchHands>(
+          SwitchHandsModules{right, *left, r.estimate->output(), *holder_move, *receiver_move, *palm, *watch, *lower},
+          params);
+      request = &r.process->add<TaskRequest>("SwitchRequest", right.task, *sw);
+      right_grasp = &right.grasp.output();
+      right_contact = &right.contact.output();
+    };
+    return s;
+  }
+
+  explicit SwitchRig(std::uint64_t seed = 1, const SwitchHandsParams& p = {}) : params(p), rig(setup(seed)) {}
+
+  /// The fixture's wiggle until TipEstimate publishes x̂_t; then the fixture lets go of hand and head.
+  bool estimateTip() {
+    rig.wiggleUntilEstimated(25.0);
+    rig.fixture->hold = false;
+    return rig.estimate->latest().tip_H.ok();
+  }
+
+  template <class Done>
+  bool runUntil(double seconds, Done done) {
+    for (int i = 0; i < static_cast<int>(std::lround(seconds * 100)); ++i) {
+      rig.cycle();
+      if (std::getenv("SWITCH_DEBUG") && i % 25 == 0) trace();
+      if (done()) return true;
+    }
+    return false;
+  }
+  void trace() const {
+    const GraspPercept& gr = right_grasp->value();
+    const GraspPercept& gl = left->grasp.output().value();
+    const ContactState& c = right_contact->value();
+    const TipControlStatus& ps = palm->lastStatus();
+    const Vec3 o = rig.robot.objectPose("tool").translation();
+    std::printf(
+        "t %.2f %s att %d grasp R %d %.3f L %d %.3f contact %d palm %s %.4f goal %.3f %.3f %.3f tool %.3f %.3f %.3f "
+        "inR "
+        "%d inL %d\n",
+        rig.process->now(), std::string(slate::toString(sw->stage())).c_str(), sw->attempts(), gr.grasped, gr.aperture,
+        gl.grasped, gl.aperture, c.contact, toString(ps.phase), ps.tip_error, sw->palmGoal().x(), sw->palmGoal().y(),
+        sw->palmGoal().z(), o.x(), o.y(), o.z(), rig.robot.objectInHand("tool", body::Side::right),
+        rig.robot.objectInHand("tool", body::Side::left));
+    if (std::getenv("SWITCH_DEBUG")) {
+      const SwitchHandsPlan& pl = sw->plan();
+      const Mat3 R = rig.robot.objectPose("tool").rotation();
+      robot::RobotState st;
+      const_cast<sim::SimRobot&>(rig.robot).readState(st);
+      const ArmVec ql = st.angle.segment<6>(static_cast<Eigen::Index>(body::armBegin(body::Side::left)));
+      const ArmVec qr = st.angle.head<6>();
+      const CompliantLowerStatus& ls = lower->lowerStatus().value();
+      const Vec3 lp = rig.robot.bodyPose("left_palm").translation();
+      const Vec3 lx = rig.robot.handPose(body::Side::left).rotation().col(0);
+      std::printf(
+          "  lower %d descent %.3f vz %.3f  left palm (truth) %.3f %.3f %.3f normal %.2f %.2f %.2f  tau_err %.2f\n",
+          int(ls.phase), ls.descent, ls.hand_speed_z, lp.x(), lp.y(), lp.z(), lx.x(), lx.y(), lx.z(),
+          right_contact->value().torque_error.norm());
+      std::printf("  moves %d %d  dq holder %s receiver %s\n", int(holder_move->status().value().phase),
+                  int(receiver_move->status().value().phase), fmt(qr - sw->plan().holder_q).c_str(),
+                  fmt(ql - sw->plan().receiver_q).c_str());
+      std::printf("  plan %d axis_err %.3f palm_err %.3f holder_q %s receiver_q %s tool_axis %.2f %.2f %.2f\n", pl.ok,
+                  pl.axis_error, pl.palm_error, fmt(pl.holder_q).c_str(), fmt(pl.receiver_q).c_str(), R(0, 2), R(1, 2),
+                  R(2, 2));
+    }
+  }
+  static std::string fmt(const ArmVec& q) {
+    char b[128];
+    std::snprintf(b, sizeof b, "[%.2f %.2f %.2f %.2f %.2f %.2f]", q[0], q[1], q[2], q[3], q[4], q[5]);
+    return b;
+  }
+  std::string owner(robot::Resource r) const {
+    const slate::ModuleId id = rig.bridge->owner(r);
+    return id == slate::kNoModule ? "none" : rig.process->moduleName(id);
+  }
+
+  SwitchHandsParams params;
+  LatestValue<TipSighting> palm_sightings;  // no PalmDetector: PalmServo servoes p_t by the kinematics
+  std::optional<ArmPrimitives> left;
+  PostureMove* holder_move = nullptr;
+  PostureMove* receiver_move = nullptr;
+  PalmServo* palm = nullptr;
+  WatchHand* watch = nullptr;
+  CompliantLowerModule* lower = nullptr;
+  SwitchHands* sw = nullptr;
+  TaskRequest* request = nullptr;
+  slate::Wire<GraspPercept>* right_grasp = nullptr;
+  slate::Wire<ContactState>* right_contact = nullptr;
+  examples::ToolWiggleRig rig;
+};
+
+TEST(SwitchHandsSim, PassesTheSpoonFromTheRightHandToTheLeft) {
+  SwitchRig t;
+  ASSERT_TRUE(t.estimateTip());
+  const Vec3 x_hat = t.rig.estimate->latest().tip_H.value;
+  std::printf("x_t (%.3f %.3f %.3f), true (%.3f %.3f %.3f): %.1f mm\n", x_hat.x(), x_hat.y(), x_hat.z(),
+              t.rig.trueTipH().x(), t.rig.trueTipH().y(), t.rig.trueTipH().z(),
+              1000 * (x_hat - t.rig.trueTipH()).norm());
+  t.request->set(true);
+  const bool finished = t.runUntil(60.0, [&] { return t.sw->outcome() != SwitchHandsOutcome::none; });
+  t.trace();
+  ASSERT_TRUE(finished) << "stage " << slate::toString(t.sw->stage());
+  EXPECT_EQ(t.sw->outcome(), SwitchHandsOutcome::switched) << toString(t.sw->outcome());
+  t.runUntil(3.0, [] { return false; });  // both arms retract
+  t.trace();
+  EXPECT_TRUE(t.rig.robot.objectInHand("tool", body::Side::left));
+  EXPECT_FALSE(t.rig.robot.objectInHand("tool", body::Side::right));
+  EXPECT_EQ(t.rig.process->faults(), 0u);
+}
+
+}  // namespace
+
+namespace {
+TEST(SwitchHandsExplore, DISABLED_Reach) {
+  sim::SimRobot robot(examples::toolScenario("mixing_spoon", 0.022));
+  kinematics::BodyKit kit(robot.robotModel());
+  const kinematics::ArmKit& lk = kit.arm(body::Side::left);
+  const kinematics::ArmKit& rk = kit.arm(body::Side::right);
+  const Vec3 tip_H(0.022, 0.249, 0.096), centre_H(0.015 + 0.011, 0, 0.05);
+  for (double x : {0.22, 0.28, 0.34, 0.40})
+    for (double y : {-0.35, -0.28, -0.20, -0.12})
+      for (double z : {0.05, 0.12, 0.20, 0.28, 0.36})
+        for (double dz : {0.0, 0.3}) {
+          ArmVec q, ql;
+          double e1 = 9, e2 = 9;
+          const Vec3 dir = Vec3(0, 1, dz).normalized();
+          if (!planHolderPosture(rk, Vec3(x, y, z), tip_H - centre_H, dir, q, e1)) continue;
+          const Iso3 T = rk.arm().handPose(q);
+          const Vec3 tip = T * tip_H, a = (tip - T * centre_H).normalized();
+          const Vec3 palm = tip - 0.08 * a + Vec3(0, 0, 0.011 + 0.025 + 0.06);
+          const bool ok = planReceiverPosture(lk, Vec3(0.015, 0, 0.05), palm, a, ql, e2);
+          std::printf("holder %.2f %.2f %.2f dz %.1f: err %.2f tip %.2f %.2f %.2f palm %d %.2f\n", x, y, z, dz, e1,
+                      tip.x(), tip.y(), tip.z(), ok, e2);
+        }
+}
+}  // namespace

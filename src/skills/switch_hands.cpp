@@ -44,7 +44,8 @@ void SwitchHandsParams::validate() const {
     bad("grip_from_tip/clearance/approach_height", "must be >= 0");
   if (!(lowered_stiffness >= 0.0 && lowered_stiffness <= 1.0)) bad("lowered_stiffness", "must be in [0, 1]");
   if (!(stiffness_priority > 2.0)) bad("stiffness_priority", "must exceed PostureMove's 2.0");
-  if (!(settle_time >= 0.0) || !(grasp_time >= 0.0) || !(grasp_grace >= 0.0)) bad("times", "must be >= 0");
+  if (!(settle_time >= 0.0) || !(grasp_time >= 0.0) || !(grasp_grace >= 0.0) || !(withdraw_time >= 0.0))
+    bad("times", "must be >= 0");
   if (!(move_timeout > 0.0) || !(servo_timeout > 0.0) || !(lower_timeout > 0.0) || !(grasp_timeout > 0.0) ||
       !(release_timeout > 0.0))
     bad("timeouts", "must be > 0");
@@ -128,6 +129,13 @@ void SwitchHands::objectAxis(Vec3& point_W, Vec3& axis_W) const noexcept {
   const Vec3 tip_W = T * tip_used_.tip_H.value;
   axis_W = (tip_W - T * centre_H).normalized();
   point_W = tip_W - params_.grip_from_tip * axis_W;
+}
+
+bool SwitchHands::receiverHolds() noexcept {
+  // GraspDetect on the receiver, held through a drop-out shorter than grasp_grace (its knuckle-speed rule
+  // drops while the fingers settle, ours)
+  if (receiver_grasp_->grasped) receiver_grasped_at_ = now();
+  return receiver_grasped_at_ >= stageStart() && now() - receiver_grasped_at_ <= params_.grasp_grace;
 }
 
 void SwitchHands::hold(slate::Writer<PostureGoal>& w, PostureGoal& g, const ArmVec& q) noexcept {
@@ -285,9 +293,9 @@ StageResult SwitchHands::control() {
   holder_goal_.write(holder_posture_);
   holder_move_raise_.raise();
   hold_raise_.raise();
-  receiver_move_raise_.raise();
+  lower_raise_.raise();  // the palm keeps pressing on the object while the fingers close (ours)
   grasp_raise_.raise();
-  if (receiver_grasp_->grasped) {
+  if (receiverHolds()) {
     if (since_ < 0.0) since_ = now();
     if (now() - since_ >= params_.grasp_time) return StageResult::done();
   } else {
@@ -300,24 +308,23 @@ StageResult SwitchHands::control() {
 StageResult SwitchHands::success() {
   // "Detect success when GraspDetect is true for both hands. Release the initial grasp and relinquish
   // control" (Fig. 10-2 I).
-  holder_goal_.write(holder_posture_);
-  holder_move_raise_.raise();
   receiver_move_raise_.raise();
   grasp_raise_.raise();
   release_raise_.raise();
-  if (!receiver_grasp_->grasped) {
+  if (!receiverHolds()) {
     outcome_ = SwitchHandsOutcome::dropped;
     return StageResult::failed();
   }
   const MotorStatus& r = *release_status_;
-  if (r.owns && r.phase == MotorPhase::arrived && !holder_grasp_->grasped) {
-    if (since_ < 0.0) since_ = now();
-    if (now() - since_ >= params_.settle_time) {
-      outcome_ = SwitchHandsOutcome::switched;
-      return StageResult::done();
-    }
-  } else {
-    since_ = -1.0;
+  if (since_ < 0.0 && r.owns && r.phase == MotorPhase::arrived && !holder_grasp_->grasped) since_ = now();
+  if (since_ < 0.0) {
+    holder_goal_.write(holder_posture_);
+    holder_move_raise_.raise();
+  } else if (now() - since_ >= params_.withdraw_time) {
+    // Ours: the open holder withdraws first (RetractArm) while the receiver holds still, then both
+    // are relinquished.
+    outcome_ = SwitchHandsOutcome::switched;
+    return StageResult::done();
   }
   if (inStage() > params_.release_timeout) {
     outcome_ = SwitchHandsOutcome::timeout;

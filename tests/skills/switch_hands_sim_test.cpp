@@ -159,28 +159,3 @@ TEST(SwitchHandsSim, PassesTheSpoonFromTheRightHandToTheLeft) {
 }
 
 }  // namespace
-
-namespace {
-TEST(SwitchHandsExplore, DISABLED_Reach) {
-  sim::SimRobot robot(examples::toolScenario("mixing_spoon", 0.022));
-  kinematics::BodyKit kit(robot.robotModel());
-  const kinematics::ArmKit& lk = kit.arm(body::Side::left);
-  const kinematics::ArmKit& rk = kit.arm(body::Side::right);
-  const Vec3 tip_H(0.022, 0.249, 0.096), centre_H(0.015 + 0.011, 0, 0.05);
-  for (double x : {0.22, 0.28, 0.34, 0.40})
-    for (double y : {-0.35, -0.28, -0.20, -0.12})
-      for (double z : {0.05, 0.12, 0.20, 0.28, 0.36})
-        for (double dz : {0.0, 0.3}) {
-          ArmVec q, ql;
-          double e1 = 9, e2 = 9;
-          const Vec3 dir = Vec3(0, 1, dz).normalized();
-          if (!planHolderPosture(rk, Vec3(x, y, z), tip_H - centre_H, dir, q, e1)) continue;
-          const Iso3 T = rk.arm().handPose(q);
-          const Vec3 tip = T * tip_H, a = (tip - T * centre_H).normalized();
-          const Vec3 palm = tip - 0.08 * a + Vec3(0, 0, 0.011 + 0.025 + 0.06);
-          const bool ok = planReceiverPosture(lk, Vec3(0.015, 0, 0.05), palm, a, ql, e2);
-          std::printf("holder %.2f %.2f %.2f dz %.1f: err %.2f tip %.2f %.2f %.2f palm %d %.2f\n", x, y, z, dz, e1,
-                      tip.x(), tip.y(), tip.z(), ok, e2);
-        }
-}
-}  // namespace

@@ -24,8 +24,9 @@
 // clearance above the object's axis grip_from_tip back from x̂_t, all through forward kinematics of
 // the measured joints. Stages: Precondition = both canonical poses + PalmServo; Detect = the lowered
 // holder stiffness (StiffnessAdapt), CompliantLower on the receiver until ContactDetect on the holder;
-// Control = PowerGrasp on the receiver until its GraspDetect; Success = GraspRelease on the holder
-// while the receiver keeps its grasp; then both arms are relinquished (RetractArm). A missed contact
+// Control = PowerGrasp on the receiver (CompliantLower still pressing) until its GraspDetect; Success =
+// GraspRelease on the holder while the receiver keeps its grasp, the open holder withdraws (RetractArm)
+// for withdraw_time, then the receiver is relinquished too. A missed contact
 // (CompliantLower past max_descent or lower_timeout) or grasp (grasp_timeout) goes back to
 // Precondition, at most max_attempts in all. Activation: raised on the holder's task arbitrator; the
 // skill also needs the receiver's. Ticks never allocate.
@@ -76,7 +77,8 @@ struct SwitchHandsParams {
   double lower_timeout = 4.0;       // s (ours)
   double grasp_timeout = 2.0;       // s for the receiver's GraspDetect (ours)
   double grasp_time = 0.3;          // s the receiver's grasp must hold before the release (ours)
-  double release_timeout = 2.0;     // s for the holder's fingers to open (ours)
+  double release_timeout = 3.0;     // s for the holder's fingers to open and it to withdraw (ours)
+  double withdraw_time = 1.0;       // s the open holder retracts before the receiver is relinquished (ours)
   double grasp_grace = 0.3;         // s: the holder's grasp signalled this recently still counts (as TipUse)
   int max_attempts = 3;             // attempts before giving up (ours)
   slate::ManualSkillParams skill{};
@@ -149,6 +151,7 @@ class SwitchHands final : public slate::ManualSkill {
   slate::StageResult retry(SwitchHandsRetry why) noexcept;
   void hold(slate::Writer<PostureGoal>& w, PostureGoal& g, const ArmVec& q) noexcept;
   void requestTare() noexcept;
+  bool receiverHolds() noexcept;
 
   SwitchHandsModules m_;
   SwitchHandsParams params_;
@@ -176,6 +179,7 @@ class SwitchHands final : public slate::ManualSkill {
   int attempts_ = 0;
   std::uint32_t requested_tare_ = 0;
   double grasped_at_ = -1.0;
+  double receiver_grasped_at_ = -1.0;
   double since_ = -1.0;
   double contact_time_ = -1.0;
   bool finished_ = false;

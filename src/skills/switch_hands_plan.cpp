@@ -9,7 +9,9 @@ namespace domo::skills {
 
 namespace {
 
-constexpr int kGrid = 16;  // wrist angles searched on a (kGrid + 1)² grid over their limits
+constexpr int kGrid = 16;         // wrist angles searched on a (kGrid + 1)² grid over their limits
+constexpr int kPasses = 4;        // searches of the wrist angles, each followed by placing the wrist
+constexpr double kPlaced = 0.01;  // m: p_t this close to its goal
 
 /// The best posture with the wrist at x by `cost` (smaller is better) over the wrist grid.
 template <class Cost>
@@ -63,18 +65,27 @@ bool planReceiverPosture(const kinematics::ArmKit& kit, const Vec3& palm_point_H
     return angleBetween(x_H, -Vec3::UnitZ()) + std::asin(std::min(1.0, std::abs(z_H.dot(a))));
   };
   Vec3 x = palm_W + Vec3(0.0, 0.0, palm_point_H.x());  // the wrist above p_t (first guess)
-  for (int pass = 0; pass < 3; ++pass) {
-    if (!searchWrist(kit, x, cost, q, error)) return false;
-    x += palm_W - kit.arm().handPose(q) * palm_point_H;  // move the wrist so that p_t lands on palm_W
+  for (int pass = 0; pass < kPasses; ++pass) {
+    ArmVec qs;
+    double e = 0.0;
+    if (!searchWrist(kit, x, cost, qs, e)) return false;
+    // The wrist angles found, with the wrist moved so that p_t lands on palm_W.
+    for (int k = 0; k < kPasses; ++k) {
+      x += palm_W - kit.arm().handPose(qs) * palm_point_H;
+      const kinematics::CanonicalMatch match = kit.postures().nearest(x);
+      if (!match.ok()) return false;
+      const kinematics::IkSolution sol = kit.ik().solveWithinLimits(
+          x, match.phi, qs.tail<2>(), kit.postures().postures()[static_cast<std::size_t>(match.index)].q);
+      if (!sol.reachable() || !sol.withinLimits()) break;
+      qs = sol.q;
+      if ((kit.arm().handPose(qs) * palm_point_H - palm_W).norm() < kPlaced) {
+        q = qs;
+        error = cost(kit.arm().handPose(q));
+        return true;
+      }
+    }
   }
-  const kinematics::CanonicalMatch match = kit.postures().nearest(x);
-  if (!match.ok()) return false;
-  const kinematics::IkSolution sol = kit.ik().solveWithinLimits(
-      x, match.phi, q.tail<2>(), kit.postures().postures()[static_cast<std::size_t>(match.index)].q);
-  if (!sol.reachable() || !sol.withinLimits()) return false;
-  q = sol.q;
-  error = cost(kit.arm().handPose(q));
-  return (kit.arm().handPose(q) * palm_point_H - palm_W).norm() < 0.02;
+  return false;
 }
 
 }  // namespace domo::skills

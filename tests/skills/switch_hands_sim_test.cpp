@@ -26,6 +26,21 @@ using namespace domo::skills;
 
 namespace {
 
+/// Fixture: writes a given x̂_t on a wire (instead of TipEstimate's), e.g. a wrong one.
+class TipWriter final : public slate::Module {
+ public:
+  TipWriter(slate::Process& p, slate::Wire<ObjectTip>& wire) : Module(p, "TipWriter") {
+    w_ = writes(wire);
+    addThread("write", 10, [this] {
+      if (tip.tip_H.ok()) w_.write(tip);
+    });
+  }
+  ObjectTip tip;
+
+ private:
+  slate::Writer<ObjectTip> w_;
+};
+
 struct SwitchRig {
   examples::ToolWiggleSetup setup(std::uint64_t seed) {
     examples::ToolWiggleSetup s;
@@ -45,14 +60,20 @@ struct SwitchRig {
       hp.arrived_tolerance = 0.1;  // the wrist sags ~0.06 rad under the spoon at Kps 0.7
       holder_move = &r.process->add<PostureMove>(body, body::Side::right, hp);
       receiver_move = &r.process->add<PostureMove>(body, body::Side::left);
-      palm = &r.process->add<PalmServo>(body, body::Side::left, palm_sightings, r.robot.eyeIntrinsics());
+      TipServoParams pp = palmServoParams();
+      pp.pose.controller.sigma = 0.002;  // as tipUseServoParams(): the default 0.003 oscillates at full reach
+      palm = &r.process->add<PalmServo>(body, body::Side::left, palm_sightings, r.robot.eyeIntrinsics(), pp);
       WatchHandParams wp;
       wp.head.reference_width = r.robot.eyeIntrinsics().width;
       watch = &r.process->add<WatchHand>(*r.bridge, r.kit.arm(body::Side::left), wp);
-      lower = &r.process->add<CompliantLowerModule>(body, body::Side::left);
+      lower = &r.process->add<CompliantLowerModule>(body, body::Side::left, lower_params);
+      slate::Wire<ObjectTip>* tip = &r.estimate->output();
+      if (fixture_tip) {
+        tip = &r.process->wire<ObjectTip>("SwitchTest.Tip");
+        tip_writer = &r.process->add<TipWriter>(*tip);
+      }
       sw = &r.process->add<SwitchHands>(
-          SwitchHandsModules{right, *left, r.estimate->output(), *holder_move, *receiver_move, *palm, *watch, *lower},
-          params);
+          SwitchHandsModules{right, *left, *tip, *holder_move, *receiver_move, *palm, *watch, *lower}, params);
       request = &r.process->add<TaskRequest>("SwitchRequest", right.task, *sw);
       right_grasp = &right.grasp.output();
       right_contact = &right.contact.output();
@@ -60,7 +81,9 @@ struct SwitchRig {
     return s;
   }
 
-  explicit SwitchRig(std::uint64_t seed = 1, const SwitchHandsParams& p = {}) : params(p), rig(setup(seed)) {}
+  explicit SwitchRig(std::uint64_t seed = 1, const SwitchHandsParams& p = {}, bool fixture_tip_wire = false,
+                     const CompliantLowerModuleParams& lp = {})
+      : params(p), lower_params(lp), fixture_tip(fixture_tip_wire), rig(setup(seed)) {}
 
   /// The fixture's wiggle until TipEstimate publishes x̂_t; then the fixture lets go of hand and head.
   bool estimateTip() {
@@ -125,6 +148,9 @@ struct SwitchRig {
   }
 
   SwitchHandsParams params;
+  CompliantLowerModuleParams lower_params;
+  bool fixture_tip = false;
+  TipWriter* tip_writer = nullptr;
   LatestValue<TipSighting> palm_sightings;  // no PalmDetector: PalmServo servoes p_t by the kinematics
   std::optional<ArmPrimitives> left;
   PostureMove* holder_move = nullptr;
@@ -143,19 +169,100 @@ TEST(SwitchHandsSim, PassesTheSpoonFromTheRightHandToTheLeft) {
   SwitchRig t;
   ASSERT_TRUE(t.estimateTip());
   const Vec3 x_hat = t.rig.estimate->latest().tip_H.value;
+  const double estimate_error = (x_hat - t.rig.trueTipH()).norm();
   std::printf("x_t (%.3f %.3f %.3f), true (%.3f %.3f %.3f): %.1f mm\n", x_hat.x(), x_hat.y(), x_hat.z(),
-              t.rig.trueTipH().x(), t.rig.trueTipH().y(), t.rig.trueTipH().z(),
-              1000 * (x_hat - t.rig.trueTipH()).norm());
+              t.rig.trueTipH().x(), t.rig.trueTipH().y(), t.rig.trueTipH().z(), 1000 * estimate_error);
+  EXPECT_LT(estimate_error, 0.05);  // the realistic calibration error (§9.1.4: 15-50 mm); measured 14.7 mm
+  const double start = t.rig.process->now();
   t.request->set(true);
   const bool finished = t.runUntil(60.0, [&] { return t.sw->outcome() != SwitchHandsOutcome::none; });
   t.trace();
   ASSERT_TRUE(finished) << "stage " << slate::toString(t.sw->stage());
   EXPECT_EQ(t.sw->outcome(), SwitchHandsOutcome::switched) << toString(t.sw->outcome());
+  std::printf("switched in %.2f s (%d attempt(s)), contact at %.2f s, planned axis %.3f rad off, palm %.3f rad\n",
+              t.rig.process->now() - start, t.sw->attempts(), t.sw->contactTime() - start, t.sw->plan().axis_error,
+              t.sw->plan().palm_error);
+  EXPECT_EQ(t.sw->attempts(), 1);
+  EXPECT_GT(t.sw->contactTime(), start);  // the grasp was triggered by ContactDetect on the holding arm
+  EXPECT_EQ(t.sw->lastRetry(), SwitchHandsRetry::none);
   t.runUntil(3.0, [] { return false; });  // both arms retract
   t.trace();
+  // Scored with the truth: the spoon in the left hand only, at the left arm's retract posture (not dropped).
   EXPECT_TRUE(t.rig.robot.objectInHand("tool", body::Side::left));
   EXPECT_FALSE(t.rig.robot.objectInHand("tool", body::Side::right));
+  EXPECT_GT(t.rig.robot.objectPose("tool").translation().y(), 0.1);
+  EXPECT_GT(t.rig.robot.objectPose("tool").translation().z(), 0.0);
+  EXPECT_TRUE(t.left->grasp.output().value().grasped);
+  EXPECT_EQ(t.owner(robot::Resource::left_arm), "RetractArm.left");
+  EXPECT_EQ(t.owner(robot::Resource::right_arm), "RetractArm.right");
+  EXPECT_EQ(t.owner(robot::Resource::left_hand), "PowerGrasp.left");  // its own hold on the grasped spoon
+  EXPECT_EQ(t.sw->stage(), slate::Stage::wait);                       // finished: not restarted while still requested
   EXPECT_EQ(t.rig.process->faults(), 0u);
+}
+
+TEST(SwitchHandsSim, AMissedContactIsReattemptedThenReported) {
+  // Fixture: a wrong x̂_t, on the spoon's axis but 42 cm past the fingers (the spoon's tip is 24 cm), so
+  // that the receiving palm comes down beyond the spoon's end; CompliantLower reports no surface after
+  // 8 cm of descent.
+  SwitchHandsParams p;
+  p.max_attempts = 2;
+  CompliantLowerModuleParams lp;
+  lp.lower.max_descent = 0.08;
+  SwitchRig t(1, p, true, lp);
+  t.tip_writer->tip.tip_H = Stamped<Vec3>{0.0, Status::ok, Vec3(0.0, 0.42, 0.05)};
+  t.runUntil(1.0, [] { return false; });  // the fixture holds until GraspDetect signals the grasp
+  t.rig.fixture->hold = false;
+  t.request->set(true);
+  bool retried = false;
+  const bool finished = t.runUntil(80.0, [&] {
+    retried = retried || (t.sw->attempts() == 2 && t.sw->lastRetry() == SwitchHandsRetry::no_contact);
+    return t.sw->outcome() != SwitchHandsOutcome::none;
+  });
+  t.trace();
+  ASSERT_TRUE(finished) << "stage " << slate::toString(t.sw->stage());
+  EXPECT_TRUE(retried);  // "If ... contact is not detected, SwitchHands reattempts the process"
+  EXPECT_EQ(t.sw->outcome(), SwitchHandsOutcome::missed_contact) << toString(t.sw->outcome());
+  EXPECT_EQ(t.sw->attempts(), 2);
+  EXPECT_LT(t.sw->contactTime(), 0.0);
+  EXPECT_FALSE(t.rig.robot.objectInHand("tool", body::Side::left));
+  t.runUntil(0.5, [] { return false; });
+  EXPECT_EQ(t.owner(robot::Resource::left_arm), "RetractArm.left");  // the arms are handed back
+}
+
+TEST(SwitchHandsSim, TicksAllocateNothing) {
+  SwitchRig t;
+  ASSERT_TRUE(t.estimateTip());
+  t.request->set(true);
+  std::size_t allocations = 0;
+  // From the request to the outcome (the perception front end, outside the tick, may allocate).
+  for (int i = 0; i < 6000 && t.sw->outcome() == SwitchHandsOutcome::none; ++i) {
+    {
+      domo::test::AllocationCounter count;
+      t.rig.process->runCycles(1);
+      allocations += count.allocations();
+    }
+    t.rig.perception->poll();
+  }
+  EXPECT_EQ(t.sw->outcome(), SwitchHandsOutcome::switched);
+  EXPECT_EQ(allocations, 0u);
+}
+
+TEST(SwitchHandsParams, RejectBadValues) {
+  SwitchHandsParams p;
+  EXPECT_NO_THROW(p.validate());
+  p.max_attempts = 0;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p = {};
+  p.stiffness_priority = 2.0;  // not above PostureMove's own request
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p = {};
+  p.tip_direction_W = Vec3::Zero();
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p = {};
+  p.lowered_stiffness = 1.5;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  EXPECT_STREQ(toString(SwitchHandsOutcome::missed_contact), "missed_contact");
+  EXPECT_STREQ(toString(SwitchHandsRetry::no_grasp), "no_grasp");
 }
 
 }  // namespace

@@ -55,7 +55,7 @@ void SwitchHandsParams::validate() const {
 
 SwitchHands::SwitchHands(slate::Process& p, const SwitchHandsModules& modules, const SwitchHandsParams& params)
     : ManualSkill(p,
-                  "SwitchHands." + std::string(body::sideName(modules.holder.side)) + "To" +
+                  "SwitchHands." + std::string(body::sideName(modules.holder.side)) + "_to_" +
                       std::string(body::sideName(modules.receiver.side)),
                   params.skill),
       m_(modules),

@@ -44,7 +44,8 @@ void SwitchHandsParams::validate() const {
     bad("grip_from_tip/clearance/approach_height", "must be >= 0");
   if (!(lowered_stiffness >= 0.0 && lowered_stiffness <= 1.0)) bad("lowered_stiffness", "must be in [0, 1]");
   if (!(stiffness_priority > 2.0)) bad("stiffness_priority", "must exceed PostureMove's 2.0");
-  if (!(settle_time >= 0.0) || !(grasp_time >= 0.0) || !(grasp_grace >= 0.0) || !(withdraw_time >= 0.0))
+  if (!(settle_time >= 0.0) || !(grasp_time >= 0.0) || !(grasp_grace >= 0.0) || !(withdraw_time >= 0.0) ||
+      !(drop_grace >= 0.0))
     bad("times", "must be >= 0");
   if (!(move_timeout > 0.0) || !(servo_timeout > 0.0) || !(lower_timeout > 0.0) || !(grasp_timeout > 0.0) ||
       !(release_timeout > 0.0))
@@ -135,7 +136,8 @@ bool SwitchHands::receiverHolds() noexcept {
   // GraspDetect on the receiver, held through a drop-out shorter than grasp_grace (its knuckle-speed rule
   // drops while the fingers settle, ours)
   if (receiver_grasp_->grasped) receiver_grasped_at_ = now();
-  return receiver_grasped_at_ >= stageStart() && now() - receiver_grasped_at_ <= params_.grasp_grace;
+  const double grace = stage() == Stage::success ? params_.drop_grace : params_.grasp_grace;
+  return receiver_grasped_at_ >= 0.0 && now() - receiver_grasped_at_ <= grace;
 }
 
 void SwitchHands::hold(slate::Writer<PostureGoal>& w, PostureGoal& g, const ArmVec& q) noexcept {
@@ -184,6 +186,7 @@ void SwitchHands::onEnter(Stage s) {
     ++receiver_posture_.sequence;
   }
   if (s == Stage::detect) requested_tare_ = *tare_now_ + 1u;
+  if (s == Stage::control) receiver_grasped_at_ = -1.0;
   if (s == Stage::control || s == Stage::success)
     hold(receiver_goal_, receiver_posture_, measuredArm(m_.receiver.bridge, m_.receiver.side));
 }
@@ -279,7 +282,8 @@ StageResult SwitchHands::detect() {
   requestTare();
   lower_raise_.raise();
   const ContactState& c = *contact_;
-  if (c.tare_sequence == requested_tare_ && c.contact && c.since >= stageStart() + params_.settle_time) {
+  // A contact that began after the lowering started, counted once the tare and the stiffness have settled.
+  if (c.tare_sequence == requested_tare_ && c.contact && c.since >= stageStart() && inStage() >= params_.settle_time) {
     contact_time_ = now();
     return StageResult::done();
   }

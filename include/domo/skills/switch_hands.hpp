@@ -62,10 +62,10 @@ struct SwitchHandsParams {
   double grasp_boost = 2.0;    // raise of PowerGrasp on the receiver's hand, and on the holder's until Success
   double release_boost = 3.0;  // raise of GraspRelease on the holder's hand (above PowerGrasp's hold)
   // For the right hand holding; mirrored through the x–z plane (y → −y) for the left (ours):
-  Vec3 holder_wrist_W = Vec3(0.40, -0.20, 0.12);  // m: the holder's canonical wrist position
+  Vec3 holder_wrist_W = Vec3(0.40, -0.17, 0.12);  // m: the holder's canonical wrist position
   Vec3 tip_direction_W = Vec3(0.0, 1.0, 0.0);     // the object's axis toward the receiver, horizontal
   Vec3 palm_point_H = Vec3(0.015, 0.0, 0.05);     // p_t (SurfacePlaceParams::palm_point_H)
-  double grip_from_tip = 0.08;      // m: the receiver's palm goes over the axis this far back from x̂_t (ours)
+  double grip_from_tip = 0.10;      // m: the receiver's palm goes over the axis this far back from x̂_t (ours)
   double clearance = 0.05;          // m: p_t this far above the object's surface after PalmServo (ours)
   double approach_height = 0.06;    // m: the canonical pose's p_t this much higher still (ours)
   double lowered_stiffness = 0.3;   // Kps of the holder while the receiver comes down (ours)
@@ -80,7 +80,10 @@ struct SwitchHandsParams {
   double release_timeout = 3.0;     // s for the holder's fingers to open and it to withdraw (ours)
   double withdraw_time = 1.0;       // s the open holder retracts before the receiver is relinquished (ours)
   double grasp_grace = 0.3;         // s: the holder's grasp signalled this recently still counts (as TipUse)
-  int max_attempts = 3;             // attempts before giving up (ours)
+  // s: in Success the receiver's grasp counts as lost only after GraspDetect is off this long (ours: while
+  // the holder lets go the spoon shifts and GraspDetect's knuckle-speed rule drops for up to ~0.5 s)
+  double drop_grace = 1.0;
+  int max_attempts = 3;  // attempts before giving up (ours)
   slate::ManualSkillParams skill{};
   void validate() const;
 };

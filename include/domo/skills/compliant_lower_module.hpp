@@ -19,7 +19,8 @@ struct CompliantLowerModuleParams {
   control::CompliantLowerParams lower{};  // f_z, max_descent
   double speed = 0.04;                    // m/s of the descending target (ours)
   // Kps of the shoulder and elbow while lowering (ours: twice SurfacePlace's 0.2; under the 4 N bias the
-  // empty hand still drops at up to ~0.27 m/s for the first 0.1 s, with either)
+  // empty hand drops faster than the target when the lowering starts: measured 0.25-0.48 m/s at 0.2,
+  // ~0.27 m/s at 0.4)
   double arm_stiffness = 0.4;
   double wrist_stiffness = 0.4;  // Kps of the wrist while lowering (ours)
   double fixed_priority = 0.0;   // on the arm arbitrator: acts only when raised

@@ -87,9 +87,10 @@ SwitchHands::SwitchHands(slate::Process& p, const SwitchHandsModules& modules, c
   holder_move_raise_ = raises(m_.holder.armArbitrator(), m_.holder_move, params_.move_boost,
                               "Precondition-Success: the holder's canonical pose (TipPose)");
   receiver_move_raise_ = raises(m_.receiver.armArbitrator(), m_.receiver_move, params_.move_boost,
-                                "Precondition, Control-Success: the receiver's canonical pose, then hold");
+                                "Precondition, Success: the receiver's canonical pose, then hold still");
   palm_raise_ = raises(m_.receiver.armArbitrator(), m_.palm, params_.palm_boost, "Precondition: palm below the tip");
-  lower_raise_ = raises(m_.receiver.armArbitrator(), m_.lower, params_.lower_boost, "Detect: lower onto the object");
+  lower_raise_ = raises(m_.receiver.armArbitrator(), m_.lower, params_.lower_boost,
+                        "Detect-Control: lower onto the object, press while grasping");
   watch_raise_ = raises(m_.receiver.bridge.arbitrator(robot::Resource::head), m_.watch, params_.watch_boost,
                         "Precondition-Detect: keep the receiving hand in view");
   grasp_raise_ =

@@ -9,11 +9,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "domo/skills/compliant_lower_module.hpp"
 #include "domo/skills/cooperative_skills.hpp"
+#include "domo/skills/palm_detector.hpp"
 #include "domo/skills/posture_move.hpp"
 #include "domo/skills/switch_hands.hpp"
 #include "domo/skills/tip_modules.hpp"
@@ -98,10 +100,19 @@ struct SwitchRig {
     return started;
   }
 
+  /// PalmServo's sightings from a PalmDetector on the right eye's frames (outside the tick).
+  void detectPalm() {
+    PalmDetectorParams dp;
+    dp.side = body::Side::left;
+    palm_detector = std::make_unique<PalmDetector>(rig.robot.robotModel(), dp);
+    palm_runner = std::make_unique<PalmPerceptionRunner>(rig.robot, *palm_detector, palm_sightings);
+  }
+
   template <class Done>
   bool runUntil(double seconds, Done done) {
     for (int i = 0; i < static_cast<int>(std::lround(seconds * 100)); ++i) {
       rig.cycle();
+      if (palm_runner) palm_runner->poll();
       if (std::getenv("SWITCH_DEBUG") && i % 25 == 0) trace();
       if (done()) return true;
     }
@@ -158,6 +169,8 @@ struct SwitchRig {
   bool fixture_tip = false;
   TipWriter* tip_writer = nullptr;
   LatestValue<TipSighting> palm_sightings;  // no PalmDetector: PalmServo servoes p_t by the kinematics
+  std::unique_ptr<PalmDetector> palm_detector;
+  std::unique_ptr<PalmPerceptionRunner> palm_runner;
   std::optional<ArmPrimitives> left;
   PostureMove* holder_move = nullptr;
   PostureMove* receiver_move = nullptr;
@@ -233,6 +246,24 @@ TEST(SwitchHandsSim, PassesTheSpoonUnderFourMoreCalibrationErrorsAndGrasps) {
   }
   EXPECT_EQ(switched, 4);
   EXPECT_GE(closed, 3);
+}
+
+TEST(SwitchHandsSim, PassesTheSpoonWithPalmServoOnItsOwnDetector) {
+  SwitchRig t;
+  t.detectPalm();
+  ASSERT_TRUE(t.estimateTip());
+  ASSERT_TRUE(t.request());
+  const bool finished = t.runUntil(60.0, [&] { return t.sw->outcome() != SwitchHandsOutcome::none; });
+  t.trace();
+  ASSERT_TRUE(finished);
+  const TipControlStatus& ps = t.palm->lastStatus();
+  std::printf("%s, %d attempt(s); PalmServo used %d sightings, rejected %d\n", toString(t.sw->outcome()),
+              t.sw->attempts(), int(ps.sightings_used), int(ps.sightings_rejected));
+  EXPECT_EQ(t.sw->outcome(), SwitchHandsOutcome::switched);
+  EXPECT_GT(ps.sightings_used, 0u);
+  t.runUntil(3.0, [] { return false; });
+  EXPECT_TRUE(t.rig.robot.objectInHand("tool", body::Side::left));
+  EXPECT_FALSE(t.rig.robot.objectInHand("tool", body::Side::right));
 }
 
 TEST(SwitchHandsSim, AMissedContactIsReattemptedThenReported) {

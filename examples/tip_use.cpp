@@ -100,8 +100,7 @@ int run(const Options& opt) {
     pngs.push_back(name);
   };
   int cycle = 0;
-  auto step = [&] {
-    r.cycle();
+  r.after_cycle = [&] {
     if (++cycle % 10 == 0) {
       const skills::TipControlStatus& s = r.servo->lastStatus();
       log << "{\"t\": " << examples::fixed(r.rig.process->now(), 2) << ", \"stage\": \""
@@ -111,19 +110,12 @@ int run(const Options& opt) {
           << ", \"true_tip_W\": " << vec(r.trueTipW()) << "}\n";
     }
   };
-  auto runUntil = [&](double seconds, auto done) {
-    for (int i = 0; i < static_cast<int>(std::lround(seconds * 100)); ++i) {
-      step();
-      if (done()) return true;
-    }
-    return false;
-  };
 
   snapshot("start", "start");
   r.request->set(true);
   double detect_at = -1.0, control_at = -1.0;
-  runUntil(30.0,
-           [&] { return r.use->stage() == slate::Stage::detect || r.use->outcome() != skills::TipUseOutcome::none; });
+  r.runUntil(30.0,
+             [&] { return r.use->stage() == slate::Stage::detect || r.use->outcome() != skills::TipUseOutcome::none; });
   if (r.use->stage() == slate::Stage::detect) {
     detect_at = r.rig.process->now();
     snapshot("presented", "presented: wiggle");
@@ -147,12 +139,12 @@ int run(const Options& opt) {
       r.setGoal(g.goal_W, final);
       const double t0 = r.rig.process->now();
       if (final) {
-        arrived = runUntil(15.0, [&] { return r.use->outcome() != skills::TipUseOutcome::none; }) &&
+        arrived = r.runUntil(15.0, [&] { return r.use->outcome() != skills::TipUseOutcome::none; }) &&
                   r.use->outcome() == skills::TipUseOutcome::arrived;
         g.reached = arrived ? r.rig.process->now() - t0 : -1.0;
       } else {
-        runUntil(0.05, [] { return false; });  // TipServo's status with this goal (the goal wire, the servo's tick)
-        const bool reached = runUntil(kGoalTime, [&] { return r.servo->lastStatus().tip_error < kReachTolerance; });
+        r.runUntil(0.05, [] { return false; });  // TipServo's status with this goal (the goal wire, the servo's tick)
+        const bool reached = r.runUntil(kGoalTime, [&] { return r.servo->lastStatus().tip_error < kReachTolerance; });
         g.reached = reached ? r.rig.process->now() - t0 : -1.0;
       }
       g.true_error = (r.trueTipW() - g.goal_W).norm();

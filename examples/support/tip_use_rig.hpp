@@ -6,6 +6,7 @@
 // WatchHand, WristWiggle, TipEstimate (with its perception front end) and TipServo then run on the
 // measured joints and the rendered frames. The true tip (SimRobot::objectFeaturePoint) only scores.
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "domo/skills/cooperative_skills.hpp"
@@ -40,8 +41,11 @@ class TipUseRig {
  public:
   explicit TipUseRig(const TipUseSetup& setup = {});
 
-  /// One 10 ms cycle and the perception front end.
-  void cycle() { rig.cycle(); }
+  /// One 10 ms cycle and the perception front end, then `after_cycle` (a log or a trace) if set.
+  void cycle() {
+    rig.cycle();
+    if (after_cycle) after_cycle();
+  }
   /// Cycles until `done()` or `seconds`; true if done.
   template <class Done>
   bool runUntil(double seconds, Done done) {
@@ -62,6 +66,7 @@ class TipUseRig {
   /// The true tip in {W} (scoring).
   Vec3 trueTipW() const { return rig.robot.objectFeaturePoint("tool"); }
 
+  std::function<void()> after_cycle;  // called after every cycle (outside the tick)
   skills::TipUseParams params;
   skills::TipServoParams servo_params;
   skills::LatestValue<skills::TipSighting> sightings;  // no tracker: TipServo controls x̂_t

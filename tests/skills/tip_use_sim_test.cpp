@@ -21,23 +21,16 @@ namespace {
 
 /// The shared set-up (examples/support/tip_use_rig.hpp) and a trace for debugging (TIP_USE_DEBUG).
 struct TipUseTestRig : examples::TipUseRig {
-  explicit TipUseTestRig(const TipUseParams& p = {}) : examples::TipUseRig(setup(p)) {}
+  explicit TipUseTestRig(const TipUseParams& p = {}) : examples::TipUseRig(setup(p)) {
+    if (std::getenv("TIP_USE_DEBUG"))
+      after_cycle = [this] {
+        if (++cycles_ % 50 == 1) trace();
+      };
+  }
   static examples::TipUseSetup setup(const TipUseParams& p) {
     examples::TipUseSetup s;
     s.params = p;
     return s;
-  }
-  template <class Done>
-  bool runUntil(double seconds, Done done) {
-    for (int i = 0; i < static_cast<int>(std::lround(seconds * 100)); ++i) {
-      cycle();
-      if (std::getenv("TIP_USE_DEBUG") && i % 50 == 0) trace();
-      if (done()) return true;
-    }
-    return false;
-  }
-  bool untilControl(double seconds) {
-    return runUntil(seconds, [&] { return use->stage() == slate::Stage::control; });
   }
   void trace() const {
     const TipControlStatus& s = servo->lastStatus();
@@ -48,6 +41,7 @@ struct TipUseTestRig : examples::TipUseRig {
                 toString(use->outcome()), toString(s.phase), s.tip_error, s.tip_W.x(), s.tip_W.y(), s.tip_W.z(),
                 truth.x(), truth.y(), truth.z());
   }
+  int cycles_ = 0;
 };
 
 TEST(TipUseSim, FindsTheSpoonTipAndServoesItToAGoal) {

@@ -51,9 +51,10 @@ BimanualServo::BimanualServo(const body::RobotModel& model, const kinematics::Sw
   auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (!pos(p_.radius) || !std::isfinite(p_.height) || !(p_.squeeze_gain >= 0.0) || !std::isfinite(p_.squeeze_gain) ||
       !(p_.sigma >= 0.0) || !std::isfinite(p_.sigma) || !(p_.stiffness >= 0.0 && p_.stiffness <= 1.0) ||
-      !pos(p_.max_heading) || !pos(p_.min_width) || !(p_.max_width >= p_.min_width) || !std::isfinite(p_.max_width)) {
+      !pos(p_.max_heading) || !pos(p_.min_width) || !(p_.max_width >= p_.min_width) || !std::isfinite(p_.max_width) ||
+      !(p_.max_box_error >= 0.0) || !std::isfinite(p_.max_box_error)) {
     throw std::invalid_argument(
-        "BimanualServoParams: radius, widths, max_heading > 0; gains >= 0; stiffness in [0, 1]");
+        "BimanualServoParams: radius, widths, max_heading > 0; gains, max_box_error >= 0; stiffness in [0, 1]");
   }
 }
 
@@ -86,18 +87,40 @@ BimanualServo::ArmResult BimanualServo::arm(std::size_t s, const ArmVec& q, cons
 }
 
 BimanualServo::Result BimanualServo::step(const ArmVec& q_r, const ArmVec& q_l, double heading, double dt) noexcept {
+  BimanualInput in;
+  in.heading = heading;
+  in.height = p_.height;
+  return step(q_r, q_l, in, dt);
+}
+
+BimanualServo::Result BimanualServo::step(const ArmVec& q_r, const ArmVec& q_l, const BimanualInput& in,
+                                          double dt) noexcept {
   Result out;
-  if (!q_r.allFinite() || !q_l.allFinite() || !std::isfinite(heading) || !std::isfinite(dt) || dt < 0.0) return out;
+  if (!q_r.allFinite() || !q_l.allFinite() || !std::isfinite(in.heading) || !std::isfinite(in.height) ||
+      !std::isfinite(in.width) || in.width < 0.0 || !std::isfinite(dt) || dt < 0.0)
+    return out;
   const Vec3 x_r = ik_[0]->arm().handPose(q_r) * palm_H_[0];
   const Vec3 x_l = ik_[1]->arm().handPose(q_l) * palm_H_[1];
-  const double d = std::clamp((x_r - x_l).norm(), p_.min_width, p_.max_width);  // d = ‖x_r − x_l‖
-  const double theta = std::clamp(heading, -p_.max_heading, p_.max_heading);
-  out.targets = bimanualTargets(theta, p_.radius, p_.height, d);
-  out.forces = squeezeForces(x_r, x_l, out.targets.box, p_.squeeze_gain);  // f = −k_f (x − x_d)
+  // d = ‖x_r − x_l‖ (§10.2.1), or the width asked for
+  const double d = std::clamp(in.width > 0.0 ? in.width : (x_r - x_l).norm(), p_.min_width, p_.max_width);
+  const double theta = std::clamp(in.heading, -p_.max_heading, p_.max_heading);
+  out.targets = bimanualTargets(theta, p_.radius, in.height, d);
+  out.servo_targets = out.targets;
+  const Vec3 x_b = 0.5 * (x_r + x_l);
+  const Vec3 e = out.targets.box - x_b;
+  if (p_.max_box_error > 0.0 && e.norm() > p_.max_box_error) {
+    // ours: the targets moved back toward the box, at most max_box_error from it
+    const Vec3 shift = (p_.max_box_error / e.norm() - 1.0) * e;
+    out.servo_targets.box += shift;
+    out.servo_targets.right_palm += shift;
+    out.servo_targets.left_palm += shift;
+  }
+  const BimanualTargets& st = out.servo_targets;
+  if (in.squeeze) out.forces = squeezeForces(x_r, x_l, st.box, p_.squeeze_gain);  // f = −k_f (x − x_d)
   out.wrench = boxWrench(x_r, x_l, out.forces.right, out.forces.left);
-  const Vec3 across = out.targets.left_palm - out.targets.right_palm;  // the palms face each other along it
-  out.right = arm(0, q_r, out.targets.right_palm, across, out.forces.right, dt);
-  out.left = arm(1, q_l, out.targets.left_palm, -across, out.forces.left, dt);
+  const Vec3 across = st.left_palm - st.right_palm;  // the palms face each other along it
+  out.right = arm(0, q_r, st.right_palm, across, out.forces.right, dt);
+  out.left = arm(1, q_l, st.left_palm, -across, out.forces.left, dt);
   out.status = Status::ok;
   return out;
 }

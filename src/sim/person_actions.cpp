@@ -346,6 +346,42 @@ void PersonModel::stepAction(double t, double dt,
       }
       return;
     }
+    case PersonAction::Type::displace_object: {
+      // Grips the object (a spring-damper on its centre), moves the grip `distance` toward themselves
+      // (minimum jerk over kDisplaceTime), holds it there until `duration`, then lets go (the grip
+      // loosening over kDisplaceTime/2) and retracts.
+      if (!obj) {
+        finishAction(t, false);
+        return;
+      }
+      const int body_id = obj->body;
+      const Vec3 p = world_.bodyPose(body_id).translation();
+      if (phase_ == Phase::start) {
+        const Vec3 dir = (shoulder(h) - p).normalized();
+        to_pos_[hi] = p + 0.05 * dir;
+        to_quat_[hi] = from_quat_[hi];
+        if (moveHand(0.8)) {
+          toPhase(Phase::present);
+          anchor_ = p;
+          anchor_local_ = Vec3(feet_.x() - p.x(), feet_.y() - p.y(), 0.0).normalized();  // toward the person
+        }
+      } else if (phase_ == Phase::present) {
+        const Vec3 goal = anchor_ + a.distance * minimumJerk(std::min(1.0, tp / kDisplaceTime)) * anchor_local_;
+        const Vec3 v = bodyLinearVelocity(world_, body_id);
+        // the grip loosens over kDisplaceTime/2 at the end (a hand opening, not a step)
+        const double hold = std::max(a.duration, kDisplaceTime);
+        const double grip = std::clamp((hold + 0.5 * kDisplaceTime - tp) / (0.5 * kDisplaceTime), 0.0, 1.0);
+        Vec3 f = grip * (a.stiffness * (goal - p) - 2.0 * std::sqrt(a.stiffness) * v);
+        if (f.norm() > kMaxForce) f *= kMaxForce / f.norm();
+        world_.addForce(body_id, f, p);
+        force_body_ = body_id;
+        setHandTarget(h, p + 0.05 * (shoulder(h) - p).normalized(), hand_quat_[hi]);
+        if (tp >= hold + 0.5 * kDisplaceTime) endWith(Phase::retract);
+      } else if (moveHand(kRetractTime)) {
+        finishAction(t, true);
+      }
+      return;
+    }
     case PersonAction::Type::push_arm:
     case PersonAction::Type::grab_arm:
     case PersonAction::Type::pull_object: {

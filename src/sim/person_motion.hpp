@@ -19,6 +19,7 @@ inline constexpr double kApproachTime = 1.2;      // [s] hand moves to the pre-p
 inline constexpr double kInsertTime = 1.0;        // [s] from the pre-pose to the target
 inline constexpr double kPrePoseDistance = 0.2;   // [m] the pre-pose, out along the palm normal from the target
 inline constexpr double kRetractTime = 1.0;       // [s] back to the side
+inline constexpr double kDisplaceTime = 1.0;      // [s] displace_object: the grip moved out over this
 inline constexpr double kMaxForce = 60.0;         // [N] cap on any force the person applies to the robot or an object
 inline constexpr double kPressAdmittance = 0.2;   // [m/(N s)] how fast the hand moves to correct its pressing force
 inline constexpr double kMaxPressTravel = 0.10;   // [m] the farthest the hand follows a yielding palm

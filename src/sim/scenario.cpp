@@ -52,6 +52,7 @@ const std::pair<PersonAction::Type, const char*> kPersonActions[] = {
     {PersonAction::Type::push_arm, "push_arm"},
     {PersonAction::Type::grab_arm, "grab_arm"},
     {PersonAction::Type::pull_object, "pull_object"},
+    {PersonAction::Type::displace_object, "displace_object"},
     {PersonAction::Type::take_away, "take_away"},
     {PersonAction::Type::pick_up, "pick_up"},
     {PersonAction::Type::present, "present"},
@@ -133,6 +134,7 @@ PersonAction parsePersonAction(const Reader& r) {
               "press_time",
               "support_force",
               "pull_force",
+              "distance",
               "timeout"});
   if (!r.has("action")) r.fail("action", "is required");
   const std::string name = r.string("action", "");
@@ -165,10 +167,11 @@ PersonAction parsePersonAction(const Reader& r) {
   a.support_force = r.number("support_force", a.support_force, 0.0, 60.0);
   a.pull_force = r.range("pull_force", a.pull_force, 0.0, 60.0);
   a.timeout = r.number("timeout", a.timeout, 0.01, 1e4);
+  a.distance = r.number("distance", a.distance, 0.0, 1.0);
   using T = PersonAction::Type;
   if (a.type == T::say && a.text.empty()) r.fail("text", "is required for \"say\"");
   const bool needs_object = a.type == T::hand_over || a.type == T::take_back || a.type == T::pull_object ||
-                            a.type == T::take_away || a.type == T::pick_up;
+                            a.type == T::displace_object || a.type == T::take_away || a.type == T::pick_up;
   if (needs_object && a.object.empty()) r.fail("object", "is required for \"" + name + "\"");
   if ((a.type == T::move_to || a.type == T::present) && !r.has("position")) {
     r.fail("position", "is required for \"" + name + "\"");

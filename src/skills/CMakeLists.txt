@@ -10,6 +10,10 @@ domo_add_layer(skills
     arm_primitives.cpp
     compliant_lower_module.cpp
     assisted_grasp.cpp
+    bimanual_cue.cpp
+    bimanual_fixture.cpp
+    bimanual_place.cpp
+    bimanual_servo_module.cpp
     cooperative_skills.cpp
     detect_modules.cpp
     face_detector.cpp

@@ -52,3 +52,9 @@ if(TARGET domo_sim)
     LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
     TIMEOUT 300)
 endif()
+if(TARGET domo_sim)
+  domo_add_test(NAME bimanual_sim LABEL skills
+    SOURCES bimanual_sim_test.cpp
+    LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
+    TIMEOUT 300)
+endif()

@@ -94,7 +94,20 @@ struct BimanualServoParams {
   double max_heading = 0.6;     // rad: |θ_p| is limited to what both arms can follow (ours)
   double min_width = 0.08;      // m: narrower inferred widths are clamped (ours)
   double max_width = 0.60;      // m: wider inferred widths are clamped (ours)
+  // m: a box farther than this from x_d is servoed toward a point this far from it on the way to x_d
+  // (the IK targets and the springs' centre), so that the restoring force stays below what the squeeze
+  // holds by friction (ours; 0: no limit, the thesis's controller; docs/two-hands.md)
+  double max_box_error = 0.0;
   kinematics::SwivelSmoothingParams swivel;  // smoothing of the canonical φ of each arm (§4.3.3)
+};
+
+/// What one step servoes to (§10.2.1): the person's azimuth θ_p, the box height z_b, and, for the
+/// skills that use the same targets without a box (ours), a given palm width and the squeeze on or off.
+struct BimanualInput {
+  double heading = 0.0;  // θ_p (rad), limited to ±max_heading
+  double height = 0.0;   // z_b (m)
+  double width = 0.0;    // m: > 0 puts the palms this far apart; 0: d = ‖x_r − x_l‖ from the posture
+  bool squeeze = true;   // false: no virtual springs (Δθ = 0), e.g. opening the palms or a cue posture
 };
 
 class BimanualServo {
@@ -110,7 +123,8 @@ class BimanualServo {
   struct Result {
     Status status = Status::invalid_input;  // ok, invalid_input, or no_estimate (no canonical posture)
     ArmResult right, left;
-    BimanualTargets targets;
+    BimanualTargets targets;        // x_d and the palm targets of §10.2.1
+    BimanualTargets servo_targets;  // what the arms were sent to: targets, moved within max_box_error of x_b
     PalmForces forces;
     BoxWrench wrench;
     bool ok() const noexcept { return status == Status::ok; }
@@ -125,6 +139,8 @@ class BimanualServo {
 
   /// One step: the arms at q_r, q_l, the person at azimuth θ_p, dt since the last step.
   Result step(const ArmVec& q_r, const ArmVec& q_l, double heading, double dt) noexcept;
+  /// The same with the height, width and squeeze of `in` (NaN anywhere: invalid_input, no command).
+  Result step(const ArmVec& q_r, const ArmVec& q_l, const BimanualInput& in, double dt) noexcept;
 
   /// The palm contact point of an arm in its {H}.
   const Vec3& palmPoint(body::Side s) const noexcept { return palm_H_[static_cast<std::size_t>(s)]; }

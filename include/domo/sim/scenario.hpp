@@ -136,20 +136,21 @@ struct ViewSpec {
 /// step, at). Which fields matter depends on the action (docs/sim.md lists them).
 struct PersonAction {
   enum class Type {
-    wait,         // duration
-    move_to,      // position (feet, {W}), yaw, duration
-    wander,       // area_min/area_max, duration: seeded random walk
-    wave,         // hand, duration, frequency
-    say,          // text
-    hand_over,    // object, hand, orientation_error_deg, timeout: into the robot's open, extended, still hand
-    take_back,    // object, hand, timeout: when the robot offers it
-    push_arm,     // side, force, duration: push the robot's forearm
-    grab_arm,     // side, duration, stiffness: hold the robot's wrist where it is
-    pull_object,  // object, hand, force, duration: pull an object the robot holds (box)
-    take_away,    // object, hand: take an object out of the robot's hand or off the table
-    pick_up,      // object, hand: take an object into the person's hand
-    present,      // hand, position, duration: hold the hand (and any object in it) at a point
-    retract,      // hand, duration: bring the hand back to the side
+    wait,             // duration
+    move_to,          // position (feet, {W}), yaw, duration
+    wander,           // area_min/area_max, duration: seeded random walk
+    wave,             // hand, duration, frequency
+    say,              // text
+    hand_over,        // object, hand, orientation_error_deg, timeout: into the robot's open, extended, still hand
+    take_back,        // object, hand, timeout: when the robot offers it
+    push_arm,         // side, force, duration: push the robot's forearm
+    grab_arm,         // side, duration, stiffness: hold the robot's wrist where it is
+    pull_object,      // object, hand, force, duration: pull an object the robot holds (box)
+    displace_object,  // object, hand, distance, stiffness, duration: move a held object toward themselves, then let go
+    take_away,        // object, hand: take an object out of the robot's hand or off the table
+    pick_up,          // object, hand: take an object into the person's hand
+    present,          // hand, position, duration: hold the hand (and any object in it) at a point
+    retract,          // hand, duration: bring the hand back to the side
   };
   Type type = Type::wait;
   std::optional<double> at;            // [s] earliest start time
@@ -164,7 +165,8 @@ struct PersonAction {
   Vec3 area_max = Vec3::Zero();        // [m]
   double frequency = 1.5;              // [Hz] wave frequency
   double force = 15.0;                 // [N] push/pull force
-  double stiffness = 300.0;            // [N/m] grab spring
+  double stiffness = 300.0;            // [N/m] grab spring; displace_object's grip
+  double distance = 0.15;              // [m] displace_object: how far the object is moved toward the person
   double orientation_error_deg = 9.0;  // [deg] std. dev. of the handed object's orientation error (§8.3.1: about 9°)
   // [deg] hand_over: present the object with exactly this orientation error (about a seeded random axis
   // perpendicular to its axis) instead of drawing it from N(0, orientation_error_deg)

@@ -1,0 +1,118 @@
+#include "support/bimanual_rig.hpp"
+
+#include <stdexcept>
+
+#include "domo/core/data_path.hpp"
+#include "domo/sim/calibration.hpp"
+#include "domo/sim/scenario.hpp"
+
+namespace domo::examples {
+
+namespace {
+sim::Scenario boxScenario() {
+  sim::Scenario s = sim::loadScenario(dataPath("sim/scenarios/bimanual_box.json"));
+  s.person.script.clear();  // the callers enqueue what the person does
+  return s;
+}
+sim::SimParams boxSimParams(const BimanualSetup& s) {
+  sim::SimParams p;
+  p.image_width = s.image_width;
+  p.image_height = s.image_width * 3 / 4;
+  p.camera_rate_hz = 15.0;
+  if (s.realistic_calibration) p.calibration = sim::CalibrationError::realistic();
+  return p;
+}
+skills::PersonDetectorParams detectorParams(const sim::SimRobot& r, std::uint64_t seed) {
+  skills::PersonDetectorParams p;
+  p.ses_origin_W = skills::egoSphereOrigin(r.robotModel());
+  p.seed = seed;
+  return p;
+}
+}  // namespace
+
+BimanualRig::BimanualRig(const BimanualSetup& s)
+    : setup(s), robot(boxScenario(), boxSimParams(s)), kit(robot.robotModel()) {
+  if (!robot.scenario().findObject(setup.box)) throw std::invalid_argument("BimanualRig: no object " + setup.box);
+  clock.attach(robot);
+  process = std::make_unique<slate::Process>(clock);
+  bridge = std::make_unique<robot::RobotBridge>(*process, robot);
+  body = std::make_unique<skills::BodyModules>(skills::BodyModules::declare(*process, *bridge, kit));
+  right = std::make_unique<skills::ArmPrimitives>(skills::ArmPrimitives::declare(*process, *body, body::Side::right));
+  left = std::make_unique<skills::ArmPrimitives>(skills::ArmPrimitives::declare(*process, *body, body::Side::left));
+  chapter8 = skills::CooperativeSkills::declare(*process, *body, *right, percepts);
+  right_move = &process->add<skills::PostureMove>(*body, body::Side::right);
+  left_move = &process->add<skills::PostureMove>(*body, body::Side::left);
+  servo = &process->add<skills::BimanualServoModule>(*body, chapter8.person_detect->output(), setup.servo);
+  fixture = &process->add<skills::BimanualFixture>(
+      skills::BimanualFixtureModules{*right, *left, *right_move, *left_move, *servo, chapter8.person_detect->output()},
+      setup.fixture);
+  hold = &process->add<skills::TaskRequest>("HoldRequest", right->task, *fixture);
+  lower = &process->add<skills::TaskRequest>("LowerRequest", left->task, *fixture);
+  detector = std::make_unique<skills::PersonDetector>(detectorParams(robot, robot.scenario().seed));
+  perception = std::make_unique<skills::PerceptionRunner>(robot, *detector, percepts);
+  process->start();
+}
+
+BimanualRig::~BimanualRig() = default;
+
+void BimanualRig::cycle() {
+  process->runCycles(1);
+  perception->poll();
+  stepFixture();
+  if (after_cycle) after_cycle();
+}
+
+void BimanualRig::stepFixture() {
+  BoxFixture& f = box_fixture;
+  const double t = process->now();
+  if (f.state == BoxFixture::State::waiting && f.enabled && fixture->stage() == slate::Stage::detect &&
+      fixture->timeInStage() >= 0.5) {
+    // The box between the palms of the cue posture, its 0.22 m side across them, upright, pressed
+    // `press` into the right palm.
+    const Vec3 pr = robot.handPose(body::Side::right) * servo->palmPoint(body::Side::right);
+    const Vec3 pl = robot.handPose(body::Side::left) * servo->palmPoint(body::Side::left);
+    Vec3 across = pl - pr;
+    across.z() = 0.0;
+    across.normalize();
+    const double half = 0.5 * robot.scenario().findObject(setup.box)->size.y();
+    f.pose = Iso3::Identity();
+    f.pose.linear().col(1) = across;
+    f.pose.linear().col(2) = Vec3::UnitZ();
+    f.pose.linear().col(0) = across.cross(Vec3::UnitZ());
+    f.pose.translation() = pr + (half - setup.press) * across;
+    f.state = BoxFixture::State::holding;
+    f.held_at = t;
+  }
+  if (f.state == BoxFixture::State::holding) {
+    // Held where it was put (as a hand would) until BimanualServo holds it.
+    const skills::BimanualServoStatus& s = servo->lastStatus();
+    if (s.phase == skills::BimanualPhase::holding && t - s.since >= setup.release_after) {
+      f.state = BoxFixture::State::released;
+      f.released_at = t;
+    } else {
+      robot.setObjectPose(setup.box, f.pose);
+    }
+  }
+}
+
+bool BimanualRig::untilHolding(double seconds) {
+  hold->set(true);
+  return runUntil(seconds, [&] {
+    return box_fixture.state == BoxFixture::State::released && fixture->stage() == slate::Stage::success;
+  });
+}
+
+Vec3 BimanualRig::boxW() const { return robot.objectPose(setup.box).translation(); }
+
+Vec3 BimanualRig::boxFromPalms() const {
+  const Vec3 pr = robot.handPose(body::Side::right) * servo->palmPoint(body::Side::right);
+  const Vec3 pl = robot.handPose(body::Side::left) * servo->palmPoint(body::Side::left);
+  return boxW() - 0.5 * (pr + pl);
+}
+
+std::string BimanualRig::owner(robot::Resource r) const {
+  const slate::ModuleId id = bridge->owner(r);
+  return id == slate::kNoModule ? "none" : process->moduleName(id);
+}
+
+}  // namespace domo::examples

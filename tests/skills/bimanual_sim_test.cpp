@@ -1,0 +1,184 @@
+// BimanualFixture, BimanualCue, BimanualServo and BimanualPlace (thesis §10.2, Fig. 10-5, Fig. 10-6) on
+// the simulated Domo (BimanualRig: bimanual_box.json, PersonDetect on the rendered right-eye frames, the
+// realistic calibration error). Fixture: the box is put between the palms of the cue posture, pressed
+// into the right palm, and held there until BimanualServo holds it (BoxFixture, for the person's hand). Every decision of the skills comes from the
+// measured joints and torques and the face PersonDetect finds; the simulator's truth (the box pose, the
+// palms) only scores.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "allocation_counter.hpp"
+#include "support/bimanual_rig.hpp"
+
+using namespace domo;
+using namespace domo::skills;
+using examples::BimanualRig;
+
+namespace {
+
+void trace(const BimanualRig& r) {
+  const BimanualServoStatus& s = r.servo->lastStatus();
+  const Vec3 b = r.boxW();
+  std::printf(
+      "t %.2f %s att %d servo %s d %.3f held %.3f err %.3f box_W %.3f %.3f %.3f  th %.2f person %d  |f_b| %.1f "
+      "|t_b| %.1f  truth box %.3f %.3f %.3f off %.3f  place %s\n",
+      r.process->now(), std::string(slate::toString(r.fixture->stage())).c_str(), r.fixture->attempts(),
+      toString(s.phase), s.width, s.held_width, s.error, s.box_W.x(), s.box_W.y(), s.box_W.z(), s.heading, s.person,
+      s.resultant, s.interaction, b.x(), b.y(), b.z(), r.boxFromPalms().norm(), toString(r.fixture->place().phase()));
+}
+
+void debugTrace(BimanualRig& r) {
+  if (std::getenv("BIMANUAL_DEBUG")) {
+    r.after_cycle = [&r] {
+      if (std::lround(r.process->now() * 100) % (std::getenv("BIMANUAL_FINE") ? 5 : 25) == 0) trace(r);
+    };
+  }
+}
+
+// The box "held": its centre moved less than this relative to the palms' midpoint since the grasp
+// settled (a box slipping out of the palms leaves by more at once; measured slips in the tests < 1 cm).
+constexpr double kHeld = 0.03;
+
+}  // namespace
+
+TEST(BimanualSim, HoldsTheBoxThroughAPullOfFifteenCentimetresAndRestoresItsPosition) {
+  BimanualRig r;
+  debugTrace(r);
+  ASSERT_TRUE(r.untilHolding(20.0)) << "stage " << slate::toString(r.fixture->stage());
+  EXPECT_EQ(r.fixture->attempts(), 1);
+  EXPECT_EQ(r.fixture->contactSide(), body::Side::right);  // the box's weight on the right palm, felt
+  r.runUntil(2.0, [] { return false; });
+  ASSERT_EQ(r.servo->lastStatus().phase, BimanualPhase::holding);
+  const Vec3 rest = r.boxW();
+  const Vec3 grasp = r.boxFromPalms();
+  const double rest_error = r.servo->lastStatus().error;
+  // The person pulls the box toward themselves.
+  sim::PersonAction pull;
+  pull.type = sim::PersonAction::Type::displace_object;
+  pull.object = "box";
+  pull.distance = 0.15;
+  pull.stiffness = 1000.0;
+  pull.duration = 2.0;
+  r.robot.person().enqueue(pull);
+  double displaced = 0.0, off = 0.0, servo_error = 0.0;
+  r.runUntil(6.0, [&] {
+    displaced = std::max(displaced, (r.boxW() - rest).norm());
+    off = std::max(off, (r.boxFromPalms() - grasp).norm());
+    servo_error = std::max(servo_error, r.servo->lastStatus().error);
+    return false;
+  });
+  std::printf("displaced %.3f m, slipped in the palms at most %.3f m, the servo's error at most %.3f m\n", displaced,
+              off, servo_error);
+  EXPECT_GE(displaced, 0.15);
+  EXPECT_LT(off, kHeld);
+  // The position restored and the box still held, by the same grasp.
+  r.runUntil(4.0, [] { return false; });
+  trace(r);
+  EXPECT_EQ(r.fixture->stage(), slate::Stage::success);
+  EXPECT_EQ(r.fixture->attempts(), 1);
+  EXPECT_EQ(r.servo->lastStatus().phase, BimanualPhase::holding);
+  const Vec3 slip = r.boxFromPalms() - grasp;
+  std::printf("the box slipped (%.3f %.3f %.3f) m in the palms; %.3f m from its rest\n", slip.x(), slip.y(), slip.z(),
+              (r.boxW() - rest).norm());
+  EXPECT_LT(slip.norm(), kHeld);
+  EXPECT_LT((r.boxW() - rest).norm(), 0.03);
+  EXPECT_LT(r.servo->lastStatus().error, rest_error + 0.02);
+}
+
+TEST(BimanualSim, PlacesTheBoxOnTheTableAndLetsGo) {
+  BimanualRig r;
+  debugTrace(r);
+  ASSERT_TRUE(r.untilHolding(20.0)) << "stage " << slate::toString(r.fixture->stage());
+  r.runUntil(1.0, [] { return false; });
+  r.requestLower(true);
+  const bool finished = r.runUntil(15.0, [&] { return r.fixture->outcome() != BimanualOutcome::none; });
+  trace(r);
+  ASSERT_TRUE(finished) << "stage " << slate::toString(r.fixture->stage());
+  EXPECT_EQ(r.fixture->outcome(), BimanualOutcome::placed) << toString(r.fixture->outcome());
+  r.hold->set(false);
+  r.requestLower(false);
+  r.runUntil(3.0, [] { return false; });
+  trace(r);
+  // On the table (its top at z = −0.15 m; the box 0.16 m tall), upright, and out of the hands.
+  const sim::ObjectSpec& spec = *r.robot.scenario().findObject("box");
+  const Iso3 T = r.robot.objectPose("box");
+  EXPECT_NEAR(T.translation().z(), r.robot.scenario().table.position.z() + 0.5 * spec.size.z(), 0.01);
+  EXPECT_GT(T.linear().col(2).z(), std::cos(10.0 * M_PI / 180.0));
+  EXPECT_FALSE(r.robot.objectInHand("box", body::Side::right, 1));
+  EXPECT_FALSE(r.robot.objectInHand("box", body::Side::left, 1));
+  EXPECT_EQ(r.owner(robot::Resource::right_arm), "RetractArm.right");
+  EXPECT_EQ(r.owner(robot::Resource::left_arm), "RetractArm.left");
+}
+
+TEST(BimanualSim, TheBoxTakenAwayIsSensedAndTheSkillCuesAgain) {
+  BimanualRig r;
+  debugTrace(r);
+  ASSERT_TRUE(r.untilHolding(20.0)) << "stage " << slate::toString(r.fixture->stage());
+  ASSERT_EQ(r.fixture->attempts(), 1);
+  sim::PersonAction take;
+  take.type = sim::PersonAction::Type::take_away;
+  take.object = "box";
+  r.robot.person().enqueue(take);
+  r.box_fixture.enabled = false;  // nobody gives the box again
+  const bool lost = r.runUntil(8.0, [&] { return r.fixture->attempts() == 2; });
+  trace(r);
+  ASSERT_TRUE(lost) << "stage " << slate::toString(r.fixture->stage());
+  EXPECT_EQ(r.fixture->lastRetry(), BimanualRetry::lost);
+  EXPECT_FALSE(r.robot.person().holding(0).empty());  // the person has it
+  // BimanualCue again: both arms back to the cue posture, waiting for the box.
+  ASSERT_TRUE(r.runUntil(8.0, [&] { return r.fixture->stage() == slate::Stage::detect; }));
+  EXPECT_EQ(r.owner(robot::Resource::right_arm), "PostureMove.right");
+  EXPECT_EQ(r.owner(robot::Resource::left_arm), "PostureMove.left");
+  EXPECT_TRUE(r.fixture->cue().ok);
+}
+
+TEST(BimanualSim, TicksAllocateNothing) {
+  BimanualRig r;
+  r.cycle();  // the process's first cycle sets up its threads
+  r.hold->set(true);
+  std::size_t allocations = 0;
+  // From the request through the hold and the placing (the perception front end, outside the tick, may
+  // allocate; so may the fixture, which is not a tick).
+  bool lowered = false;
+  for (int i = 0; i < 4000 && r.fixture->outcome() == BimanualOutcome::none; ++i) {
+    {
+      domo::test::AllocationCounter count;
+      r.process->runCycles(1);
+      allocations += count.allocations();
+      if (count.allocations() > 0 && std::getenv("BIMANUAL_DEBUG"))
+        std::printf("alloc %zu at %.2f %s %s\n", count.allocations(), r.process->now(),
+                    std::string(slate::toString(r.fixture->stage())).c_str(), toString(r.servo->lastStatus().phase));
+    }
+    r.perception->poll();
+    r.stepFixture();
+    if (!lowered && r.fixture->stage() == slate::Stage::success &&
+        r.servo->lastStatus().phase == BimanualPhase::holding &&
+        r.box_fixture.state == examples::BoxFixture::State::released) {
+      r.requestLower(true);
+      lowered = true;
+    }
+  }
+  EXPECT_EQ(r.fixture->outcome(), BimanualOutcome::placed) << toString(r.fixture->outcome());
+  EXPECT_EQ(allocations, 0u);
+}
+
+TEST(BimanualParams, RejectBadValues) {
+  BimanualFixtureParams p;
+  EXPECT_NO_THROW(p.validate());
+  p.max_attempts = 0;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p = {};
+  p.stiffness_priority = 2.0;  // not above PostureMove's own request
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p = {};
+  p.place.speed = 0.0;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  BimanualServoModuleParams s;
+  EXPECT_NO_THROW(s.validate());
+  s.min_box_width = std::nan("");
+  EXPECT_THROW(s.validate(), std::invalid_argument);
+}

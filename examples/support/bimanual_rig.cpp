@@ -68,7 +68,7 @@ void BimanualRig::stepFixture() {
   if (f.state == BoxFixture::State::waiting && f.enabled && fixture->stage() == slate::Stage::detect &&
       fixture->timeInStage() >= 0.5) {
     // The box between the palms of the cue posture, its 0.22 m side across them, upright, pressed
-    // `press` into the right palm.
+    // `press` into the right palm, its centre `below` the palm points.
     const Vec3 pr = robot.handPose(body::Side::right) * servo->palmPoint(body::Side::right);
     const Vec3 pl = robot.handPose(body::Side::left) * servo->palmPoint(body::Side::left);
     Vec3 across = pl - pr;
@@ -79,7 +79,7 @@ void BimanualRig::stepFixture() {
     f.pose.linear().col(1) = across;
     f.pose.linear().col(2) = Vec3::UnitZ();
     f.pose.linear().col(0) = across.cross(Vec3::UnitZ());
-    f.pose.translation() = pr + (half - setup.press) * across;
+    f.pose.translation() = pr + (half - setup.press) * across - Vec3(0.0, 0.0, setup.below);
     f.state = BoxFixture::State::holding;
     f.held_at = t;
   }

@@ -31,7 +31,10 @@ struct BimanualSetup {
   skills::BimanualServoModuleParams servo{};
   double release_after = 0.3;  // s of holding before the fixture lets go of the box
   double press = 0.01;         // m the box is put into the right palm (the person's push, felt by ContactDetect)
-  std::string box = "box";     // the scenario's object
+  // m the box's centre is put below the palm points: its bottom then reaches below the hands, so that it
+  // meets the table before they do (BimanualPlace)
+  double below = 0.05;
+  std::string box = "box";  // the scenario's object
 };
 
 /// The box fixture: between the palms of the cue posture, held there until the servo holds it.

@@ -8,7 +8,7 @@
 // toward themselves; "lower the box" (a second request) runs BimanualPlace. Every decision comes from the
 // measured joints and torques and the face PersonDetect finds; the simulator's box pose only scores.
 //
-//   domo_bimanual_fixture --out DIR [--size 320x240|160x120] [--pull N] [--hold S] [--perfect-calibration]
+//   domo_bimanual_fixture --out DIR [--size 320x240|160x120] [--pull M] [--hold S] [--perfect-calibration]
 //
 // Writes into DIR: log.jsonl (every 100 ms: stage, BimanualServo's phase, width, heading, the measured box
 // centre and its target, the springs' |f_b|, |t_b|, |m_b|, the true box centre), trace.jsonl (Slate's
@@ -34,7 +34,7 @@ namespace {
 struct Options {
   std::string out;
   examples::EyeSize size{160, 120};
-  double pull = 25.0;  // N: the person's pull on the box
+  double pull = 0.15;  // m the person's grip moves the box toward themselves
   double hold = 3.0;   // s held before the pull and again before the lower request
   bool perfect_calibration = false;
 };
@@ -87,16 +87,17 @@ int run(const Options& opt) {
   const bool held = r.untilHolding(25.0);
   double held_at = r.process->now(), displaced = 0.0, off = 0.0;
   bool kept = false, placed = false;
-  Vec3 rest = Vec3::Zero(), after = Vec3::Zero();
+  Vec3 rest = Vec3::Zero(), after = Vec3::Zero(), left_at = Vec3::Zero();
   if (held) {
     snapshot("holding", "holding");
     r.runUntil(opt.hold, [] { return false; });
     rest = r.boxW();
     const Vec3 grasp = r.boxFromPalms();
     sim::PersonAction pull;
-    pull.type = sim::PersonAction::Type::pull_object;
+    pull.type = sim::PersonAction::Type::displace_object;
     pull.object = "box";
-    pull.force = opt.pull;
+    pull.distance = opt.pull;
+    pull.stiffness = 1000.0;
     pull.duration = 2.0;
     r.robot.person().enqueue(pull);
     r.runUntil(6.0, [&] {
@@ -116,15 +117,16 @@ int run(const Options& opt) {
     placed = r.fixture->outcome() == skills::BimanualOutcome::placed;
     r.hold->set(false);
     r.requestLower(false);
+    left_at = r.boxW();
     r.runUntil(2.0, [] { return false; });
     snapshot("end", std::string("end: ") + skills::toString(r.fixture->outcome()));
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const Iso3 T_box = r.robot.objectPose("box");
   const double table_z = r.robot.scenario().table.position.z() + 0.5 * r.robot.scenario().findObject("box")->size.z();
-  const bool on_table = std::abs(T_box.translation().z() - table_z) < 0.01 &&
-                        !r.robot.objectInHand("box", body::Side::right, 1) &&
-                        !r.robot.objectInHand("box", body::Side::left, 1);
+  // on the table, upright, and still while the arms retract
+  const bool on_table = std::abs(T_box.translation().z() - table_z) < 0.01 && T_box.linear()(2, 2) > 0.98 &&
+                        (T_box.translation() - left_at).norm() < 0.05;
   const bool success = held && kept && placed && on_table;
 
   std::ofstream md = out.open("report.md");
@@ -135,7 +137,7 @@ int run(const Options& opt) {
      << examples::fixed(wall, 1) << " s of wall time.\n\n"
      << "**Result: " << (success ? "success" : "no success") << "** — BimanualFixture "
      << skills::toString(r.fixture->outcome()) << "; the box is " << (on_table ? "" : "not ")
-     << "on the table, out of the hands, at the end.\n\n"
+     << "on the table, upright and left there while the arms retract, at the end.\n\n"
      << "The box was put between the palms of the cue posture by the fixture (pressed 1 cm into the right "
         "palm and held there until BimanualServo held it, for the person's hand); the rest came from the measured "
         "joints and torques and the face PersonDetect "
@@ -144,15 +146,18 @@ int run(const Options& opt) {
      << "| held (Success, fixture let go) | " << (held ? examples::fixed(held_at, 2) + " s" : "—") << " |\n"
      << "| box contact felt on the " << body::sideName(r.fixture->contactSide()) << " arm | "
      << (r.fixture->contactTime() >= 0 ? examples::fixed(r.fixture->contactTime(), 2) + " s" : "—") << " |\n"
-     << "| the person's pull | " << examples::fixed(opt.pull, 0) << " N for 2 s |\n"
+     << "| the person's pull (grip moved toward them, 1000 N/m) | " << examples::fixed(1000 * opt.pull, 0)
+     << " mm, held 2 s |\n"
      << "| largest displacement of the box | " << examples::fixed(1000 * displaced, 0) << " mm |\n"
-     << "| largest distance of the box from the palms' midpoint | " << examples::fixed(1000 * off, 0) << " mm |\n"
+     << "| largest slip of the box in the palms | " << examples::fixed(1000 * off, 0) << " mm |\n"
      << "| box from its rest position after the pull | " << examples::fixed(1000 * (after - rest).norm(), 0)
      << " mm |\n"
      << "| kept through the pull (same grasp) | " << (kept ? "yes" : "no") << " |\n"
      << "| surface felt by BimanualPlace | "
      << (r.fixture->place().contactTime() >= 0 ? examples::fixed(r.fixture->place().contactTime(), 2) + " s" : "—")
      << " |\n"
+     << "| the box moved on the table while the arms retracted | "
+     << examples::fixed(1000 * (T_box.translation() - left_at).norm(), 0) << " mm |\n"
      << "| box height at the end (table: " << examples::fixed(table_z, 3) << " m) | "
      << examples::fixed(T_box.translation().z(), 3) << " m |\n\n"
      << "## Pictures\n\n";
@@ -171,8 +176,8 @@ int main(int argc, char** argv) {
                "domo_bimanual_fixture"};
   app.add_option("--out", opt.out, "output folder (log, trace, pictures, report)")->required();
   examples::addEyeSize(app, opt.size);
-  app.add_option("--pull", opt.pull, "the person's pull on the box, N")
-      ->check(CLI::Range(0.0, 60.0))
+  app.add_option("--pull", opt.pull, "how far the person's grip pulls the box toward them, m")
+      ->check(CLI::Range(0.0, 0.3))
       ->capture_default_str();
   app.add_option("--hold", opt.hold, "s the box is held before the pull and before the lower request")
       ->check(CLI::Range(0.5, 30.0))

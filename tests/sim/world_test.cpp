@@ -206,6 +206,25 @@ TEST(SimPerson, PullsAnObjectTowardThemselves) {
   EXPECT_GT(r.objectPose("box").translation().x() - start.x(), 0.05);
 }
 
+TEST(SimPerson, DisplacesAnObjectByTheGivenDistanceThenLetsGo) {
+  // A free box on a table: the grip moves 0.1 m toward the person and holds (the table's friction
+  // resists 3 N, the 1000 N/m grip lags it by a few millimetres), then lets go and the box stays.
+  const Scenario s = parseScenario(R"({"shelf": {"enabled": false},
+    "objects": [{"name": "box", "kind": "box", "position": [0.75, 0, -0.07]}],
+    "person": {"position": [1.3, 0, 0], "script": [{"action": "displace_object", "object": "box", "distance": 0.1,
+                                                   "stiffness": 1000, "duration": 1.5}]}})");
+  SimRobot r(s, physicsOnly());
+  r.run(0.3);
+  const Vec3 start = r.objectPose("box").translation();
+  r.run(0.5 + 1.5);  // the reach (0.8 s from the start) and the displacement (1 s)
+  const double moved = r.objectPose("box").translation().x() - start.x();
+  EXPECT_GT(moved, 0.09);
+  EXPECT_LT(moved, 0.105);
+  r.run(2.0);  // let go (0.5 s) and retract
+  EXPECT_NEAR(r.objectPose("box").translation().x() - start.x(), moved, 0.01);
+  EXPECT_EQ(r.person().finishedCount(), 1);
+}
+
 TEST(SimPerson, TakesAnObjectAwayMidTask) {
   const Scenario s = parseScenario(R"({"table": {"enabled": false}, "shelf": {"enabled": false},
     "objects": [{"name": "bottle", "kind": "bottle", "position": [0.5, -0.3, 0.3]}],

@@ -191,3 +191,54 @@ TEST(BimanualParams, RejectBadValues) {
   s.min_box_width = std::nan("");
   EXPECT_THROW(s.validate(), std::invalid_argument);
 }
+
+TEST(BimanualPlace, FeelsTheSurfaceWhereTheBoxStallsWithinReachAndThenOpens) {
+  BimanualPlace place;
+  BimanualServoStatus s;
+  s.phase = BimanualPhase::holding;
+  s.width = 0.23;
+  s.reached = true;
+  s.box_W = Vec3(0.4, 0.0, 0.25);
+  place.start(0.0, 0.25);
+  // The box follows the descending target for 1 s, then stalls at 0.20 m (the table).
+  double t = 0.0;
+  for (; t < 3.0 && place.phase() == BimanualPlace::Phase::lowering; t += 0.01) {
+    s.box_W.z() = std::max(0.20, 0.25 - 0.05 * t);
+    const BimanualGoal g = place.step(t, s);
+    EXPECT_TRUE(g.valid);
+    EXPECT_FALSE(g.open);
+  }
+  ASSERT_EQ(place.phase(), BimanualPlace::Phase::opening);
+  // felt once the box is 3 cm above the target (0.6 s after the stall) and slow for 0.15 s
+  EXPECT_NEAR(place.contactTime(), 1.0 + 0.03 / 0.05 + 0.15, 0.05);
+  EXPECT_NEAR(place.contactHeight(), 0.20, 1e-9);
+  const BimanualGoal g = place.step(t, s);
+  EXPECT_TRUE(g.open);
+  EXPECT_NEAR(g.height, 0.20, 1e-9);
+  s.width = 0.23 + 0.061;  // the palms measured apart
+  place.step(t + 0.5, s);
+  EXPECT_EQ(place.phase(), BimanualPlace::Phase::placed);
+}
+
+TEST(BimanualPlace, AStallOutOfReachIsNotASurface) {
+  BimanualPlaceParams p;
+  p.max_descent = 0.2;
+  BimanualPlace place(p);
+  BimanualServoStatus s;
+  s.reached = false;  // the arms cannot reach their targets below 0.20 m
+  s.box_W = Vec3(0.4, 0.0, 0.25);
+  place.start(0.0, 0.25);
+  for (double t = 0.0; t < 6.0 && place.phase() == BimanualPlace::Phase::lowering; t += 0.01) {
+    s.box_W.z() = std::max(0.20, 0.25 - 0.05 * t);
+    place.step(t, s);
+  }
+  EXPECT_EQ(place.phase(), BimanualPlace::Phase::no_surface);
+  EXPECT_LT(place.contactTime(), 0.0);
+  // a non-finite measurement holds the last height, never a command from it
+  BimanualPlace other;
+  other.start(0.0, 0.25);
+  s.box_W.z() = std::nan("");
+  const BimanualGoal g = other.step(0.1, s);
+  EXPECT_TRUE(g.valid);
+  EXPECT_NEAR(g.height, 0.25, 1e-9);
+}

@@ -145,6 +145,31 @@ TEST(BimanualSim, TheBoxTakenAwayIsSensedAndTheSkillCuesAgain) {
   EXPECT_EQ(r.owner(robot::Resource::left_arm), "PostureMove.left");
 }
 
+TEST(BimanualSim, TheHeldBoxFollowsThePersonAsTheyMove) {
+  BimanualRig r;
+  debugTrace(r);
+  ASSERT_TRUE(r.untilHolding(20.0)) << "stage " << slate::toString(r.fixture->stage());
+  r.runUntil(1.0, [] { return false; });
+  const double before = r.servo->lastStatus().heading;
+  // The person steps to their right (the robot's left): azimuth atan2(0.45, 1.2) = 0.36 rad.
+  sim::PersonAction step;
+  step.type = sim::PersonAction::Type::move_to;
+  step.position = Vec3(1.2, 0.45, 0.0);
+  step.duration = 3.0;
+  r.robot.person().enqueue(step);
+  r.runUntil(6.0, [] { return false; });
+  trace(r);
+  const BimanualServoStatus& s = r.servo->lastStatus();
+  const double want = std::atan2(0.45, 1.2);
+  std::printf("heading %.3f -> %.3f rad (the person at %.3f), the box at azimuth %.3f\n", before, s.heading, want,
+              std::atan2(s.box_W.y(), s.box_W.x()));
+  EXPECT_LT(std::abs(before), 0.1);
+  EXPECT_NEAR(s.heading, want, 0.05);  // from the face PersonDetect sees (measured 7 mrad off)
+  EXPECT_EQ(r.fixture->stage(), slate::Stage::success);
+  EXPECT_EQ(s.phase, BimanualPhase::holding);
+  EXPECT_GT(std::atan2(r.boxW().y(), r.boxW().x()), before + 0.15);  // the box turned toward them (truth)
+}
+
 TEST(BimanualSim, TicksAllocateNothing) {
   BimanualRig r;
   r.cycle();  // the process's first cycle sets up its threads

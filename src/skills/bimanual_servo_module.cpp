@@ -115,6 +115,12 @@ void BimanualServoModule::update() noexcept {
     if (open_width_ <= 0.0) open_width_ = std::max(s_.held_width, width_now) + 2.0 * params_.open_width;
     in.width = open_width_;
     in.squeeze = false;
+  } else if (s_.phase == BimanualPhase::lost) {
+    // Nothing between the palms: stop the squeeze and hold them at the width they held, so that they do
+    // not close on each other before the skill lets go of the servo (ours).
+    open_width_ = 0.0;
+    in.width = std::max(s_.held_width, params_.min_box_width);
+    in.squeeze = false;
   } else {
     open_width_ = 0.0;
   }

@@ -12,7 +12,8 @@
 // opens through it). Status on "BimanualServo.Status": the phase, the measured width and box centre
 // (forward kinematics of the measured joints), the spring forces' resultant, interaction and moment,
 // and whether the box is lost — the palms closing by more than `lost_closing` from the width they
-// held, or closer than `min_box_width` (nothing between them resisted the squeeze). The tick never
+// held, or closer than `min_box_width` (nothing between them resisted the squeeze); once lost, the
+// squeeze stops and the palms are held at the width they held. The tick never
 // allocates. Competes at fixed priority 0 on both arms: acts only while raised.
 #include <cstdint>
 
@@ -78,7 +79,7 @@ struct BimanualServoModuleParams {
   double lost_closing = 0.04;       // m: palms this much closer than the held width: lost (ours)
   double steady_band = 0.005;       // m: the width within this of where it was counts as steady (ours)
   double steady_time = 0.3;         // s of steady width before holding (ours)
-  double lost_time = 0.1;           // s a loss condition must last (ours)
+  double lost_time = 0.02;          // s a loss condition must last (ours: the free palms close at ~1 m/s)
   double open_width = 0.08;         // m each palm's target moves out when opening (ours)
   int period_ms = 10;
   void validate() const;

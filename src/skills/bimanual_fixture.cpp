@@ -45,6 +45,7 @@ void BimanualFixtureParams::validate() const {
   if (!(stiffness_priority > 2.0)) bad("stiffness_priority", "must exceed PostureMove's 2.0");
   if (!(settle_time >= 0.0)) bad("settle_time", "must be >= 0");
   if (!(move_timeout > 0.0) || !(give_timeout > 0.0) || !(grasp_timeout > 0.0)) bad("timeouts", "must be > 0");
+  if (!(separate_time >= 0.0)) bad("separate_time", "must be >= 0");
   if (max_attempts < 1) bad("max_attempts", "must be >= 1");
   place.validate();
 }
@@ -86,9 +87,11 @@ BimanualFixture::BimanualFixture(slate::Process& p, const BimanualFixtureModules
   left_move_raise_ = raises(m_.left.armArbitrator(), m_.left_move, params_.move_boost,
                             "Precondition-Detect: BimanualCue, the left palm toward the person");
   servo_right_raise_ = raises(m_.right.armArbitrator(), m_.servo, params_.servo_boost,
-                              "Control-Success: BimanualServo squeezes and positions the box");
+                              "Control-Success: BimanualServo squeezes and positions the box (after a loss, "
+                              "first in Precondition: the palms apart)");
   servo_left_raise_ = raises(m_.left.armArbitrator(), m_.servo, params_.servo_boost,
-                             "Control-Success: BimanualServo squeezes and positions the box");
+                             "Control-Success: BimanualServo squeezes and positions the box (after a loss, "
+                             "first in Precondition: the palms apart)");
 }
 
 bool BimanualFixture::activated() {
@@ -131,6 +134,7 @@ void BimanualFixture::onEnter(Stage s) {
     left_stiffness_.release();
   }
   if (s == Stage::ready) {
+    separate_until_ = -1.0;
     outcome_ = BimanualOutcome::none;
     last_retry_ = BimanualRetry::none;
     attempts_ = 0;
@@ -138,6 +142,7 @@ void BimanualFixture::onEnter(Stage s) {
   since_ = -1.0;
   if (s == Stage::precondition) {
     ++attempts_;
+    separate_until_ = last_retry_ == BimanualRetry::lost ? now() + params_.separate_time : -1.0;
     place_.reset();
     // BimanualCue toward the person's azimuth (the face in the SES), from the measured arms.
     const PersonState& ps = *person_;
@@ -173,6 +178,18 @@ StageResult BimanualFixture::precondition() {
   if (!cue_.ok) {
     outcome_ = BimanualOutcome::no_plan;
     return StageResult::failed();
+  }
+  if (now() < separate_until_) {
+    // After a loss the palms have closed on nothing: BimanualServo first moves them apart (ours).
+    BimanualGoal apart;
+    apart.valid = true;
+    apart.height = m_.servo.params().servo.height;
+    apart.open = true;
+    servo_goal_.write(apart);
+    servo_right_raise_.raise();
+    servo_left_raise_.raise();
+    restartStageClock();
+    return StageResult::running();
   }
   // "Using BimanualCue, raise both arms to signal the person to hand the box."
   BimanualGoal idle_goal;

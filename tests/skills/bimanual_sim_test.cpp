@@ -137,9 +137,14 @@ TEST(BimanualSim, TheBoxTakenAwayIsSensedAndTheSkillCuesAgain) {
   ASSERT_TRUE(lost) << "stage " << slate::toString(r.fixture->stage());
   EXPECT_EQ(r.fixture->lastRetry(), BimanualRetry::lost);
   EXPECT_FALSE(r.robot.person().holding(0).empty());  // the person has it
-  // BimanualCue again: a new cue posture planned from the measured arms, both arms moving to it.
+  // The palms apart (BimanualServo, 1 s), then BimanualCue again: both arms at the cue posture, waiting for
+  // the box (Detect).
   r.runUntil(0.5, [] { return false; });
   EXPECT_EQ(r.fixture->stage(), slate::Stage::precondition);
+  EXPECT_EQ(r.servo->lastStatus().phase, BimanualPhase::opening);
+  const bool cued = r.runUntil(8.0, [&] { return r.fixture->stage() == slate::Stage::detect; });
+  trace(r);
+  ASSERT_TRUE(cued) << "stage " << slate::toString(r.fixture->stage());
   EXPECT_TRUE(r.fixture->cue().ok);
   EXPECT_EQ(r.owner(robot::Resource::right_arm), "PostureMove.right");
   EXPECT_EQ(r.owner(robot::Resource::left_arm), "PostureMove.left");

@@ -57,6 +57,7 @@ struct BimanualFixtureParams {
   double move_timeout = 10.0;  // s for the cue posture (ours)
   double give_timeout = 30.0;  // s waiting for the box (ours)
   double grasp_timeout = 4.0;  // s for BimanualServo to hold (ours)
+  double separate_time = 1.0;  // s BimanualServo moves the palms apart before the cue after a loss (ours)
   int max_attempts = 3;        // grasps (the first and the re-grasps) before giving up (ours)
   BimanualPlaceParams place{};
   slate::ManualSkillParams skill{};
@@ -122,6 +123,7 @@ class BimanualFixture final : public slate::ManualSkill {
   int attempts_ = 0;
   std::uint32_t right_requested_ = 0, left_requested_ = 0;
   double since_ = -1.0;
+  double separate_until_ = -1.0;
   double contact_time_ = -1.0;
   body::Side contact_side_ = body::Side::right;
   bool person_seen_ = false;

@@ -52,3 +52,9 @@ if(DOMO_BUILD_TESTS AND TARGET domo_wiring)
     set_tests_properties(docs.priority_table_${graph} PROPERTIES LABELS docs)
   endforeach()
 endif()
+
+# ContainerInsert's example: the spoon into the cup; exits non-zero unless the true tip ends inside the cup.
+if(DOMO_BUILD_TESTS AND TARGET domo_container_insert)
+  add_test(NAME examples.container_insert COMMAND domo_container_insert --out ${CMAKE_BINARY_DIR}/test-out/container_insert)
+  set_tests_properties(examples.container_insert PROPERTIES LABELS skills TIMEOUT 300)
+endif()

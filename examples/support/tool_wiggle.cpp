@@ -84,7 +84,8 @@ sim::SimParams wiggleSimParams(const ToolWiggleSetup& s) {
 }
 }  // namespace
 
-ToolWiggleRig::ToolWiggleRig(const ToolWiggleSetup& s) : robot(toolScenario(s.kind, s.diameter), wiggleSimParams(s)) {
+ToolWiggleRig::ToolWiggleRig(const ToolWiggleSetup& s)
+    : robot(s.scenario ? *s.scenario : toolScenario(s.kind, s.diameter), wiggleSimParams(s)) {
   const actuation::JointArray<double> q = presentationPosture(kit, s.wrist_W, s.wrist, s.gaze_H);
   double radius = 0.006;
   for (const sim::ObjectSpec& o : robot.scenario().objects)

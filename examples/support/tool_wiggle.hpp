@@ -8,6 +8,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "domo/kinematics/arm_kit.hpp"
@@ -62,6 +63,8 @@ class ToolWiggleRig;
 
 struct ToolWiggleSetup {
   std::string kind = "mixing_spoon";
+  // Replaces toolScenario(kind, diameter) when set (it must hold the object "tool", e.g. containerScenario)
+  std::optional<sim::Scenario> scenario;
   double diameter = 0.0;  // m, > 0: replaces the kind's (handle) diameter
   bool hold_head = true;  // the fixture holds the head at the presentation posture (false: WatchHand moves it)
   // The task category whose shipped prior x_q TipPriors gives WristWiggle and TipEstimate ("": none, the

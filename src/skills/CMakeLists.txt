@@ -28,6 +28,9 @@ domo_add_layer(skills
     surface_test.cpp
     switch_hands.cpp
     switch_hands_plan.cpp
+    container_insert.cpp
+    container_place.cpp
+    opening_detector.cpp
     tip_estimate.cpp
     tip_pose_module.cpp
     tip_presentation.cpp

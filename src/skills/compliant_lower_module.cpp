@@ -28,6 +28,8 @@ CompliantLowerModule::CompliantLowerModule(slate::Process& p, const BodyModules&
   stiffness_ = control::ArmStiffnessRequest(*this, body.stiffness_wires, side, params_.stiffness_priority);
   lower_wire_ = &p.wire<CompliantLowerStatus>(name() + ".Lower");
   lower_out_ = writes(*lower_wire_);
+  point_wire_ = &p.wire<Stamped<Vec3>>(name() + ".Point");
+  point_ = reads(*point_wire_);
   addThread("lower", params_.period_ms, [this] { update(); });
 }
 
@@ -53,6 +55,11 @@ void CompliantLowerModule::update() noexcept {
     start_q_ = q;
     start_x_ = arm.handPose(q).translation();
     last_z_ = start_x_.z();
+    start_phi_ = kit_.ik().swivelAngle(q);
+    const Stamped<Vec3>& point = *point_;
+    lower_point_ = point.ok() && point.value.allFinite();
+    point_H_ = lower_point_ ? point.value : Vec3::Zero();
+    start_point_ = arm.handPose(q) * point_H_;
     ls_.since = t;
   }
   stiffness_.request(params_.arm_stiffness, params_.wrist_stiffness);
@@ -68,7 +75,17 @@ void CompliantLowerModule::update() noexcept {
   const Vec3 x = start_x_ - Vec3(0.0, 0.0, drop);
   ArmVec goal = start_q_;
   const kinematics::CanonicalMatch match = kit_.postures().nearest(x);
-  if (match.ok()) {
+  if (lower_point_) {
+    // The point straight down: the wrist centre moved (start wrist and swivel angles) until it lands.
+    const Vec3 p_goal = start_point_ - Vec3(0.0, 0.0, drop);
+    Vec3 w = x;
+    for (int k = 0; k < 3; ++k) {
+      const kinematics::IkSolution sol = kit_.ik().solveWithinLimits(w, start_phi_, start_q_.tail<2>(), start_q_);
+      if (!sol.reachable() || !sol.withinLimits()) break;
+      goal = sol.q;
+      w += p_goal - arm.handPose(sol.q) * point_H_;
+    }
+  } else if (match.ok()) {
     const kinematics::IkSolution sol = kit_.ik().solveWithinLimits(x, match.phi, start_q_.tail<2>(), start_q_);
     if (sol.reachable() && sol.withinLimits()) goal = sol.q;
   }

@@ -6,7 +6,10 @@
 // stiffness, so that the unmodelled hand does not swing. Every time it takes the arm it starts from the
 // measured posture; the descent is measured by forward kinematics of the measured joints. Status on
 // "CompliantLower.<side>.Status" (MotorStatus: moving while lowering, failed past max_descent) and
-// "CompliantLower.<side>.Lower" (CompliantLowerStatus). Competes at fixed priority 0: acts only while a
+// "CompliantLower.<side>.Lower" (CompliantLowerStatus). A skill may name a point of {H} on
+// "CompliantLower.<side>.Point" (ok: e.g. a held tool's tip x̂_t): the descending target then lowers that
+// point straight down, the wrist angles and the swivel angle kept from the start (ours: ContainerInsert,
+// whose utensil tip must go down into the opening rather than swing with the hand). Competes at fixed priority 0: acts only while a
 // skill raises it. The tick never allocates.
 #include "domo/control/compliant_lower.hpp"
 #include "domo/kinematics/arm_kit.hpp"
@@ -42,6 +45,8 @@ class CompliantLowerModule final : public MotorModule {
   CompliantLowerModule(slate::Process& p, const BodyModules& body, body::Side side,
                        const CompliantLowerModuleParams& params = {});
   slate::Wire<CompliantLowerStatus>& lowerStatus() noexcept { return *lower_wire_; }
+  /// The point of {H} to lower ("<name>.Point"; not ok: the {H} origin).
+  slate::Wire<Stamped<Vec3>>& pointWire() noexcept { return *point_wire_; }
   const CompliantLowerModuleParams& params() const noexcept { return params_; }
 
  private:
@@ -54,10 +59,16 @@ class CompliantLowerModule final : public MotorModule {
   slate::Writer<robot::ArmCommand> arm_;
   slate::Wire<CompliantLowerStatus>* lower_wire_ = nullptr;
   slate::Writer<CompliantLowerStatus> lower_out_;
+  slate::Wire<Stamped<Vec3>>* point_wire_ = nullptr;
+  slate::Reader<Stamped<Vec3>> point_;
   CompliantLowerStatus ls_;
   ArmVec start_q_ = ArmVec::Zero();
   Vec3 start_x_ = Vec3::Zero();
   double last_z_ = 0.0;
+  double start_phi_ = 0.0;
+  Vec3 point_H_ = Vec3::Zero();  // the lowered point ({H}); its start in {W}:
+  Vec3 start_point_ = Vec3::Zero();
+  bool lower_point_ = false;
 };
 
 }  // namespace domo::skills

@@ -104,7 +104,7 @@ int run(const Options& opt) {
   snapshot("start", "start");
   const bool estimated = r.estimateTip();
   const double estimate_error = (r.rig.estimate->latest().tip_H.value - r.rig.trueTipH()).norm();
-  double found_at = -1.0, above_at = -1.0, start = -1.0;
+  double found_at = -1.0, above_at = -1.0, start = -1.0, found_error = -1.0;
   bool moved = false;
   if (estimated && r.request()) {
     start = r.rig.process->now();
@@ -124,6 +124,7 @@ int run(const Options& opt) {
     });
     if (r.insert->stage() == slate::Stage::control) {
       above_at = r.rig.process->now() - start;
+      found_error = (r.insert->opening() - r.trueOpeningW()).norm();
       snapshot("above", "above the opening");
     }
     r.untilOutcome(30.0);
@@ -153,8 +154,8 @@ int run(const Options& opt) {
      << "| the opening's prior from the true rim centre | " << examples::fixed(1000 * setup.prior_error.norm(), 1)
      << " mm |\n"
      << "| opening found after the request | " << (found_at >= 0 ? examples::fixed(found_at, 2) + " s" : "—") << " |\n"
-     << "| the opening found, from the true rim centre | "
-     << examples::fixed(1000 * (r.insert->opening() - r.trueOpeningW()).norm(), 1) << " mm |\n"
+     << "| the opening as the skill had it above the cup, from the true rim centre then | "
+     << (found_error >= 0 ? examples::fixed(1000 * found_error, 1) + " mm" : std::string("—")) << " |\n"
      << "| the cup moved by the fixture | "
      << (moved ? examples::fixed(1000 * opt.move_cup[0], 0) + ", " + examples::fixed(1000 * opt.move_cup[1], 0) + " mm"
                : std::string("no"))

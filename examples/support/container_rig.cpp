@@ -87,9 +87,8 @@ bool ContainerRig::untilOutcome(double seconds) {
 }
 
 Vec3 ContainerRig::estimatedTipW() const {
-  robot::RobotState st;
-  const_cast<sim::SimRobot&>(rig.robot).readState(st);
-  const body::ArmModel::ArmVec q = st.angle.head<6>();
+  // The bridge's last measurement (reading the robot here would take the state the bridge is to read).
+  const body::ArmModel::ArmVec q = rig.bridge->state().angle.head<6>();
   return rig.kit.arm(body::Side::right).arm().handPose(q) * rig.estimate->latest().tip_H.value;
 }
 

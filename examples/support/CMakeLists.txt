@@ -22,7 +22,7 @@ target_link_libraries(domo_examples_scenes INTERFACE domo::vision)
 
 if(TARGET domo_sim)
   add_library(domo_examples_rigs STATIC broad_tip.cpp contact_trials.cpp grasp_setup.cpp grasp_tip_prior.cpp tip_servo_trace.cpp
-              tip_use_rig.cpp tool_wiggle.cpp container_rig.cpp)
+              tip_use_rig.cpp tool_wiggle.cpp container_rig.cpp container_place_rig.cpp)
   target_include_directories(domo_examples_rigs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_link_libraries(domo_examples_rigs PUBLIC domo::skills domo::sim)
   domo_target_defaults(domo_examples_rigs)

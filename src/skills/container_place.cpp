@@ -32,7 +32,8 @@ void ContainerPlaceParams::validate() const {
   if (min_sightings < 1) bad("min_sightings", "must be >= 1");
   if (!(agree > 0.0) || !(sighting_age > 0.0)) bad("agree/sighting_age", "must be > 0");
   if (!(opening_gain > 0.0 && opening_gain <= 1.0)) bad("opening_gain", "must be in (0, 1]");
-  if (!(settle_time >= 0.0) || !(hold_time >= 0.0) || !(grasp_grace >= 0.0) || !(stall_time > 0.0))
+  if (!(settle_time >= 0.0) || !(hold_time >= 0.0) || !(grasp_grace >= 0.0) || !(stall_time > 0.0) ||
+      !(align_time >= 0.0))
     bad("times", "must be >= 0 (stall_time > 0)");
   if (!(lower_timeout > 0.0) || !(centre_timeout > 0.0) || !(look_timeout > 0.0) || !(release_timeout > 0.0))
     bad("timeouts", "must be > 0");
@@ -106,6 +107,7 @@ void ContainerPlace::onEnter(Stage s) {
   }
   since_ = -1.0;
   stall_since_ = -1.0;
+  contact_since_ = -1.0;
   if (s == Stage::compensatory) requested_tare_ = *tare_now_ + 1u;
   if (s == Stage::detect) {
     agreeing_ = 0;
@@ -133,8 +135,11 @@ StageResult ContainerPlace::compensatory() {
   } else {
     stall_since_ = -1.0;
   }
-  if (felt || (stall_since_ >= 0.0 && now() - stall_since_ >= params_.stall_time)) {
-    contact_time_ = now();
+  if (contact_since_ < 0.0 && (felt || (stall_since_ >= 0.0 && now() - stall_since_ >= params_.stall_time)))
+    contact_since_ = now();
+  // "... allowing it to align with the surface": the lowering goes on for align_time after the contact.
+  if (contact_since_ >= 0.0 && now() - contact_since_ >= params_.align_time) {
+    contact_time_ = contact_since_;
     descent_ = ls.descent;
     posture_.valid = true;
     posture_.q = measuredArm(m_.arm.bridge, m_.arm.side);

@@ -55,7 +55,7 @@ endif()
 # ContainerInsert (thesis §10.3) on the simulated Domo.
 if(TARGET domo_sim)
   domo_add_test(NAME container_sim LABEL skills
-    SOURCES container_sim_test.cpp
+    SOURCES container_sim_test.cpp container_place_sim_test.cpp
     LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
     TIMEOUT 400)
 endif()

@@ -62,10 +62,11 @@ struct ContainerPlaceParams {
   double look_timeout = 4.0;               // s (ours)
   double stall_speed = 0.01;               // m/s: the hand slower than this ... (ours, as SurfacePlace)
   double stall_time = 0.3;                 // s: ... this long counts as a contact (ours)
-  double hold_time = 0.5;                  // s (ours)
-  double grasp_grace = 0.3;                // s (as TipUse)
-  bool release = false;                    // open the hand at the end (the thesis keeps holding)
-  double release_timeout = 3.0;            // s (ours)
+  double align_time = 0.3;       // s CompliantLower keeps pressing after the contact: the container aligns (ours)
+  double hold_time = 0.5;        // s (ours)
+  double grasp_grace = 0.3;      // s (as TipUse)
+  bool release = false;          // open the hand at the end (the thesis keeps holding)
+  double release_timeout = 3.0;  // s (ours)
   slate::ManualSkillParams skill{};
   void validate() const;
 };
@@ -131,6 +132,7 @@ class ContainerPlace final : public slate::ManualSkill {
   double grasped_at_ = -1.0;
   double since_ = -1.0;
   double stall_since_ = -1.0;
+  double contact_since_ = -1.0;
   bool released_ = false;
   bool found_ = false;
   bool finished_ = false;

@@ -60,3 +60,12 @@ if(DOMO_BUILD_TESTS AND TARGET domo_container_insert)
     COMMAND domo_container_insert --out ${CMAKE_BINARY_DIR}/test-out/container_insert --perfect-calibration)
   set_tests_properties(examples.container_insert PROPERTIES LABELS skills TIMEOUT 300)
 endif()
+# The Fig. 10-14 programme, short: two seeded grasps of the spoon into the cup (records and report).
+if(TARGET domo_container_experiment)
+  target_link_libraries(domo_container_experiment PRIVATE nlohmann_json::nlohmann_json)
+  if(DOMO_BUILD_TESTS)
+    add_test(NAME examples.container_experiment_quick
+      COMMAND domo_container_experiment --quick --reps 2 --jobs 2 --report ${CMAKE_BINARY_DIR}/test-out/container)
+    set_tests_properties(examples.container_experiment_quick PROPERTIES LABELS skills TIMEOUT 300)
+  endif()
+endif()

@@ -12,22 +12,21 @@
 //   Success       Detect contact between the utensil and the bottom of the container.
 //
 // Ours (docs/containers.md): the container stands on the table (placed by the scenario; ContainerPlace
-// with the other hand is not part of this skill); its opening is found by OpeningDetector outside the
-// tick (InterestRegions on single images near the prior, 3D from the eye ray and the prior's rim height)
-// and read here from a LatestValue; the skill writes where the detector searches. Ready waits for
-// GraspDetect and an x̂_t on the tip wire (TipEstimate's output: TipUse's wiggle, run before, as
-// SwitchHands does). Stages: Precondition = look (WatchHand on the prior until min_sightings agreeing
-// sightings), then the posture that holds the utensil's axis (grasp centre → x̂_t) at `tilt` below the
-// horizontal with x̂_t approach_above over the opening (a wrist search, TipPose's role with the 2-DOF
-// wrist, as SwitchHands), reached by PostureMove, the gaze between x̂_t and the opening; Control = TipPose
-// brings x̂_t onto the eye ray through the opening `above` over the rim, then CompliantLower, lowering x̂_t straight down (its wrist
-// stiffness low: "the manipulator's wrist stiffness is kept low", CompliantLowerModuleParams) lowers the hand until ContactDetect (tared at the start of the descent) or a
-// stall; Success = the tip (x̂_t through the measured arm) is at least min_depth below the rim: held for
-// hold_time, then done. Recovery: while approaching and servoing, min_sightings sightings agreeing
-// with each other and farther than `retarget` from the opening mean it moved: the opening is re-found
-// there and the approach planned again (back to Precondition); a contact above the rim (the rim or the
-// table hit) or no contact re-attempts from the look, at most max_attempts in all. Activation: raised
-// on the arm's task arbitrator. Ticks never allocate.
+// is a separate skill); its opening is found by OpeningDetector outside the tick (InterestRegions on single
+// images near the prior, 3D from the eye ray and the prior's rim height), read here from a LatestValue;
+// the skill writes where the detector searches. Ready: GraspDetect and an x̂_t on the tip wire
+// (TipEstimate's, from a wiggle before the skill, as SwitchHands). Precondition = look (WatchHand on the
+// prior until min_sightings agreeing sightings), then the posture holding the utensil's axis (grasp centre
+// → x̂_t) `tilt` below the horizontal with x̂_t approach_above over the opening (planTipPosture: a wrist and
+// swivel search, TipPose's role with the 2-DOF wrist), reached by PostureMove, the gaze between x̂_t and the
+// opening; Detect = optionally (max_estimates) a wiggle and a new x̂_t there; Control = TipPose brings x̂_t
+// `above` over the aim point, then CompliantLower lowers x̂_t straight down (its "Point") until
+// ContactDetect (tared at the start of the descent) or a stall; Success = x̂_t through the measured arm at
+// least min_depth below the rim: held for hold_time, then done. Recovery: while approaching and above the
+// opening, min_sightings sightings agreeing with each other and farther than `retarget` from the opening
+// mean it moved: it is taken there and the approach planned again; a contact above the rim or no contact
+// re-attempts from the look, at most max_attempts in all. Raised on the arm's task arbitrator. Ticks never
+// allocate.
 #include <cstdint>
 
 #include "domo/skills/arm_primitives.hpp"

@@ -90,7 +90,10 @@ json runTrial(std::size_t k, const Spec& s, bool realistic) {
   rec["estimate"] = estimated;
   if (estimated) rec["x_t_error_mm"] = 1000 * (r.rig.estimate->latest().tip_H.value - r.rig.trueTipH()).norm();
   bool inserted = false;
-  if (estimated && r.request()) {
+  const bool started = estimated && r.request();
+  rec["started"] = started;  // false: ContainerInsert did not become ready within 2 s of the request
+  rec["grasp_detected"] = r.grasp->value().grasped;
+  if (started) {
     r.untilOutcome(45.0);
     inserted = r.insert->outcome() == skills::ContainerInsertOutcome::inserted;
   }
@@ -140,17 +143,23 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
     }
     md << "\n";
   }
-  md << "\nOutcomes:";
+  int not_started = 0;
+  for (const json& r : recs) not_started += r.value("started", true) ? 0 : 1;
+  md << "\nNot started (not ready within 2 s of the request: no x̂_t, or GraspDetect not signalling): " << not_started
+     << ". Outcomes:";
   for (const auto& [o, n] : outcomes) md << " " << o << " " << n << ";";
-  md << "\n\n| trial | utensil | container | tilt (°) | shift (mm) | x̂_t error (mm) | outcome | attempts | tip depth "
-        "(mm) | from axis (mm) | success |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << " (\"none\": the skill had no outcome, including the trials not started; the tip's depth and distance "
+        "from the axis are where the true tip was at the end)";
+  md << "\n\n| trial | utensil | container | tilt (°) | shift (mm) | x̂_t error (mm) | grasp detected | outcome | "
+        "attempts | tip depth (mm) | from axis (mm) | success |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const json& r : recs) {
     md << "| " << r.at("trial").get<int>() << " | " << r.at("utensil").get<std::string>() << " | "
        << r.at("container").get<std::string>() << " | " << examples::fixed(r.at("tilt_deg").get<double>(), 1) << " | "
        << examples::fixed(r.at("shift_mm").get<double>(), 0) << " | "
        << (r.contains("x_t_error_mm") ? examples::fixed(r.at("x_t_error_mm").get<double>(), 1) : std::string("—"))
-       << " | " << r.at("outcome").get<std::string>() << " | " << r.at("attempts").get<int>() << " | "
-       << examples::fixed(r.at("tip_depth_mm").get<double>(), 1) << " | "
+       << " | " << (r.value("grasp_detected", false) ? "yes" : "no") << " | "
+       << (r.value("started", true) ? r.at("outcome").get<std::string>() : std::string("not started")) << " | "
+       << r.at("attempts").get<int>() << " | " << examples::fixed(r.at("tip_depth_mm").get<double>(), 1) << " | "
        << examples::fixed(r.at("tip_from_axis_mm").get<double>(), 1) << " | "
        << (r.at("success").get<bool>() ? "yes" : "no") << " |\n";
   }

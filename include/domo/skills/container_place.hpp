@@ -26,7 +26,7 @@
 #include "domo/skills/arm_primitives.hpp"
 #include "domo/skills/compliant_lower_module.hpp"
 #include "domo/skills/latest_value.hpp"
-#include "domo/skills/opening_detector.hpp"
+#include "domo/skills/opening_percepts.hpp"
 #include "domo/skills/posture_move.hpp"
 #include "domo/skills/tip_percepts.hpp"
 #include "domo/skills/watch_hand.hpp"

@@ -31,6 +31,8 @@ Status CameraReach::start(const Iso3& T_W_C, const ArmVec& q, const Vec3& ray_C)
   origin_ = T_W_C.translation();
   direction_ = T_W_C.linear() * (ray_C / n);
   z_ = p_.z_start;
+  limit_ = p_.z_end;
+  raised_ = false;
   wrist_ = q.tail<2>();
   last_q_ = q;
   swivel_.reset();
@@ -40,8 +42,27 @@ Status CameraReach::start(const Iso3& T_W_C, const ArmVec& q, const Vec3& ray_C)
 
 void CameraReach::retract() noexcept {
   if (phase_ == Phase::idle) return;
+  contact_z_ = z_;
   z_ = std::max(p_.z_start, z_ - p_.retract_distance);
+  raised_ = false;
   phase_ = Phase::retracted;
+}
+
+Status CameraReach::reapproach(double lift, double past) noexcept {
+  if (phase_ != Phase::retracted || raised_ || !std::isfinite(lift) || !std::isfinite(past) || lift < 0.0 ||
+      past < 0.0) {
+    return Status::invalid_input;
+  }
+  origin_.z() += lift;
+  limit_ = std::min(p_.z_end, contact_z_ + past);
+  raised_ = true;
+  return Status::ok;
+}
+
+Status CameraReach::resume() noexcept {
+  if (phase_ != Phase::retracted || !raised_) return Status::invalid_input;
+  phase_ = Phase::reaching;
+  return Status::ok;
 }
 
 CameraReach::Result CameraReach::solveAt(double z) noexcept {
@@ -65,7 +86,7 @@ CameraReach::Result CameraReach::step(double dt) noexcept {
     return r;
   }
   last_dt_ = dt;
-  if (phase_ == Phase::reaching) z_ = std::min(p_.z_end, z_ + p_.speed * dt);
+  if (phase_ == Phase::reaching) z_ = std::min(limit_, z_ + p_.speed * dt);
   r = solveAt(z_);
   if (r.ok() && !r.ik.ok() && phase_ == Phase::reaching) {
     // the ray left the workspace: back off to the deepest reachable point found by bisection
@@ -78,7 +99,7 @@ CameraReach::Result CameraReach::step(double dt) noexcept {
     z_ = lo;
     r = solveAt(z_);
     phase_ = Phase::out_of_reach;
-  } else if (phase_ == Phase::reaching && z_ >= p_.z_end) {
+  } else if (phase_ == Phase::reaching && z_ >= limit_) {
     phase_ = Phase::reached;
   }
   r.phase = phase_;

@@ -24,6 +24,7 @@ domo_add_layer(skills
     shelf_detect.cpp
     skin_model.cpp
     surface_place.cpp
+    surface_reach.cpp
     surface_skills.cpp
     surface_test.cpp
     switch_hands.cpp

@@ -14,7 +14,8 @@ SurfaceSkills SurfaceSkills::declare(slate::Process& p, const BodyModules& body,
   s.shelf_seek = &p.add<ShelfSeek>(body.bridge, s.shelf_detect->output(), body.kit.model(), params.shelf_seek);
   const SurfaceModules m{arm, s.shelf_detect->output(), *s.shelf_seek};
   s.surface_test = &p.add<SurfaceTest>(m, params.surface_test);
-  s.surface_place = &p.add<SurfacePlace>(m, s.surface_test->output(), params.surface_place);
+  s.surface_reach = &p.add<SurfaceReach>(body, arm.side, s.surface_test->output(), params.surface_reach);
+  s.surface_place = &p.add<SurfacePlace>(m, s.surface_test->output(), *s.surface_reach, params.surface_place);
   return s;
 }
 

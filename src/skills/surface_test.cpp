@@ -182,6 +182,8 @@ void SurfaceTestParams::validate() const {
   if (!(settle_time >= 0.0) || !(still_time >= 0.0) || !(stall_time > 0.0) || !(min_descent_time >= 0.0))
     bad("times", "must be >= 0");
   if (!(reach_timeout > 0.0) || !(lower_timeout > 0.0)) bad("timeouts", "must be > 0");
+  if (!(reapproach_lift >= 0.0) || !(reapproach_past >= 0.0) || reapproach_attempts < 0)
+    bad("reapproach_lift/reapproach_past/reapproach_attempts", "must be >= 0");
 }
 
 SurfaceTest::SurfaceTest(slate::Process& p, const SurfaceModules& modules, const SurfaceTestParams& params)
@@ -253,8 +255,10 @@ void SurfaceTest::onEnter(Stage s) {
     // The fixation target x_S and the camera fixed at this instant: the reach ray runs through x_S.
     ++model_.trials;
     model_.premature_contact = false;
+    model_.reapproaches = 0;
     retracted_ = false;
     tracking_ = false;
+    rejoining_ = false;
     const robot::RobotState& st = m_.arm.bridge.state();
     const Iso3 T_W_C = m_.seek.cameraPose(st);
     target_S_ = seek_->target_W;
@@ -309,6 +313,7 @@ StageResult SurfaceTest::precondition() {
       approaching_ = false;
       reach_.start(T_W_C_, start_q_, ray_C_);
       restartStageClock();
+      reach_since_ = now();
     }
     return StageResult::running();
   }
@@ -327,26 +332,44 @@ StageResult SurfaceTest::precondition() {
   last_lag_ = lag_now;
   // "the hand is brought to a defined location [0, 0, z_start] in the camera frame" before it extends:
   // the reach starts again at z_start until the hand has joined the ray.
-  if (!tracking_ && lag_now < 0.5 * params_.contact_error) tracking_ = true;
+  if (!tracking_ && lag_now < 0.5 * params_.contact_error) {
+    tracking_ = true;
+    reach_since_ = now();
+  }
   if (!tracking_) reach_.start(T_W_C_, start_q_, ray_C_);
-  if (!retracted_ && tracking_ && inStage() > params_.settle_time && r.phase == control::CameraReach::Phase::reaching) {
+  // Ours: after a retraction the hand rises to the raised ray, then the reach extends again past the
+  // contact depth (CameraReach::reapproach); the contact checks resume once it extends.
+  if (rejoining_ && lag_now < 0.5 * params_.contact_error && reach_.resume() == Status::ok) {
+    rejoining_ = false;
+    reach_since_ = now();
+  }
+  if (!retracted_ && tracking_ && now() - reach_since_ > params_.settle_time &&
+      r.phase == control::CameraReach::Phase::reaching) {
     const bool lag = lag_now > params_.contact_error;
-    if (contactSince(stageStart()) || lag) {
+    if (contactSince(reach_since_) || lag) {
       reach_.retract();
       retracted_ = true;
       model_.premature_contact = true;
     }
   }
-  const bool moving_done = tracking_ && r.phase != control::CameraReach::Phase::reaching;
+  const bool moving_done = tracking_ && !rejoining_ && r.phase != control::CameraReach::Phase::reaching;
   const ArmVec qd = measuredArmRates(m_.arm.bridge, m_.arm.side);
   const bool still = learning::handSpeed(arm_, q, qd) < params_.still_speed;
   if (moving_done && still) {
     if (still_since_ < 0.0) still_since_ = now();
-    if (now() - still_since_ >= params_.still_time) return StageResult::done();
+    if (now() - still_since_ >= params_.still_time) {
+      const bool again = retracted_ && model_.reapproaches < static_cast<std::uint32_t>(params_.reapproach_attempts);
+      if (!again || reach_.reapproach(params_.reapproach_lift, params_.reapproach_past) != Status::ok)
+        return StageResult::done();
+      ++model_.reapproaches;
+      retracted_ = false;
+      rejoining_ = true;
+      still_since_ = -1.0;
+    }
   } else {
     still_since_ = -1.0;
   }
-  if (inStage() > params_.reach_timeout) {
+  if (inStage() > params_.reach_timeout * (1.0 + model_.reapproaches)) {
     model_.outcome = SurfaceOutcome::unreachable;
     return StageResult::failed();
   }

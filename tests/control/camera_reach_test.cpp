@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "allocation_counter.hpp"
 #include "domo/body/robot_model.hpp"
 #include "domo/kinematics/head_controller.hpp"
@@ -75,6 +77,42 @@ TEST(CameraReach, ExtendsTheHandAlongTheOpticalAxis) {
   EXPECT_NEAR(reach.depth(), p.z_end - p.retract_distance, 1e-15);
   for (int t = 0; t < 10; ++t) r = reach.step(0.01);
   EXPECT_NEAR(r.depth, p.z_end - p.retract_distance, 1e-15);
+}
+
+TEST(CameraReach, ReapproachesOnARaisedRayToAFixedDistancePastTheContact) {
+  Rig rig;
+  CameraReachParams p;
+  p.z_start = 0.30;
+  p.z_end = 0.60;
+  p.speed = 0.1;
+  CameraReach reach(rig.ik, rig.postures, p);
+  const Iso3 T_W_C = rig.camera();
+  const Vec3 o = T_W_C.translation(), d = T_W_C.linear().col(2);
+  const ArmVec q0 = (ArmVec() << 0.3, 0.2, 0.0, 1.2, 0.0, 0.0).finished();
+  ASSERT_EQ(reach.start(T_W_C, q0), Status::ok);
+  EXPECT_EQ(reach.reapproach(0.06, 0.05), Status::invalid_input);  // not retracted
+  EXPECT_EQ(reach.resume(), Status::invalid_input);
+  while (reach.depth() < 0.45) ASSERT_TRUE(reach.step(0.01).ok());
+  const double contact = reach.depth();
+  reach.retract();
+  EXPECT_EQ(reach.resume(), Status::invalid_input);  // not raised yet
+  EXPECT_EQ(reach.reapproach(-0.01, 0.05), Status::invalid_input);
+  EXPECT_EQ(reach.reapproach(0.06, std::nan("")), Status::invalid_input);
+  ASSERT_EQ(reach.reapproach(0.06, 0.05), Status::ok);
+  EXPECT_EQ(reach.reapproach(0.06, 0.05), Status::invalid_input);  // once per retraction
+  const Vec3 o_raised = o + Vec3(0.0, 0.0, 0.06);
+  // Held at the retracted depth on the raised ray until resume().
+  CameraReach::Result r;
+  for (int t = 0; t < 20; ++t) r = reach.step(0.01);
+  EXPECT_EQ(r.phase, CameraReach::Phase::retracted);
+  EXPECT_NEAR(r.depth, contact - p.retract_distance, 1e-12);
+  EXPECT_LT((r.target - (o_raised + r.depth * d)).norm(), 1e-12);
+  ASSERT_EQ(reach.resume(), Status::ok);
+  for (int t = 0; t < 500 && reach.phase() == CameraReach::Phase::reaching; ++t) r = reach.step(0.01);
+  EXPECT_EQ(reach.phase(), CameraReach::Phase::reached);
+  EXPECT_NEAR(reach.depth(), contact + 0.05, 1e-12);  // past the contact, short of z_end
+  ASSERT_TRUE(r.ik.ok());
+  EXPECT_LT(distanceToRay(rig.arm.handPose(r.ik.q).translation(), o_raised, d), 1e-9);
 }
 
 TEST(CameraReach, StopsAtTheEdgeOfTheWorkspace) {

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "allocation_counter.hpp"
 #include "domo/body/kinematics.hpp"
 #include "domo/body/robot_model.hpp"
@@ -51,6 +53,37 @@ TEST(CompliantLower, BiasTorqueIsJTransposeOfADownwardForceAndStiffnessIsZero) {
     // that lowers the arm, i.e. opposite in sign to raising it (+pitch raises the arm forward)
     EXPECT_LT(r.command.joints[0].bias_torque, 0.0);
   }
+}
+
+TEST(CompliantLower, DampingAddsAViscousForceAgainstTheHandsVelocity) {
+  const body::ArmModel arm(domo(), body::Side::right);
+  CompliantLowerParams p;
+  p.force = 4.0;
+  p.damping = 60.0;
+  CompliantLower lower(arm, p);
+  const ArmVec q = (ArmVec() << 0.9, 0.3, 0.2, 1.4, 0.1, -0.3).finished();
+  const ArmVec qd = (ArmVec() << -0.2, 0.1, 0.05, 0.3, 0.4, -0.2).finished();
+  ASSERT_EQ(lower.start(q), Status::ok);
+  const CompliantLower::Result r = lower.step(q, qd);
+  ASSERT_TRUE(r.ok());
+  Iso3 T;
+  Mat6 J;
+  arm.handPoseAndJacobian(q, T, J);
+  const Vec3 v = J.topRows<3>() * qd;
+  const Vec3 F = Vec3(0.0, 0.0, -4.0) - 60.0 * v;  // [0, 0, −f_z] − b·v
+  for (std::size_t i = 0; i < 6; ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    EXPECT_NEAR(r.command.joints[i].bias_torque, J.col(k).head<3>().dot(F), 1e-12);
+    EXPECT_EQ(r.command.joints[i].stiffness, 0.0);
+  }
+  // At rest the damping adds nothing; a non-finite rate gives no command.
+  const CompliantLower::Result still = lower.step(q, ArmVec::Zero());
+  EXPECT_NEAR(still.command.joints[0].bias_torque, J.col(0).head<3>().dot(Vec3(0.0, 0.0, -4.0)), 1e-12);
+  ArmVec bad = qd;
+  bad[2] = std::nan("");
+  EXPECT_FALSE(lower.step(q, bad).ok());
+  p.damping = -1.0;
+  EXPECT_THROW(CompliantLower(arm, p), std::invalid_argument);
 }
 
 TEST(CompliantLower, ReportsTheDescentAndTheMissingSurface) {

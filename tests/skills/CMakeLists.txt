@@ -13,7 +13,7 @@ endif()
 if(TARGET domo_sim)
   domo_add_test(NAME surface_sim LABEL skills
     SOURCES surface_detect_test.cpp surface_skill_test.cpp
-    LIBS domo::skills domo::sim ${OpenCV_LIBS}
+    LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
     TIMEOUT 300)
 endif()
 if(TARGET domo_sim)
@@ -31,7 +31,7 @@ endif()
 if(TARGET domo_sim)
   domo_add_test(NAME head_modules_sim LABEL skills
     SOURCES watch_hand_sim_test.cpp visual_search_sim_test.cpp
-    LIBS domo::skills domo::sim ${OpenCV_LIBS}
+    LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
     TIMEOUT 300)
 endif()
 if(TARGET domo_sim)

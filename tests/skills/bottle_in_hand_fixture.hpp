@@ -1,10 +1,9 @@
 #pragma once
-// Test fixtures that put the bottle into the right hand by moving it there in the simulator (not a
+// A test fixture that puts the bottle into the right hand by moving it there in the simulator (not a
 // hand-over): fixtureBottleInRightHand starts a skills test with the bottle already in a power grasp,
 // the arm at RetractArm's posture (the bottle is fixed to the palm at the grasp point, the fingers close
-// on it under the power-grasp command for 0.8 s, then the fixture lets go and the grasp alone holds it);
-// TipAndHoldFixture feeds SurfacePlace a tip the test computed (from the simulator's truth) and holds
-// PowerGrasp while a test places the object.
+// on it under the power-grasp command for 0.8 s, then the fixture lets go and the grasp alone holds it).
+// The surface tests' fixtures are in examples/support/surface_rig.hpp.
 #include <cstddef>
 #include <string>
 
@@ -12,8 +11,6 @@
 #include "domo/sim/sim_robot.hpp"
 #include "domo/skills/arm_modules.hpp"
 #include "domo/skills/hand_commands.hpp"
-#include "domo/skills/surface_place.hpp"
-#include "domo/slate/module.hpp"
 #include "support/grasp_setup.hpp"
 
 namespace domo::skills::test {
@@ -35,28 +32,5 @@ inline void fixtureBottleInRightHand(sim::SimRobot& robot, const std::string& ob
   }
   robot.fixObjectToPalm(object, body::Side::right, false);
 }
-
-/// Feeds SurfacePlace the tip `tip_H` while `tip_valid` and raises PowerGrasp on the right hand
-/// (priority 5) while `hold`, every 10 ms: a fixture for tests that place the object themselves.
-class TipAndHoldFixture final : public slate::Module {
- public:
-  TipAndHoldFixture(slate::Process& p, robot::RobotBridge& bridge, SurfacePlace& place, const PowerGrasp& grasp)
-      : Module(p, "TipAndHoldFixture"),
-        grasp_(raises(bridge.arbitrator(robot::Resource::right_hand), grasp, 5.0, "hold the placed object")) {
-    tip_ = writes(place.tipWire());
-    addThread("feed", 10, [this] {
-      if (tip_valid) tip_.write(ObjectTip{Stamped<Vec3>{now(), Status::ok, tip_H}});
-      if (hold) grasp_.raise();
-    });
-  }
-
-  bool tip_valid = false;     // send tip_H to SurfacePlace
-  bool hold = false;          // raise PowerGrasp on the right hand
-  Vec3 tip_H = Vec3::Zero();  // the object's tip in the hand frame {H}, m
-
- private:
-  slate::Raise grasp_;  // PowerGrasp on the right hand
-  slate::Writer<ObjectTip> tip_;
-};
 
 }  // namespace domo::skills::test

@@ -6,36 +6,18 @@
 
 #include "domo/kinematics/head_controller.hpp"
 #include "domo/sim/sim_robot.hpp"
+#include "support/surface_rig.hpp"
 
 namespace domo::skills::test {
 
 inline sim::Scenario shelfScenario(const Vec3& edge = Vec3(0.50, -0.22, 0.30), double yaw = 0.0) {
-  sim::Scenario s = sim::emptyScenario();
-  s.name = "surface_test";
-  s.seed = 11;
-  s.table.enabled = true;
-  s.shelf.enabled = true;
-  s.shelf.position = edge;
-  s.shelf.yaw = yaw;
-  sim::ObjectSpec bottle = sim::objectDefaults(sim::ObjectKind::bottle);
-  bottle.name = "bottle";
-  bottle.position = Vec3(0.9, 0.35, -0.06);
-  s.objects.push_back(bottle);
-  s.background.clutter = true;
-  s.background.seed = 5;
-  sim::validate(s);
-  return s;
+  return examples::shelfScene(edge, yaw);
 }
 
 /// The eyes at 15 Hz; the robot's camera calibration off by CalibrationError::realistic() (1° per head
 /// joint, 5 mm / 1° per eye mount, 2 % focal length) unless `perfect_calibration`.
 inline sim::SimParams shelfSimParams(int width = 160, int height = 120, bool perfect_calibration = false) {
-  sim::SimParams p;
-  p.image_width = width;
-  p.image_height = height;
-  p.camera_rate_hz = 15.0;
-  if (!perfect_calibration) p.calibration = sim::CalibrationError::realistic();
-  return p;
+  return examples::shelfSimParams(width, height, perfect_calibration);
 }
 
 /// Drives the head (HeadController, §4.5.2) toward `target_W` for `seconds`, the arms held at their posture.

@@ -6,7 +6,9 @@
 // premature contact the caller (ContactDetect) calls retract(), which pulls the target back a
 // fixed distance along the ray and holds it there. z_start and z_end are chosen so the arm starts
 // close to the body and ends about an arm's length from the head. The ray defaults to the optical
-// axis and may be any unit direction in {C} (e.g. through a pixel).
+// axis and may be any unit direction in {C} (e.g. through a pixel). After a retraction, reapproach()
+// raises the ray and resume() extends the reach again to a fixed distance past the contact depth (ours:
+// the "richer search strategy" the thesis leaves open, docs/surface.md).
 //
 // step() is noexcept and allocation-free; start() validates its input.
 #include "domo/body/arm_model.hpp"
@@ -58,6 +60,12 @@ class CameraReach {
   Result step(double dt) noexcept;
   /// Premature contact: pull the target back retract_distance along the ray and hold.
   void retract() noexcept;
+  /// After retract(): the ray raised by `lift` ({W} z, m), the target held at the retracted depth on it
+  /// until resume(), which extends it to `past` beyond the depth of the contact (capped at z_end).
+  /// invalid_input unless retracted, or for a non-finite or negative lift / past.
+  Status reapproach(double lift, double past) noexcept;
+  /// Extends the reach again after reapproach() (phase reaching); invalid_input otherwise.
+  Status resume() noexcept;
   void reset() noexcept { phase_ = Phase::idle; }
 
   Phase phase() const noexcept { return phase_; }
@@ -74,6 +82,9 @@ class CameraReach {
   Vec3 origin_ = Vec3::Zero();      // camera focal point ({W})
   Vec3 direction_ = Vec3::UnitX();  // unit ray direction ({W})
   double z_ = 0.0;
+  double limit_ = 0.0;      // the depth the reach extends to (z_end, or past the contact after reapproach)
+  double contact_z_ = 0.0;  // the depth at the last retract()
+  bool raised_ = false;     // reapproach() was called since the last retract()
   Vec2 wrist_ = Vec2::Zero();
   ArmVec last_q_ = ArmVec::Zero();
   double last_dt_ = 0.0;

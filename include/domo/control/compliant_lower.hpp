@@ -22,6 +22,9 @@ namespace domo::control {
 struct CompliantLowerParams {
   double force = 4.0;         // f_z [N], the downward force at the hand (ours; the thesis gives none)
   double max_descent = 0.25;  // m the hand may drop below its start before the surface counts as absent (ours)
+  // N s/m: a viscous force −b·v at the hand added to the bias (v from the measured joint rates), still at
+  // Kps = 0; bounds the descent at f_z/b (ours; 0: the bias alone, as §7.4)
+  double damping = 0.0;
 };
 
 class CompliantLower {
@@ -43,8 +46,10 @@ class CompliantLower {
   /// Throws std::invalid_argument for a negative or non-finite force or descent.
   explicit CompliantLower(const body::ArmModel&&, const CompliantLowerParams& = {}) = delete;  // referenced, not copied
   explicit CompliantLower(const body::ArmModel& arm, const CompliantLowerParams& p = {}) : arm_(&arm), p_(p) {
-    if (!(p_.force >= 0.0) || !std::isfinite(p_.force) || !(p_.max_descent > 0.0) || !std::isfinite(p_.max_descent)) {
-      throw std::invalid_argument("CompliantLowerParams: force must be finite and >= 0, max_descent finite and > 0");
+    if (!(p_.force >= 0.0) || !std::isfinite(p_.force) || !(p_.max_descent > 0.0) || !std::isfinite(p_.max_descent) ||
+        !(p_.damping >= 0.0) || !std::isfinite(p_.damping)) {
+      throw std::invalid_argument(
+          "CompliantLowerParams: force and damping must be finite and >= 0, max_descent finite and > 0");
     }
   }
 
@@ -56,18 +61,21 @@ class CompliantLower {
     return Status::ok;
   }
 
-  /// One step at the measured posture q.
-  Result step(const ArmVec& q) noexcept {
+  /// One step at the measured posture q, the arm at rest (no damping force).
+  Result step(const ArmVec& q) noexcept { return step(q, ArmVec::Zero()); }
+  /// One step at the measured posture q and joint rates qd (used by the damping only).
+  Result step(const ArmVec& q, const ArmVec& qd) noexcept {
     Result r;
     for (auto& j : r.command.joints) j.mode = actuation::JointMode::zero_force;
-    if (!q.allFinite() || phase_ == Phase::idle) return r;
+    if (!q.allFinite() || !qd.allFinite() || phase_ == Phase::idle) return r;
     Iso3 T_W_H;
     Mat6 J;
     arm_->handPoseAndJacobian(q, T_W_H, J);
     Vec6 w;
     w << 0.0, 0.0, -p_.force, 0.0, 0.0, 0.0;
-    const ArmVec tau = J.transpose() * w;     // τ_bias = Jᵀ[0,0,−f_z,0,0,0], §7.4
-    r.command = makeArmCommand(q, 0.0, tau);  // Kps = 0: zero-gravity mode (Eq. 4.4)
+    if (p_.damping > 0.0) w.head<3>() -= p_.damping * (J.topRows<3>() * qd);  // −b·v (ours)
+    const ArmVec tau = J.transpose() * w;                                     // τ_bias = Jᵀ[0,0,−f_z,0,0,0], §7.4
+    r.command = makeArmCommand(q, 0.0, tau);                                  // Kps = 0: zero-gravity mode (Eq. 4.4)
     r.hand = T_W_H.translation();
     r.descent = start_.z() - r.hand.z();
     if (r.descent > p_.max_descent) phase_ = Phase::no_surface;

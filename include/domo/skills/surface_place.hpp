@@ -18,12 +18,12 @@
 //   Success        When ContactDetect is signaled, release the grasp and relinquish control to RetractArm.
 //
 // Ours (docs/surface.md): the tip x_t comes on a wire (TipEstimate's output in the full system; the
-// tests and the example write it); the alignment is a search over Domo's two wrist angles for the
-// posture whose a is closest to the surface normal (upright) or to the horizontal (lying down) at the
-// SurfaceReach wrist position — the role of TipPose with Domo's 2-DOF wrist; the lowered wrist
-// stiffness is the last step of Precondition (as AssistedGrasp does, the template runs Compensatory
-// first); contact is the hand stalling on the surface or ContactDetect; after the release the palm
-// withdraws a few centimetres away from the object before RetractArm takes the arm.
+// tests and the example write it); SurfaceReach (surface_reach.hpp, raised in Precondition) aligns the
+// axis with a search over Domo's two wrist angles — the role of TipPose with Domo's 2-DOF wrist; once it
+// arrived the skill holds the arm there and lowers the wrist stiffness (the last step of Precondition:
+// as AssistedGrasp does, the template runs Compensatory first); CompliantLower at Kps = 0 with the held
+// load fed forward; contact is the hand stalling on the surface or ContactDetect; after the release the
+// palm withdraws a few centimetres away from the object before RetractArm takes the arm.
 #include <cstdint>
 
 #include "domo/body/arm_model.hpp"
@@ -32,6 +32,7 @@
 #include "domo/kinematics/canonical_postures.hpp"
 #include "domo/kinematics/swivel_ik.hpp"
 #include "domo/skills/joint_trajectory.hpp"
+#include "domo/skills/surface_reach.hpp"
 #include "domo/skills/surface_test.hpp"
 #include "domo/skills/tip_percepts.hpp"
 
@@ -43,9 +44,6 @@ struct PlacementParams {
   double min_stability = 0.25;  // η below this → lying down (§7.5)
   double min_aperture = 0.030;  // m: g_a below this → lying down (§7.5)
 };
-
-enum class Placement : std::uint8_t { upright, lying_down };
-const char* toString(Placement p) noexcept;
 
 struct PlacementDecision {
   Status status = Status::invalid_input;  // ok, or invalid_input (non-finite, g_a ≤ 0 or ‖a‖ ≈ 0)
@@ -70,22 +68,23 @@ struct SurfacePlaceParams {
   PlacementParams placement{};
   // p_t: the palm centre in {H}, m (the palm's contact face, docs/control.md)
   Vec3 palm_point_H = Vec3(0.015, 0.0, 0.05);
-  // m: the wrist goes this far past the point where SurfaceTest touched the board (ours: the object sits in front of the palm, already past it)
-  double inset = 0.0;
-  double clearance = 0.05;       // m: the object's base this high above the surface after SurfaceReach (ours)
-  double reach_stiffness = 0.5;  // Kps of SurfaceReach (ours)
-  // Kps of the wrist once above the surface: "decrease the wrist stiffness" (§7.5; ours: 0 lets the held bottle flop over in free air)
+  double reach_boost = 3.0;      // raise of SurfaceReach above this skill's own arm priority
+  double reach_stiffness = 0.5;  // Kps while holding above the surface and withdrawing (ours)
+  // Kps of the wrist once above the surface: "decrease the wrist stiffness" (§7.5; Fig. 7-10 tests 0, 0.5, 1)
   double wrist_stiffness = 0.2;
-  double lower_arm_stiffness = 0.2;       // Kps of the shoulder and elbow while lowering (ours, see docs/surface.md)
-  double lower_speed = 0.05;              // m/s of the descending target (ours)
-  double max_speed = 0.6;                 // rad/s of SurfaceReach's joint move (ours)
-  double min_duration = 1.5;              // s
-  double still_speed = 0.02;              // m/s: at rest (ours)
-  double still_time = 0.3;                // s (ours)
-  control::CompliantLowerParams lower{};  // f_z (the thesis measured about 4 N at the hand, §7.5.1), max_descent
-  double stall_speed = 0.01;              // m/s: the object stopped on the surface (ours)
-  double stall_time = 0.15;               // s (ours)
-  double contact_lag = 0.015;       // m: the descending target this far below the stalled hand means support (ours)
+  // Ours: the held object's load (measured joint torques minus the arm's modelled gravity, averaged while
+  // the arm rests above the surface) is added to CompliantLower's bias, so that at Kps = 0 the object's
+  // weight neither drops the arm nor turns the limp wrist (docs/surface.md)
+  bool compensate_load = true;
+  double max_speed = 0.6;     // rad/s of the withdrawal's joint move (ours)
+  double still_speed = 0.02;  // m/s: at rest (ours)
+  double still_time = 0.3;    // s (ours)
+  // f_z (the thesis measured about 4 N at the hand, §7.5.1), max_descent, and (ours) a viscous 60 N s/m at
+  // the hand: the descent at most f_z/b ≈ 7 cm/s, so that the object does not strike the surface
+  control::CompliantLowerParams lower{4.0, 0.25, 60.0};
+  double stall_speed = 0.01;        // m/s: the object stopped on the surface (ours)
+  double stall_time = 0.15;         // s (ours)
+  double min_descent = 0.02;        // m the hand must have come down before a stall counts (ours)
   double min_descent_time = 0.3;    // s (ours)
   double settle_time = 0.4;         // s before ContactDetect counts (ours)
   double release_time = 1.2;        // s: the longest the fingers take to open (ours)
@@ -101,18 +100,22 @@ struct SurfacePlaceParams {
 class SurfacePlace final : public slate::ManualSkill {
  public:
   SurfacePlace(slate::Process& p, const SurfaceModules& modules, slate::Wire<SurfaceModel>& surface,
-               const SurfacePlaceParams& params = {});
+               SurfaceReach& reach, const SurfacePlaceParams& params = {});
   /// The object's tip in {H} ("<name>.Tip"; TipEstimate's output in the full system).
   slate::Wire<ObjectTip>& tipWire() noexcept { return *tip_wire_; }
   const PlacementDecision& decision() const noexcept { return decision_; }
   /// Angle between a and its goal direction at the SurfaceReach posture (rad).
-  double alignmentError() const noexcept { return alignment_error_; }
-  const ArmVec& reachGoal() const noexcept { return goal_; }
+  double alignmentError() const noexcept { return reach_plan_->alignment_error; }
+  const ArmVec& reachGoal() const noexcept { return reach_plan_->goal; }
   double contactTime() const noexcept { return contact_time_; }
+  /// The load torque (measured minus modelled gravity) fed forward during the last lowering, N m.
+  const ArmVec& loadTorque() const noexcept { return load_; }
   /// The stage in which the last attempt failed (Wait if it succeeded).
   slate::Stage failedIn() const noexcept { return failed_in_; }
   /// False if no SurfaceReach posture was found for the last attempt.
   bool planned() const noexcept { return planned_; }
+  /// The last goal this skill gave SurfaceReach.
+  const SurfaceReachGoal& reachRequest() const noexcept { return reach_goal_; }
   const SurfacePlaceParams& params() const noexcept { return params_; }
 
  protected:
@@ -125,8 +128,9 @@ class SurfacePlace final : public slate::ManualSkill {
   void onFinished(bool succeeded) override;
 
  private:
-  bool planReach() noexcept;
-  void releaseStiffness() noexcept;
+  bool requestReach() noexcept;
+  bool lostArm() const noexcept;
+  void releaseArm() noexcept;
 
   SurfaceModules m_;
   SurfacePlaceParams params_;
@@ -143,19 +147,24 @@ class SurfacePlace final : public slate::ManualSkill {
   slate::Writer<robot::ArmCommand> arm_cmd_;
   control::ArmStiffnessRequest stiffness_;
   slate::Raise release_raise_;  // GraspRelease on the hand
+  slate::Raise reach_raise_;    // SurfaceReach on the arm
+  slate::Writer<SurfaceReachGoal> reach_goal_out_;
+  slate::Reader<MotorStatus> reach_status_;
+  slate::Reader<SurfaceReachPlan> reach_plan_;
+  SurfaceReachGoal reach_goal_;
   JointTrajectory trajectory_;
   PlacementDecision decision_;
-  ArmVec goal_ = ArmVec::Zero();
   ArmVec hold_q_ = ArmVec::Zero();
-  double alignment_error_ = 0.0;
+  bool above_ = false;                // SurfaceReach arrived: the skill holds the arm above the surface
+  ArmVec load_sum_ = ArmVec::Zero();  // Σ (τ_measured − G(Θ)) while at rest above the surface
+  int load_samples_ = 0;
+  ArmVec load_ = ArmVec::Zero();  // the held object's load torque fed forward while lowering
   double still_since_ = -1.0;
   double stall_since_ = -1.0;
   double last_hand_z_ = 0.0;
   double contact_time_ = -1.0;
   bool planned_ = false;
-  bool via_ = false;
   ArmVec lower_start_q_ = ArmVec::Zero();
-  Vec3 lower_start_x_ = Vec3::Zero();
   slate::Stage failed_in_ = slate::Stage::wait;
   bool finished_ = false;
   bool withdrawing_ = false;

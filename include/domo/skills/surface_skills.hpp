@@ -1,9 +1,9 @@
 #pragma once
 // The surface skills of thesis §7.4-7.5 wired on one Slate process for one arm: ShelfDetect (over a
 // LatestValue filled by a ShelfPerceptionRunner outside the tick), ShelfSeek on the head (VisualSearch,
-// VisualFixate) and the manual skills SurfaceTest (Fig. 7-6) and SurfacePlace (Fig. 7-9), on the shared
-// primitive graph (arm_primitives.hpp: StiffnessAdapt, ContactDetect, GraspDetect, RetractArm, PowerGrasp,
-// GraspRelease).
+// VisualFixate), the arm primitive SurfaceReach (App. A 28) and the manual skills SurfaceTest (Fig. 7-6)
+// and SurfacePlace (Fig. 7-9), on the shared primitive graph (arm_primitives.hpp: StiffnessAdapt,
+// ContactDetect, GraspDetect, RetractArm, PowerGrasp, GraspRelease).
 //
 //   const kinematics::BodyKit kit(model);                      // outlives the process
 //   robot::RobotBridge bridge(process, robot);
@@ -23,6 +23,7 @@
 #include "domo/skills/latest_value.hpp"
 #include "domo/skills/shelf_detect.hpp"
 #include "domo/skills/surface_place.hpp"
+#include "domo/skills/surface_reach.hpp"
 #include "domo/skills/surface_test.hpp"
 
 namespace domo::skills {
@@ -33,6 +34,7 @@ struct SurfaceSkillsParams {
   ShelfSeekParams shelf_seek{};
   ArmPrimitivesParams primitives{};
   SurfaceTestParams surface_test{};
+  SurfaceReachParams surface_reach{};
   SurfacePlaceParams surface_place{};
   control::StiffnessParams stiffness{};
 };
@@ -41,6 +43,7 @@ struct SurfaceSkills : PrimitiveModules {
   ShelfDetect* shelf_detect = nullptr;
   ShelfSeek* shelf_seek = nullptr;
   SurfaceTest* surface_test = nullptr;
+  SurfaceReach* surface_reach = nullptr;
   SurfacePlace* surface_place = nullptr;
 
   /// Declares the surface modules on the primitives of one arm. Throws on bad parameters.

@@ -138,6 +138,7 @@ struct SurfaceModel {
   Vec3 edge_mid_W = Vec3::Zero();      // the shelf edge ShelfDetect saw
   Vec3 edge_dir_W = Vec3::UnitY();
   bool premature_contact = false;  // the reach was stopped by contact and retracted (Fig. 7-7 B)
+  std::uint32_t reapproaches = 0;  // times the reach was raised and extended again after a retraction
   double reach_depth = 0.0;        // m along the ray where the reach ended
   std::uint32_t trials = 0;        // tests run
 };
@@ -163,14 +164,20 @@ struct SurfaceTestParams {
   double approach_stiffness = 0.6;  // Kps of that move (ours)
   double withdraw_time = 0.8;       // s: after contact, back up to the posture above the surface (ours)
   double contact_error = 0.05;      // m: the hand lagging the reach target this much is contact (ours)
-  double settle_time = 0.4;         // s after a stage starts before a contact counts (ours)
-  double still_speed = 0.02;        // m/s: the arm is at rest below this hand speed (ours)
-  double still_time = 0.3;          // s at rest ending the reach (ours)
-  double stall_speed = 0.01;        // m/s: the descending hand stalled on a surface (ours)
-  double stall_time = 0.25;         // s (ours)
-  double min_descent_time = 0.3;    // s of lowering before a stall counts (ours)
-  double reach_timeout = 12.0;      // s: the reach never settled → fail (ours)
-  double lower_timeout = 6.0;       // s: no contact and no large displacement → fail (ours)
+  // After a premature contact and the retraction: the ray raised this much and the reach extended again
+  // to this far past the contact depth, at most this many times (ours; 0 attempts: lower from the
+  // retracted posture, as the thesis)
+  double reapproach_lift = 0.08;  // m
+  double reapproach_past = 0.06;  // m
+  int reapproach_attempts = 1;
+  double settle_time = 0.4;       // s after a stage starts before a contact counts (ours)
+  double still_speed = 0.02;      // m/s: the arm is at rest below this hand speed (ours)
+  double still_time = 0.3;        // s at rest ending the reach (ours)
+  double stall_speed = 0.01;      // m/s: the descending hand stalled on a surface (ours)
+  double stall_time = 0.25;       // s (ours)
+  double min_descent_time = 0.3;  // s of lowering before a stall counts (ours)
+  double reach_timeout = 12.0;    // s: the reach never settled → fail (ours)
+  double lower_timeout = 6.0;     // s: no contact and no large displacement → fail (ours)
   slate::ManualSkillParams skill{};
 
   void validate() const;
@@ -243,6 +250,8 @@ class SurfaceTest final : public slate::ManualSkill {
   bool finished_ = false;
   bool retracted_ = false;
   bool tracking_ = false;
+  bool rejoining_ = false;    // after reapproach(): the hand rising to the raised ray
+  double reach_since_ = 0.0;  // process time the reach last started extending
   double last_lag_ = 0.0;
   Iso3 T_W_C_ = Iso3::Identity();
   Vec3 ray_C_ = Vec3::UnitZ();

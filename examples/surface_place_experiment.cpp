@@ -8,7 +8,7 @@
 // Each trial is a fresh simulated Domo with the shelf fixed (examples/support/surface_rig.hpp, perfect
 // camera calibration: "the shelf location was fixed"): SurfaceTest with the empty hand, then the bottle
 // (60 mm, 180 mm) put into the hand by the fixture ("repeatedly handed to the robot in a near identical
-// pose") and SurfacePlace with the wrist at the trial's Kps. The misalignment: SurfacePlace is given the
+// pose": a seeded shift of ±1 cm along its axis) and SurfacePlace with the wrist at the trial's Kps. The misalignment: SurfacePlace is given the
 // bottle's true top (fixture for TipEstimate) turned by θs about the palm normal x_H around the grasp
 // centre, so SurfaceReach aligns that axis with the surface normal and the bottle's base meets the board
 // θs off. θs is recorded as set and as reached (the bottle's axis to the vertical when the lowering starts,
@@ -32,6 +32,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "domo/core/random.hpp"
 #include "support/cli.hpp"
 #include "support/images.hpp"
 #include "support/output.hpp"
@@ -52,17 +53,18 @@ struct TrialSpec {
   double theta_deg = 0.0;
   double kps = 0.0;
   int rep = 1;
+  std::uint64_t seed = 1;
 };
 
 std::vector<TrialSpec> plan(int reps, bool quick) {
   std::vector<TrialSpec> out;
   if (quick) {  // the smoke test: aligned and far outside the tolerance, at Kps 0
-    for (double th : {0.0, 35.0}) out.push_back({th, 0.0, 1});
+    for (double th : {0.0, 35.0}) out.push_back({th, 0.0, 1, 7000 + out.size()});
     return out;
   }
   for (double k : kKps)
     for (int th = -40; th <= 40; th += 5)
-      for (int r = 1; r <= reps; ++r) out.push_back({double(th), k, r});
+      for (int r = 1; r <= reps; ++r) out.push_back({double(th), k, r, 7000 + out.size()});
   return out;
 }
 
@@ -73,7 +75,12 @@ json runTrial(const TrialSpec& spec) {
   json rec = {{"theta_set_deg", spec.theta_deg}, {"kps", spec.kps}, {"rep", spec.rep}};
   const bool tested = rig.surfaceTest();
   rec["surface_found"] = tested;
-  const bool held = tested && rig.putInHand("bottle", 0.03);
+  // "the bottle was repeatedly handed to the robot in a near identical pose": a seeded shift of ±1 cm along
+  // its axis in the grasp, so that the repetitions differ.
+  Rng rng(spec.seed);
+  const double shift = rng.uniform(-0.01, 0.01);
+  rec["grasp_shift_m"] = shift;
+  const bool held = tested && rig.putInHand("bottle", 0.03, shift);
   rec["held"] = held;
   rec["success"] = false;
   if (!held) return rec;
@@ -186,7 +193,8 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
      << (wall > 0 ? " in " + examples::fixed(wall, 0) + " s of wall time" : "") << ".\n\n"
      << "**Set-up.** The shelf fixed (edge 0.50 m in front, top 0.12 m below the shoulder), perfect camera "
         "calibration; per trial SurfaceTest with the empty hand, the 60 × 180 mm bottle put into the hand by the "
-        "fixture, and SurfacePlace with the wrist at the trial's Kps, given the bottle's true top turned by θs "
+        "fixture (shifted a seeded ±1 cm along its axis: \"a near identical pose\"), and SurfacePlace with the wrist "
+        "at the trial's Kps, given the bottle's true top turned by θs "
         "about the palm normal (so the base meets the board θs off); CompliantLower at Kps = 0 with the held load "
         "fed forward (docs/surface.md). Success: the bottle left standing within 20° of upright on the board.\n\n"
      << "![success histogram](surface_place_sweep.png)\n\n"

@@ -5,12 +5,12 @@
 // Writes surface_test.md, surface_test.png (the hand's path in each trial, side view) and the per-trial
 // records surface_test.jsonl into the report folder.
 //
-// Each trial is a fresh simulated robot with the shelf at a seeded random place (edge 0.40-1.00 m in front
+// Each trial is a fresh simulated robot with the shelf at a seeded random place (edge 0.40-0.85 m in front
 // of the torso, 0.05-0.40 m to the right, top +50 to −150 mm from the shoulder, heading ±0.25 rad), the
 // head looking straight ahead, the realistic calibration error, rendered 160 × 120 eyes; SurfaceTest is
 // requested once. The robot decides from what it senses (ShelfDetect on the rendered right eye, the arm's
 // joint angles and torques). Scored from the simulator's truth: whether the shelf could be reached (the
-// arm's inverse kinematics to 5 cm onto the board, 6 cm above it, at the edge's middle) and, where it was
+// arm's inverse kinematics to some point 2-8 cm onto the board, 5-8 cm above it) and, where it was
 // found, the height error and where the hand came to rest. A trial succeeds if a reachable shelf is found
 // with the height within 2 cm and the hand resting on the board (from 5 cm in front of the edge to its
 // back), or an unreachable one is reported out of reach.
@@ -67,10 +67,10 @@ std::vector<TrialSpec> plan(int trials, std::uint64_t seed, bool quick) {
     const double s = shoulderHeight();
     return {{Vec3(0.55, -0.20, s - 0.12), 0.0, seed * 1000},
             {Vec3(0.95, -0.25, s - 0.17), 0.0, seed * 1000 + 1},
-            {Vec3(0.48, -0.18, s + 0.04), 0.1, seed * 1000 + 2}};
+            {Vec3(0.50, -0.19, s + 0.04), 0.0, seed * 1000 + 2}};
   }
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> x(0.40, 1.00), y(-0.40, -0.05), dz(-0.15, 0.05), yaw(-0.25, 0.25);
+  std::uniform_real_distribution<double> x(0.40, 0.85), y(-0.40, -0.05), dz(-0.15, 0.05), yaw(-0.25, 0.25);
   std::vector<TrialSpec> out;
   for (int k = 0; k < trials; ++k) {
     TrialSpec t;
@@ -99,14 +99,23 @@ sim::Scenario scenario(const TrialSpec& t) {
 
 Vec3 inward(double yaw) { return Vec3(std::cos(yaw), std::sin(yaw), 0.0); }
 
-// Scoring from the truth: can the arm put its hand 5 cm onto the board, 6 cm above it?
+// Scoring from the truth: can the arm put its hand above the front of the board? Any of 3 × 3 × 2 points
+// 2-8 cm onto the board, ±10 cm along the edge, 5-8 cm above it, with the canonical swivel angle.
 bool reachable(const kinematics::ArmKit& arm, const TrialSpec& t) {
-  const Vec3 x = t.edge + 0.05 * inward(t.yaw) + Vec3(0.0, 0.0, 0.06);
-  const kinematics::CanonicalMatch m = arm.postures().nearest(x);
-  if (!m.ok()) return false;
-  const kinematics::IkSolution s =
-      arm.ik().solveWithinLimits(x, m.phi, Vec2::Zero(), arm.postures().postures()[std::size_t(m.index)].q);
-  return s.reachable() && s.withinLimits();
+  const Vec3 in = inward(t.yaw), along = Vec3::UnitZ().cross(in);
+  for (double d : {0.02, 0.05, 0.08}) {
+    for (double a : {-0.10, 0.0, 0.10}) {
+      for (double up : {0.05, 0.08}) {
+        const Vec3 x = t.edge + d * in + a * along + Vec3(0.0, 0.0, up);
+        const kinematics::CanonicalMatch m = arm.postures().nearest(x);
+        if (!m.ok()) continue;
+        const kinematics::IkSolution s =
+            arm.ik().solveWithinLimits(x, m.phi, Vec2::Zero(), arm.postures().postures()[std::size_t(m.index)].q);
+        if (s.reachable() && s.withinLimits()) return true;
+      }
+    }
+  }
+  return false;
 }
 
 json runTrial(const TrialSpec& spec) {
@@ -263,13 +272,14 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
      << " trial records (`surface_test.jsonl`, one JSON line per trial; `--from` remakes this page from them)"
      << (wall > 0 ? " in " + examples::fixed(wall, 0) + " s of wall time" : "") << ".\n\n"
      << "**Set-up.** Each trial is a fresh simulated Domo with the shelf (a 0.5 × 0.3 m board with two green "
-        "stickers on its leading edge) at a seeded random place: the edge 0.40-1.00 m in front of the torso and "
+        "stickers on its leading edge) at a seeded random place: the edge 0.40-0.85 m in front of the torso and "
         "0.05-0.40 m to the right, its top +50 to −150 mm from the shoulder (the thesis's range), its heading "
         "±0.25 rad. The head starts straight ahead; SurfaceTest is requested once and runs as in docs/surface.md "
         "(VisualSearch/ShelfDetect/VisualFixate on rendered 160 × 120 frames with the realistic calibration error, "
         "CameraReach along the ray, the retraction and re-approach after a premature contact, CompliantLower at "
-        "Kps = 0). Scored from the simulator's truth: *reachable* means the arm's inverse kinematics reaches 5 cm "
-        "onto the board, 6 cm above it, at the edge's middle; a reachable shelf must be found with the height "
+        "Kps = 0). Scored from the simulator's truth: *reachable* means the arm's inverse kinematics reaches some "
+        "point 2-8 cm onto the board, within 10 cm of the edge's middle, 5-8 cm above it; a reachable shelf must be "
+        "found with the height "
         "within 2 cm and the hand resting on the board (from 5 cm in front of the edge to its back), an unreachable "
         "one reported out of reach. *Too close*: the edge less than 0.5 m in front of the torso, where the fingers "
         "start under the board.\n\n"

@@ -81,11 +81,11 @@ bool SurfaceRig::surfaceTest(double seconds) {
   return runUntil([&] { return s.retract->status().value().phase == skills::MotorPhase::arrived; }, 6.0);
 }
 
-bool SurfaceRig::putInHand(const std::string& object, double radius) {
+bool SurfaceRig::putInHand(const std::string& object, double radius, double shift) {
   const Iso3 palm = robot.bodyPose("right_palm");
   Iso3 T = Iso3::Identity();
   T.linear() = palm.rotation() * Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX()).toRotationMatrix();
-  T.translation() = robot.graspPoint(body::Side::right, radius);
+  T.translation() = robot.graspPoint(body::Side::right, radius) + shift * T.linear().col(2);
   robot.setObjectPose(object, T);
   robot.fixObjectToPalm(object, body::Side::right, true);
   feed->hold = true;

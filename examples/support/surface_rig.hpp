@@ -62,10 +62,10 @@ class SurfaceRig {
   /// SurfaceTest requested until it finishes (then withdrawn, and RetractArm given time to arrive);
   /// true if it succeeded.
   bool surfaceTest(double seconds = 25.0);
-  /// Fixture: `object` laid across the right palm at the grasp point for a cylinder of `radius`, fixed there
-  /// while PowerGrasp closes for 1 s, then held by the grasp alone for 0.5 s. True if GraspDetect signals a
-  /// grasp and the object is in the hand.
-  bool putInHand(const std::string& object, double radius);
+  /// Fixture: `object` laid across the right palm at the grasp point for a cylinder of `radius` (shifted
+  /// `shift` m along its own axis), fixed there while PowerGrasp closes for 1 s, then held by the grasp alone
+  /// for 0.5 s. True if GraspDetect signals a grasp and the object is in the hand.
+  bool putInHand(const std::string& object, double radius, double shift = 0.0);
   /// The object's true tip (SimRobot::objectFeaturePoint) in the measured hand frame {H} (fixture).
   Vec3 trueTipH(const std::string& object) const { return inHand(robot.objectFeaturePoint(object)); }
   /// A point of {W} in the hand frame {H} from the forward kinematics of the measured arm.

@@ -166,12 +166,11 @@ StageResult SurfacePlace::precondition() {
       return StageResult::running();
     }
   }
-  // Compensatory (Fig. 7-9), once above the surface: "decrease the wrist stiffness, allowing the object
-  // to self-align during contact" (StiffnessAdapt).
-  stiffness_.request(params_.reach_stiffness, params_.wrist_stiffness);
-  robot::ArmCommand c = control::makeArmCommand(hold_q_, params_.reach_stiffness, ArmVec::Zero());
-  c.joints[4].stiffness = c.joints[5].stiffness = params_.wrist_stiffness;
-  arm_cmd_.write(withinLimits(c, arm_));
+  // Above the surface the arm rests at the reach stiffness while the held load is measured; the wrist
+  // stiffness is lowered ("Compensatory", Fig. 7-9) as the lowering starts, with that load fed forward
+  // (ours: a limp wrist without it lets the object's weight turn the object over in free air).
+  stiffness_.request(params_.reach_stiffness);
+  arm_cmd_.write(withinLimits(control::makeArmCommand(hold_q_, params_.reach_stiffness, ArmVec::Zero()), arm_));
   const ArmVec q = measuredArm(m_.arm.bridge, m_.arm.side);
   const ArmVec qd = measuredArmRates(m_.arm.bridge, m_.arm.side);
   const bool holding = owns(m_.arm.bridge.arbitrator(robot::arm(m_.arm.side)));

@@ -20,10 +20,10 @@
 // Ours (docs/surface.md): the tip x_t comes on a wire (TipEstimate's output in the full system; the
 // tests and the example write it); SurfaceReach (surface_reach.hpp, raised in Precondition) aligns the
 // axis with a search over Domo's two wrist angles — the role of TipPose with Domo's 2-DOF wrist; once it
-// arrived the skill holds the arm there and lowers the wrist stiffness (the last step of Precondition:
-// as AssistedGrasp does, the template runs Compensatory first); CompliantLower at Kps = 0 with the held
-// load fed forward; contact is the hand stalling on the surface or ContactDetect; after the release the
-// palm withdraws a few centimetres away from the object before RetractArm takes the arm.
+// arrived the skill holds the arm there and measures the held load at rest; the lowered wrist stiffness
+// (Compensatory) takes effect as CompliantLower starts, at Kps = 0 with that load fed forward; contact is
+// the hand stalling on the surface or ContactDetect; after the release the palm withdraws a few
+// centimetres away from the object before RetractArm takes the arm.
 #include <cstdint>
 
 #include "domo/body/arm_model.hpp"

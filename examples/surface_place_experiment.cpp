@@ -58,8 +58,9 @@ struct TrialSpec {
 
 std::vector<TrialSpec> plan(int reps, bool quick) {
   std::vector<TrialSpec> out;
-  if (quick) {  // the smoke test: aligned and far outside the tolerance, at Kps 0
-    for (double th : {0.0, 35.0}) out.push_back({th, 0.0, 1, 7000 + out.size()});
+  if (quick) {  // the smoke test: aligned and far outside the tolerance, at SurfacePlace's default wrist Kps
+    for (double th : {0.0, 35.0})
+      out.push_back({th, skills::SurfacePlaceParams{}.wrist_stiffness, 1, 7000 + out.size()});
     return out;
   }
   for (double k : kKps)
@@ -71,6 +72,9 @@ std::vector<TrialSpec> plan(int reps, bool quick) {
 json runTrial(const TrialSpec& spec) {
   skills::SurfaceSkillsParams params;
   params.surface_place.wrist_stiffness = spec.kps;
+  // A finer wrist search than SurfaceReach's default 17 × 17 (about 10° steps), so that the misalignment set
+  // is reached within a few degrees.
+  params.surface_reach.wrist_steps = 64;
   examples::SurfaceRig rig(examples::shelfScene(), examples::shelfSimParams(160, 120, true), params);
   json rec = {{"theta_set_deg", spec.theta_deg}, {"kps", spec.kps}, {"rep", spec.rep}};
   const bool tested = rig.surfaceTest();
@@ -166,8 +170,15 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
                  const examples::OutputDir& out) {
   std::map<std::pair<double, int>, Cell> cells;
   std::vector<double> hs, rs;
+  std::map<int, std::pair<double, int>> reached;  // θs set → (Σ θs reached, count)
   int n = 0, ok = 0;
   for (const json& r : recs) {
+    const double th_r = r.value("theta_reached_deg", NAN);
+    if (std::isfinite(th_r)) {
+      auto& acc = reached[int(std::lround(r.at("theta_set_deg").get<double>()))];
+      acc.first += th_r;
+      ++acc.second;
+    }
     Cell& c = cells[{r.at("kps").get<double>(), int(std::lround(r.at("theta_set_deg").get<double>()))}];
     ++c.n;
     ++n;
@@ -193,7 +204,8 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
      << (wall > 0 ? " in " + examples::fixed(wall, 0) + " s of wall time" : "") << ".\n\n"
      << "**Set-up.** The shelf fixed (edge 0.50 m in front, top 0.12 m below the shoulder), perfect camera "
         "calibration; per trial SurfaceTest with the empty hand, the 60 × 180 mm bottle put into the hand by the "
-        "fixture (shifted a seeded ±1 cm along its axis: \"a near identical pose\"), and SurfacePlace with the wrist "
+        "fixture (shifted a seeded ±1 cm along its axis: \"a near identical pose\"), and SurfacePlace (SurfaceReach's "
+        "wrist search on a 65 × 65 grid) with the wrist "
         "at the trial's Kps, given the bottle's true top turned by θs "
         "about the palm normal (so the base meets the board θs off); CompliantLower at Kps = 0 with the held load "
         "fed forward (docs/surface.md). Success: the bottle left standing within 20° of upright on the board.\n\n"
@@ -204,7 +216,7 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
         "as predicted\").\n\n"
      << "## Successes by θs and wrist Kps\n\n| θs (°) |";
   for (double k : kKps) md << " Kps " << num(k, 1) << " |";
-  md << " inside the ideal tolerance |\n|---|---|---|---|---|\n";
+  md << " inside the ideal tolerance | θs reached, unsigned mean (°) |\n|---|---|---|---|---|---|\n";
   for (int th = -40; th <= 40; th += 5) {
     md << "| " << th << " |";
     for (double k : kKps) {
@@ -213,11 +225,12 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
          << (it == cells.end() ? std::string("—") : std::to_string(it->second.ok) + "/" + std::to_string(it->second.n))
          << " |";
     }
-    md << " " << (std::isfinite(tolerance) ? (std::abs(th) < tolerance ? "yes" : "no") : "—") << " |\n";
+    md << " " << (std::isfinite(tolerance) ? (std::abs(th) < tolerance ? "yes" : "no") : "—") << " | "
+       << num(reached.count(th) ? reached[th].first / std::max(1, reached[th].second) : NAN) << " |\n";
   }
   md << "\n"
      << ok << " of " << n << " trials succeeded.\n\n## Trials\n\n"
-     << "| θs set (°) | Kps | rep | θs reached (°) | placed | final tilt (°) | on the board | success |\n"
+     << "| θs set (°) | Kps | rep | θs reached, unsigned (°) | placed | final tilt (°) | on the board | success |\n"
         "|---|---|---|---|---|---|---|---|\n";
   for (const json& r : recs) {
     md << "| " << num(r.at("theta_set_deg").get<double>(), 0) << " | " << num(r.at("kps").get<double>(), 1) << " | "
@@ -242,8 +255,8 @@ int main(int argc, char** argv) {
       "the misalignment θs and the wrist stiffness; writes surface_place_sweep.md, .png and .jsonl.",
       "domo_surface_place_experiment"};
   app.add_option("--reps", reps, "trials per θs and Kps")->check(examples::wholeWithin(1, 10))->capture_default_str();
-  app.add_flag("--quick", quick, "two trials (θs 0° and 35° at Kps 0) instead of the sweep");
-  app.add_flag("--require-aligned", require_aligned, "exit 1 unless every trial with θs = 0 and Kps 0 succeeded");
+  app.add_flag("--quick", quick, "two trials (θs 0° and 35° at SurfacePlace's default wrist Kps) instead of the sweep");
+  app.add_flag("--require-aligned", require_aligned, "exit 1 unless every trial with θs = 0 succeeded");
   app.add_option("--report", report, "report folder")->capture_default_str();
   examples::addTrialOptions(app, trials);
   if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
@@ -276,9 +289,7 @@ int main(int argc, char** argv) {
     writeReport(recs, cmd.str(), wall, quick ? 1 : reps, out);
     if (require_aligned)
       for (const json& r : recs)
-        if (r.at("theta_set_deg").get<double>() == 0.0 && r.at("kps").get<double>() == 0.0 &&
-            !r.at("success").get<bool>())
-          return 1;
+        if (r.at("theta_set_deg").get<double>() == 0.0 && !r.at("success").get<bool>()) return 1;
     return 0;
   });
 }

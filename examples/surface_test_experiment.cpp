@@ -10,7 +10,8 @@
 // head looking straight ahead, the realistic calibration error, rendered 160 × 120 eyes; SurfaceTest is
 // requested once. The robot decides from what it senses (ShelfDetect on the rendered right eye, the arm's
 // joint angles and torques). Scored from the simulator's truth: whether the shelf could be reached (the
-// arm's inverse kinematics to some point 2-8 cm onto the board, 5-8 cm above it) and, where it was
+// arm's inverse kinematics puts the wrist 4 cm in front of the edge to 8 cm onto the board, 4-8 cm above
+// it) and, where it was
 // found, the height error and where the hand came to rest. A trial succeeds if a reachable shelf is found
 // with the height within 2 cm and the hand resting on the board (from 5 cm in front of the edge to its
 // back), or an unreachable one is reported out of reach.
@@ -99,13 +100,14 @@ sim::Scenario scenario(const TrialSpec& t) {
 
 Vec3 inward(double yaw) { return Vec3(std::cos(yaw), std::sin(yaw), 0.0); }
 
-// Scoring from the truth: can the arm put its hand above the front of the board? Any of 3 × 3 × 2 points
-// 2-8 cm onto the board, ±10 cm along the edge, 5-8 cm above it, with the canonical swivel angle.
+// Scoring from the truth: can the arm put its hand on the front of the board? The wrist ({H}'s origin) at
+// any of 4 × 3 × 2 points from 4 cm in front of the edge (the fingers then lie on the board) to 8 cm onto it,
+// ±10 cm along the edge, 4-8 cm above it, with the canonical swivel angle.
 bool reachable(const kinematics::ArmKit& arm, const TrialSpec& t) {
   const Vec3 in = inward(t.yaw), along = Vec3::UnitZ().cross(in);
-  for (double d : {0.02, 0.05, 0.08}) {
+  for (double d : {-0.04, 0.0, 0.04, 0.08}) {
     for (double a : {-0.10, 0.0, 0.10}) {
-      for (double up : {0.05, 0.08}) {
+      for (double up : {0.04, 0.08}) {
         const Vec3 x = t.edge + d * in + a * along + Vec3(0.0, 0.0, up);
         const kinematics::CanonicalMatch m = arm.postures().nearest(x);
         if (!m.ok()) continue;
@@ -277,8 +279,9 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
         "±0.25 rad. The head starts straight ahead; SurfaceTest is requested once and runs as in docs/surface.md "
         "(VisualSearch/ShelfDetect/VisualFixate on rendered 160 × 120 frames with the realistic calibration error, "
         "CameraReach along the ray, the retraction and re-approach after a premature contact, CompliantLower at "
-        "Kps = 0). Scored from the simulator's truth: *reachable* means the arm's inverse kinematics reaches some "
-        "point 2-8 cm onto the board, within 10 cm of the edge's middle, 5-8 cm above it; a reachable shelf must be "
+        "Kps = 0). Scored from the simulator's truth: *reachable* means the arm's inverse kinematics puts the wrist at "
+        "some point from 4 cm in front of the edge (the fingers on the board) to 8 cm onto it, within 10 cm of the "
+        "edge's middle, 4-8 cm above it; a reachable shelf must be "
         "found with the height "
         "within 2 cm and the hand resting on the board (from 5 cm in front of the edge to its back), an unreachable "
         "one reported out of reach. *Too close*: the edge less than 0.5 m in front of the torso, where the fingers "

@@ -19,6 +19,7 @@
 //   domo_surface_place_experiment [--reps 2] [--quick] [--jobs 2] [--shard i/n] [--records FILE]
 //                                 [--from FILE...] [--report docs/experiments]
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -141,8 +142,9 @@ void drawFigure(const std::map<std::pair<double, int>, Cell>& cells, double tole
       const double th = -40.0 + 5.0 * i;
       const auto it = cells.find({kKps[k], int(th)});
       const cv::Rect r(x0 + i * cw, y0 + (2 - k) * ch, cw, ch);
-      if (it == cells.end()) {
-        cv::rectangle(img, r, cv::Scalar(0, 0, 200), 1);
+      if (it == cells.end()) {  // not run: hatched
+        cv::rectangle(img, r, cv::Scalar(120, 120, 120), 1);
+        cv::line(img, r.tl(), r.br(), cv::Scalar(120, 120, 120), 1);
         continue;
       }
       const int v = int(std::lround(255.0 * it->second.ok / std::max(1, reps)));
@@ -228,8 +230,34 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
     md << " " << (std::isfinite(tolerance) ? (std::abs(th) < tolerance ? "yes" : "no") : "—") << " | "
        << num(reached.count(th) ? reached[th].first / std::max(1, reached[th].second) : NAN) << " |\n";
   }
+  // By the misalignment reached (the bottle's axis to the vertical as the lowering starts, 5° bins): the
+  // grasp itself tilts the bottle, so the angle set and the angle reached differ.
+  std::map<int, std::array<Cell, 3>> by_reached;
+  for (const json& r : recs) {
+    const double th_r = r.value("theta_reached_deg", NAN);
+    if (!std::isfinite(th_r)) continue;
+    const double kps = r.at("kps").get<double>();
+    const std::size_t k = kps < 0.25 ? 0 : (kps < 0.75 ? 1 : 2);
+    Cell& c = by_reached[int(th_r / 5.0)][k];
+    ++c.n;
+    c.ok += r.at("success").get<bool>();
+  }
   md << "\n"
-     << ok << " of " << n << " trials succeeded.\n\n## Trials\n\n"
+     << ok << " of " << n << " trials succeeded.\n\n## Successes by the misalignment reached\n\n"
+     << "The grasp itself tilts the bottle, so the angle reached as the lowering starts differs from the one set "
+        "(5° bins, unsigned).\n\n| θs reached (°) | Kps 0.0 | Kps 0.5 | Kps 1.0 | inside the ideal tolerance "
+        "|\n|---|---|---|---|---|\n";
+  for (const auto& [bin, cs] : by_reached) {
+    md << "| " << 5 * bin << "-" << 5 * bin + 5 << " |";
+    for (const Cell& c : cs)
+      md << " " << (c.n ? std::to_string(c.ok) + "/" + std::to_string(c.n) : std::string("—")) << " |";
+    const char* inside = !std::isfinite(tolerance)      ? "—"
+                         : 5.0 * bin + 5.0 <= tolerance ? "yes"
+                         : 5.0 * bin >= tolerance       ? "no"
+                                                        : "partly";
+    md << " " << inside << " |\n";
+  }
+  md << "\n## Trials\n\n"
      << "| θs set (°) | Kps | rep | θs reached, unsigned (°) | placed | final tilt (°) | on the board | success |\n"
         "|---|---|---|---|---|---|---|---|\n";
   for (const json& r : recs) {

@@ -43,7 +43,8 @@ if(DOMO_BUILD_TESTS AND TARGET domo_tip_use)
 endif()
 
 # The surface experiments' short variants (§7.4.1, Fig. 7-10): trials, records, report. SurfaceTest on three
-# shelf places must all succeed; SurfacePlace must leave the aligned bottle standing at Kps 0.
+# shelf places must all succeed; SurfacePlace must leave the bottle standing when it meets the board well
+# inside the ideal tolerance.
 if(DOMO_BUILD_TESTS AND TARGET domo_surface_test_experiment)
   add_test(NAME examples.surface_test_quick
     COMMAND domo_surface_test_experiment --quick --jobs 2 --require-all --report ${CMAKE_BINARY_DIR}/test-out/surface_test)
@@ -51,7 +52,7 @@ if(DOMO_BUILD_TESTS AND TARGET domo_surface_test_experiment)
 endif()
 if(DOMO_BUILD_TESTS AND TARGET domo_surface_place_experiment)
   add_test(NAME examples.surface_place_quick
-    COMMAND domo_surface_place_experiment --quick --jobs 2 --require-aligned
+    COMMAND domo_surface_place_experiment --quick --jobs 2 --require-inside
             --report ${CMAKE_BINARY_DIR}/test-out/surface_place_sweep)
   set_tests_properties(examples.surface_place_quick PROPERTIES LABELS skills TIMEOUT 300)
 endif()

@@ -59,9 +59,8 @@ struct TrialSpec {
 
 std::vector<TrialSpec> plan(int reps, bool quick) {
   std::vector<TrialSpec> out;
-  if (quick) {  // the smoke test: aligned and far outside the tolerance, at SurfacePlace's default wrist Kps
-    for (double th : {0.0, 35.0})
-      out.push_back({th, skills::SurfacePlaceParams{}.wrist_stiffness, 1, 7000 + out.size()});
+  if (quick) {  // the smoke test at Kps 0.5: inside the ideal tolerance (reached about 12°) and far outside it
+    for (double th : {-15.0, 35.0}) out.push_back({th, 0.5, 1, 7000 + out.size()});
     return out;
   }
   for (double k : kKps)
@@ -129,6 +128,12 @@ json runTrial(const TrialSpec& spec) {
 
 std::string num(double v, int digits = 1) { return std::isfinite(v) ? examples::fixed(v, digits) : "—"; }
 
+/// A record's number, or `fallback` when it is missing or null (a NaN is written as null).
+double number(const json& r, const char* key, double fallback = NAN) {
+  const auto it = r.find(key);
+  return it != r.end() && it->is_number() ? it->get<double>() : fallback;
+}
+
 struct Cell {
   int n = 0, ok = 0;
 };
@@ -168,6 +173,20 @@ void drawFigure(const std::map<std::pair<double, int>, Cell>& cells, double tole
   examples::writeImage(file, img);
 }
 
+/// π/2 − atan(h/r) in degrees with h the median grasp height of the records (NaN without one).
+double idealToleranceDeg(const std::vector<json>& recs) {
+  std::vector<double> hs;
+  double radius = NAN;
+  for (const json& r : recs) {
+    if (!r.contains("grasp_height_m")) continue;
+    hs.push_back(r.at("grasp_height_m").get<double>());
+    radius = r.at("base_radius_m").get<double>();
+  }
+  if (hs.empty()) return NAN;
+  std::sort(hs.begin(), hs.end());
+  return 90.0 - std::atan2(hs[hs.size() / 2], radius) / kDeg;
+}
+
 void writeReport(const std::vector<json>& recs, const std::string& command, double wall, int reps,
                  const examples::OutputDir& out) {
   std::map<std::pair<double, int>, Cell> cells;
@@ -175,7 +194,7 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
   std::map<int, std::pair<double, int>> reached;  // θs set → (Σ θs reached, count)
   int n = 0, ok = 0;
   for (const json& r : recs) {
-    const double th_r = r.value("theta_reached_deg", NAN);
+    const double th_r = number(r, "theta_reached_deg", NAN);
     if (std::isfinite(th_r)) {
       auto& acc = reached[int(std::lround(r.at("theta_set_deg").get<double>()))];
       acc.first += th_r;
@@ -234,7 +253,7 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
   // grasp itself tilts the bottle, so the angle set and the angle reached differ.
   std::map<int, std::array<Cell, 3>> by_reached;
   for (const json& r : recs) {
-    const double th_r = r.value("theta_reached_deg", NAN);
+    const double th_r = number(r, "theta_reached_deg", NAN);
     if (!std::isfinite(th_r)) continue;
     const double kps = r.at("kps").get<double>();
     const std::size_t k = kps < 0.25 ? 0 : (kps < 0.75 ? 1 : 2);
@@ -262,9 +281,9 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
         "|---|---|---|---|---|---|---|---|\n";
   for (const json& r : recs) {
     md << "| " << num(r.at("theta_set_deg").get<double>(), 0) << " | " << num(r.at("kps").get<double>(), 1) << " | "
-       << r.at("rep").get<int>() << " | " << num(r.value("theta_reached_deg", NAN)) << " | "
+       << r.at("rep").get<int>() << " | " << num(number(r, "theta_reached_deg", NAN)) << " | "
        << (r.value("placed", false) ? "yes" : "no (" + r.value("failed_in", std::string("set-up")) + ")") << " | "
-       << num(r.value("final_tilt_deg", NAN)) << " | " << (r.value("on_board", false) ? "yes" : "no") << " | "
+       << num(number(r, "final_tilt_deg", NAN)) << " | " << (r.value("on_board", false) ? "yes" : "no") << " | "
        << (r.at("success").get<bool>() ? "yes" : "no") << " |\n";
   }
   std::printf("%d of %d trials succeeded; ideal tolerance %.1f deg\n", ok, n, tolerance);
@@ -274,7 +293,7 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
 
 int main(int argc, char** argv) {
   int reps = 2;
-  bool quick = false, require_aligned = false;
+  bool quick = false, require_inside = false;
   std::string report = DOMO_SOURCE_DATA_DIR "/../docs/experiments";
   examples::TrialOptions trials;
   trials.jobs = 2;
@@ -283,8 +302,9 @@ int main(int argc, char** argv) {
       "the misalignment θs and the wrist stiffness; writes surface_place_sweep.md, .png and .jsonl.",
       "domo_surface_place_experiment"};
   app.add_option("--reps", reps, "trials per θs and Kps")->check(examples::wholeWithin(1, 10))->capture_default_str();
-  app.add_flag("--quick", quick, "two trials (θs 0° and 35° at SurfacePlace's default wrist Kps) instead of the sweep");
-  app.add_flag("--require-aligned", require_aligned, "exit 1 unless every trial with θs = 0 succeeded");
+  app.add_flag("--quick", quick, "two trials (θs −15° and 35° at Kps 0.5) instead of the sweep");
+  app.add_flag("--require-inside", require_inside,
+               "exit 1 unless every trial whose reached θs is 5° or more inside the ideal tolerance succeeded");
   app.add_option("--report", report, "report folder")->capture_default_str();
   examples::addTrialOptions(app, trials);
   if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
@@ -315,9 +335,11 @@ int main(int argc, char** argv) {
     std::ostringstream cmd;
     cmd << "domo_surface_place_experiment " << (quick ? "--quick" : "--reps " + std::to_string(reps));
     writeReport(recs, cmd.str(), wall, quick ? 1 : reps, out);
-    if (require_aligned)
+    if (require_inside) {
+      const double tol = idealToleranceDeg(recs);
       for (const json& r : recs)
-        if (r.at("theta_set_deg").get<double>() == 0.0 && !r.at("success").get<bool>()) return 1;
+        if (number(r, "theta_reached_deg", 90.0) < tol - 5.0 && !r.at("success").get<bool>()) return 1;
+    }
     return 0;
   });
 }

@@ -1,7 +1,8 @@
 // domo_bench_sim: real-time factor of the simulated Domo (counter "rtf" = simulated seconds per
 // wall second) and the cost of rendering an eye image.
-//   * physics alone at 1 kHz (SEA motors + DSP joint controller + safety monitor + MuJoCo), in the
-//     hand-over scene (table, shelf, three objects, the person): target 10x or more on one core;
+//   * physics alone at 1 kHz (SEA motors + DSP joint controller + safety monitor + the safety
+//     invariants + MuJoCo), in the hand-over scene (table, shelf, three objects, the person): target
+//     10x or more on one core; and without the invariants (their cost);
 //   * physics plus both eye cameras at 30 Hz, 320x240 and 160x120: target 2x or more;
 //   * one eye frame rendered and read back, at both sizes.
 #include <benchmark/benchmark.h>
@@ -48,6 +49,16 @@ void BM_PhysicsOnly(benchmark::State& state) {
   runSimulation(state, handoverScene(), p);
 }
 BENCHMARK(BM_PhysicsOnly)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+
+// The same without the per-step safety invariants (SimParams::check_invariants): the ratio to
+// BM_PhysicsOnly is their cost in the 1 kHz loop.
+void BM_PhysicsOnlyNoInvariants(benchmark::State& state) {
+  SimParams p;
+  p.render_eyes = false;
+  p.check_invariants = false;
+  runSimulation(state, handoverScene(), p);
+}
+BENCHMARK(BM_PhysicsOnlyNoInvariants)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 
 void BM_PhysicsOnlyEmptyWorld(benchmark::State& state) {
   SimParams p;

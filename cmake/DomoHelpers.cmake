@@ -64,6 +64,10 @@ function(domo_add_test)
   add_executable(${exe} ${T_SOURCES})
   target_link_libraries(${exe} PRIVATE ${T_LIBS} domo_test_support GTest::gtest GTest::gmock GTest::gtest_main Threads::Threads)
   target_compile_definitions(${exe} PRIVATE DOMO_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+  if("domo::sim" IN_LIST T_LIBS OR "domo_examples_rigs" IN_LIST T_LIBS)
+    # A test during which a simulated robot breaks a safety invariant fails (sim/invariants.hpp).
+    target_sources(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/sim_invariants_listener.cpp)
+  endif()
   domo_target_defaults(${exe})
   set_target_properties(${exe} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   gtest_discover_tests(${exe}

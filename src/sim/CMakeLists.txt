@@ -4,6 +4,7 @@ if(DOMO_WITH_SIM)
   domo_add_layer(sim
     SOURCES
       face_drawing.cpp
+      invariants.cpp
       object_geometry.cpp
       person_actions.cpp
       person_model.cpp

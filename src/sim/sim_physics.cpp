@@ -24,6 +24,16 @@ actuation::JointControllerParams makeControllerParams(const SimParams& p) {
   return c;
 }
 
+safety::InvariantMonitorParams invariantParams(const SimParams& p, const safety::SafetyMonitorParams& s) {
+  safety::InvariantMonitorParams i;
+  i.hand_speed_limit = s.hand_speed_limit;
+  i.command_timeout = s.command_timeout;
+  i.zero_force_on_timeout = s.zero_force_on_timeout;
+  i.check_hand_speed = p.run_safety_monitor && p.hic_speed_limit;
+  i.check_watchdog = p.run_safety_monitor;
+  return i;
+}
+
 void validateParams(const SimParams& p) {
   auto bad = [](const char* field, const char* why) {
     throw std::invalid_argument(std::string("SimParams: ") + field + ": " + why);
@@ -53,6 +63,7 @@ Physics::Physics(const body::RobotModel& m, const Scenario& s, const SimParams& 
       ctrl_params_(makeControllerParams(p)),
       controller_(ctrl_params_),
       safety_(safety::SafetyMonitorParams{}),
+      invariants_(ctrl_params_, invariantParams(p, safety_.params())),
       sea_(ctrl_params_, p.drive) {
   validateParams(p);
   dt_ = 1.0 / p.physics_rate_hz;
@@ -145,6 +156,7 @@ void Physics::step(double t) noexcept {
     watchdog_expired_ = false;
   }
   controller_.step(filtered_, meas_, gravity_, out_);
+  if (params_.check_invariants) checkInvariants(t);
   // Physical layer: spring torques on the SEA joints, motor torques on the stiff joints.
   for (std::size_t j = 0; j < body::kJointCount; ++j) {
     const int dof = world_.jointDof()[j];
@@ -178,8 +190,24 @@ void Physics::updateSpeedLimits() noexcept {
     const std::size_t k = static_cast<std::size_t>(side);
     body::chainJacobian(model_, data_, *arm_chain_[k], arm_jacobian_);
     const safety::ArmJacobian Jp = arm_jacobian_.topRows<3>();
+    arm_jp_[k] = Jp;
     const safety::ArmVector limits = safety_.armSpeedLimits(Jp, nominal_arm_speed_[k]);
     safety::SafetyMonitor::applyArmSpeedLimits(s, limits, controller_);
+  }
+}
+
+/// The safety invariants of this tick (docs/reliability.md "Invariants"); new violations go to the
+/// process-wide tally (sim/invariants.hpp).
+void Physics::checkInvariants(double t) noexcept {
+  const safety::CommandWatchdog& w = safety_.watchdog();
+  invariants_.checkTick(steps_, t, w.everFed(), w.lastCommandTime(), filtered_, out_);
+  if (params_.hic_speed_limit && steps_ % 10 == 0) {  // with the Jacobian updateSpeedLimits() took this tick
+    invariants_.checkHandSpeed(steps_, t, body::Side::right, arm_jp_[0]);
+    invariants_.checkHandSpeed(steps_, t, body::Side::left, arm_jp_[1]);
+  }
+  if (invariants_.total() != invariants_reported_) {
+    reportInvariantViolations(invariants_, invariants_.total() - invariants_reported_);
+    invariants_reported_ = invariants_.total();
   }
 }
 

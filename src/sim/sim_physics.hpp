@@ -14,6 +14,7 @@
 #include "domo/body/robot_model.hpp"
 #include "domo/core/types.hpp"
 #include "domo/robot/types.hpp"
+#include "domo/safety/invariant_monitor.hpp"
 #include "domo/safety/safety_monitor.hpp"
 #include "domo/sim/scenario.hpp"
 #include "domo/sim/sim_params.hpp"
@@ -21,6 +22,10 @@
 #include "world.hpp"
 
 namespace domo::sim::detail {
+
+/// Adds `added` new violations of `monitor` to the process-wide tally (sim/invariants.hpp); the first
+/// violation of the process is kept as text. Lock-free and allocation-free.
+void reportInvariantViolations(const safety::InvariantMonitor& monitor, std::uint64_t added) noexcept;
 
 class Physics {
  public:
@@ -68,6 +73,8 @@ class Physics {
   const actuation::JointArray<double>& gravity() const noexcept { return gravity_; }
   const SeaPhysics& sea() const noexcept { return sea_; }
   bool watchdogExpired() const noexcept { return watchdog_expired_; }
+  /// The safety invariants checked every step (SimParams::check_invariants).
+  const safety::InvariantMonitor& invariants() const noexcept { return invariants_; }
   std::size_t instabilities() const noexcept { return instabilities_; }
   /// Head angular velocity in the head frame [rad/s] (zero without a head link).
   Vec3 headGyro() const noexcept;
@@ -86,6 +93,7 @@ class Physics {
   /// G(Θ) at the measured angles (the DSP's view, `measured`) or at the true ones (placing the springs).
   void computeGravity(bool measured) noexcept;
   void updateSpeedLimits() noexcept;
+  void checkInvariants(double t) noexcept;
 
   const SimParams& params_;
   body::RobotModel model_;
@@ -95,6 +103,8 @@ class Physics {
   actuation::JointControllerParams ctrl_params_;
   actuation::JointController controller_;
   safety::SafetyMonitor safety_;
+  safety::InvariantMonitor invariants_;
+  std::uint64_t invariants_reported_ = 0;  // violations already added to the process-wide tally
   SeaPhysics sea_;
   actuation::JointArray<actuation::JointCommand> commands_{};
   actuation::JointArray<actuation::JointCommand> filtered_{};
@@ -103,7 +113,8 @@ class Physics {
   actuation::JointArray<double> gravity_{};
   actuation::JointArray<actuation::JointOutput> out_{};
   std::vector<MimicJoint> mimics_;
-  body::Matrix6X arm_jacobian_;  // workspace of the 100 Hz HIC speed limit
+  body::Matrix6X arm_jacobian_;                  // workspace of the 100 Hz HIC speed limit
+  std::array<safety::ArmJacobian, 2> arm_jp_{};  // each arm's position Jacobian at the last 100 Hz update
   std::array<const body::Chain*, 2> arm_chain_{};
   std::array<safety::ArmVector, 2> nominal_arm_speed_{};
   std::int64_t steps_ = 0;

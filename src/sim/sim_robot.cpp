@@ -124,6 +124,7 @@ SimJointState SimRobot::jointState(body::Joint joint) const noexcept {
 
 Vec3 SimRobot::headGyro() const noexcept { return impl_->physics.headGyro(); }
 bool SimRobot::watchdogExpired() const noexcept { return impl_->physics.watchdogExpired(); }
+const safety::InvariantMonitor& SimRobot::invariants() const noexcept { return impl_->physics.invariants(); }
 std::size_t SimRobot::instabilityCount() const noexcept { return impl_->physics.instabilities(); }
 int SimRobot::contactCount() const noexcept { return impl_->physics.world().d()->ncon; }
 

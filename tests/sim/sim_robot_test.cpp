@@ -214,6 +214,9 @@ TEST(SimDsp, WatchdogPutsTheArmsInZeroForceWhenCommandsStop) {
   runWith(r, hold(q, 0.8), 2.5);
   EXPECT_FALSE(r.watchdogExpired());
   EXPECT_NEAR(r.measurements()[0].angle, q[0], 0.02);
+  // The safety invariants ran on every step of the run (watchdog_zero_force among them) and held.
+  EXPECT_EQ(r.invariants().ticks(), static_cast<std::uint64_t>(std::llround(r.time() * 1000)));
+  EXPECT_TRUE(r.invariants().ok());
 }
 
 TEST(SimDsp, HicSpeedLimitKeepsTheHandBelow084MetresPerSecond) {

@@ -86,6 +86,7 @@ struct SimParams {
   JointDynamics joints{};
   bool run_safety_monitor = true;       // run domo::safety::SafetyMonitor before the joint controller (watchdog)
   bool hic_speed_limit = true;          // and its HIC-derived arm joint speed limits at 100 Hz (§4.6.1)
+  bool check_invariants = true;         // the safety invariants on every step (sim/invariants.hpp)
   bool speech_audio = false;            // synthesise spoken commands into the microphone (needs DOMO_WITH_SPEECH)
   double microphone_rate_hz = 16000.0;  // [Hz] microphone sample rate
   double log_period = 0.01;             // [s] period of the JSON-lines state log (when enabled)

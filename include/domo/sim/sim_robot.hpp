@@ -34,6 +34,7 @@
 #include "domo/core/types.hpp"
 #include "domo/robot/camera_frame.hpp"
 #include "domo/robot/robot.hpp"
+#include "domo/safety/invariant_monitor.hpp"
 #include "domo/sim/calibration.hpp"
 #include "domo/sim/scenario.hpp"
 #include "domo/sim/sim_params.hpp"
@@ -96,6 +97,8 @@ class SimRobot final : public robot::Robot, public Steppable {
   Vec3 headGyro() const noexcept;
   /// True while the command watchdog holds the arms in zero-force mode (§5.1).
   bool watchdogExpired() const noexcept;
+  /// The safety invariants checked on every step (safety/invariant_monitor.hpp; SimParams::check_invariants).
+  const safety::InvariantMonitor& invariants() const noexcept;
   /// Number of active contacts in the physics (robot, objects, furniture).
   int contactCount() const noexcept;
   /// Non-zero when the physics went unstable and was reset (MuJoCo bad-acceleration warnings).

@@ -4,7 +4,8 @@
 #   domo_examples_scenes   synthetic scenes an example draws and a test checks (header-only, domo::vision)
 #   domo_examples_rigs     simulated set-ups an example and a test both run (needs domo::sim): the grasp
 #                          trials of §7.3, the contact trials of §7.2 and GraspTipPrior, SurfacePlace's tip
-#                          from the measured grasp and a prior, the tool-use set-ups (tool_wiggle, tip_use_rig)
+#                          from the measured grasp and a prior, the tool-use set-ups (tool_wiggle, tip_use_rig,
+#                          switch_hands_rig)
 #   domo_examples_contact  domo_contact_experiment's records and report (needs domo::sim and the examples)
 # Headers are included as "support/<name>.hpp".
 if(DOMO_BUILD_EXAMPLES)
@@ -22,7 +23,7 @@ target_link_libraries(domo_examples_scenes INTERFACE domo::vision)
 
 if(TARGET domo_sim)
   add_library(domo_examples_rigs STATIC broad_tip.cpp contact_trials.cpp grasp_setup.cpp grasp_tip_prior.cpp tip_servo_trace.cpp
-              tip_use_rig.cpp tool_wiggle.cpp)
+              switch_hands_rig.cpp tip_use_rig.cpp tool_wiggle.cpp)
   target_include_directories(domo_examples_rigs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_link_libraries(domo_examples_rigs PUBLIC domo::skills domo::sim)
   domo_target_defaults(domo_examples_rigs)

@@ -12,8 +12,9 @@
 
 namespace domo::examples {
 
-sim::Scenario toolScenario(const std::string& kind, double diameter) {
-  const std::string size = diameter > 0.0 ? R"(, "diameter": )" + std::to_string(diameter) : std::string();
+sim::Scenario toolScenario(const std::string& kind, double diameter, double bend) {
+  std::string size = diameter > 0.0 ? R"(, "diameter": )" + std::to_string(diameter) : std::string();
+  if (bend >= 0.0) size += R"(, "bend": )" + std::to_string(bend);
   const std::string js = R"({"table": {"enabled": false}, "shelf": {"enabled": false},
     "background": {"clutter": true, "seed": 8},
     "objects": [{"name": "tool", "kind": ")" +
@@ -84,7 +85,8 @@ sim::SimParams wiggleSimParams(const ToolWiggleSetup& s) {
 }
 }  // namespace
 
-ToolWiggleRig::ToolWiggleRig(const ToolWiggleSetup& s) : robot(toolScenario(s.kind, s.diameter), wiggleSimParams(s)) {
+ToolWiggleRig::ToolWiggleRig(const ToolWiggleSetup& s)
+    : robot(toolScenario(s.kind, s.diameter, s.bend), wiggleSimParams(s)) {
   const actuation::JointArray<double> q = presentationPosture(kit, s.wrist_W, s.wrist, s.gaze_H);
   double radius = 0.006;
   for (const sim::ObjectSpec& o : robot.scenario().objects)
@@ -92,7 +94,11 @@ ToolWiggleRig::ToolWiggleRig(const ToolWiggleSetup& s) : robot(toolScenario(s.ki
   robot.setPosture(q);
   const Mat3 R_W_P = robot.bodyPose("right_palm").rotation();
   const Vec3 normal_P = R_W_P.transpose() * robot.handPose(body::Side::right).rotation().col(0);
-  const Mat3 tilt = Eigen::AngleAxisd(s.tilt, normal_P.normalized()).toRotationMatrix();
+  // acrossPalm lays the tool's z axis along R_P_T = tilt · A (A: z → x); the roll about the tool's own axis
+  // is R_P_T · R_z(roll) = (tilt · A R_z(roll) Aᵀ) · A.
+  const Mat3 A = Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX()).toRotationMatrix();
+  const Mat3 roll = A * Eigen::AngleAxisd(s.roll, Vec3::UnitZ()).toRotationMatrix() * A.transpose();
+  const Mat3 tilt = Eigen::AngleAxisd(s.tilt, normal_P.normalized()).toRotationMatrix() * roll;
   fixtureToolInRightHand(robot, q, radius, tilt, s.shift);
   clock = SteppedClock(robot.timeNs());
   clock.attach(robot);

@@ -24,8 +24,9 @@
 namespace domo::examples {
 
 /// A scene with one object of `kind` (scenario catalogue) named "tool", a cluttered background, no
-/// table and no shelf; `diameter` > 0 replaces the kind's (for a tool: its handle's) diameter, m.
-sim::Scenario toolScenario(const std::string& kind, double diameter = 0.0);
+/// table and no shelf; `diameter` > 0 replaces the kind's (for a tool: its handle's) diameter, m;
+/// `bend` >= 0 replaces a hose's bend, degrees.
+sim::Scenario toolScenario(const std::string& kind, double diameter = 0.0, double bend = -1.0);
 
 /// The 29-joint posture with the right wrist at `wrist_W` and wrist angles `wrist` (swivel IK at the
 /// nearest canonical posture) and the head fixating the point `gaze_H` of the hand frame (converged
@@ -71,6 +72,8 @@ struct ToolWiggleSetup {
   int image_width = 0;  // > 0: the eyes' width (height 3/4 of it); 0: SimParams' default
   double shift = 0.08;  // m along the tool's axis from its middle (the tip's side out)
   double tilt = 0.0;    // rad: the grasp turned about the palm normal (x_H)
+  double roll = 0.0;    // rad: the tool turned about its own axis in the grasp (where a bent hose points)
+  double bend = -1.0;   // degrees, >= 0: a hose's bend (0 straight); < 0: the kind's default
   Vec3 wrist_W = Vec3(0.40, -0.05, 0.35);
   Vec2 wrist = Vec2(1.5, 0.4);
   Vec3 gaze_H = Vec3(0.0, 0.12, 0.0);  // the head fixates this point of {H}

@@ -137,11 +137,11 @@ std::vector<GeomDef> objectGeoms(const ObjectSpec& s) {
       break;
     }
     case ObjectKind::hose: {
-      // Two straight segments of length L/2 with a 60° bend at z = +L/4 (the grasped segment is
-      // centred on the origin).
+      // Two straight segments of length L/2 with a bend of s.bend degrees at z = +L/4 (the grasped
+      // segment is centred on the origin; 0: a straight hose).
       const double seg = 0.5 * L;
       gs.push_back(makeGeom(T::capsule, Vec3(r, 0.5 * seg, 0), Vec3::Zero(), Quat::Identity(), c));
-      const double bend = 60.0 * M_PI / 180.0;
+      const double bend = s.bend * M_PI / 180.0;
       const Vec3 dir(std::sin(bend), 0.0, std::cos(bend));
       const Vec3 start(0, 0, 0.5 * seg);
       gs.push_back(makeGeom(T::capsule, Vec3(r, 0.5 * seg, 0), start + 0.5 * seg * dir, zTo(dir), c));
@@ -170,7 +170,7 @@ Vec3 objectFeaturePoint(const ObjectSpec& s) {
     case ObjectKind::paint_brush: return Vec3(0, 0, 0.5 * s.length);           // the tool tip
     case ObjectKind::paint_roller: return Vec3(0, 0, 0.5 * s.length - 0.024);  // roller centre
     case ObjectKind::hose: {
-      const double bend = 60.0 * M_PI / 180.0;
+      const double bend = s.bend * M_PI / 180.0;
       return Vec3(0, 0, 0.25 * s.length) + 0.5 * s.length * Vec3(std::sin(bend), 0.0, std::cos(bend));
     }
     case ObjectKind::box:

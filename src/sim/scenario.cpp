@@ -75,7 +75,8 @@ bool validName(const std::string& n) {
 }
 
 ObjectSpec parseObject(const Reader& r) {
-  r.onlyKeys({"name", "kind", "position", "rpy", "diameter", "length", "size", "mass", "friction", "color", "held_by"});
+  r.onlyKeys({"name", "kind", "position", "rpy", "diameter", "length", "size", "bend", "mass", "friction", "color",
+              "held_by"});
   if (!r.has("kind")) r.fail("kind", "is required");
   const std::string kind_name = r.string("kind", "");
   const auto kind = objectKindFromString(kind_name);
@@ -99,6 +100,11 @@ ObjectSpec parseObject(const Reader& r) {
     o.length = r.number("length", o.length, 0.02, 0.4);
   } else if (r.has("diameter") || r.has("length")) {
     r.fail(r.has("diameter") ? "diameter" : "length", "not used by a box; give \"size\"");
+  }
+  if (*kind == ObjectKind::hose) {
+    o.bend = r.number("bend", o.bend, 0.0, 120.0);
+  } else if (r.has("bend")) {
+    r.fail("bend", "only a hose bends");
   }
   if (*kind == ObjectKind::box || *kind == ObjectKind::cracker_box) {
     o.size = r.vec3("size", o.size, 0.01, 1.5);

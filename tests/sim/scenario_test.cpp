@@ -121,6 +121,9 @@ TEST(Scenario, ErrorsNameTheKeyAndTheReason) {
               "array of 3 numbers");
   expectError("{\"objects\": [{\"name\": \"b\", \"kind\": \"box\", \"diameter\": 0.1}]}", "objects[0].diameter",
               "not used by a box");
+  expectError("{\"objects\": [{\"name\": \"b\", \"kind\": \"bottle\", \"bend\": 30}]}", "objects[0].bend",
+              "only a hose");
+  expectError("{\"objects\": [{\"name\": \"h\", \"kind\": \"hose\", \"bend\": 150}]}", "objects[0].bend", "must be in");
   expectError("{\"objects\": [{\"name\": \"b\", \"kind\": \"bottle\"}, {\"name\": \"b\", \"kind\": \"mug\"}]}",
               "objects[1].name", "duplicate");
   expectError("{\"objects\": [{\"name\": \"right_palm\", \"kind\": \"bottle\"}]}", "objects[0].name", "reserved");

@@ -87,6 +87,25 @@ TEST(SimWorld, ContainersHaveARealOpening) {
   EXPECT_NEAR(r.objectFeaturePoint("cup").z() - cup.z(), 0.06, 1e-9);  // the opening is at the top
 }
 
+TEST(SimWorld, TheHoseBendsByItsBendAngle) {
+  // The hose (2 x 150 mm): its tip is the far end of the second segment, which leaves the first at z = +75 mm
+  // of the object frame, turned by `bend` toward +x. Straight: 225 mm up the axis; 60°: 75 mm + 150 mm ×
+  // (sin 60°, 0, cos 60°) = (129.9, 0, 150.0) mm.
+  const Scenario s = parseScenario(R"({"shelf": {"enabled": false}, "table": {"enabled": false},
+    "objects": [{"name": "bent", "kind": "hose", "position": [0.7, 0.3, 0.5]},
+                {"name": "straight", "kind": "hose", "bend": 0, "position": [0.7, -0.3, 0.5]}]})");
+  EXPECT_DOUBLE_EQ(s.objects[0].bend, 60.0);
+  EXPECT_DOUBLE_EQ(s.objects[1].bend, 0.0);
+  SimRobot r(s, physicsOnly());
+  const Vec3 bent = r.objectPose("bent").inverse() * r.objectFeaturePoint("bent");
+  const Vec3 straight = r.objectPose("straight").inverse() * r.objectFeaturePoint("straight");
+  EXPECT_NEAR(bent.x(), 0.15 * std::sin(M_PI / 3), 1e-9);
+  EXPECT_NEAR(bent.y(), 0.0, 1e-9);
+  EXPECT_NEAR(bent.z(), 0.075 + 0.15 * 0.5, 1e-9);
+  EXPECT_NEAR(straight.x(), 0.0, 1e-9);
+  EXPECT_NEAR(straight.z(), 0.225, 1e-9);
+}
+
 TEST(SimWorld, ShelfMovesDuringARunWithItsFiducials) {
   const Scenario s = parseScenario(R"({"shelf": {"position": [0.55, 0.5, 0.05], "yaw": 0.0, "fiducial_spacing": 0.3,
       "moves": [{"time": 0.2, "position": [0.65, 0.4, 0.1], "duration": 0.5}]}})");

@@ -3,7 +3,7 @@
 // fixtureToolInRightHand (ToolWiggleRig). x̂_t comes from TipEstimate on the rendered frames of the
 // fixture's wiggle (WristWiggle + TipPerception), as in TipUse's Detect; every decision of SwitchHands
 // comes from the measured joints and x̂_t. The simulator's truth (objectInHand, objectPose,
-// objectFeaturePoint) only scores the run.
+// objectFeaturePoint) only scores the run. The set-up is examples/support/switch_hands_rig.hpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -21,103 +21,33 @@
 #include "domo/skills/tip_modules.hpp"
 #include "domo/skills/watch_hand.hpp"
 #include "allocation_counter.hpp"
-#include "support/tool_wiggle.hpp"
+#include "support/switch_hands_rig.hpp"
 
 using namespace domo;
 using namespace domo::skills;
 
 namespace {
 
-/// Fixture: writes a given x̂_t on a wire (instead of TipEstimate's), e.g. a wrong one.
-class TipWriter final : public slate::Module {
- public:
-  TipWriter(slate::Process& p, slate::Wire<ObjectTip>& wire) : Module(p, "TipWriter") {
-    w_ = writes(wire);
-    addThread("write", 10, [this] {
-      if (tip.tip_H.ok()) w_.write(tip);
-    });
-  }
-  ObjectTip tip;
+examples::SwitchHandsSetup switchSetup(std::uint64_t seed, const SwitchHandsParams& p, bool fixture_tip_wire,
+                                       const CompliantLowerModuleParams& lp) {
+  examples::SwitchHandsSetup s;
+  s.tool = examples::switchHandsToolSetup(seed);
+  s.params = p;
+  s.lower = lp;
+  s.fixed_tip = fixture_tip_wire;  // a test fixture's x̂_t (FixedTip) instead of TipEstimate's
+  return s;
+}
 
- private:
-  slate::Writer<ObjectTip> w_;
-};
-
-struct SwitchRig {
-  examples::ToolWiggleSetup setup(std::uint64_t seed) {
-    examples::ToolWiggleSetup s;
-    s.calibration_seed = seed;
-    s.kind = "mixing_spoon";
-    s.diameter = 0.026;  // GraspDetect signals a grasp above 20 mm of aperture (§7.3)
-    s.shift = 0.08;
-    s.perfect_calibration = false;
-    // The wiggle at the holder's canonical wrist position with the wrist angles that point a spoon held
-    // this way across the body: the hand-over's own move of the holder is then small (a long move of the
-    // wrist turns the light spoon in the grasp, which no estimate made before it can know).
-    s.wrist_W = SwitchHandsParams{}.holder_wrist_W;
-    s.wrist = Vec2(1.2, 1.0);
-    s.add_modules = [this](examples::ToolWiggleRig& r, const BodyModules& body, const ArmPrimitives& right) {
-      left.emplace(ArmPrimitives::declare(*r.process, body, body::Side::left));
-      PostureMoveParams hp;
-      hp.arrived_tolerance = 0.1;  // the wrist sags ~0.06 rad under the spoon at Kps 0.7
-      holder_move = &r.process->add<PostureMove>(body, body::Side::right, hp);
-      receiver_move = &r.process->add<PostureMove>(body, body::Side::left);
-      TipServoParams pp = palmServoParams();
-      pp.pose.controller.sigma = 0.002;  // as tipUseServoParams(): the default 0.003 oscillates at full reach
-      palm = &r.process->add<PalmServo>(body, body::Side::left, palm_sightings, r.robot.eyeIntrinsics(), pp);
-      WatchHandParams wp;
-      wp.head.reference_width = r.robot.eyeIntrinsics().width;
-      watch = &r.process->add<WatchHand>(*r.bridge, r.kit.arm(body::Side::left), wp);
-      lower = &r.process->add<CompliantLowerModule>(body, body::Side::left, lower_params);
-      slate::Wire<ObjectTip>* tip = &r.estimate->output();
-      if (fixture_tip) {
-        tip = &r.process->wire<ObjectTip>("SwitchTest.Tip");
-        tip_writer = &r.process->add<TipWriter>(*tip);
-      }
-      sw = &r.process->add<SwitchHands>(
-          SwitchHandsModules{right, *left, *tip, *holder_move, *receiver_move, *palm, *watch, *lower}, params);
-      request_module = &r.process->add<TaskRequest>("SwitchRequest", right.task, *sw);
-      right_grasp = &right.grasp.output();
-      right_contact = &right.contact.output();
-    };
-    return s;
-  }
-
+struct SwitchRig : examples::SwitchHandsRig {
   explicit SwitchRig(std::uint64_t seed = 1, const SwitchHandsParams& p = {}, bool fixture_tip_wire = false,
                      const CompliantLowerModuleParams& lp = {})
-      : params(p), lower_params(lp), fixture_tip(fixture_tip_wire), rig(setup(seed)) {}
-
-  /// The fixture's wiggle until TipEstimate publishes x̂_t.
-  bool estimateTip() {
-    rig.wiggleUntilEstimated(25.0);
-    return rig.estimate->latest().tip_H.ok();
-  }
-  /// Requests SwitchHands; the fixture lets go of the hand and the head once the skill holds the object.
-  bool request() {
-    this->request_module->set(true);
-    const bool started = runUntil(2.0, [&] { return sw->stage() == slate::Stage::precondition; });
-    rig.fixture->hold = false;
-    return started;
+      : SwitchHandsRig(switchSetup(seed, p, fixture_tip_wire, lp)) {
+    if (std::getenv("SWITCH_DEBUG"))
+      after_cycle = [this] {
+        if (++cycles_ % 25 == 0) trace();
+      };
   }
 
-  /// PalmServo's sightings from a PalmDetector on the right eye's frames (outside the tick).
-  void detectPalm() {
-    PalmDetectorParams dp;
-    dp.side = body::Side::left;
-    palm_detector = std::make_unique<PalmDetector>(rig.robot.robotModel(), dp);
-    palm_runner = std::make_unique<PalmPerceptionRunner>(rig.robot, *palm_detector, palm_sightings);
-  }
-
-  template <class Done>
-  bool runUntil(double seconds, Done done) {
-    for (int i = 0; i < static_cast<int>(std::lround(seconds * 100)); ++i) {
-      rig.cycle();
-      if (palm_runner) palm_runner->poll();
-      if (std::getenv("SWITCH_DEBUG") && i % 25 == 0) trace();
-      if (done()) return true;
-    }
-    return false;
-  }
   void trace() const {
     const GraspPercept& gr = right_grasp->value();
     const GraspPercept& gl = left->grasp.output().value();
@@ -159,29 +89,7 @@ struct SwitchRig {
     std::snprintf(b, sizeof b, "[%.2f %.2f %.2f %.2f %.2f %.2f]", q[0], q[1], q[2], q[3], q[4], q[5]);
     return b;
   }
-  std::string owner(robot::Resource r) const {
-    const slate::ModuleId id = rig.bridge->owner(r);
-    return id == slate::kNoModule ? "none" : rig.process->moduleName(id);
-  }
-
-  SwitchHandsParams params;
-  CompliantLowerModuleParams lower_params;
-  bool fixture_tip = false;
-  TipWriter* tip_writer = nullptr;
-  LatestValue<TipSighting> palm_sightings;  // no PalmDetector: PalmServo servoes p_t by the kinematics
-  std::unique_ptr<PalmDetector> palm_detector;
-  std::unique_ptr<PalmPerceptionRunner> palm_runner;
-  std::optional<ArmPrimitives> left;
-  PostureMove* holder_move = nullptr;
-  PostureMove* receiver_move = nullptr;
-  PalmServo* palm = nullptr;
-  WatchHand* watch = nullptr;
-  CompliantLowerModule* lower = nullptr;
-  SwitchHands* sw = nullptr;
-  TaskRequest* request_module = nullptr;
-  slate::Wire<GraspPercept>* right_grasp = nullptr;
-  slate::Wire<ContactState>* right_contact = nullptr;
-  examples::ToolWiggleRig rig;
+  int cycles_ = 0;
 };
 
 TEST(SwitchHandsSim, PassesTheSpoonFromTheRightHandToTheLeft) {
@@ -275,7 +183,7 @@ TEST(SwitchHandsSim, AMissedContactIsReattemptedThenReported) {
   CompliantLowerModuleParams lp;
   lp.lower.max_descent = 0.08;
   SwitchRig t(1, p, true, lp);
-  t.tip_writer->tip.tip_H = Stamped<Vec3>{0.0, Status::ok, Vec3(0.0, 0.42, 0.05)};
+  t.fixed_tip->tip.tip_H = Stamped<Vec3>{0.0, Status::ok, Vec3(0.0, 0.42, 0.05)};
   t.runUntil(1.0, [] { return false; });  // GraspDetect signals the fixture's grasp
   ASSERT_TRUE(t.request());
   bool retried = false;

@@ -64,6 +64,7 @@ struct ObjectSpec {
   double diameter = 0.06;             // [m] bottle/container outer diameter (top for a cup); handle diameter for tools
   double length = 0.18;               // [m] bottle/tool length; container height
   Vec3 size = Vec3(0.3, 0.22, 0.16);  // [m] box extents x, y, z (box, cracker_box)
+  double bend = 60.0;                 // [deg] hose: the angle between its two segments' axes (0: straight)
   double mass = 0.3;                  // [kg] total mass
   double friction = 0.7;              // [-] sliding friction coefficient of its surface
   Vec3 color = Vec3(0.2, 0.5, 0.8);   // RGB in [0, 1]

@@ -10,7 +10,8 @@
 // the left hand (PowerGrasp), and opens the right once GraspDetect on the left holds. The simulator's
 // truth (where the object is) only scores the run.
 //
-//   domo_switch_hands --out DIR [--object NAME] [--seed N] [--size 320x240|160x120] [--no-video]
+//   domo_switch_hands --out DIR [--object NAME] [--seed N] [--tilt DEG] [--shift-error MM]
+//                     [--size 320x240|160x120] [--no-video]
 //
 // Writes into DIR: log.jsonl (every 100 ms: stage, attempt, both grasps, the holder's contact, PalmServo,
 // and, to score, which hand holds the object), trace.jsonl (Slate's trace), right_eye_<stage>.png at each
@@ -41,6 +42,8 @@ struct Options {
   std::optional<std::uint64_t> seed;
   examples::EyeSize size;
   bool video = true;
+  double tilt_deg = 0.0;        // the grasp turned about the palm normal
+  double shift_error_mm = 0.0;  // the grasp moved along the object's axis from its nominal place
 };
 
 struct Event {
@@ -61,7 +64,8 @@ int run(const Options& opt) {
   const examples::OutputDir out(opt.out);
   const examples::SwitchHandsObject& object = examples::switchHandsObject(opt.object);
   examples::SwitchHandsSetup setup;
-  setup.tool = examples::switchHandsToolSetup(object, opt.seed.value_or(1));
+  setup.tool = examples::switchHandsToolSetup(object, opt.seed.value_or(1), opt.tilt_deg * M_PI / 180.0,
+                                              0.001 * opt.shift_error_mm);
   setup.tool.image_width = opt.size.width;
   examples::SwitchHandsRig r(setup);
   r.detectPalm();
@@ -194,6 +198,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   examples::addOptionalSeed(app, opt.seed, "seed of the camera calibration error (default 1)");
   examples::addEyeSize(app, opt.size);
+  app.add_option("--tilt", opt.tilt_deg,
+                 "the grasp turned about the palm normal, degrees (an experiment trial's "
+                 "tilt_deg)")
+      ->check(CLI::Range(-30.0, 30.0));
+  app.add_option("--shift-error", opt.shift_error_mm,
+                 "the grasp moved along the object's axis from its nominal place, mm (an experiment trial's "
+                 "shift_mm minus the object's nominal shift)")
+      ->check(CLI::Range(-50.0, 50.0));
   app.add_flag("!--no-video", opt.video, "no MP4 video");
   if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
   return examples::reportErrors("domo_switch_hands", [&] { return run(opt); });

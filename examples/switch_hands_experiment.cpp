@@ -94,6 +94,8 @@ cv::Mat eyePicture(const examples::SwitchHandsRig& t) {
   return img;
 }
 
+double g_grip_from_tip = skills::SwitchHandsParams{}.grip_from_tip;  // --grip-from-tip
+
 json runTrial(const Spec& spec, const Vec3& open_loop_tip, std::mutex& picture_mutex,
               std::map<std::string, cv::Mat>& pictures) {
   const Condition& c = *spec.condition;
@@ -104,7 +106,9 @@ json runTrial(const Spec& spec, const Vec3& open_loop_tip, std::mutex& picture_m
   examples::SwitchHandsSetup setup;
   setup.tool = examples::switchHandsToolSetup(object, spec.seed, tilt, shift_error);
   setup.fixed_tip = spec.open_loop;
+  setup.params.grip_from_tip = g_grip_from_tip;
   examples::SwitchHandsRig t(setup);
+  t.detectPalm();  // PalmServo on its own PalmDetector's sightings (§9.6.1), as domo_switch_hands
   json r = {{"trial", spec.trial},
             {"condition", c.name},
             {"object", c.object},
@@ -153,6 +157,7 @@ json runTrial(const Spec& spec, const Vec3& open_loop_tip, std::mutex& picture_m
   r["started"] = t.request(5.0);
   t.runToOutcome(60.0);
   r["outcome"] = skills::toString(t.sw->outcome());
+  r["stage"] = std::string(slate::toString(t.sw->stage()));
   r["attempts"] = t.sw->attempts();
   r["duration_s"] = t.rig.process->now() - start;
   r["contact"] = t.sw->contactTime() > start;
@@ -226,7 +231,8 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
         "focal length). The hose is two 150 mm segments of Ø 25 mm; A-D bend the second by 60°, turned about the "
         "grasped segment by 0°, 90°, 180° and 270°; E is straight. **SwitchHands** first wiggles the object in "
         "front of the right eye (WristWiggle) and takes x̂_t from TipEstimate on the rendered frames, then runs "
-        "the skill (docs/two-hands.md): both arms to canonical poses planned from x̂_t, PalmServo and WatchHand, "
+        "the skill (docs/two-hands.md): both arms to canonical poses planned from x̂_t, PalmServo on its own "
+        "PalmDetector's sightings and WatchHand, "
         "the holder's stiffness lowered, CompliantLower until ContactDetect on the holder, PowerGrasp, the "
         "holder's release. The **open-loop** controller is the same skill given a fixed x̂_t: the straight "
         "hose's tip at the nominal grasp, measured once with perfect calibration (the thesis's \"ideal fixed tip "
@@ -288,6 +294,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--seed", seed, "seed of the grasps and calibration errors")->capture_default_str();
   app.add_option("--report", report, "report folder")->capture_default_str();
+  app.add_option("--grip-from-tip", g_grip_from_tip,
+                 "SwitchHands' grip_from_tip: the receiving palm this far back from x̂_t, m")
+      ->check(CLI::Range(0.02, 0.2))
+      ->capture_default_str();
   app.add_option("--only", only, "run only the conditions whose name contains this (e.g. \"A\" or \"bottle\")");
   examples::addTrialOptions(app, trials);
   if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
@@ -330,7 +340,8 @@ int main(int argc, char** argv) {
     if (!pictures.empty()) examples::writeImage(out.file("switch_hands.png"), figure(pictures, tally));
     const bool figure_made = std::filesystem::exists(out.file("switch_hands.png"));
     std::ostringstream cmd;
-    cmd << "domo_switch_hands_experiment --reps " << reps << " --seed " << seed;
+    cmd << "domo_switch_hands_experiment --reps " << reps << " --seed " << seed << " --grip-from-tip "
+        << examples::fixed(g_grip_from_tip, 3);
     if (!only.empty()) cmd << " --only \"" << only << "\"";
     writeReport(recs, cmd.str(), wall, out, figure_made);
     std::printf("%zu trials; report in %s\n", recs.size(), out.file("switch_hands.md").c_str());

@@ -63,7 +63,8 @@ void InvariantMonitor::checkTick(std::int64_t tick, double now, bool commanded, 
     }
     // The reference driven out of the joint's limits (a reference that starts from a measured angle past
     // a soft limit and moves back toward the range is not).
-    if (angle_mode && last_angle_mode_[j] && finite(o.reference) &&
+    // At Kps = 0 the reference follows the measured joint (zero-gravity mode) and commands no motion.
+    if (angle_mode && last_angle_mode_[j] && c.stiffness > 0.0 && finite(o.reference) &&
         ((o.reference > max_angle_[j] && o.reference > last_ref_[j] + kStill) ||
          (o.reference < min_angle_[j] && o.reference < last_ref_[j] - kStill))) {
       violate(Invariant::command_limits, tick, now, ji, o.reference,

@@ -14,6 +14,7 @@ PowerGrasp::PowerGrasp(slate::Process& p, robot::RobotBridge& bridge, body::Side
     throw std::invalid_argument("PowerGraspModuleParams.grasp.stiffness: must be in [0, 1]");
   }
   if (!(params_.hold_boost >= 0.0)) throw std::invalid_argument("PowerGraspModuleParams.hold_boost: must be >= 0");
+  if (!(params_.hold_grace >= 0.0)) throw std::invalid_argument("PowerGraspModuleParams.hold_grace: must be >= 0");
   hand_ = bridge.claimHand(*this, side, params_.fixed_priority);
   if (params_.hold_boost > 0.0) {
     hold_ = raises(bridge.arbitrator(robot::hand(side)), *this, params_.hold_boost, "hold a grasped object");
@@ -27,7 +28,8 @@ void PowerGrasp::update() noexcept {
   const bool owns_hand = owns(arb);
   if (takes(owns_hand)) still_since_ = -1.0;
   // The grasp reflex: a held object stays held after the skill that formed the grasp finished.
-  if (grasp_->grasped) hold_.raise();             // an empty handle (hold_boost 0) does nothing
+  if (grasp_->grasped) grasped_at_ = t;
+  if (grasped_at_ >= 0.0 && t - grasped_at_ <= params_.hold_grace) hold_.raise();  // empty handle (boost 0): nothing
   hand_.write(powerGraspCommand(params_.grasp));  // always a request at the low fixed priority
   if (owns_hand) {
     const auto b = static_cast<Eigen::Index>(body::handBegin(side_));

@@ -315,3 +315,52 @@ TEST(KinematicSkills, TheTickDoesNotAllocate) {
   EXPECT_GT(rig.s.assisted_grasp->totalCues(), 0u);
   EXPECT_EQ(rig.process->faults(), 0u);
 }
+
+namespace {
+/// Writes a scripted GraspPercept (what GraspDetect would say) for PowerGrasp's hold.
+class GraspScript final : public slate::Module {
+ public:
+  GraspScript(slate::Process& p, slate::Wire<GraspPercept>& wire) : Module(p, "GraspScript"), out_(writes(wire)) {
+    addThread("grasp", 10, [this] {
+      GraspPercept g;
+      g.status = Status::ok;
+      g.grasped = grasped;
+      out_.write(g);
+    });
+  }
+  bool grasped = false;
+
+ private:
+  slate::Writer<GraspPercept> out_;
+};
+}  // namespace
+
+TEST(KinematicSkills, PowerGraspHoldsThroughAShortGraspDetectDropOutAndLetsGoAfterALongOne) {
+  robot::KinematicRobot robot;
+  SteppedClock clock;
+  clock.attach(robot);
+  slate::Process process(clock);
+  robot::RobotBridge bridge(process, robot);
+  slate::Wire<GraspPercept>& wire = process.wire<GraspPercept>("TestGrasp");
+  process.add<GraspRelease>(bridge, body::Side::right);
+  PowerGraspModuleParams pp;  // hold_grace 0.5 s
+  process.add<PowerGrasp>(bridge, body::Side::right, wire, pp);
+  auto& script = process.add<GraspScript>(wire);
+  process.start();
+  auto owner = [&] { return process.moduleName(bridge.owner(Resource::right_hand)); };
+  process.runCycles(50);
+  EXPECT_EQ(owner(), "GraspRelease.right");  // no grasp: the hand is open
+  script.grasped = true;
+  process.runCycles(50);
+  EXPECT_EQ(owner(), "PowerGrasp.right");  // the grasp reflex holds it
+  script.grasped = false;                  // a 0.3 s drop-out (the object shifting in the hand)
+  process.runCycles(30);
+  EXPECT_EQ(owner(), "PowerGrasp.right");
+  script.grasped = true;
+  process.runCycles(20);
+  script.grasped = false;  // gone for good: held for the grace, then the hand opens
+  process.runCycles(40);
+  EXPECT_EQ(owner(), "PowerGrasp.right");
+  process.runCycles(30);
+  EXPECT_EQ(owner(), "GraspRelease.right");
+}

@@ -8,7 +8,9 @@
 //                        (hand_commands.hpp). Its fixed priority is below GraspRelease's: it closes
 //                        when a skill raises it (AssistedGrasp's Control stage), and while GraspDetect
 //                        signals a grasp it raises itself (hold_boost) so that the object stays held
-//                        after the skill has finished, until a module raises GraspRelease higher.
+//                        after the skill has finished, until a module raises GraspRelease higher; the
+//                        hold outlasts a drop-out of GraspDetect shorter than hold_grace (an object
+//                        shifting in the hand is not "still" for a moment).
 //
 // Status on "<name>.Status" (MotorStatus): PowerGrasp is arrived once the fingers have stopped
 // closing, GraspRelease once they are open. The ticks never allocate.
@@ -26,6 +28,7 @@ struct PowerGraspModuleParams {
   PowerGraspParams grasp{};     // the closing command
   double fixed_priority = 0.5;  // on the hand arbitrator: below GraspRelease
   double hold_boost = 1.0;      // raised by this while GraspDetect signals a grasp (keeps a held object)
+  double hold_grace = 0.5;      // s: ... and for this long after it stopped signalling (ours)
   double still_speed = 0.3;     // rad/s: the fingers have stopped when |Σ knuckle velocities| is below this ...
   double still_time = 0.2;      // s: ... for this long
   int period_ms = 10;
@@ -44,6 +47,7 @@ class PowerGrasp final : public MotorModule {
   slate::Writer<robot::HandCommand> hand_;
   slate::Raise hold_;  // itself on the hand while GraspDetect signals a grasp
   double still_since_ = -1.0;
+  double grasped_at_ = -1.0;  // the last time GraspDetect signalled a grasp
 };
 
 struct GraspReleaseModuleParams {

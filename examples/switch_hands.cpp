@@ -10,7 +10,7 @@
 // the left hand (PowerGrasp), and opens the right once GraspDetect on the left holds. The simulator's
 // truth (where the object is) only scores the run.
 //
-//   domo_switch_hands --out DIR [--object NAME] [--seed N] [--tilt DEG] [--shift-error MM]
+//   domo_switch_hands --out DIR [--object NAME] [--seed N] [--tilt DEG] [--shift-error MM] [--open-loop]
 //                     [--size 320x240|160x120] [--no-video]
 //
 // Writes into DIR: log.jsonl (every 100 ms: stage, attempt, both grasps, the holder's contact, PalmServo,
@@ -44,12 +44,23 @@ struct Options {
   bool video = true;
   double tilt_deg = 0.0;        // the grasp turned about the palm normal
   double shift_error_mm = 0.0;  // the grasp moved along the object's axis from its nominal place
+  bool open_loop = false;       // the open-loop controller of Fig. 10-3: a fixed cylinder tip, no wiggle
 };
 
 struct Event {
   double t = 0.0;
   std::string what;
 };
+
+const char* phaseName(skills::MotorPhase p) {
+  switch (p) {
+    case skills::MotorPhase::idle: return "idle";
+    case skills::MotorPhase::moving: return "moving";
+    case skills::MotorPhase::arrived: return "arrived";
+    case skills::MotorPhase::failed: return "failed";
+  }
+  return "?";
+}
 
 cv::Mat rightEye(const examples::SwitchHandsRig& r, const std::string& label) {
   cv::Mat img = r.rig.robot.latestFrame(robot::Eye::right).image.clone();
@@ -67,8 +78,10 @@ int run(const Options& opt) {
   setup.tool = examples::switchHandsToolSetup(object, opt.seed.value_or(1), opt.tilt_deg * M_PI / 180.0,
                                               0.001 * opt.shift_error_mm);
   setup.tool.image_width = opt.size.width;
+  setup.fixed_tip = opt.open_loop;
   examples::SwitchHandsRig r(setup);
   r.detectPalm();
+  if (opt.open_loop) r.fixed_tip->tip.tip_H = Stamped<Vec3>{0.0, Status::ok, examples::openLoopTip()};
   std::ofstream trace = out.open("trace.jsonl");
   r.rig.process->setTraceSink(&trace);
   std::ofstream log = out.open("log.jsonl");
@@ -104,7 +117,9 @@ int run(const Options& opt) {
           << ", \"aperture_right\": " << examples::fixed(gr.aperture, 4)
           << ", \"grasp_left\": " << (gl.grasped ? "true" : "false")
           << ", \"aperture_left\": " << examples::fixed(gl.aperture, 4)
-          << ", \"contact_right\": " << (r.right_contact->value().contact ? "true" : "false") << ", \"palm_servo\": \""
+          << ", \"contact_right\": " << (r.right_contact->value().contact ? "true" : "false") << ", \"holder_move\": \""
+          << phaseName(r.holder_move->status().value().phase) << "\", \"receiver_move\": \""
+          << phaseName(r.receiver_move->status().value().phase) << "\", \"palm_servo\": \""
           << skills::toString(ps.phase) << "\", \"palm_error\": " << examples::fixed(ps.tip_error, 4)
           << ", \"in_right\": " << (r.rig.robot.objectInHand("tool", body::Side::right) ? "true" : "false")
           << ", \"in_left\": " << (r.rig.robot.objectInHand("tool", body::Side::left) ? "true" : "false") << "}\n";
@@ -120,9 +135,17 @@ int run(const Options& opt) {
 
   snapshot("start", "start: the object in the right hand");
   const double wiggle0 = r.rig.process->now();
-  const bool found = r.estimateTip();
-  events.push_back({r.rig.process->now(), found ? "TipEstimate published x̂_t" : "TipEstimate found no tip"});
-  const double estimate_error = found ? (r.rig.estimate->latest().tip_H.value - r.rig.trueTipH()).norm() : -1.0;
+  bool found = true;
+  Vec3 x_hat = opt.open_loop ? r.fixed_tip->tip.tip_H.value : Vec3::Zero();
+  if (opt.open_loop) {
+    r.runUntil(1.0, [] { return false; });  // GraspDetect signals the fixture's grasp
+    events.push_back({r.rig.process->now(), "open loop: the fixed cylinder tip, no wiggle"});
+  } else {
+    found = r.estimateTip();
+    x_hat = r.rig.estimate->latest().tip_H.value;
+    events.push_back({r.rig.process->now(), found ? "TipEstimate published x̂_t" : "TipEstimate found no tip"});
+  }
+  const double estimate_error = found ? (x_hat - r.rig.trueTipH()).norm() : -1.0;
   const double wiggle_time = r.rig.process->now() - wiggle0;
   double start = r.rig.process->now(), outcome_at = -1.0;
   if (found) {
@@ -160,7 +183,9 @@ int run(const Options& opt) {
      << "The object was put into the right hand by the fixture; everything after that came from the measured "
         "joints and the rendered frames. Where the object is (the simulator's truth) only scores.\n\n"
      << "| what | value |\n|---|---|\n"
-     << "| wiggle until x̂_t | " << examples::fixed(wiggle_time, 2) << " s |\n"
+     << "| x̂_t | "
+     << (opt.open_loop ? "the open-loop controller's fixed cylinder tip" : "TipEstimate's, from the wiggle") << " |\n"
+     << "| wiggle until x̂_t | " << (opt.open_loop ? std::string("—") : examples::fixed(wiggle_time, 2) + " s") << " |\n"
      << "| x̂_t against the true tip ({H}) | "
      << (found ? examples::fixed(1000 * estimate_error, 1) + " mm" : std::string("—")) << " |\n"
      << "| request to outcome | " << (outcome_at > 0 ? examples::fixed(outcome_at - start, 2) + " s" : std::string("—"))
@@ -206,6 +231,8 @@ int main(int argc, char** argv) {
                  "the grasp moved along the object's axis from its nominal place, mm (an experiment trial's "
                  "shift_mm minus the object's nominal shift)")
       ->check(CLI::Range(-50.0, 50.0));
+  app.add_flag("--open-loop", opt.open_loop,
+               "the open-loop controller of Fig. 10-3: SwitchHands with the fixed tip of a straight hose, no wiggle");
   app.add_flag("!--no-video", opt.video, "no MP4 video");
   if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
   return examples::reportErrors("domo_switch_hands", [&] { return run(opt); });

@@ -77,16 +77,6 @@ std::vector<Spec> plan(int reps, std::uint64_t seed) {
   return specs;
 }
 
-/// The open-loop controller's tip: the straight hose's tip in {H} at the nominal grasp (no tilt, nominal
-/// shift), measured once on a fixture with perfect calibration — the thesis's "ideal fixed tip location
-/// of a cylinder". It is the same for every trial; no trial's truth enters it.
-Vec3 cylinderTip() {
-  examples::ToolWiggleSetup t = examples::switchHandsToolSetup(examples::switchHandsObject("hose_E"), 1);
-  t.perfect_calibration = true;
-  const examples::ToolWiggleRig rig(t);
-  return rig.trueTipH();
-}
-
 cv::Mat eyePicture(const examples::SwitchHandsRig& t) {
   cv::Mat img = t.rig.perception->frame().image.clone();
   if (img.empty()) return img;
@@ -272,7 +262,8 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
   if (figure_made)
     md << "![The first trial of each hose pose](switch_hands.png)\n\n"
        << "The right eye's frame of the first trial of each hose pose when the receiving palm has been servoed "
-          "above the object (top: SwitchHands, bottom: open loop), labelled with the pose's transferred count.\n";
+          "above the object (top: SwitchHands, bottom: open loop), labelled with the pose's transferred count; grey: "
+          "that trial never got so far (no plan, or the holder's or PalmServo's move timed out).\n";
   out.writeText("switch_hands.md", md.str());
 }
 
@@ -313,7 +304,7 @@ int main(int argc, char** argv) {
       for (const Spec& s : plan(reps, seed))
         if (only.empty() || std::string(s.condition->name).find(only) != std::string::npos) specs.push_back(s);
       if (specs.empty()) throw std::invalid_argument("--only \"" + only + "\" matches no condition");
-      const Vec3 open_loop_tip = cylinderTip();
+      const Vec3 open_loop_tip = examples::openLoopTip();
       const std::string records = trials.records.empty() ? out.file("switch_hands.jsonl").string() : trials.records;
       lines = examples::runTrials(
           specs.size(), examples::parseShard(trials.shard), trials.jobs,

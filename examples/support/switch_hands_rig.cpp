@@ -60,6 +60,13 @@ ToolWiggleSetup switchHandsToolSetup(const SwitchHandsObject& object, std::uint6
   return t;
 }
 
+Vec3 openLoopTip() {
+  ToolWiggleSetup t = switchHandsToolSetup(switchHandsObject("hose_E"), 1);
+  t.perfect_calibration = true;
+  const ToolWiggleRig rig(t);
+  return rig.trueTipH();
+}
+
 ToolWiggleSetup SwitchHandsRig::withModules(const SwitchHandsSetup& s) {
   ToolWiggleSetup t = s.tool;
   t.add_modules = [this](ToolWiggleRig& r, const skills::BodyModules& body, const skills::ArmPrimitives& right) {

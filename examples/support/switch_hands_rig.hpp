@@ -60,6 +60,11 @@ const SwitchHandsObject& switchHandsObject(const std::string& name);
 ToolWiggleSetup switchHandsToolSetup(const SwitchHandsObject& object, std::uint64_t seed, double tilt = 0.0,
                                      double shift_error = 0.0);
 
+/// The open-loop controller's x̂_t (§10.1.1, Fig. 10-3): the straight hose's tip in {H} at the nominal grasp
+/// (no tilt, nominal shift), measured once on the fixture with perfect calibration — the thesis's "ideal
+/// fixed tip location of a cylinder". The same for every trial; no trial's truth enters it.
+Vec3 openLoopTip();
+
 struct SwitchHandsSetup {
   ToolWiggleSetup tool = switchHandsToolSetup(1);
   skills::SwitchHandsParams params;

@@ -189,25 +189,16 @@ int main(int argc, char** argv) {
   if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
   return examples::reportErrors("domo_container_experiment", [&] {
     const examples::OutputDir out(report);
-    std::vector<std::string> lines;
-    double wall = 0.0;
-    if (trials.from.empty()) {
-      const auto wall0 = std::chrono::steady_clock::now();
-      const std::vector<Spec> specs = plan(reps, seed, quick, realistic);
-      const std::string records = trials.records.empty() ? out.file("container_insert.jsonl").string() : trials.records;
-      lines = examples::runTrials(
-          specs.size(), examples::parseShard(trials.shard), trials.jobs,
-          [&](std::size_t k) {
-            const json r = runTrial(k, specs[k], realistic);
-            std::fprintf(stderr, "trial %zu: %s → %s: %s\n", k, specs[k].utensil.c_str(), specs[k].container.c_str(),
-                         r.at("outcome").get<std::string>().c_str());
-            return r.dump();
-          },
-          records);
-      wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    } else {
-      lines = examples::readRecords(trials.from);
-    }
+    const std::vector<Spec> specs = plan(reps, seed, quick, realistic);
+    const examples::TrialRun run = examples::runOrReadTrials(
+        trials, specs.size(), out.file("container_insert.jsonl").string(), [&](std::size_t k) {
+          const json r = runTrial(k, specs[k], realistic);
+          std::fprintf(stderr, "trial %zu: %s → %s: %s\n", k, specs[k].utensil.c_str(), specs[k].container.c_str(),
+                       r.at("outcome").get<std::string>().c_str());
+          return r.dump();
+        });
+    const std::vector<std::string>& lines = run.lines;
+    const double wall = run.wall_seconds;
     const std::vector<json> recs = examples::parseRecords(lines);
     std::ostringstream cmd;
     cmd << "domo_container_experiment --reps " << reps << " --seed " << seed

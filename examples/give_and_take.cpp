@@ -422,27 +422,18 @@ int main(int argc, char** argv) {
   if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
   return examples::reportErrors("domo_give_and_take", [&] {
     const examples::OutputDir out(report);
-    std::vector<std::string> lines;
-    double wall = 0.0;
-    if (trials.from.empty()) {
-      const auto wall0 = std::chrono::steady_clock::now();
-      const std::vector<TrialSpec> specs = plan(reps);
-      const std::string records = trials.records.empty() ? out.file("give_and_take.jsonl").string() : trials.records;
-      lines = examples::runTrials(
-          specs.size(), examples::parseShard(trials.shard), trials.jobs,
-          [&](std::size_t k) {
-            json r = runTrial(specs[k], pause);
-            r["trial"] = k;
-            std::fprintf(stderr, "trial %zu: axis %+.0f, presentation %.0f: %s, %s\n", k, specs[k].axis_deg,
-                         specs[k].presentation_deg, r.at("trigger").get<std::string>().c_str(),
-                         r.at("held").get<bool>() ? "held" : "not held");
-            return r.dump();
-          },
-          records);
-      wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    } else {
-      lines = examples::readRecords(trials.from);
-    }
+    const std::vector<TrialSpec> specs = plan(reps);
+    const examples::TrialRun run =
+        examples::runOrReadTrials(trials, specs.size(), out.file("give_and_take.jsonl").string(), [&](std::size_t k) {
+          json r = runTrial(specs[k], pause);
+          r["trial"] = k;
+          std::fprintf(stderr, "trial %zu: axis %+.0f, presentation %.0f: %s, %s\n", k, specs[k].axis_deg,
+                       specs[k].presentation_deg, r.at("trigger").get<std::string>().c_str(),
+                       r.at("held").get<bool>() ? "held" : "not held");
+          return r.dump();
+        });
+    const std::vector<std::string>& lines = run.lines;
+    const double wall = run.wall_seconds;
     const std::vector<json> recs = examples::parseRecords(lines);
     std::ostringstream cmd;
     cmd << "domo_give_and_take --reps " << reps << " --pause " << pause;

@@ -310,27 +310,17 @@ int main(int argc, char** argv) {
   if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
   return examples::reportErrors("domo_surface_place_experiment", [&] {
     const examples::OutputDir out(report);
-    std::vector<std::string> lines;
-    double wall = 0.0;
-    if (trials.from.empty()) {
-      const auto wall0 = std::chrono::steady_clock::now();
-      const std::vector<TrialSpec> specs = plan(reps, quick);
-      const std::string records =
-          trials.records.empty() ? out.file("surface_place_sweep.jsonl").string() : trials.records;
-      lines = examples::runTrials(
-          specs.size(), examples::parseShard(trials.shard), trials.jobs,
-          [&](std::size_t k) {
-            json r = runTrial(specs[k]);
-            r["trial"] = k;
-            std::fprintf(stderr, "trial %zu: theta %+.0f, Kps %.1f: %s\n", k, specs[k].theta_deg, specs[k].kps,
-                         r.at("success").get<bool>() ? "standing" : "not standing");
-            return r.dump();
-          },
-          records);
-      wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    } else {
-      lines = examples::readRecords(trials.from);
-    }
+    const std::vector<TrialSpec> specs = plan(reps, quick);
+    const examples::TrialRun run = examples::runOrReadTrials(
+        trials, specs.size(), out.file("surface_place_sweep.jsonl").string(), [&](std::size_t k) {
+          json r = runTrial(specs[k]);
+          r["trial"] = k;
+          std::fprintf(stderr, "trial %zu: theta %+.0f, Kps %.1f: %s\n", k, specs[k].theta_deg, specs[k].kps,
+                       r.at("success").get<bool>() ? "standing" : "not standing");
+          return r.dump();
+        });
+    const std::vector<std::string>& lines = run.lines;
+    const double wall = run.wall_seconds;
     const std::vector<json> recs = examples::parseRecords(lines);
     std::ostringstream cmd;
     cmd << "domo_surface_place_experiment " << (quick ? "--quick" : "--reps " + std::to_string(reps));

@@ -340,27 +340,18 @@ int main(int argc, char** argv) {
   if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
   return examples::reportErrors("domo_surface_test_experiment", [&] {
     const examples::OutputDir out(report);
-    std::vector<std::string> lines;
-    double wall = 0.0;
-    if (trials.from.empty()) {
-      const auto wall0 = std::chrono::steady_clock::now();
-      const std::vector<TrialSpec> specs = plan(trials_n, seed, quick);
-      const std::string records = trials.records.empty() ? out.file("surface_test.jsonl").string() : trials.records;
-      lines = examples::runTrials(
-          specs.size(), examples::parseShard(trials.shard), trials.jobs,
-          [&](std::size_t k) {
-            json r = runTrial(specs[k]);
-            r["trial"] = k;
-            std::fprintf(stderr, "trial %zu: edge (%.2f %.2f %.2f): %s, %s\n", k, specs[k].edge.x(), specs[k].edge.y(),
-                         specs[k].edge.z(), r.at("outcome").get<std::string>().c_str(),
-                         r.at("success").get<bool>() ? "success" : "FAILED");
-            return r.dump();
-          },
-          records);
-      wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    } else {
-      lines = examples::readRecords(trials.from);
-    }
+    const std::vector<TrialSpec> specs = plan(trials_n, seed, quick);
+    const examples::TrialRun run =
+        examples::runOrReadTrials(trials, specs.size(), out.file("surface_test.jsonl").string(), [&](std::size_t k) {
+          json r = runTrial(specs[k]);
+          r["trial"] = k;
+          std::fprintf(stderr, "trial %zu: edge (%.2f %.2f %.2f): %s, %s\n", k, specs[k].edge.x(), specs[k].edge.y(),
+                       specs[k].edge.z(), r.at("outcome").get<std::string>().c_str(),
+                       r.at("success").get<bool>() ? "success" : "FAILED");
+          return r.dump();
+        });
+    const std::vector<std::string>& lines = run.lines;
+    const double wall = run.wall_seconds;
     const std::vector<json> recs = examples::parseRecords(lines);
     std::ostringstream cmd;
     cmd << "domo_surface_test_experiment " << (quick ? std::string("--quick") : "--trials " + std::to_string(trials_n))

@@ -294,33 +294,24 @@ int main(int argc, char** argv) {
   if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
   return examples::reportErrors("domo_switch_hands_experiment", [&] {
     const examples::OutputDir out(report);
-    std::vector<std::string> lines;
-    double wall = 0.0;
     std::mutex picture_mutex;
     std::map<std::string, cv::Mat> pictures;
-    if (trials.from.empty()) {
-      const auto wall0 = std::chrono::steady_clock::now();
-      std::vector<Spec> specs;
-      for (const Spec& s : plan(reps, seed))
-        if (only.empty() || std::string(s.condition->name).find(only) != std::string::npos) specs.push_back(s);
-      if (specs.empty()) throw std::invalid_argument("--only \"" + only + "\" matches no condition");
-      const Vec3 open_loop_tip = examples::openLoopTip();
-      const std::string records = trials.records.empty() ? out.file("switch_hands.jsonl").string() : trials.records;
-      lines = examples::runTrials(
-          specs.size(), examples::parseShard(trials.shard), trials.jobs,
-          [&](std::size_t k) {
-            const json r = runTrial(specs[k], open_loop_tip, picture_mutex, pictures);
-            std::fprintf(stderr, "trial %zu: %s %s %d: %s, %s\n", k, specs[k].condition->name,
-                         specs[k].open_loop ? "open loop" : "SwitchHands", specs[k].rep,
-                         r.at("outcome").get<std::string>().c_str(),
-                         r.at("not_dropped").get<bool>() ? "not dropped" : "dropped");
-            return r.dump();
-          },
-          records);
-      wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    } else {
-      lines = examples::readRecords(trials.from);
-    }
+    std::vector<Spec> specs;
+    for (const Spec& s : plan(reps, seed))
+      if (only.empty() || std::string(s.condition->name).find(only) != std::string::npos) specs.push_back(s);
+    if (specs.empty()) throw std::invalid_argument("--only \"" + only + "\" matches no condition");
+    const Vec3 open_loop_tip = trials.from.empty() ? examples::openLoopTip() : Vec3::Zero();  // a rig: only to run
+    const examples::TrialRun run =
+        examples::runOrReadTrials(trials, specs.size(), out.file("switch_hands.jsonl").string(), [&](std::size_t k) {
+          const json r = runTrial(specs[k], open_loop_tip, picture_mutex, pictures);
+          std::fprintf(stderr, "trial %zu: %s %s %d: %s, %s\n", k, specs[k].condition->name,
+                       specs[k].open_loop ? "open loop" : "SwitchHands", specs[k].rep,
+                       r.at("outcome").get<std::string>().c_str(),
+                       r.at("not_dropped").get<bool>() ? "not dropped" : "dropped");
+          return r.dump();
+        });
+    const std::vector<std::string>& lines = run.lines;
+    const double wall = run.wall_seconds;
     const std::vector<json> recs = examples::parseRecords(lines);
     std::map<std::string, Tally> tally;
     for (const json& r : recs) {

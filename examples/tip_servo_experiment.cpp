@@ -382,32 +382,23 @@ int main(int argc, char** argv) {
   if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
   return examples::reportErrors("domo_tip_servo_experiment", [&] {
     const examples::OutputDir out(report);
-    std::vector<std::string> lines;
-    double wall = 0.0;
-    if (trials.from.empty()) {
-      const auto wall0 = std::chrono::steady_clock::now();
-      std::vector<Spec> specs;
-      for (int k = 0; k < reps; ++k) specs.push_back(Spec{std::size_t(k), seed + 7919 * std::uint64_t(k)});
-      const std::string records = trials.records.empty() ? out.file("tip_servo.jsonl").string() : trials.records;
-      lines = examples::runTrials(
-          specs.size(), examples::parseShard(trials.shard), trials.jobs,
-          [&](std::size_t k) {
-            const json r = runTrial(specs[k]);
-            if (r.contains("tipservo")) {
-              std::fprintf(stderr, "trial %zu: x̂_t %.1f mm, TipPose %.1f px, TipServo %.1f px\n", k,
-                           r.at("x_hat_error_mm").get<double>(),
-                           mean(r.at("tippose").at("square_error_px").get<std::vector<double>>()),
-                           mean(r.at("tipservo").at("square_error_px").get<std::vector<double>>()));
-            } else {
-              std::fprintf(stderr, "trial %zu: no x̂_t\n", k);
-            }
-            return r.dump();
-          },
-          records);
-      wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    } else {
-      lines = examples::readRecords(trials.from);
-    }
+    std::vector<Spec> specs;
+    for (int k = 0; k < reps; ++k) specs.push_back(Spec{std::size_t(k), seed + 7919 * std::uint64_t(k)});
+    const examples::TrialRun run =
+        examples::runOrReadTrials(trials, specs.size(), out.file("tip_servo.jsonl").string(), [&](std::size_t k) {
+          const json r = runTrial(specs[k]);
+          if (r.contains("tipservo")) {
+            std::fprintf(stderr, "trial %zu: x̂_t %.1f mm, TipPose %.1f px, TipServo %.1f px\n", k,
+                         r.at("x_hat_error_mm").get<double>(),
+                         mean(r.at("tippose").at("square_error_px").get<std::vector<double>>()),
+                         mean(r.at("tipservo").at("square_error_px").get<std::vector<double>>()));
+          } else {
+            std::fprintf(stderr, "trial %zu: no x̂_t\n", k);
+          }
+          return r.dump();
+        });
+    const std::vector<std::string>& lines = run.lines;
+    const double wall = run.wall_seconds;
     const std::vector<json> recs = examples::parseRecords(lines);
     std::ostringstream cmd;
     cmd << "domo_tip_servo_experiment --reps " << reps << " --seed " << seed;

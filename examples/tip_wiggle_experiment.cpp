@@ -318,29 +318,20 @@ int main(int argc, char** argv) {
     const examples::OutputDir out(report);
     if (!detections_dir.empty()) examples::createFolder(detections_dir);
     if (!pictures_dir.empty()) examples::createFolder(pictures_dir);
-    std::vector<std::string> lines;
-    double wall = 0.0;
     std::mutex image_mutex;
     cv::Mat picture;
-    if (trials.from.empty()) {
-      const auto wall0 = std::chrono::steady_clock::now();
-      const std::vector<Spec> specs = plan(reps, seed);
-      const std::string records = trials.records.empty() ? out.file("tip_wiggle.jsonl").string() : trials.records;
-      lines = examples::runTrials(
-          specs.size(), examples::parseShard(trials.shard), trials.jobs,
-          [&](std::size_t k) {
-            const json r = runTrial(specs[k], detections_dir, pictures_dir, image_mutex, picture);
-            std::fprintf(stderr, "trial %zu: %s %d: %s, %s mm\n", k, specs[k].tool.kind, specs[k].rep,
-                         r.at("status").get<std::string>().c_str(),
-                         r.contains("error_mm") ? examples::fixed(r.at("error_mm").get<double>()).c_str() : "-");
-            return r.dump();
-          },
-          records);
-      wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-      if (!picture.empty()) examples::writeImage(out.file("tip_wiggle.png"), picture);
-    } else {
-      lines = examples::readRecords(trials.from);
-    }
+    const std::vector<Spec> specs = plan(reps, seed);
+    const examples::TrialRun run =
+        examples::runOrReadTrials(trials, specs.size(), out.file("tip_wiggle.jsonl").string(), [&](std::size_t k) {
+          const json r = runTrial(specs[k], detections_dir, pictures_dir, image_mutex, picture);
+          std::fprintf(stderr, "trial %zu: %s %d: %s, %s mm\n", k, specs[k].tool.kind, specs[k].rep,
+                       r.at("status").get<std::string>().c_str(),
+                       r.contains("error_mm") ? examples::fixed(r.at("error_mm").get<double>()).c_str() : "-");
+          return r.dump();
+        });
+    if (!picture.empty()) examples::writeImage(out.file("tip_wiggle.png"), picture);
+    const std::vector<std::string>& lines = run.lines;
+    const double wall = run.wall_seconds;
     const std::vector<json> recs = examples::parseRecords(lines);
     std::ostringstream cmd;
     cmd << "domo_tip_wiggle_experiment --reps " << reps << " --seed " << seed;

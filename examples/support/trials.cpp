@@ -1,6 +1,7 @@
 #include "support/trials.hpp"
 
 #include <atomic>
+#include <chrono>
 #include <exception>
 #include <fstream>
 #include <mutex>
@@ -105,6 +106,20 @@ std::vector<std::string> readRecords(const std::vector<std::string>& files) {
     }
   }
   return out;
+}
+
+TrialRun runOrReadTrials(const TrialOptions& options, std::size_t count, const std::string& default_records,
+                         const std::function<std::string(std::size_t)>& run) {
+  TrialRun r;
+  if (!options.from.empty()) {
+    r.lines = readRecords(options.from);
+    return r;
+  }
+  const auto wall0 = std::chrono::steady_clock::now();
+  r.lines = runTrials(count, parseShard(options.shard), options.jobs, run,
+                      options.records.empty() ? default_records : options.records);
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return r;
 }
 
 }  // namespace domo::examples

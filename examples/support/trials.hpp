@@ -44,4 +44,17 @@ std::vector<std::string> runTrials(std::size_t count, const Shard& shard, int jo
 /// that cannot be read.
 std::vector<std::string> readRecords(const std::vector<std::string>& files);
 
+/// What an experiment's trials gave: one JSON line per trial, and the wall time they took (0 when the
+/// records were read back with --from).
+struct TrialRun {
+  std::vector<std::string> lines;
+  double wall_seconds = 0.0;
+};
+
+/// An experiment program's run: with options.from, the records of those files; otherwise runTrials over
+/// `count` trials with the options' shard and jobs, recorded in options.records or, when that is empty,
+/// `default_records`.
+TrialRun runOrReadTrials(const TrialOptions& options, std::size_t count, const std::string& default_records,
+                         const std::function<std::string(std::size_t)>& run);
+
 }  // namespace domo::examples

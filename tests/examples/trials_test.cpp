@@ -78,3 +78,34 @@ TEST(Trials, AFailingTrialStopsTheRunAndIsReported) {
   EXPECT_THROW(readRecords({"/nonexistent/records.jsonl"}), std::runtime_error);
   EXPECT_THROW(runTrials(1, parseShard("1/1"), 1, run, "/nonexistent/dir/records.jsonl"), std::runtime_error);
 }
+
+TEST(Trials, AProgramRunsItsTrialsOrReadsThemBackWithFrom) {
+  namespace fs = std::filesystem;
+  const std::string default_path = (fs::temp_directory_path() / "domo_trials_default.jsonl").string();
+  const std::string given_path = (fs::temp_directory_path() / "domo_trials_given.jsonl").string();
+  int calls = 0;
+  auto run = [&](std::size_t k) {
+    ++calls;
+    return "{\"trial\": " + std::to_string(k) + "}";
+  };
+  domo::examples::TrialOptions o;  // no --records: the program's default file
+  const domo::examples::TrialRun a = domo::examples::runOrReadTrials(o, 4, default_path, run);
+  ASSERT_EQ(a.lines.size(), 4u);
+  EXPECT_EQ(calls, 4);
+  EXPECT_GT(a.wall_seconds, 0.0);
+  EXPECT_EQ(readRecords({default_path}).size(), 4u);
+  o.records = given_path;  // --records wins over the default
+  o.shard = "2/2";
+  const domo::examples::TrialRun b = domo::examples::runOrReadTrials(o, 4, default_path, run);
+  EXPECT_EQ(b.lines, (std::vector<std::string>{"{\"trial\": 1}", "{\"trial\": 3}"}));
+  EXPECT_EQ(readRecords({given_path}).size(), 2u);
+  EXPECT_EQ(readRecords({default_path}).size(), 4u);  // untouched
+  o.from = {default_path, given_path};                // --from: nothing runs, the records are read in file order
+  calls = 0;
+  const domo::examples::TrialRun c = domo::examples::runOrReadTrials(o, 4, default_path, run);
+  EXPECT_EQ(calls, 0);
+  EXPECT_EQ(c.lines.size(), 6u);
+  EXPECT_EQ(c.wall_seconds, 0.0);
+  fs::remove(default_path);
+  fs::remove(given_path);
+}

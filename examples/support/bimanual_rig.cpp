@@ -9,9 +9,17 @@
 namespace domo::examples {
 
 namespace {
-sim::Scenario boxScenario() {
+sim::Scenario boxScenario(const BimanualSetup& setup) {
   sim::Scenario s = sim::loadScenario(dataPath("sim/scenarios/bimanual_box.json"));
   s.person.script.clear();  // the callers enqueue what the person does
+  for (sim::ObjectSpec& o : s.objects) {
+    if (o.name != setup.box) continue;
+    if (setup.box_size.minCoeff() > 0.0) {
+      o.size = setup.box_size;
+      o.position.z() = s.table.position.z() + 0.5 * o.size.z();  // on the table
+    }
+    if (setup.box_mass > 0.0) o.mass = setup.box_mass;
+  }
   return s;
 }
 sim::SimParams boxSimParams(const BimanualSetup& s) {
@@ -31,7 +39,7 @@ skills::PersonDetectorParams detectorParams(const sim::SimRobot& r, std::uint64_
 }  // namespace
 
 BimanualRig::BimanualRig(const BimanualSetup& s)
-    : setup(s), robot(boxScenario(), boxSimParams(s)), kit(robot.robotModel()) {
+    : setup(s), robot(boxScenario(s), boxSimParams(s)), kit(robot.robotModel()) {
   if (!robot.scenario().findObject(setup.box)) throw std::invalid_argument("BimanualRig: no object " + setup.box);
   clock.attach(robot);
   process = std::make_unique<slate::Process>(clock);

@@ -35,6 +35,10 @@ struct BimanualSetup {
   // meets the table before they do (BimanualPlace)
   double below = 0.05;
   std::string box = "box";  // the scenario's object
+  // The box's extents and mass in place of the scenario's (0: the scenario's): other boxes for the same
+  // fixture (domo_bimanual_experiment). It starts on the table.
+  Vec3 box_size = Vec3::Zero();
+  double box_mass = 0.0;
 };
 
 /// The box fixture: between the palms of the cue posture, held there until the servo holds it.

@@ -417,7 +417,9 @@ int main(int argc, char** argv) {
     }
     const std::vector<json> recs = examples::parseRecords(lines);
     drawFigure(recs, out.file("bimanual.png"));
-    writeReport(recs, quick ? "domo_bimanual_experiment --quick" : "domo_bimanual_experiment", wall, out);
+    std::string command = quick ? "domo_bimanual_experiment --quick" : "domo_bimanual_experiment";
+    if (height > 0) command += " --height " + examples::fixed(height, 2);
+    writeReport(recs, command, wall, out);
     std::printf("%zu trials; report in %s\n", recs.size(), out.file("bimanual.md").c_str());
     if (!quick) return 0;
     for (const json& r : recs)

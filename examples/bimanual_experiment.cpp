@@ -368,9 +368,12 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
         "fingers and wrist to the displaced surface\". The thesis's forces are the controller's (the virtual "
         "springs entered as joint biases), as ours are; it gives no box masses.\n\n"
      << "![Fig. 10-8 on the simulated Domo](bimanual.png)\n\n"
-     << "One column per box, its disturbances in colour; the panels top to bottom as Fig. 10-8's (the "
-        "displacement from the simulator's truth, the forces and moment commanded by BimanualServo), plus the "
-        "moment in its own panel.\n";
+     << "One column per held box, its disturbances in colour. Top to bottom: the displacement from rest (the "
+        "simulator's truth; Fig. 10-8 top), the servo's measured box error, ‖f_b‖ (Fig. 10-8 middle) and ‖t_b‖ "
+        "(Fig. 10-8 bottom), both commanded by BimanualServo. ‖m_b‖ (Fig. 10-8 middle) is not drawn: it is 0 "
+        "in every record (the peak column above), since both springs pull toward the same centre x_d and "
+        "their moments about x_b cancel. ‖f_b‖ is bounded at 2k_f × 2 cm = 6 N (`max_box_error`, "
+        "docs/two-hands.md).\n";
   out.writeText("bimanual.md", md.str());
 }
 

@@ -324,7 +324,8 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
         "palms' midpoint) are the simulator's truth and only score. **Restored**: the box's mean displacement "
         "over the last "
      << examples::fixed(kFinal, 1) << " s below " << examples::fixed(1000 * kRestored, 0)
-     << " mm; **restored at**: the time after which it stayed below that. **Still held**: at the end "
+     << " mm; **restored at**: the time after which it stayed below that (0.0: it never left that band). **Still "
+        "held**: at the end "
         "BimanualServo still holds in the same grasp (no re-grasp), the box has slipped less than "
      << examples::fixed(1000 * kSlip, 0)
      << " mm in the palms. **Bottom above the table**: the box's bottom above the table top at rest (truth): 0 "

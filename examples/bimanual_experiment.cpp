@@ -398,27 +398,18 @@ int main(int argc, char** argv) {
   if (const auto code = examples::parseCommandLine(app, argc, argv)) return *code;
   return examples::reportErrors("domo_bimanual_experiment", [&] {
     const examples::OutputDir out(report);
-    std::vector<std::string> lines;
-    double wall = 0.0;
-    if (trials.from.empty()) {
-      const auto wall0 = std::chrono::steady_clock::now();
-      const std::vector<Spec> specs = plan(quick, height);
-      const std::string records = trials.records.empty() ? out.file("bimanual.jsonl").string() : trials.records;
-      lines = examples::runTrials(
-          specs.size(), examples::parseShard(trials.shard), trials.jobs,
-          [&](std::size_t k) {
-            const json r = runTrial(specs[k]);
-            std::fprintf(stderr, "trial %zu: %s box, %s: held %d, peak %s mm, final %s mm, still held %d\n", k,
-                         specs[k].box.name, specs[k].disturbance.name, int(r.at("held").get<bool>()),
-                         num(r, "peak_displacement_mm").c_str(), num(r, "final_displacement_mm").c_str(),
-                         int(r.value("still_held", false)));
-            return r.dump();
-          },
-          records);
-      wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    } else {
-      lines = examples::readRecords(trials.from);
-    }
+    const std::vector<Spec> specs = plan(quick, height);
+    const examples::TrialRun run =
+        examples::runOrReadTrials(trials, specs.size(), out.file("bimanual.jsonl").string(), [&](std::size_t k) {
+          const json r = runTrial(specs[k]);
+          std::fprintf(stderr, "trial %zu: %s box, %s: held %d, peak %s mm, final %s mm, still held %d\n", k,
+                       specs[k].box.name, specs[k].disturbance.name, int(r.at("held").get<bool>()),
+                       num(r, "peak_displacement_mm").c_str(), num(r, "final_displacement_mm").c_str(),
+                       int(r.value("still_held", false)));
+          return r.dump();
+        });
+    const std::vector<std::string>& lines = run.lines;
+    const double wall = run.wall_seconds;
     const std::vector<json> recs = examples::parseRecords(lines);
     drawFigure(recs, out.file("bimanual.png"));
     std::string command = quick ? "domo_bimanual_experiment --quick" : "domo_bimanual_experiment";

@@ -79,11 +79,13 @@ void InvariantMonitor::checkTick(std::int64_t tick, double now, bool commanded, 
       violate(Invariant::watchdog_zero_force, tick, now, ji, commanded ? now - last_command : -1.0,
               params_.command_timeout);
     }
-    // θ̇_ref over the last tick, only where the reference ran on both ticks (a reference restarts from the
-    // measured angle when angle mode begins).
-    ref_speed_[j] = angle_mode && last_angle_mode_[j] && finite(o.reference) ? (o.reference - last_ref_[j]) / dt_ : 0.0;
+    // θ̇_ref over the last tick, only where the reference was driven on both ticks: it restarts from the
+    // measured angle when angle mode begins, and follows the measured joint at Kps = 0 (a jump onto the
+    // joint when Kps drops to 0 is no commanded motion).
+    const bool driven = angle_mode && c.stiffness > 0.0;
+    ref_speed_[j] = driven && last_angle_mode_[j] && finite(o.reference) ? (o.reference - last_ref_[j]) / dt_ : 0.0;
     last_ref_[j] = o.reference;
-    last_angle_mode_[j] = angle_mode;
+    last_angle_mode_[j] = driven;
   }
 }
 

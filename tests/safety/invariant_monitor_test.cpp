@@ -159,6 +159,30 @@ TEST(InvariantMonitor, AReferenceRestartedByAModeChangeIsNotASpeed) {
   EXPECT_DOUBLE_EQ(r.monitor.referenceSpeed()[0], 0.0);
 }
 
+TEST(InvariantMonitor, AReferenceThatFollowsTheJointAtKpsZeroIsNotASpeed) {
+  // At Kps = 0 the controller's reference follows the measured angle: when Kps drops to 0 the reference
+  // jumps from where it led the joint onto the joint (4 mm at the hand in one tick here), commanding nothing.
+  Rig r;
+  ArmJacobian J = ArmJacobian::Zero();
+  J(0, 0) = 0.5;
+  r.out[0].reference = 0.0;
+  r.tick(1);
+  r.out[0].reference = 0.0008;  // driven: 0.8 rad/s, 0.4 m/s at the hand
+  r.tick(2);
+  r.monitor.checkHandSpeed(2, 0.002, body::Side::right, J);
+  EXPECT_NEAR(r.monitor.referenceSpeed()[0], 0.8, 1e-9);
+  r.commands[0].stiffness = 0.0;
+  r.out[0].reference = 0.0088;  // onto the measured angle
+  r.tick(3);
+  r.monitor.checkHandSpeed(3, 0.003, body::Side::right, J);
+  r.commands[0].stiffness = 0.5;
+  r.out[0].reference = 0.0089;  // driven again from there
+  r.tick(4);
+  r.monitor.checkHandSpeed(4, 0.004, body::Side::right, J);
+  EXPECT_TRUE(r.monitor.ok());
+  EXPECT_DOUBLE_EQ(r.monitor.referenceSpeed()[0], 0.0);  // not driven on the tick before
+}
+
 TEST(InvariantMonitor, ChecksAllocateNothing) {
   Rig r;
   const ArmJacobian J = ArmJacobian::Constant(0.1);

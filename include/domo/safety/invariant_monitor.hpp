@@ -12,7 +12,7 @@
 //                       watchdog makes limp is in zero-force mode (§5.1);
 //   hand_speed          at 100 Hz, the speed of the hand that the arm's reference commands,
 //                       ‖J_p θ̇_ref‖, within the HIC-derived limit (§4.6.1; θ̇_ref from the reference's
-//                       change over the last tick, on joints in angle mode on both ticks).
+//                       change over the last tick, on joints driven — angle mode, Kps > 0 — on both).
 //
 // Violations are counted per invariant and the first is kept; nothing is thrown, nothing allocates
 // (the checks run inside the 1 kHz loop). The simulated Domo runs one in every step (SimParams::
@@ -84,7 +84,7 @@ class InvariantMonitor {
   InvariantMonitorParams params_;
   actuation::JointArray<double> min_angle_{}, max_angle_{}, max_torque_{};
   actuation::JointArray<double> last_ref_{};
-  actuation::JointArray<bool> last_angle_mode_{};
+  actuation::JointArray<bool> last_angle_mode_{};  // driven on the last tick: angle mode with Kps > 0
   actuation::JointArray<double> ref_speed_{};
   double dt_ = 1e-3;
   std::array<std::uint64_t, kInvariantCount> counts_{};

@@ -2,15 +2,16 @@
 // CompliantLower as a Slate module on one arm (thesis §7.4, Appendix A 8: "Lowers the hand through force
 // control"; its user here is SwitchHands, §10.1: "CompliantLowerL brings the left hand down onto the
 // object"). The controller is control::CompliantLower (Kps = 0 with τ_bias = Jᵀ[0, 0, −f_z, 0, 0, 0]ᵀ);
-// as in SurfacePlace (docs/surface.md) the arm also follows a target descending at `speed` at low
-// stiffness, so that the unmodelled hand does not swing. Every time it takes the arm it starts from the
+// unlike SurfacePlace's lowering at Kps = 0 (docs/surface.md: the held load fed forward, damped), the arm
+// here also follows a target descending at `speed` at low stiffness, so that the unmodelled hand does not
+// swing. Every time it takes the arm it starts from the
 // measured posture; the descent is measured by forward kinematics of the measured joints. Status on
 // "CompliantLower.<side>.Status" (MotorStatus: moving while lowering, failed past max_descent) and
 // "CompliantLower.<side>.Lower" (CompliantLowerStatus). A skill may name a point of {H} on
 // "CompliantLower.<side>.Point" (ok: e.g. a held tool's tip x̂_t): the descending target then lowers that
 // point straight down, the wrist angles and the swivel angle kept from the start (ours: ContainerInsert,
-// whose utensil tip must go down into the opening rather than swing with the hand). Competes at fixed priority 0: acts only while a
-// skill raises it. The tick never allocates.
+// whose utensil tip must go down into the opening rather than swing with the hand). Competes at fixed
+// priority 0: acts only while a skill raises it. The tick never allocates.
 #include "domo/control/compliant_lower.hpp"
 #include "domo/kinematics/arm_kit.hpp"
 #include "domo/skills/body_modules.hpp"

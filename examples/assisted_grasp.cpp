@@ -59,11 +59,6 @@ struct Options {
   bool perfect_calibration = false;
 };
 
-std::string ownerName(const slate::Process& p, const robot::RobotBridge& b, robot::Resource r) {
-  const slate::ModuleId id = b.owner(r);
-  return id == slate::kNoModule ? "none" : p.moduleName(id);
-}
-
 /// The right eye with what PersonDetect found (face box, hands, waving) and the stage.
 cv::Mat annotate(const cv::Mat& eye, const skills::PersonPercept& p, double scale, const std::string& stage, double t) {
   cv::Mat img = eye.clone();
@@ -233,8 +228,8 @@ int run(const Options& opt) {
       snapped_grasp = true;
       snapshot("grasp");
     }
-    const std::string arm = ownerName(process, bridge, robot::Resource::right_arm);
-    const std::string hand = ownerName(process, bridge, robot::Resource::right_hand);
+    const std::string arm = bridge.ownerName(robot::Resource::right_arm);
+    const std::string hand = bridge.ownerName(robot::Resource::right_hand);
     if (arm != last_arm) events.push_back({t, "right arm: " + arm});
     if (hand != last_hand) events.push_back({t, "right hand: " + hand});
     last_arm = arm;
@@ -247,7 +242,7 @@ int run(const Options& opt) {
       l.precision(4);
       l << "{\"t\": " << t << ", \"stage\": " << examples::jsonString(std::string(slate::toString(stage)))
         << ", \"arm\": " << examples::jsonString(arm) << ", \"hand\": " << examples::jsonString(hand)
-        << ", \"head\": " << examples::jsonString(ownerName(process, bridge, robot::Resource::head))
+        << ", \"head\": " << examples::jsonString(bridge.ownerName(robot::Resource::head))
         << ", \"seek\": " << int(s.person_seek->mode()) << ", \"face\": " << (person.face.ok() ? "true" : "false");
       if (person.face.ok()) {
         l << ", \"face_S\": [" << person.face.value.theta << ", " << person.face.value.phi << ", "

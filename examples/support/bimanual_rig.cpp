@@ -118,9 +118,6 @@ Vec3 BimanualRig::boxFromPalms() const {
   return boxW() - 0.5 * (pr + pl);
 }
 
-std::string BimanualRig::owner(robot::Resource r) const {
-  const slate::ModuleId id = bridge->owner(r);
-  return id == slate::kNoModule ? "none" : process->moduleName(id);
-}
+std::string BimanualRig::owner(robot::Resource r) const { return bridge->ownerName(r); }
 
 }  // namespace domo::examples

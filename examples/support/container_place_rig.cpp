@@ -109,9 +109,6 @@ double ContainerPlaceRig::heightAboveTable() const {
   return rig.robot.objectPose("tool").translation().z() - 0.5 * length - setup.table_z;
 }
 
-std::string ContainerPlaceRig::armOwner() const {
-  const slate::ModuleId id = rig.bridge->owner(robot::Resource::right_arm);
-  return id == slate::kNoModule ? "none" : rig.process->moduleName(id);
-}
+std::string ContainerPlaceRig::armOwner() const { return rig.bridge->ownerName(robot::Resource::right_arm); }
 
 }  // namespace domo::examples

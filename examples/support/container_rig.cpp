@@ -111,9 +111,6 @@ void ContainerRig::moveContainer(const Vec2& d) {
   rig.robot.setObjectPose("container", T);
 }
 
-std::string ContainerRig::armOwner() const {
-  const slate::ModuleId id = rig.bridge->owner(robot::Resource::right_arm);
-  return id == slate::kNoModule ? "none" : rig.process->moduleName(id);
-}
+std::string ContainerRig::armOwner() const { return rig.bridge->ownerName(robot::Resource::right_arm); }
 
 }  // namespace domo::examples

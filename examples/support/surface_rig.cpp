@@ -66,10 +66,7 @@ void SurfaceRig::cycle() {
   if (after_cycle) after_cycle();
 }
 
-std::string SurfaceRig::owner(robot::Resource r) const {
-  const slate::ModuleId id = bridge->owner(r);
-  return id == slate::kNoModule ? "none" : process->moduleName(id);
-}
+std::string SurfaceRig::owner(robot::Resource r) const { return bridge->ownerName(r); }
 
 bool SurfaceRig::surfaceTest(double seconds) {
   const skills::SurfaceTest& t = *s.surface_test;

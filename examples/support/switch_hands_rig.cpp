@@ -132,10 +132,7 @@ bool SwitchHandsRig::runUntil(double seconds, const std::function<bool()>& done)
   return false;
 }
 
-std::string SwitchHandsRig::owner(robot::Resource r) const {
-  const slate::ModuleId id = rig.bridge->owner(r);
-  return id == slate::kNoModule ? "none" : rig.process->moduleName(id);
-}
+std::string SwitchHandsRig::owner(robot::Resource r) const { return rig.bridge->ownerName(r); }
 
 SwitchHandsScore SwitchHandsRig::score() const {
   SwitchHandsScore s;

@@ -57,9 +57,6 @@ void TipUseRig::setGoal(const Vec3& tip_W, bool final) {
   goal->goal.final = final;
 }
 
-std::string TipUseRig::armOwner() const {
-  const slate::ModuleId id = rig.bridge->owner(robot::Resource::right_arm);
-  return id == slate::kNoModule ? "none" : rig.process->moduleName(id);
-}
+std::string TipUseRig::armOwner() const { return rig.bridge->ownerName(robot::Resource::right_arm); }
 
 }  // namespace domo::examples

@@ -2,7 +2,14 @@
 
 #include <string>
 
+#include "domo/slate/process.hpp"
+
 namespace domo::robot {
+
+std::string RobotBridge::ownerName(Resource r) const {
+  const slate::ModuleId id = owner(r);
+  return id == slate::kNoModule ? "none" : process_.moduleName(id);
+}
 
 RobotBridge::RobotBridge(slate::Process& process, Robot& robot, const RobotBridgeParams& params)
     : process_(process), robot_(robot) {

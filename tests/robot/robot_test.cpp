@@ -205,6 +205,8 @@ TEST(RobotBridge, OnlyTheOwnerCommandsAnArm) {
   high.enabled = false;
   p.runCycles(3);
   EXPECT_EQ(bridge.owner(Resource::left_arm), low.id());
+  EXPECT_EQ(bridge.ownerName(Resource::left_arm), p.moduleName(low.id()));
+  EXPECT_EQ(bridge.ownerName(Resource::right_arm), "none");  // nobody claimed it
   EXPECT_EQ(robot.trueState().angle[shoulder], 0.2);
   EXPECT_EQ(bridge.state().angle[shoulder], 0.2);  // the state imported at the start of cycle 2
   // High takes the arm: its NaN command is rejected at the bridge and never reaches the robot; the

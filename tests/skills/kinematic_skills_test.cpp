@@ -94,10 +94,7 @@ struct Rig {
       perceive();
     }
   }
-  std::string owner(Resource r) const {
-    const slate::ModuleId id = bridge->owner(r);
-    return id == slate::kNoModule ? "none" : process->moduleName(id);
-  }
+  std::string owner(Resource r) const { return bridge->ownerName(r); }
   slate::Stage graspStage() const { return s.assisted_grasp->stage(); }
 };
 

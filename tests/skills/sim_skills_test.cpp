@@ -94,10 +94,7 @@ struct SimRig {
       }
     }
   }
-  std::string owner(Resource r) const {
-    const slate::ModuleId id = bridge->owner(r);
-    return id == slate::kNoModule ? "none" : process->moduleName(id);
-  }
+  std::string owner(Resource r) const { return bridge->ownerName(r); }
   double angleTo(const attention::SesPoint& x, const Vec3& p_W) const {
     const attention::EgoSphereFrame f(egoSphereOrigin(robot.robotModel()));
     const Vec3 a = (f.toWorld(x) - f.origin()).normalized(), b = (p_W - f.origin()).normalized();

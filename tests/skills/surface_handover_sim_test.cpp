@@ -85,10 +85,7 @@ struct PutAwayRig {
     }
     return false;
   }
-  std::string owner(robot::Resource r) const {
-    const slate::ModuleId id = bridge->owner(r);
-    return id == slate::kNoModule ? "none" : process->moduleName(id);
-  }
+  std::string owner(robot::Resource r) const { return bridge->ownerName(r); }
 };
 
 }  // namespace

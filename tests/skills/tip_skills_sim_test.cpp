@@ -123,10 +123,7 @@ struct TipRig {
       }
     }
   }
-  std::string owner() const {
-    const slate::ModuleId id = bridge->owner(robot::Resource::right_arm);
-    return id == slate::kNoModule ? "none" : process->moduleName(id);
-  }
+  std::string owner() const { return bridge->ownerName(robot::Resource::right_arm); }
 };
 
 TipTarget tipAt(const Vec3& p) {

@@ -17,6 +17,7 @@
 // Both hooks run inside the tick: no allocation, no exceptions.
 #include <array>
 #include <cstdint>
+#include <string>
 
 #include "domo/robot/robot.hpp"
 #include "domo/slate/module.hpp"
@@ -47,6 +48,8 @@ class RobotBridge final : public slate::CycleHook {
   slate::Wire<Utterance>& voiceWire() noexcept { return *voice_; }
   /// The module that owns a resource this cycle (slate::kNoModule if none).
   slate::ModuleId owner(Resource r) const noexcept { return arbitrator(r).owner(); }
+  /// The owner's module name, "none" when nobody owns r (for inspection and tests: allocates).
+  std::string ownerName(Resource r) const;
 
   /// Declaration helpers: the module competes for the resource with `fixed_priority` and writes its
   /// wire (call from the module's constructor).

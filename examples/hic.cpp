@@ -21,6 +21,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "domo/safety/contact_limits.hpp"
 #include "domo/safety/hic.hpp"
 #include "support/cli.hpp"
 #include "support/images.hpp"
@@ -216,6 +217,55 @@ cv::Mat drawPlot(const std::vector<Row>& rows) {
 
 int writeAnalysis(const std::filesystem::path& out_dir);
 
+/// The HIC speed limits in ISO/TS 15066 terms (docs/safety.md, "ISO/TS 15066"): for the hand and the
+/// chest, the transient-contact speed limit for the configuration's effective mass (bare, and with the
+/// arm covering in series) and the contact force at the HIC-100 speed beside the transient limit.
+std::string iso15066Section(const std::vector<Row>& rows) {
+  namespace s = domo::safety;
+  const s::BodyRegion& hand = s::bodyRegion("hands and fingers");
+  const s::BodyRegion& chest = s::bodyRegion("chest");
+  std::ostringstream md;
+  md << "## The same speeds in ISO/TS 15066 terms (transient contact, hand and chest)\n\n"
+     << "ISO/TS 15066:2016 Annex A limits transient contact with the hand and the chest to "
+     << fixed(hand.transientForce(), 0) << " N (twice Table A.2's quasi-static " << fixed(hand.quasi_static_force, 0)
+     << " N); its two-body model gives the contact force F = v √(μ k), μ = (1/m_H + 1/m_R)^{-1}, with "
+     << "Table A.3's m_H = " << hand.effective_mass << " kg, k = " << fixed(hand.spring_constant / 1e3, 0)
+     << " kN/m (hand) and m_H = " << chest.effective_mass << " kg, k = " << fixed(chest.spring_constant / 1e3, 0)
+     << " kN/m (chest). m_R is the configuration's Mrob; \"covered\" puts the arm covering's Kcov = 25 kN/m "
+     << "in series with k (the HIC model's covering). The head admits no transient contact under ISO/TS 15066, "
+     << "so HIC is the only figure for it. Computed by `include/domo/safety/contact_limits.hpp`; nothing is "
+     << "simulated.\n\n"
+     << "| configuration | Mrob (kg) | HIC-100 vmax (m/s) | ISO vmax hand: bare / covered (m/s) | "
+        "ISO vmax chest: bare / covered (m/s) | F at HIC-100 vmax, bare: hand / chest (N) |\n"
+     << "|---|---:|---:|---:|---:|---:|\n";
+  for (const Row& r : rows) {
+    md << "| " << r.config->name << " | " << fixed(r.mrob, 3) << " | " << fixed(r.vmax, 3) << " | "
+       << fixed(s::transientSpeedLimit(hand, r.mrob), 2) << " / "
+       << fixed(s::transientSpeedLimit(hand, r.mrob, 25e3), 2) << " | "
+       << fixed(s::transientSpeedLimit(chest, r.mrob), 2) << " / "
+       << fixed(s::transientSpeedLimit(chest, r.mrob, 25e3), 2) << " | "
+       << fixed(s::transientContactForce(hand, r.mrob, r.vmax), 0) << " / "
+       << fixed(s::transientContactForce(chest, r.mrob, r.vmax), 0) << " |\n";
+  }
+  const Row& domo = rows.front();
+  md << "\nFor Domo the HIC-100 speed (" << fixed(domo.vmax, 3) << " m/s) is below both transient limits even "
+     << "against the bare body (hand " << fixed(s::transientSpeedLimit(hand, domo.mrob), 2) << " m/s, chest "
+     << fixed(s::transientSpeedLimit(chest, domo.mrob), 2) << " m/s): a contact at that speed presses the hand with "
+     << fixed(s::transientContactForce(hand, domo.mrob, domo.vmax), 0) << " N and the chest with "
+     << fixed(s::transientContactForce(chest, domo.mrob, domo.vmax), 0) << " N of the "
+     << fixed(chest.transientForce(), 0) << " N allowed.";
+  std::vector<std::string> chest_binds;
+  for (const Row& r : rows)
+    if (s::transientSpeedLimit(chest, r.mrob) <= r.vmax + 0.005) chest_binds.emplace_back(r.config->name);
+  if (!chest_binds.empty()) {
+    md << " The bare chest's transient limit is at or below the HIC-100 speed (to the table's 0.01 m/s) for:";
+    for (std::size_t i = 0; i < chest_binds.size(); ++i) md << (i ? ";" : "") << " " << chest_binds[i];
+    md << " — the chest's 40 kg lets nearly all of a heavy Mrob into μ, where the head's 4 kg does not.";
+  }
+  md << "\n\n";
+  return md.str();
+}
+
 int main(int argc, char** argv) {
   std::string out_dir = "out/hic";
   CLI::App app{
@@ -367,6 +417,7 @@ int writeAnalysis(const std::filesystem::path& out_dir) {
      << " by the formula with the caption's parameters; HIC 100 needs " << fixed(rows[0].vmax, 3)
      << " m/s. `domo::safety::SafetyMonitorParams` keeps the thesis's 0.84 m/s as its default and "
      << "offers `fromHicTarget()` for the computed limit (docs/safety.md).\n\n";
+  md << iso15066Section(rows);
   md << "## HIC versus hand speed\n\n![HIC versus hand speed for the five configurations](hic.png)\n\n"
      << "Curves: HIC = HIC(1 m/s) v^{5/2} for each configuration; dashed lines at HIC 100 (generally safe) "
      << "and HIC 1000 (potentially fatal). Filled dots: our vmax for HIC 100; hollow circles: the "

@@ -1,12 +1,12 @@
 # Run by the CTest test `format` (cmake/DomoFormat.cmake):
 #   cmake -DCLANG_FORMAT=<clang-format> -DSOURCE_DIR=<the source tree> -P DomoCheckFormat.cmake
-# Fails, listing each place, when a file under include/ src/ tests/ examples/ benchmarks/ is not
+# Fails, listing each place, when a file under include/ src/ tests/ examples/ benchmarks/ fuzz/ tools/ is not
 # formatted as .clang-format says. To fix: clang-format -i <file>.
 if(NOT CLANG_FORMAT OR NOT SOURCE_DIR)
   message(FATAL_ERROR "usage: cmake -DCLANG_FORMAT=<program> -DSOURCE_DIR=<dir> -P DomoCheckFormat.cmake")
 endif()
 set(files "")
-foreach(dir include src tests examples benchmarks)
+foreach(dir include src tests examples benchmarks fuzz tools)
   file(GLOB_RECURSE found LIST_DIRECTORIES false "${SOURCE_DIR}/${dir}/*.hpp" "${SOURCE_DIR}/${dir}/*.cpp")
   list(APPEND files ${found})
 endforeach()

@@ -1,5 +1,5 @@
 # The CTest test `format` (label format): clang-format --dry-run -Werror, with the style of the
-# top-level .clang-format, over every *.hpp and *.cpp under include/, src/, tests/, examples/ and
+# top-level .clang-format, over every *.hpp and *.cpp under include/, src/, tests/, examples/, fuzz/, tools/ and
 # benchmarks/. The files are found when the test runs (cmake/DomoCheckFormat.cmake), so new files
 # are checked without reconfiguring. On by default (-DDOMO_CHECK_FORMAT=OFF leaves it out).
 option(DOMO_CHECK_FORMAT "Register the CTest test 'format' (clang-format over the tree)" ON)

@@ -28,6 +28,8 @@ PACKAGES=(
   libcli11-dev
   # the code style check (CTest test `format`, -DDOMO_CHECK_FORMAT=ON)
   clang-format
+  # the libFuzzer targets over the loaders (the fuzz preset, tools/fuzz.sh, CTest test `fuzz.loaders`)
+  clang libclang-rt-14-dev
 )
 
 SUDO=""

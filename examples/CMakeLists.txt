@@ -99,6 +99,13 @@ if(DOMO_BUILD_TESTS AND TARGET domo_wiring)
               -P ${PROJECT_SOURCE_DIR}/cmake/check_generated_doc.cmake)
     set_tests_properties(docs.priority_table_${graph} PROPERTIES LABELS docs)
   endforeach()
+  if(TARGET domo_speech)  # HelpWithChores' graph holds VocalRequest
+    add_test(NAME docs.priority_table_chores
+      COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:domo_wiring> "-DARGS=--graph;chores;--format;table"
+              -DDOC=${PROJECT_SOURCE_DIR}/docs/skills.md -DNAME=priority-table-chores
+              -P ${PROJECT_SOURCE_DIR}/cmake/check_generated_doc.cmake)
+    set_tests_properties(docs.priority_table_chores PROPERTIES LABELS docs)
+  endif()
 endif()
 
 # ContainerInsert's example: the spoon into the cup (perfect calibration: with the realistic error the spoon

@@ -5,6 +5,7 @@
 //
 //   domo_wiring --graph chapter8 --format dot > chapter8.dot && dot -Tpng chapter8.dot -o chapter8.png
 //   domo_wiring --graph chapter8 --format table
+//   domo_wiring --graph chores --format table          # HelpWithChores (§10.5), with the speech layer
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -19,6 +20,9 @@
 #include "domo/robot/kinematic_robot.hpp"
 #include "domo/robot/robot_bridge.hpp"
 #include "domo/skills/cooperative_skills.hpp"
+#ifdef DOMO_HAVE_SPEECH
+#include "domo/skills/chores_skills.hpp"
+#endif
 #include "domo/skills/surface_skills.hpp"
 #include "domo/slate/process.hpp"
 
@@ -29,8 +33,9 @@ int main(int argc, char** argv) {
   std::string format = "text";
   std::string out;
   bool wires = true;
-  app.add_option("--graph", graph, "the skill graph: chapter8 (Fig. 8-8) or surface (Fig. 7-6, 7-9)")
-      ->check(CLI::IsMember({"chapter8", "surface"}))
+  app.add_option("--graph", graph,
+                 "the skill graph: chapter8 (Fig. 8-8), surface (Fig. 7-6, 7-9) or chores (Fig. 10-21, HelpWithChores)")
+      ->check(CLI::IsMember({"chapter8", "surface", "chores"}))
       ->capture_default_str();
   app.add_option("--format", format, "text, dot or table")
       ->check(CLI::IsMember({"text", "dot", "table"}))
@@ -57,6 +62,15 @@ int main(int argc, char** argv) {
     const skills::CooperativeSkills s = skills::CooperativeSkills::declare(process, bridge, kit, persons);
     process.add<skills::TaskRequest>("TakeRequest", *s.task, *s.assisted_grasp);
     process.add<skills::TaskRequest>("GiveRequest", *s.task, *s.assisted_give);
+  } else if (graph == "chores") {
+#ifdef DOMO_HAVE_SPEECH
+    skills::ChoresSkillsParams cp;
+    cp.vocal.listen = false;  // the declarations only: no recogniser loaded
+    skills::ChoresSkills::declare(process, bridge, kit, robot, persons, shelves, cp);
+#else
+    std::fprintf(stderr, "domo_wiring: --graph chores needs the speech layer (DOMO_WITH_SPEECH)\n");
+    return 1;
+#endif
   } else {
     const skills::SurfaceSkills s = skills::SurfaceSkills::declare(process, bridge, kit, shelves);
     process.add<skills::TaskRequest>("TestRequest", *s.task, *s.surface_test);

@@ -48,12 +48,15 @@ BimanualRig::BimanualRig(const BimanualSetup& s)
   right = std::make_unique<skills::ArmPrimitives>(skills::ArmPrimitives::declare(*process, *body, body::Side::right));
   left = std::make_unique<skills::ArmPrimitives>(skills::ArmPrimitives::declare(*process, *body, body::Side::left));
   chapter8 = skills::CooperativeSkills::declare(*process, *body, *right, percepts);
-  right_move = &process->add<skills::PostureMove>(*body, body::Side::right);
-  left_move = &process->add<skills::PostureMove>(*body, body::Side::left);
-  servo = &process->add<skills::BimanualServoModule>(*body, chapter8.person_detect->output(), setup.servo);
-  fixture = &process->add<skills::BimanualFixture>(
-      skills::BimanualFixtureModules{*right, *left, *right_move, *left_move, *servo, chapter8.person_detect->output()},
-      setup.fixture);
+  skills::BimanualSkillsParams bp;
+  bp.servo = setup.servo;
+  bp.fixture = setup.fixture;
+  const skills::BimanualSkills b =
+      skills::BimanualSkills::declare(*process, *body, *right, *left, chapter8.person_detect->output(), bp);
+  right_move = b.right_move;
+  left_move = b.left_move;
+  servo = b.servo;
+  fixture = b.fixture;
   hold = &process->add<skills::TaskRequest>("HoldRequest", right->task, *fixture);
   lower = &process->add<skills::TaskRequest>("LowerRequest", left->task, *fixture);
   detector = std::make_unique<skills::PersonDetector>(detectorParams(robot, robot.scenario().seed));

@@ -4,7 +4,8 @@
 // data/sim/scenarios/bimanual_box.json without its scripted person actions (the caller enqueues them):
 // the 0.30 × 0.22 × 0.16 m, 0.5 kg box on the table and the person 1.25 m in front. PersonDetect (on
 // the rendered right-eye frames, outside the tick) and PersonSeek come from the chapter 8 graph;
-// BimanualFixture, BimanualServo and PostureMove on each arm run on the measured joints and torques.
+// BimanualFixture, BimanualServo and PostureMove on each arm (skills::BimanualSkills) run on the measured
+// joints and torques.
 //
 // Fixture (BoxFixture), in place of the person's hand: once the skill waits for the box (Detect) the box
 // is put between the palms of the cue posture — the 0.22 m side across them, upright — pressed `press`
@@ -17,7 +18,7 @@
 
 #include "domo/robot/robot_bridge.hpp"
 #include "domo/sim/sim_robot.hpp"
-#include "domo/skills/bimanual_fixture.hpp"
+#include "domo/skills/bimanual_skills.hpp"
 #include "domo/skills/cooperative_skills.hpp"
 #include "domo/skills/perception_runner.hpp"
 #include "domo/slate/process.hpp"

@@ -14,6 +14,7 @@ domo_add_layer(skills
     bimanual_fixture.cpp
     bimanual_place.cpp
     bimanual_servo_module.cpp
+    bimanual_skills.cpp
     cooperative_skills.cpp
     detect_modules.cpp
     face_detector.cpp
@@ -48,3 +49,8 @@ domo_add_layer(skills
     wrist_wiggle.cpp
   DEPENDS domo::control domo::attention domo::learning domo::tip domo::kinematics domo::robot domo::slate domo::vision
   PRIVATE_LIBS ${OpenCV_LIBS})
+# HelpWithChores' composition (§10.5) needs VocalRequest: with the speech layer only.
+if(TARGET domo_speech)
+  target_sources(domo_skills PRIVATE chores_skills.cpp)
+  target_link_libraries(domo_skills PUBLIC domo::speech)
+endif()

@@ -105,6 +105,7 @@ void VocalRequest::bind(Command command, slate::Arbitrator& arbitrator, const sl
 std::size_t VocalRequest::bindDefaults() {
   std::size_t bound = 0;
   for (Command c : kCommands) {
+    if (!targets_[index(c)].empty()) continue;  // bound by the caller: its binding stands
     for (std::string_view wanted : defaultModules(c)) {
       if (wanted.empty()) continue;
       std::size_t found = 0;

@@ -230,6 +230,24 @@ TEST(VocalRequest, BindsTheDefaultSkillsByName) {
   EXPECT_EQ(defaultModules(Command::stop)[0], "");
 }
 
+TEST(VocalRequest, BindDefaultsKeepsTheCallersBindings) {
+  SteppedClock clock;
+  robot::KinematicRobot robot;
+  slate::Process p(clock);
+  robot::RobotBridge bridge(p, robot);
+  p.add<ArmHolder>(bridge, "RetractArm", 1.0);
+  auto& grasp = p.add<ArmHolder>(bridge, "AssistedGrasp", 0.5);
+  auto& give = p.add<ArmHolder>(bridge, "AssistedGive", 0.5);
+  auto& vocal = p.add<VocalRequest>(bridge, robot, Rig::textOnly());
+  clock.attach(robot);
+  vocal.bind(Command::give, grasp);     // the caller's choice for "give"
+  EXPECT_EQ(vocal.bindDefaults(), 3u);  // take, hold, help; "give" is left as bound
+  vocal.hear("domo give it");
+  p.runCycles(1);
+  EXPECT_EQ(bridge.owner(Resource::right_arm), grasp.id());
+  EXPECT_NE(bridge.owner(Resource::right_arm), give.id());
+}
+
 VocalRequestParams listening() {
   VocalRequestParams v;
   v.request_ms = 2000;

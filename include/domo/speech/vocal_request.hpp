@@ -93,8 +93,8 @@ class VocalRequest final : public slate::Module {
             double increment = std::numeric_limits<double>::quiet_NaN());
 
   /// Bind every command to its default module (defaultModules: the first name for which the process
-  /// has a module called exactly that or "<name>.<anything>", e.g. "AssistedGrasp.right"); returns
-  /// the number of modules bound.
+  /// has a module called exactly that or "<name>.<anything>", e.g. "AssistedGrasp.right"); commands
+  /// already bound (bind) keep their binding only. Returns the number of modules bound.
   std::size_t bindDefaults();
 
   // --- the text channel (the simulator's, or a test's) ---------------------------------------------

@@ -1,0 +1,114 @@
+#pragma once
+// HelpWithChores (thesis §10.5, Fig. 10-21): "integrates all of the modules described thus far ... These
+// modules run concurrently, allowing a person to vocally request them at any time." One Slate process holds
+//
+//   BodyModules                StiffnessAdapt and its request arbitrators
+//   ArmPrimitives right, left  each arm's task arbitrator, ContactDetect, GraspDetect, RetractArm,
+//                              PowerGrasp, GraspRelease (arm_primitives.hpp)
+//   CooperativeSkills          chapter 8 on the right arm: PersonDetect, PersonSeek (the head's default, so
+//                              the gaze returns to the person when a task ends, §8.1.3), PersonReach,
+//                              AssistedGrasp.right, AssistedGive.right
+//   SurfaceSkills              §7.4-7.5 on the right arm: ShelfDetect, ShelfSeek, SurfaceTest, SurfaceReach,
+//                              SurfacePlace.right
+//   BimanualSkills             §10.2: PostureMove on both arms, BimanualServo, BimanualFixture (BimanualPlace)
+//   VocalRequest               §8.1.4: the microphone (pocketsphinx) or the text channel only, bound below
+//   ChoresRequests             the root of Fig. 10-21: ends a command's request when its skill finished
+//
+// Bindings (docs/help-with-chores.md has the table): "box" raises BimanualFixture on the right arm's task
+// arbitrator (its request), "lower" on both (the request kept, and the left arm's raise asks it to lower the
+// box); every other command is bound by VocalRequest::bindDefaults() by module name (take/hold/help →
+// AssistedGrasp.right, give → AssistedGive.right, shelf → PuttingStuffAway if declared, else
+// SurfacePlace.right; stop ends the others).
+//
+//   const kinematics::BodyKit kit(robot.robotModel());        // outlives the process
+//   robot::RobotBridge bridge(process, robot);               // first: the resources
+//   skills::LatestValue<skills::PersonPercept> persons;      // filled by a PerceptionRunner
+//   skills::LatestValue<skills::ShelfPercept> shelves;       // filled by a ShelfPerceptionRunner
+//   const auto chores = skills::ChoresSkills::declare(process, bridge, kit, robot, persons, shelves);
+//   process.start();                                         // "Domo, take" ... "Domo, stop"
+//
+// Needs the speech layer (built with DOMO_WITH_SPEECH). Every module declares its priorities and raises;
+// Process::wiring() prints the graph (domo_wiring --graph chores).
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "domo/control/stiffness_adapt.hpp"
+#include "domo/kinematics/arm_kit.hpp"
+#include "domo/robot/robot.hpp"
+#include "domo/robot/robot_bridge.hpp"
+#include "domo/skills/arm_primitives.hpp"
+#include "domo/skills/bimanual_skills.hpp"
+#include "domo/skills/body_modules.hpp"
+#include "domo/skills/cooperative_skills.hpp"
+#include "domo/skills/latest_value.hpp"
+#include "domo/skills/surface_skills.hpp"
+#include "domo/slate/manual_skill.hpp"
+#include "domo/slate/module.hpp"
+#include "domo/speech/vocal_request.hpp"
+
+namespace domo::skills {
+
+struct ChoresSkillsParams {
+  /// VocalRequest's parameters here: a request lasts until its skill finishes (ChoresRequests), a new
+  /// command or "stop" — request_ms 300 s only bounds one that nothing completes (ours: the thesis's
+  /// demonstrations last about five minutes, and BimanualFixture holds the box until "lower the box").
+  static speech::VocalRequestParams vocalDefaults();
+
+  // The graphs' own parameters; their `side`, `primitives` and `stiffness` fields are not used (the
+  // chapter 8 and surface graphs are on the right arm; the primitives and stiffness are the fields below).
+  CooperativeSkillsParams cooperative{};
+  SurfaceSkillsParams surface{};
+  BimanualSkillsParams bimanual{};
+  ArmPrimitivesParams right_primitives{};
+  ArmPrimitivesParams left_primitives{};
+  control::StiffnessParams stiffness{};
+  // vocal.listen: the microphone (pocketsphinx); false: the text channel only
+  speech::VocalRequestParams vocal = vocalDefaults();
+  // PuttingStuffAway (§10.4) on the chapter 8 and surface graphs, bound to "shelf" by name. It is declared
+  // here once the module is in the library; until then true throws std::invalid_argument.
+  bool putting_stuff_away = false;
+};
+
+/// Ends a command's request when the skill it raised finished (succeeded or gave up), so that a finished
+/// task is not started again by the rest of its request (VocalRequestParams::request_ms); the person asks
+/// again to repeat it. Reads the skills' counters in the process's own threads.
+class ChoresRequests final : public slate::Module {
+ public:
+  ChoresRequests(slate::Process& p, speech::VocalRequest& vocal, int period_ms = 10);
+  /// Before Process::start: `skill` finishing ends `command`.
+  void watch(speech::Command command, const slate::ManualSkill& skill);
+  /// Requests ended this way.
+  std::uint64_t completed() const noexcept { return completed_; }
+
+ private:
+  struct Watched {
+    speech::Command command;
+    const slate::ManualSkill* skill;
+    std::uint64_t finished;  // successes + failures when last seen
+  };
+  speech::VocalRequest& vocal_;
+  std::vector<Watched> watched_;
+  std::uint64_t completed_ = 0;
+};
+
+struct ChoresSkills {
+  BodyModules body;
+  ArmPrimitives right;
+  ArmPrimitives left;
+  CooperativeSkills chapter8;  // right arm
+  SurfaceSkills surface;       // right arm
+  BimanualSkills bimanual;
+  speech::VocalRequest* vocal = nullptr;
+  ChoresRequests* requests = nullptr;
+  std::size_t bound_by_default = 0;  // modules VocalRequest::bindDefaults() bound
+
+  /// Declares all of it on `p` (the bridge must exist; `kit` and `robot` outlive the process) with the
+  /// shipped learned models (data/learning/). `robot` is VocalRequest's microphone. Throws on bad
+  /// parameters or models (and when params.vocal.listen and the recogniser's files are missing).
+  static ChoresSkills declare(slate::Process& p, robot::RobotBridge& bridge, const kinematics::BodyKit& kit,
+                              robot::Robot& robot, LatestValue<PersonPercept>& persons,
+                              LatestValue<ShelfPercept>& shelves, const ChoresSkillsParams& params = {});
+};
+
+}  // namespace domo::skills

@@ -63,6 +63,29 @@ void PersonModel::stepAction(double t, double dt,
     case PersonAction::Type::wait:
       if (ta >= a.duration) finishAction(t, true);
       return;
+    case PersonAction::Type::wait_held:
+    case PersonAction::Type::wait_released: {
+      // What the person sees: a robot hand touching the object (a contact force of more than
+      // kTouchForce from either hand) while neither of the person's hands holds it, for kWatchTime.
+      if (!obj || ta >= a.timeout) {
+        finishAction(t, false);
+        return;
+      }
+      constexpr double kTouchForce = 0.2;  // N
+      constexpr double kWatchTime = 0.5;   // s
+      const bool by_person = held_[0] == target_object_ || held_[1] == target_object_;
+      const bool touched = world_.handContactForceOn(0, obj->body).norm() > kTouchForce ||
+                           world_.handContactForceOn(1, obj->body).norm() > kTouchForce;
+      const bool wanted = a.type == PersonAction::Type::wait_held ? touched && !by_person : !touched;
+      if (!wanted) {
+        still_since_ = -1.0;  // the watch restarts
+      } else if (still_since_ < 0.0) {
+        still_since_ = t;
+      } else if (t - still_since_ >= kWatchTime) {
+        finishAction(t, true);
+      }
+      return;
+    }
     case PersonAction::Type::say: {
       // Speaking takes about 0.35 s per word.
       int words = 1;

@@ -57,6 +57,8 @@ const std::pair<PersonAction::Type, const char*> kPersonActions[] = {
     {PersonAction::Type::pick_up, "pick_up"},
     {PersonAction::Type::present, "present"},
     {PersonAction::Type::retract, "retract"},
+    {PersonAction::Type::wait_held, "wait_held"},
+    {PersonAction::Type::wait_released, "wait_released"},
 };
 
 const std::pair<RobotAction::Type, const char*> kRobotActions[] = {
@@ -177,7 +179,8 @@ PersonAction parsePersonAction(const Reader& r) {
   using T = PersonAction::Type;
   if (a.type == T::say && a.text.empty()) r.fail("text", "is required for \"say\"");
   const bool needs_object = a.type == T::hand_over || a.type == T::take_back || a.type == T::pull_object ||
-                            a.type == T::displace_object || a.type == T::take_away || a.type == T::pick_up;
+                            a.type == T::displace_object || a.type == T::take_away || a.type == T::pick_up ||
+                            a.type == T::wait_held || a.type == T::wait_released;
   if (needs_object && a.object.empty()) r.fail("object", "is required for \"" + name + "\"");
   if ((a.type == T::move_to || a.type == T::present) && !r.has("position")) {
     r.fail("position", "is required for \"" + name + "\"");

@@ -139,6 +139,52 @@ TEST(SimGrasp, AnOpenHandLetsTheBottleFall) {
   EXPECT_FALSE(r.objectInHand("bottle", body::Side::right));
 }
 
+TEST(SimPerson, WaitsUntilTheRobotHoldsTheObjectAndUntilItLetsGo) {
+  // wait_held ends once a robot hand has held the bottle for 0.5 s, wait_released once no hand has
+  // touched it for 0.5 s; a wait_held nobody answers fails at its timeout.
+  const Scenario s = parseScenario(R"({"table": {"enabled": false}, "shelf": {"enabled": false},
+    "objects": [{"name": "bottle", "kind": "bottle", "diameter": 0.06, "length": 0.18, "mass": 0.3,
+                 "position": [0.5, -0.3, 0.3]}],
+    "person": {"script": [{"action": "wait_held", "object": "bottle", "timeout": 20},
+                          {"action": "wait_released", "object": "bottle", "timeout": 20},
+                          {"action": "wait_held", "object": "bottle", "timeout": 1.5}]}})");
+  SimRobot r(s, physicsOnly());
+  const JointArray<double> q = reachPosture();
+  r.setPosture(q);
+  JointArray<JointCommand> c = hold(q, 0.8);
+  auto step = [&](int n) {
+    for (int i = 0; i < n; ++i) {
+      r.setCommands(c);
+      r.run(0.01);
+    }
+  };
+  step(100);  // the bottle falls past the open hand: not held
+  EXPECT_EQ(r.person().finishedCount(), 0);
+  EXPECT_EQ(r.person().currentAction(), "wait_held");
+  r.setObjectPose("bottle", graspPose(r, 0.03));
+  r.fixObjectToPalm("bottle", body::Side::right, true);
+  closeRightHand(c, 0.3);
+  step(30);
+  r.fixObjectToPalm("bottle", body::Side::right, false);
+  EXPECT_EQ(r.person().finishedCount(), 0);  // held for less than 0.5 s
+  step(60);
+  ASSERT_TRUE(r.objectInHand("bottle", body::Side::right));
+  EXPECT_EQ(r.person().finishedCount(), 1);
+  EXPECT_EQ(r.person().currentAction(), "wait_released");
+  step(100);  // still held
+  EXPECT_EQ(r.person().finishedCount(), 1);
+  for (std::size_t k = 0; k < 3; ++k)
+    c[body::handBegin(body::Side::right) + k] = JointCommand{0.0, 1.0, 0.0, JointMode::angle};
+  step(150);  // the hand opens, the bottle falls
+  EXPECT_FALSE(r.objectInHand("bottle", body::Side::right));
+  EXPECT_EQ(r.person().finishedCount(), 2);
+  EXPECT_EQ(r.person().failedCount(), 0);
+  step(200);  // the last wait_held: nothing holds the bottle on the floor
+  EXPECT_TRUE(r.person().idle());
+  EXPECT_EQ(r.person().finishedCount(), 3);
+  EXPECT_EQ(r.person().failedCount(), 1);
+}
+
 TEST(SimPerson, HandsABottleIntoTheOpenStillHandAndLetsGoOnceHeld) {
   const Scenario s = parseScenario(R"({"seed": 5, "table": {"enabled": false}, "shelf": {"enabled": false},
     "objects": [{"name": "bottle", "kind": "bottle", "diameter": 0.06, "length": 0.18, "mass": 0.3, "held_by": "person_right"}],

@@ -152,6 +152,8 @@ struct PersonAction {
     pick_up,          // object, hand: take an object into the person's hand
     present,          // hand, position, duration: hold the hand (and any object in it) at a point
     retract,          // hand, duration: bring the hand back to the side
+    wait_held,        // object, timeout: wait until the robot's hands hold the object (the person watches)
+    wait_released,    // object, timeout: wait until no robot hand touches the object
   };
   Type type = Type::wait;
   std::optional<double> at;            // [s] earliest start time

@@ -74,36 +74,8 @@ void BimanualRig::cycle() {
 }
 
 void BimanualRig::stepFixture() {
-  BoxFixture& f = box_fixture;
-  const double t = process->now();
-  if (f.state == BoxFixture::State::waiting && f.enabled && fixture->stage() == slate::Stage::detect &&
-      fixture->timeInStage() >= 0.5) {
-    // The box between the palms of the cue posture, its 0.22 m side across them, upright, pressed
-    // `press` into the right palm, its centre `below` the palm points.
-    const Vec3 pr = robot.handPose(body::Side::right) * servo->palmPoint(body::Side::right);
-    const Vec3 pl = robot.handPose(body::Side::left) * servo->palmPoint(body::Side::left);
-    Vec3 across = pl - pr;
-    across.z() = 0.0;
-    across.normalize();
-    const double half = 0.5 * robot.scenario().findObject(setup.box)->size.y();
-    f.pose = Iso3::Identity();
-    f.pose.linear().col(1) = across;
-    f.pose.linear().col(2) = Vec3::UnitZ();
-    f.pose.linear().col(0) = across.cross(Vec3::UnitZ());
-    f.pose.translation() = pr + (half - setup.press) * across - Vec3(0.0, 0.0, setup.below);
-    f.state = BoxFixture::State::holding;
-    f.held_at = t;
-  }
-  if (f.state == BoxFixture::State::holding) {
-    // Held where it was put (as a hand would) until BimanualServo holds it.
-    const skills::BimanualServoStatus& s = servo->lastStatus();
-    if (s.phase == skills::BimanualPhase::holding && t - s.since >= setup.release_after) {
-      f.state = BoxFixture::State::released;
-      f.released_at = t;
-    } else {
-      robot.setObjectPose(setup.box, f.pose);
-    }
-  }
+  box_fixture.step(robot, *fixture, *servo, BoxFixtureParams{setup.box, setup.release_after, setup.press, setup.below},
+                   process->now());
 }
 
 bool BimanualRig::untilHolding(double seconds) {

@@ -7,11 +7,9 @@
 // BimanualFixture, BimanualServo and PostureMove on each arm (skills::BimanualSkills) run on the measured
 // joints and torques.
 //
-// Fixture (BoxFixture), in place of the person's hand: once the skill waits for the box (Detect) the box
-// is put between the palms of the cue posture — the 0.22 m side across them, upright — pressed `press`
-// into the right palm, and held there (SimRobot::setObjectPose every cycle) until BimanualServo reports
-// holding for `release_after`; then the box is free and only the palms hold it. The simulator's truth (object and palm poses) is used by the
-// fixture to put the box there and by the callers to score; the skills never see it.
+// Fixture (BoxFixture, support/box_fixture.hpp), in place of the person's hand: the box put between the
+// palms of the cue posture and held there until BimanualServo holds it. The simulator's truth (object and
+// palm poses) is used by the fixture to put the box there and by the callers to score; the skills never see it.
 #include <functional>
 #include <memory>
 #include <string>
@@ -22,6 +20,7 @@
 #include "domo/skills/cooperative_skills.hpp"
 #include "domo/skills/perception_runner.hpp"
 #include "domo/slate/process.hpp"
+#include "support/box_fixture.hpp"
 
 namespace domo::examples {
 
@@ -40,16 +39,6 @@ struct BimanualSetup {
   // fixture (domo_bimanual_experiment). It starts on the table.
   Vec3 box_size = Vec3::Zero();
   double box_mass = 0.0;
-};
-
-/// The box fixture: between the palms of the cue posture, held there until the servo holds it.
-struct BoxFixture {
-  enum class State { waiting, holding, released };
-  State state = State::waiting;
-  bool enabled = true;  // false: the fixture does not give the box (again)
-  Iso3 pose = Iso3::Identity();
-  double held_at = -1.0;
-  double released_at = -1.0;
 };
 
 class BimanualRig {

@@ -65,3 +65,11 @@ if(TARGET domo_sim)
     LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
     TIMEOUT 400)
 endif()
+# HelpWithChores (thesis §10.5): every task skill on one process, requested by voice through the
+# simulated microphone.
+if(TARGET domo_sim AND TARGET domo_speech)
+  domo_add_test(NAME chores_sim LABEL skills
+    SOURCES chores_sim_test.cpp
+    LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
+    TIMEOUT 400)
+endif()

@@ -60,6 +60,10 @@ ChoresRig::~ChoresRig() = default;
 
 void ChoresRig::cycle() {
   process->runCycles(1);
+  outsideTick();
+}
+
+void ChoresRig::outsideTick() {
   if (person_runner) person_runner->poll();
   if (shelf_runner) shelf_runner->poll();
   if (!setup.skills.vocal.listen) {

@@ -49,6 +49,9 @@ class ChoresRig {
   /// One 10 ms cycle, then outside the tick: the perception runners, the text channel (without listen),
   /// the box fixture, `after_cycle` if set.
   void cycle();
+  /// What cycle() does after the process cycle (for a caller that runs the cycle itself, e.g. to count
+  /// the tick's allocations).
+  void outsideTick();
   /// Cycles until `done()` or `seconds`; true if done.
   template <class Done>
   bool runUntil(double seconds, Done done) {

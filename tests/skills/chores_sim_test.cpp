@@ -5,6 +5,7 @@
 // owners; the simulator's truth (where the bottle and the box are) only scores.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -93,4 +94,99 @@ TEST(ChoresSim, TakeThenGiveItBackBySpeech) {
   expectRetracted(r);
   EXPECT_EQ(r.owner(Resource::head), "PersonSeek");
   EXPECT_EQ(r.process->faults(), 0u);
+}
+
+TEST(ChoresSim, StopDuringATaskRelinquishesTheArm) {
+  // "domo stop" while AssistedGrasp offers the open hand: the request ends, the skill goes back to Wait and
+  // RetractArm takes the arm (Fig. 10-21: "A task can be interrupted prematurely by ... asking it to stop").
+  ChoresRig r;
+  debugTrace(r);
+  const ChoresSkills& s = r.skills();
+  const AssistedGrasp& grasp = *s.chapter8.assisted_grasp;
+  r.say("domo take");
+  ASSERT_TRUE(r.runUntil(15.0, [&] { return grasp.stage() == slate::Stage::detect; }))
+      << "AssistedGrasp in " << slate::toString(grasp.stage());
+  EXPECT_EQ(r.owner(Resource::right_arm), "PersonReach.right");
+  r.say("domo stop");
+  ASSERT_TRUE(r.runUntil(6.0, [&] { return s.vocal->last().command == Command::stop; }));
+  EXPECT_FALSE(s.vocal->requested(Command::take));
+  r.run(0.1);
+  EXPECT_EQ(grasp.stage(), slate::Stage::wait);
+  EXPECT_EQ(grasp.successes() + grasp.failures(), 0u);  // cancelled, not finished
+  expectRetracted(r);
+  ASSERT_TRUE(r.runUntil(6.0, [&] { return s.right.retract.status().value().phase == MotorPhase::arrived; }));
+  r.run(3.0);  // and it stays there: nothing raises the skill again
+  EXPECT_EQ(grasp.stage(), slate::Stage::wait);
+  expectRetracted(r);
+  EXPECT_EQ(r.owner(Resource::head), "PersonSeek");
+}
+
+TEST(ChoresSim, HoldTheBoxThenLowerIt) {
+  // "domo hold the box": BimanualFixture cues with both arms; the box fixture puts the box between the
+  // palms (the person cannot hand a box over); BimanualServo holds it. "domo lower the box": BimanualPlace
+  // lowers it onto the table until it is felt, the palms open and RetractArm takes both arms.
+  ChoresRig r;
+  debugTrace(r);
+  const ChoresSkills& s = r.skills();
+  const BimanualFixture& fixture = *s.bimanual.fixture;
+  r.say("domo hold the box");
+  r.enqueue(action(sim::PersonAction::Type::wait_held, "box", 40.0));
+  ASSERT_TRUE(r.runUntil(30.0,
+                         [&] {
+                           return r.box_fixture.state == examples::BoxFixture::State::released &&
+                                  fixture.stage() == slate::Stage::success;
+                         }))
+      << "BimanualFixture in " << slate::toString(fixture.stage());
+  EXPECT_EQ(s.vocal->last().command, Command::box);
+  EXPECT_FALSE(s.vocal->last().from_text);
+  r.run(2.0);
+  EXPECT_EQ(s.bimanual.servo->lastStatus().phase, BimanualPhase::holding);
+  EXPECT_EQ(r.owner(Resource::right_arm), "BimanualServo");
+  EXPECT_EQ(r.owner(Resource::left_arm), "BimanualServo");
+  const double held_z = r.objectW("box").z();
+  const double table_top = r.robot.scenario().table.position.z();
+  EXPECT_GT(held_z, table_top + 0.08 + 0.01);  // held off the table (measured 1.8 cm above it)
+  r.say("domo lower the box");
+  ASSERT_TRUE(r.runUntil(25.0, [&] { return fixture.successes() + fixture.failures() > 0; }))
+      << "BimanualFixture in " << slate::toString(fixture.stage()) << " place " << toString(fixture.place().phase());
+  EXPECT_EQ(s.vocal->last().command, Command::lower);
+  EXPECT_EQ(fixture.successes(), 1u);
+  EXPECT_EQ(fixture.outcome(), BimanualOutcome::placed);
+  const Vec3 left_at = r.objectW("box");
+  r.run(3.0);
+  // On the table (its 0.16 m height resting on the top), upright, and it stays on it while both arms retract.
+  EXPECT_NEAR(r.objectW("box").z(), table_top + 0.08, 0.01);
+  EXPECT_GT(r.robot.objectPose("box").linear().col(2).z(), std::cos(10.0 * M_PI / 180.0));
+  // Measured 3.6 cm: the retracting right hand, still touching the box, slides it on the table (in
+  // bimanual_box.json's set-up it stays within 2 cm, BimanualSim.PlacesTheBoxOnTheTableAndLetsGo).
+  EXPECT_LT((r.objectW("box") - left_at).norm(), 0.05);
+  expectRetracted(r);
+  EXPECT_FALSE(s.vocal->requested(Command::lower));  // ended when the skill finished
+  EXPECT_EQ(r.owner(Resource::head), "PersonSeek");
+}
+
+TEST(ChoresSim, SpeechOutsideTheVocabularyDoesNothing) {
+  // A sentence addressed to Domo but outside the vocabulary, and a command without the prefix: both are
+  // rejected, nothing is repeated, no skill leaves Wait and the arms stay with RetractArm.
+  ChoresRig r;
+  debugTrace(r);
+  const ChoresSkills& s = r.skills();
+  r.say("domo thank you");
+  sim::PersonAction pause = action(sim::PersonAction::Type::wait);
+  pause.duration = 2.0;
+  r.enqueue(pause);
+  r.say("take the bottle");
+  r.run(9.0);
+  EXPECT_GE(s.vocal->heard(), 2u);
+  EXPECT_EQ(s.vocal->accepted(), 0u);
+  EXPECT_EQ(s.vocal->repeated(), 0u);
+  for (const slate::ManualSkill* skill : {static_cast<const slate::ManualSkill*>(s.chapter8.assisted_grasp),
+                                          static_cast<const slate::ManualSkill*>(s.chapter8.assisted_give),
+                                          static_cast<const slate::ManualSkill*>(s.surface.surface_place),
+                                          static_cast<const slate::ManualSkill*>(s.surface.surface_test),
+                                          static_cast<const slate::ManualSkill*>(s.bimanual.fixture)}) {
+    EXPECT_EQ(skill->stage(), slate::Stage::wait) << skill->name();
+  }
+  expectRetracted(r);
+  EXPECT_EQ(r.owner(Resource::head), "PersonSeek");
 }

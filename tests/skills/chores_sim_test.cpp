@@ -190,3 +190,68 @@ TEST(ChoresSim, SpeechOutsideTheVocabularyDoesNothing) {
   expectRetracted(r);
   EXPECT_EQ(r.owner(Resource::head), "PersonSeek");
 }
+
+TEST(ChoresSim, TheObjectTakenAwayEndsTheTask) {
+  // "domo give it back", and the person takes the bottle out of the hand while the arm is still on its way:
+  // GraspDetect no longer signals a grasp, AssistedGive loses its readiness (it holds nothing to give) and
+  // relinquishes the arm to RetractArm; PowerGrasp stops holding (Fig. 10-21: "interrupted prematurely by
+  // taking the object away from the robot (GraspDetect)").
+  ChoresRig r;
+  debugTrace(r);
+  const ChoresSkills& s = r.skills();
+  r.say("domo take");
+  r.enqueue(action(sim::PersonAction::Type::hand_over, "bottle"));
+  r.enqueue(action(sim::PersonAction::Type::wait_held, "bottle"));
+  const AssistedGrasp& grasp = *s.chapter8.assisted_grasp;
+  ASSERT_TRUE(r.runUntil(30.0, [&] { return grasp.successes() > 0 || grasp.failures() > 0; }));
+  ASSERT_EQ(grasp.successes(), 1u);
+  ASSERT_TRUE(r.runUntil(10.0, [&] { return r.robot.person().idle(); }));
+  const AssistedGive& give = *s.chapter8.assisted_give;
+  r.say("domo give it back");
+  ASSERT_TRUE(r.runUntil(10.0, [&] { return give.stage() == slate::Stage::precondition; }))
+      << "AssistedGive in " << slate::toString(give.stage());
+  r.enqueue(action(sim::PersonAction::Type::take_away, "bottle"));
+  ASSERT_TRUE(r.runUntil(8.0, [&] { return r.withThePerson("bottle"); }));
+  ASSERT_TRUE(r.runUntil(3.0, [&] { return !s.right.grasp.output().value().grasped; }));
+  r.run(1.0);
+  EXPECT_EQ(give.successes() + give.failures(), 0u);
+  EXPECT_NE(give.stage(), slate::Stage::precondition);
+  EXPECT_FALSE(give.ownsResources());
+  EXPECT_EQ(r.owner(Resource::right_arm), "RetractArm.right");
+  EXPECT_EQ(r.owner(Resource::right_hand), "GraspRelease.right");
+  EXPECT_TRUE(r.withThePerson("bottle"));
+}
+
+TEST(ChoresSim, TheWholeProcessTicksDoNotAllocate) {
+  // Every module of the HelpWithChores process — VocalRequest listening, PersonDetect, ShelfDetect, the
+  // primitives of both arms, the chapter 8, surface and bimanual graphs — through a spoken "domo take"
+  // and the hand-over: no allocation in any cycle after the first second. The perception runners and the
+  // recogniser's worker run outside the counted tick (the worker on its own thread).
+  ChoresRig r;
+  const ChoresSkills& s = r.skills();
+  r.run(1.0);
+  r.say("domo take");
+  r.enqueue(action(sim::PersonAction::Type::hand_over, "bottle"));
+  const AssistedGrasp& grasp = *s.chapter8.assisted_grasp;
+  std::size_t allocations = 0, outside = 0;
+  bool done = false;
+  for (int k = 0; k < 3000 && !done; ++k) {
+    {
+      domo::test::AllocationCounter count;
+      r.process->runCycles(1);
+      allocations += count.allocations();
+    }
+    {
+      domo::test::AllocationCounter count;
+      r.outsideTick();
+      outside += count.allocations();
+    }
+    done = grasp.successes() + grasp.failures() > 0;
+  }
+  ASSERT_TRUE(done) << "AssistedGrasp in " << slate::toString(grasp.stage());
+  EXPECT_EQ(grasp.successes(), 1u);
+  EXPECT_EQ(s.vocal->accepted(), 1u);
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_GT(outside, 0u);  // the counter sees the perception's image work (OpenCV allocates)
+  EXPECT_EQ(r.process->faults(), 0u);
+}

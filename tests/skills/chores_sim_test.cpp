@@ -34,15 +34,17 @@ void debugTrace(ChoresRig& r) {
   r.after_cycle = [&r] {
     if (std::lround(r.process->now() * 100) % 50 != 0) return;
     const ChoresSkills& s = r.skills();
-    std::printf("t %.1f person %s | heard '%s' (%s) | grasp %s give %s fixture %s | arm %s/%s hand %s head %s\n",
-                r.process->now(), r.robot.person().currentAction().c_str(),
-                std::string(s.vocal->last().phrase_text.view()).c_str(),
-                std::string(speech::name(s.vocal->last().command)).c_str(),
-                std::string(slate::toString(s.chapter8.assisted_grasp->stage())).c_str(),
-                std::string(slate::toString(s.chapter8.assisted_give->stage())).c_str(),
-                std::string(slate::toString(s.bimanual.fixture->stage())).c_str(), r.owner(Resource::right_arm).c_str(),
-                r.owner(Resource::left_arm).c_str(), r.owner(Resource::right_hand).c_str(),
-                r.owner(Resource::head).c_str());
+    std::printf(
+        "t %.1f reach %d contact %d grabs %d person %s | heard '%s' (%s) | grasp %s give %s fixture %s | arm %s/%s "
+        "hand %s head %s\n",
+        r.process->now(), static_cast<int>(s.chapter8.reach->status().value().phase),
+        s.right.contact.output().value().contact, static_cast<int>(s.requests->interrupted()),
+        r.robot.person().currentAction().c_str(), std::string(s.vocal->last().phrase_text.view()).c_str(),
+        std::string(speech::name(s.vocal->last().command)).c_str(),
+        std::string(slate::toString(s.chapter8.assisted_grasp->stage())).c_str(),
+        std::string(slate::toString(s.chapter8.assisted_give->stage())).c_str(),
+        std::string(slate::toString(s.bimanual.fixture->stage())).c_str(), r.owner(Resource::right_arm).c_str(),
+        r.owner(Resource::left_arm).c_str(), r.owner(Resource::right_hand).c_str(), r.owner(Resource::head).c_str());
   };
 }
 
@@ -91,6 +93,8 @@ TEST(ChoresSim, TakeThenGiveItBackBySpeech) {
   r.run(2.0);
   EXPECT_TRUE(r.withThePerson("bottle"));
   EXPECT_FALSE(r.inRobotHand("bottle"));
+  EXPECT_EQ(s.requests->completed(), 2u);    // "take" and "give" ended by their skills
+  EXPECT_EQ(s.requests->interrupted(), 0u);  // the person's hand-over and tug are no grab
   expectRetracted(r);
   EXPECT_EQ(r.owner(Resource::head), "PersonSeek");
   EXPECT_EQ(r.process->faults(), 0u);
@@ -162,6 +166,7 @@ TEST(ChoresSim, HoldTheBoxThenLowerIt) {
   EXPECT_LT((r.objectW("box") - left_at).norm(), 0.05);
   expectRetracted(r);
   EXPECT_FALSE(s.vocal->requested(Command::lower));  // ended when the skill finished
+  EXPECT_EQ(s.requests->interrupted(), 0u);          // the box put between the palms is no grab
   EXPECT_EQ(r.owner(Resource::head), "PersonSeek");
 }
 
@@ -254,4 +259,33 @@ TEST(ChoresSim, TheWholeProcessTicksDoNotAllocate) {
   EXPECT_EQ(allocations, 0u);
   EXPECT_GT(outside, 0u);  // the counter sees the perception's image work (OpenCV allocates)
   EXPECT_EQ(r.process->faults(), 0u);
+}
+
+TEST(ChoresSim, GrabbingTheArmDuringTheReachEndsTheTask) {
+  // The person grabs the robot's wrist while AssistedGrasp's reach is under way: ContactDetect signals the
+  // contact, ChoresRequests ends the request and RetractArm takes the arm once the grab ends (Fig. 10-21:
+  // "interrupted prematurely by ... grabbing the arm (ContactDetect)").
+  ChoresRig r;
+  debugTrace(r);
+  const ChoresSkills& s = r.skills();
+  const AssistedGrasp& grasp = *s.chapter8.assisted_grasp;
+  r.say("domo take");
+  ASSERT_TRUE(r.runUntil(15.0, [&] { return grasp.stage() == slate::Stage::precondition; }));
+  r.run(0.5);
+  sim::PersonAction grab = action(sim::PersonAction::Type::grab_arm);
+  grab.side = "right";
+  grab.duration = 3.0;
+  r.enqueue(grab);
+  ASSERT_TRUE(r.runUntil(3.0, [&] { return s.requests->interrupted() > 0; }))
+      << "AssistedGrasp in " << slate::toString(grasp.stage());
+  EXPECT_FALSE(s.vocal->requested(Command::take));
+  r.run(0.1);
+  EXPECT_EQ(grasp.stage(), slate::Stage::wait);
+  EXPECT_EQ(grasp.successes() + grasp.failures(), 0u);
+  EXPECT_EQ(r.owner(Resource::right_arm), "RetractArm.right");
+  ASSERT_TRUE(r.runUntil(8.0, [&] { return r.robot.person().idle(); }));
+  r.run(3.0);  // the grab over, nothing starts the skill again
+  EXPECT_EQ(grasp.stage(), slate::Stage::wait);
+  EXPECT_EQ(s.requests->interrupted(), 1u);
+  expectRetracted(r);
 }

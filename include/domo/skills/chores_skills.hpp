@@ -12,7 +12,8 @@
 //                              SurfacePlace.right
 //   BimanualSkills             §10.2: PostureMove on both arms, BimanualServo, BimanualFixture (BimanualPlace)
 //   VocalRequest               §8.1.4: the microphone (pocketsphinx) or the text channel only, bound below
-//   ChoresRequests             the root of Fig. 10-21: ends a command's request when its skill finished
+//   ChoresRequests             the root of Fig. 10-21: ends a command's request when its skill finished, or
+//                              when the person grabs the arm before the skill waits for a contact
 //
 // Bindings (docs/help-with-chores.md has the table): "box" raises BimanualFixture on the right arm's task
 // arbitrator (its request), "lower" on both (the request kept, and the left arm's raise asks it to lower the
@@ -42,12 +43,20 @@
 #include "domo/skills/body_modules.hpp"
 #include "domo/skills/cooperative_skills.hpp"
 #include "domo/skills/latest_value.hpp"
+#include "domo/skills/percepts.hpp"
 #include "domo/skills/surface_skills.hpp"
 #include "domo/slate/manual_skill.hpp"
 #include "domo/slate/module.hpp"
 #include "domo/speech/vocal_request.hpp"
 
 namespace domo::skills {
+
+struct ChoresRequestsParams {
+  int period_ms = 10;
+  bool contact_interrupts = true;  // a grab of the arm during a skill's reach ends its request
+  double grab_time = 0.3;          // s a contact must last to count as a grab (ours)
+  void validate() const;
+};
 
 struct ChoresSkillsParams {
   /// VocalRequest's parameters here: a request lasts until its skill finishes (ChoresRequests), a new
@@ -68,18 +77,29 @@ struct ChoresSkillsParams {
   // PuttingStuffAway (§10.4) on the chapter 8 and surface graphs, bound to "shelf" by name. It is declared
   // here once the module is in the library; until then true throws std::invalid_argument.
   bool putting_stuff_away = false;
+  ChoresRequestsParams requests{};
 };
 
-/// Ends a command's request when the skill it raised finished (succeeded or gave up), so that a finished
-/// task is not started again by the rest of its request (VocalRequestParams::request_ms); the person asks
-/// again to repeat it. Reads the skills' counters in the process's own threads.
+/// The root of Fig. 10-21 as far as it decides anything: ends a command's request
+///  * when the skill it raised finished (succeeded or gave up), so that a finished task is not started
+///    again by the rest of its request (VocalRequestParams::request_ms); the person asks again to repeat it;
+///  * when the person grabs the arm during the skill's reach — a ContactDetect contact lasting grab_time on
+///    an arm that began while the skill is in Precondition and the arm's reach (PersonReach, BimanualCue's
+///    PostureMove) has not arrived (§10.5: "A task can be interrupted prematurely by ... grabbing the arm
+///    (ContactDetect)"). Once the reach has arrived a contact is the skill's own cue (the object put into
+///    the hand or pulled out of it, the box between the palms) and is left to it.
+/// Reads the skills' counters and stages in the process's own threads; never allocates in the tick.
 class ChoresRequests final : public slate::Module {
  public:
-  ChoresRequests(slate::Process& p, speech::VocalRequest& vocal, int period_ms = 10);
+  ChoresRequests(slate::Process& p, speech::VocalRequest& vocal, const ChoresRequestsParams& params = {});
   /// Before Process::start: `skill` finishing ends `command`.
   void watch(speech::Command command, const slate::ManualSkill& skill);
-  /// Requests ended this way.
-  std::uint64_t completed() const noexcept { return completed_; }
+  /// Before Process::start: a grab felt on `contact` (ContactDetect's output) while `skill` is in
+  /// Precondition and `reach` (the arm's reach module's status) has not arrived ends `command`.
+  void interruptOnContact(speech::Command command, const slate::ManualSkill& skill, slate::Wire<ContactState>& contact,
+                          slate::Wire<MotorStatus>& reach);
+  std::uint64_t completed() const noexcept { return completed_; }      // requests ended by a finished skill
+  std::uint64_t interrupted() const noexcept { return interrupted_; }  // requests ended by a grab
 
  private:
   struct Watched {
@@ -87,9 +107,21 @@ class ChoresRequests final : public slate::Module {
     const slate::ManualSkill* skill;
     std::uint64_t finished;  // successes + failures when last seen
   };
+  struct Interrupt {
+    speech::Command command;
+    const slate::ManualSkill* skill;
+    slate::Reader<ContactState> contact;
+    slate::Reader<MotorStatus> reach;
+    double entered;  // process time the skill entered Precondition (−1: not in it)
+    double since;    // process time the grab began (−1: none)
+  };
+  void update() noexcept;
+
   speech::VocalRequest& vocal_;
+  ChoresRequestsParams params_;
   std::vector<Watched> watched_;
-  std::uint64_t completed_ = 0;
+  std::vector<Interrupt> interrupts_;
+  std::uint64_t completed_ = 0, interrupted_ = 0;
 };
 
 struct ChoresSkills {

@@ -55,6 +55,15 @@ if(DOMO_BUILD_TESTS AND TARGET domo_assisted_grasp)
   set_tests_properties(examples.assisted_grasp PROPERTIES LABELS skills TIMEOUT 300)
 endif()
 
+# The README's main job, HelpWithChores (§10.5), on its short scenario as a test: "domo take", the hand-over,
+# "domo give it back" through the microphone; the program exits non-zero when a step fails.
+if(DOMO_BUILD_TESTS AND TARGET domo_help_with_chores)
+  add_test(NAME examples.help_with_chores
+    COMMAND domo_help_with_chores --out ${CMAKE_BINARY_DIR}/test-out/help_with_chores --no-video
+            --scenario ${PROJECT_SOURCE_DIR}/data/sim/scenarios/help_with_chores_short.json)
+  set_tests_properties(examples.help_with_chores PROPERTIES LABELS skills TIMEOUT 300)
+endif()
+
 # TipUse's example: the spoon's tip found and stirred; exits non-zero unless TipUse arrives at the final goal.
 if(DOMO_BUILD_TESTS AND TARGET domo_tip_use)
   add_test(NAME examples.tip_use COMMAND domo_tip_use --out ${CMAKE_BINARY_DIR}/test-out/tip_use)

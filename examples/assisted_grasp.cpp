@@ -42,6 +42,7 @@
 #include "support/cli.hpp"
 #include "support/images.hpp"
 #include "support/output.hpp"
+#include "support/person_overlay.hpp"
 #include "support/text.hpp"
 
 using namespace domo;
@@ -62,17 +63,7 @@ struct Options {
 /// The right eye with what PersonDetect found (face box, hands, waving) and the stage.
 cv::Mat annotate(const cv::Mat& eye, const skills::PersonPercept& p, double scale, const std::string& stage, double t) {
   cv::Mat img = eye.clone();
-  if (p.face.present) {
-    const double w = p.face.width_px * scale;
-    const cv::Point c(int(p.face.pixel.x() * scale), int(p.face.pixel.y() * scale));
-    cv::rectangle(img, cv::Rect(c.x - int(w / 2), c.y - int(w / 2), int(w), int(w)),
-                  p.face.detected ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 200, 255), 1);
-  }
-  for (int i = 0; i < p.hand_count; ++i) {
-    const auto& h = p.hands[std::size_t(i)];
-    cv::circle(img, cv::Point(int(h.pixel.x() * scale), int(h.pixel.y() * scale)),
-               std::max(2, int(h.radius_px * scale)), cv::Scalar(255, 0, 255), 1);
-  }
+  examples::drawPersonPercept(img, p, scale);
   char buf[128];
   std::snprintf(buf, sizeof buf, "%.2f s  %s%s", t, stage.c_str(), p.waving ? "  waving" : "");
   examples::outlinedText(img, buf, cv::Point(4, img.rows - 6), 0.35 * scale, 2, cv::LINE_8);

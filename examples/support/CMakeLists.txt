@@ -6,7 +6,8 @@
 #                          trials of §7.3, the contact trials of §7.2 and GraspTipPrior, SurfacePlace's tip
 #                          from the measured grasp and a prior, the tool-use set-ups (tool_wiggle, tip_use_rig,
 #                          switch_hands_rig), the shelf set-up of the surface skills (surface_rig), HelpWithChores' set-up
-#                          (chores_rig, with the speech layer)
+#                          (chores_rig and the steps of a run, chores_steps, with the speech layer), PersonDetect's
+#                          findings drawn over an eye image (person_overlay)
 #   domo_examples_contact  domo_contact_experiment's records and report (needs domo::sim and the examples)
 # Headers are included as "support/<name>.hpp".
 if(DOMO_BUILD_EXAMPLES)
@@ -25,9 +26,9 @@ target_link_libraries(domo_examples_scenes INTERFACE domo::vision)
 if(TARGET domo_sim)
   add_library(domo_examples_rigs STATIC broad_tip.cpp contact_trials.cpp grasp_setup.cpp grasp_tip_prior.cpp surface_rig.cpp
               switch_hands_rig.cpp tip_servo_trace.cpp tip_use_rig.cpp tool_wiggle.cpp bimanual_rig.cpp box_fixture.cpp
-              container_rig.cpp container_place_rig.cpp)
+              container_rig.cpp container_place_rig.cpp person_overlay.cpp)
   if(TARGET domo_speech)  # HelpWithChores' set-up holds VocalRequest
-    target_sources(domo_examples_rigs PRIVATE chores_rig.cpp)
+    target_sources(domo_examples_rigs PRIVATE chores_rig.cpp chores_steps.cpp)
   endif()
   target_include_directories(domo_examples_rigs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_link_libraries(domo_examples_rigs PUBLIC domo::skills domo::sim)

@@ -11,8 +11,10 @@ namespace domo::examples {
 
 namespace {
 sim::Scenario choresScenario(const ChoresSetup& setup) {
-  sim::Scenario s = sim::loadScenario(dataPath(setup.scenario));
+  const bool absolute = !setup.scenario.empty() && setup.scenario.front() == '/';
+  sim::Scenario s = sim::loadScenario(absolute ? setup.scenario : dataPath(setup.scenario));
   if (!setup.person_script) s.person.script.clear();
+  if (setup.seed >= 0) s.seed = static_cast<std::uint64_t>(setup.seed);
   return s;
 }
 sim::SimParams choresSimParams(const ChoresSetup& s) {
@@ -43,7 +45,7 @@ ChoresRig::ChoresRig(const ChoresSetup& s)
   clock.attach(robot);
   slate::ProcessParams pp;
   pp.name = "HelpWithChores";
-  pp.trace_capacity = 0;
+  pp.trace_capacity = setup.trace_capacity;
   process = std::make_unique<slate::Process>(clock, pp);
   bridge = std::make_unique<robot::RobotBridge>(*process, robot);
   chores = std::make_unique<skills::ChoresSkills>(

@@ -29,9 +29,11 @@
 namespace domo::examples {
 
 struct ChoresSetup {
-  std::string scenario = "sim/scenarios/help_with_chores.json";  // under data/
-  bool person_script = false;  // keep the scenario's person script (false: the caller enqueues actions)
-  int image_width = 160;       // the eyes (160 × 120: PersonDetect's resolution, §8.1.2), 15 Hz
+  std::string scenario = "sim/scenarios/help_with_chores.json";  // under data/ (or an absolute path)
+  std::int64_t seed = -1;          // the scenario's seed replaced (< 0: the scenario's own)
+  std::size_t trace_capacity = 0;  // Slate's trace events buffered between drains (0: no trace)
+  bool person_script = false;      // keep the scenario's person script (false: the caller enqueues actions)
+  int image_width = 160;           // the eyes (160 × 120: PersonDetect's resolution, §8.1.2), 15 Hz
   bool realistic_calibration = true;
   bool render_eyes = true;              // false: no frames, no perception (e.g. a test that feeds the percepts)
   skills::ChoresSkillsParams skills{};  // skills.vocal.listen: the microphone; false: the text channel

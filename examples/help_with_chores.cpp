@@ -65,7 +65,7 @@ const skills::ShelfPercept& lastShelf(const examples::ChoresRig& rig) {
 }
 
 /// The right eye as the robot sees it, with what PersonDetect and ShelfDetect found, and a caption.
-cv::Mat rightEye(examples::ChoresRig& rig, double scale, const std::string& caption) {
+cv::Mat rightEye(examples::ChoresRig& rig, double scale, const std::string& line1, const std::string& line2) {
   cv::Mat img;
   cv::resize(rig.robot.latestFrame(robot::Eye::right).image, img, cv::Size(), scale, scale, cv::INTER_NEAREST);
   if (rig.person_detector)
@@ -77,7 +77,8 @@ cv::Mat rightEye(examples::ChoresRig& rig, double scale, const std::string& capt
       cv::drawMarker(img, cv::Point(int(px.x() * scale), int(px.y() * scale)), cv::Scalar(0, 255, 255),
                      cv::MARKER_CROSS, int(8 * scale), 1);
   }
-  examples::outlinedText(img, caption, cv::Point(4, img.rows - 6), 0.3 * scale, 2, cv::LINE_8);
+  examples::outlinedText(img, line1, cv::Point(4, img.rows - 22), 0.4, 2, cv::LINE_8);
+  examples::outlinedText(img, line2, cv::Point(4, img.rows - 6), 0.4, 2, cv::LINE_8);
   return img;
 }
 
@@ -114,9 +115,14 @@ int run(const Options& opt) {
     std::snprintf(b, sizeof b, "t = %5.1f s  %s  %s", t, stepLabel(s).c_str(), steps.activity().c_str());
     return std::string(b);
   };
+  auto eyeLine = [&](double t) {
+    char b[160];
+    std::snprintf(b, sizeof b, "t = %5.1f s  %s", t, stepLabel(steps.current()).c_str());
+    return std::string(b);
+  };
   auto snapshot = [&](const std::string& tag, double t) {
     const std::string eye = tag + "_eye.png", ext = tag + "_external.png";
-    examples::writeImage(out.file(eye), rightEye(rig, scale, caption(t)));
+    examples::writeImage(out.file(eye), rightEye(rig, scale, eyeLine(t), steps.activity()));
     cv::Mat view = rig.robot.renderExternal();
     examples::outlinedText(view, caption(t), cv::Point(8, view.rows - 10), 0.5, 2);
     examples::writeImage(out.file(ext), view);
@@ -177,7 +183,7 @@ int run(const Options& opt) {
         cv::Mat left;
         cv::resize(rig.robot.latestFrame(robot::Eye::left).image, left, cv::Size(320, 240), 0, 0, cv::INTER_NEAREST);
         cv::Mat pair;
-        cv::hconcat(left, rightEye(rig, scale, cap), pair);
+        cv::hconcat(left, rightEye(rig, scale, eyeLine(t), steps.activity()), pair);
         eyes.write(pair);
       }
       if (external.isOpen()) {

@@ -112,10 +112,9 @@ ChoresSkills ChoresSkills::declare(slate::Process& p, robot::RobotBridge& bridge
   for (Command c : {Command::take, Command::hold, Command::help})
     requests.interruptOnContact(c, *chapter8.assisted_grasp, right.contact.output(), reach);
   requests.interruptOnContact(Command::give, *chapter8.assisted_give, right.contact.output(), reach);
-  for (Command c : {Command::box, Command::lower}) {
-    requests.interruptOnContact(c, fixture, right.contact.output(), bimanual.right_move->status());
-    requests.interruptOnContact(c, fixture, left.contact.output(), bimanual.left_move->status());
-  }
+  // Not BimanualFixture's cue: after a hand-over, ContactDetect on the right arm (its tare taken with the
+  // object in the hand) signals false contacts of up to a second while the cue posture moves (measured in
+  // help_with_chores.json); "stop" interrupts it.
   return ChoresSkills{body, right, left, chapter8, surface, bimanual, &vocal, &requests, bound};
 }
 

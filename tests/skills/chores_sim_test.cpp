@@ -289,3 +289,51 @@ TEST(ChoresSim, GrabbingTheArmDuringTheReachEndsTheTask) {
   EXPECT_EQ(s.requests->interrupted(), 1u);
   expectRetracted(r);
 }
+
+TEST(ChoresSim, TheScenarioRunsThrough) {
+  // data/sim/scenarios/help_with_chores.json with its scripted person: "domo take" and the hand-over, "domo
+  // give it back" and the tug, "domo hold the box" (the box fixture), "domo lower the box", and a closing
+  // "domo thank you" that is not a command. Each task ends as asked, one after the other.
+  examples::ChoresSetup setup;
+  setup.person_script = true;
+  ChoresRig r(setup);
+  debugTrace(r);
+  const ChoresSkills& s = r.skills();
+  if (std::getenv("CHORES_PROBE")) {
+    auto prev = r.after_cycle;
+    r.after_cycle = [&, prev] {
+      if (prev) prev();
+      const double t = r.process->now();
+      const ContactState& c = s.right.contact.output().value();
+      const ContactState& cl = s.left.contact.output().value();
+      if (t > 26.0 && t < 31.0 && std::lround(t * 100) % 10 == 0)
+        std::printf(
+            "  %.2f R c%d src%d since %.2f exc %.3f | L c%d src%d since %.2f | box-in-R %d box %.3f %.3f %.3f move "
+            "%d\n",
+            t, c.contact, static_cast<int>(c.source), c.since, c.speed_excess, cl.contact, static_cast<int>(cl.source),
+            cl.since, r.inRobotHand("box"), r.objectW("box").x(), r.objectW("box").y(), r.objectW("box").z(),
+            static_cast<int>(s.bimanual.right_move->status().value().phase));
+    };
+  }
+  ASSERT_TRUE(r.runUntil(100.0, [&] { return r.robot.person().idle(); }))
+      << "the person is still at " << r.robot.person().currentAction();
+  r.run(2.0);
+  EXPECT_EQ(r.robot.person().failedCount(), 0);  // every wait for the robot was answered
+  EXPECT_EQ(s.vocal->accepted(), 4u);            // take, give, box, lower
+  EXPECT_GE(s.vocal->heard(), 5u);               // and "thank you", rejected
+  EXPECT_EQ(s.chapter8.assisted_grasp->successes(), 1u);
+  EXPECT_EQ(s.chapter8.assisted_give->successes(), 1u);
+  EXPECT_EQ(s.bimanual.fixture->successes(), 1u);
+  EXPECT_EQ(s.bimanual.fixture->outcome(), BimanualOutcome::placed);
+  EXPECT_TRUE(r.withThePerson("bottle"));
+  // The box left on the table by the hands: resting on its bottom (centre 0.08 m above the top) or, as
+  // measured in this run, toppled onto a side (0.11 m) — docs/help-with-chores.md, "What is verified".
+  const double above = r.objectW("box").z() - r.robot.scenario().table.position.z();
+  EXPECT_GT(above, 0.07);
+  EXPECT_LT(above, 0.12);
+  EXPECT_FALSE(r.inRobotHand("box", body::Side::right));
+  EXPECT_FALSE(r.inRobotHand("box", body::Side::left));
+  expectRetracted(r);
+  EXPECT_EQ(r.owner(Resource::head), "PersonSeek");
+  EXPECT_EQ(r.process->faults(), 0u);
+}

@@ -54,7 +54,10 @@ namespace domo::skills {
 struct ChoresRequestsParams {
   int period_ms = 10;
   bool contact_interrupts = true;  // a grab of the arm during a skill's reach ends its request
-  double grab_time = 0.3;          // s a contact must last to count as a grab (ours)
+  // s a contact must last to count as a grab (ours: a grab is held for seconds; ContactDetect's brief
+  // false contacts — measured up to 0.4 s on an arm whose tare was taken holding an object since let go —
+  // are no grab)
+  double grab_time = 0.6;
   void validate() const;
 };
 
@@ -83,9 +86,8 @@ struct ChoresSkillsParams {
 /// The root of Fig. 10-21 as far as it decides anything: ends a command's request
 ///  * when the skill it raised finished (succeeded or gave up), so that a finished task is not started
 ///    again by the rest of its request (VocalRequestParams::request_ms); the person asks again to repeat it;
-///  * when the person grabs the arm during the skill's reach — a ContactDetect contact lasting grab_time on
-///    an arm that began while the skill is in Precondition and the arm's reach (PersonReach, BimanualCue's
-///    PostureMove) has not arrived (§10.5: "A task can be interrupted prematurely by ... grabbing the arm
+///  * when the person grabs the arm during a hand-over skill's reach — a ContactDetect contact lasting grab_time on
+///    the arm that began while the skill is in Precondition and PersonReach has not arrived (§10.5: "A task can be interrupted prematurely by ... grabbing the arm
 ///    (ContactDetect)"). Once the reach has arrived a contact is the skill's own cue (the object put into
 ///    the hand or pulled out of it, the box between the palms) and is left to it.
 /// Reads the skills' counters and stages in the process's own threads; never allocates in the tick.

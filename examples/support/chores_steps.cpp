@@ -101,20 +101,26 @@ void ChoresSteps::observe() {
   const speech::VocalCommand& heard = vocal.last();
   if (heard.sequence != last_sequence_) {
     last_sequence_ = heard.sequence;
-    if (open_) {
-      ChoresStep& prev = steps_.back();
-      close(prev,
-            heard.command == speech::Command::stop
-                ? std::string("stopped by the person")
-                : "redirected by '" + std::string(heard.phrase_text.chars.data()) + "'",
-            t);
-    }
     ChoresStep s;
     s.index = static_cast<int>(steps_.size()) + 1;
     s.command = heard.command;
     s.phrase = heard.phrase_text.chars.data();
     s.heard = t;
-    if (heard.command != speech::Command::stop) skillFor(heard.command, s.skill);
+    const slate::ManualSkill* skill =
+        heard.command != speech::Command::stop ? skillFor(heard.command, s.skill) : nullptr;
+    if (skill && !idle(skill->stage())) s.started = t;  // the command steers a skill already running
+    if (open_) {
+      ChoresStep& prev = steps_.back();
+      if (heard.command == speech::Command::stop) {
+        close(prev, "stopped by the person", t);
+      } else if (skill && prev.skill == s.skill && prev.reached_control) {
+        // the same skill goes on under the new command (e.g. BimanualFixture holds the box until "lower the
+        // box"): the step did what it was asked
+        close(prev, "succeeded, continued by '" + s.phrase + "'", t);
+      } else {
+        close(prev, "redirected by '" + s.phrase + "'", t);
+      }
+    }
     events_.push_back({t, "VocalRequest heard \"domo " + s.phrase + "\" (" + std::string(speech::name(s.command)) +
                               (heard.from_text ? ", text" : "") + ")"});
     steps_.push_back(s);
@@ -139,6 +145,7 @@ void ChoresSteps::observe() {
           step->transitions.push_back(at(t) + " " + std::string(slate::toString(w.stage)) + " → " +
                                       std::string(slate::toString(st)) + " [" + percepts() + "]");
           if (step->started < 0.0 && idle(w.stage)) step->started = t;
+          if (st == slate::Stage::control || st == slate::Stage::success) step->reached_control = true;
         }
       }
       w.stage = st;

@@ -29,7 +29,8 @@ struct ChoresStep {
   double ended = -1.0;                   // the step's end (−1: still open)
   std::string outcome = "not finished";  // succeeded, failed, redirected by '...', not started, ...
   std::vector<std::string> transitions;  // "3.21 s Ready → Precondition [percepts]"
-  bool succeeded() const noexcept { return outcome == "succeeded"; }
+  bool reached_control = false;          // the skill reached Control during the step
+  bool succeeded() const noexcept { return outcome.rfind("succeeded", 0) == 0; }
   /// Failed, never started or not finished; a step the person stopped or redirected did not fail.
   bool failed() const noexcept { return outcome.rfind("failed", 0) == 0 || outcome.rfind("not ", 0) == 0; }
 };

@@ -131,12 +131,10 @@ int run(const Options& opt) {
   };
 
   std::size_t steps_seen = 0, ended_seen = 0;
-  double last_print = -10.0, done_since = -1.0;
-  const int cycles = static_cast<int>(duration * 100 + 0.5);
-  int i = 0;
-  for (; i < cycles; ++i) {
-    rig.cycle();
-    steps.observe();
+  double last_print = -10.0;
+  int i = -1;
+  const double sim_time = examples::runChoresScenario(rig, steps, duration, [&] {
+    ++i;
     rig.process->drainTrace(trace);
     const double t = rig.process->now();
     const bool changed = steps.changed();
@@ -192,16 +190,7 @@ int run(const Options& opt) {
         external.write(view);
       }
     }
-    // Done when the person's script has run out and no step is open: a few seconds more, then stop.
-    if (rig.robot.person().idle() && !steps.current()) {
-      if (done_since < 0.0) done_since = t;
-      if (t - done_since > 3.0) break;
-    } else {
-      done_since = -1.0;
-    }
-  }
-  steps.finish();
-  const double sim_time = rig.process->now();
+  });
   snapshot("end", sim_time);
   rig.process->drainTrace(trace);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -212,4 +212,24 @@ bool ChoresSteps::changed() noexcept {
   return c;
 }
 
+double runChoresScenario(ChoresRig& rig, ChoresSteps& steps, double duration, const std::function<void()>& each_cycle,
+                         double linger) {
+  const int cycles = static_cast<int>(duration * 100 + 0.5);
+  double done_since = -1.0;
+  for (int i = 0; i < cycles; ++i) {
+    rig.cycle();
+    steps.observe();
+    if (each_cycle) each_cycle();
+    const double t = rig.process->now();
+    if (rig.robot.person().idle() && !steps.current()) {
+      if (done_since < 0.0) done_since = t;
+      if (t - done_since > linger) break;
+    } else {
+      done_since = -1.0;
+    }
+  }
+  steps.finish();
+  return rig.process->now();
+}
+
 }  // namespace domo::examples

@@ -10,6 +10,7 @@
 // command, the resources' owners, the robot's speech) plus the simulated person's current action for the
 // log; the skills' decisions never depend on it.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -83,5 +84,11 @@ class ChoresSteps {
   std::size_t rejected_ = 0;
   bool open_ = false, changed_ = false;
 };
+
+/// Runs the rig's scenario with `steps` observing, calling `each_cycle` (if set) after every cycle, until the
+/// person's script has run out and no step is open for `linger` s, or `duration` s of process time; ends the
+/// open step. Returns the process time at the end.
+double runChoresScenario(ChoresRig& rig, ChoresSteps& steps, double duration,
+                         const std::function<void()>& each_cycle = {}, double linger = 3.0);
 
 }  // namespace domo::examples

@@ -50,8 +50,8 @@ if(TARGET domo_contact_experiment)
   endif()
 endif()
 
-# The README's main job, run as a test: AssistedGrasp on the simulated Domo must end with the bottle
-# in the hand (the program exits non-zero otherwise). Smaller eyes and no video to keep it short.
+# AssistedGrasp on the simulated Domo must end with the bottle in the hand (the program exits non-zero
+# otherwise). Smaller eyes and no video to keep it short.
 if(DOMO_BUILD_TESTS AND TARGET domo_assisted_grasp)
   add_test(NAME examples.assisted_grasp
     COMMAND domo_assisted_grasp --out ${CMAKE_BINARY_DIR}/test-out/assisted_grasp --size 160x120 --no-video)

@@ -5,7 +5,7 @@
 // hand onto the shelf (recording its height); then AssistedGrasp finds the person (PersonDetect,
 // PersonSeek), offers the open hand and grasps the bottle the person presses into the palm; SurfacePlace
 // stands it on the shelf, its tip from the measured grasp and the prior "a bottle of length L"
-// (support/grasp_tip_prior.hpp). Writes report.md and PNGs into --out; exits 0 on success.
+// (domo/skills/grasp_tip_prior.hpp). Writes report.md and PNGs into --out; exits 0 on success.
 //
 // The robot's camera calibration is off by SimParams' realistic error (docs/sim.md, "Camera poses
 // and calibration error") unless --perfect-calibration is given.
@@ -26,11 +26,11 @@
 #include "domo/robot/robot_bridge.hpp"
 #include "domo/sim/sim_robot.hpp"
 #include "domo/skills/cooperative_skills.hpp"
+#include "domo/skills/grasp_tip_prior.hpp"
 #include "domo/skills/perception_runner.hpp"
 #include "domo/skills/surface_skills.hpp"
 #include "domo/slate/process.hpp"
 #include "support/cli.hpp"
-#include "support/grasp_tip_prior.hpp"
 #include "support/images.hpp"
 #include "support/output.hpp"
 
@@ -102,9 +102,9 @@ int main(int argc, char** argv) {
     auto& take = process.add<TaskRequest>("TakeRequest", arm.task, *c.assisted_grasp);
     auto& place = process.add<TaskRequest>("PlaceRequest", arm.task, *s.surface_place);
     // The prior knowledge: "the object handed over is a bottle of length L" (no TipEstimate yet).
-    examples::GraspTipPriorParams tp;
+    GraspTipPriorParams tp;
     tp.object_length = spec->length;
-    const auto& tip = process.add<examples::GraspTipPrior>(arm, *s.surface_place, tp);
+    const auto& tip = process.add<GraspTipPrior>(arm, *s.surface_place, tp);
     ShelfDetector shelf_detector;
     ShelfPerceptionRunner runner(robot, shelf_detector, shelf_percepts);
     PersonDetectorParams dp;
@@ -267,7 +267,7 @@ int main(int argc, char** argv) {
           "grasp forms. SurfacePlace's tip x_t (TipEstimate's "
           "output, thesis ch. 9, not built yet) is that prior on the measured grasp: x_t = p_t + (g_a/2) x_H ± "
           "(L/2) y_H, the sign of the end of the grasp axis that pointed up when the grasp formed "
-          "(support/grasp_tip_prior.hpp). The person's orientation error and any slip in the grasp are unknown "
+          "(domo/skills/grasp_tip_prior.hpp). The person's orientation error and any slip in the grasp are unknown "
           "to it.\n\n"
        << "Truth from the simulator appears only in this report (the rows marked truth, the bottle's tilt in "
           "the events and the result).\n\n";

@@ -3,9 +3,9 @@
 #                          trials on threads and shards with their JSON-lines records
 #   domo_examples_scenes   synthetic scenes an example draws and a test checks (header-only, domo::vision)
 #   domo_examples_rigs     simulated set-ups an example and a test both run (needs domo::sim): the grasp
-#                          trials of §7.3, the contact trials of §7.2 and GraspTipPrior, SurfacePlace's tip
-#                          from the measured grasp and a prior, the tool-use set-ups (tool_wiggle, tip_use_rig,
-#                          switch_hands_rig), the shelf set-up of the surface skills (surface_rig)
+#                          trials of §7.3, the contact trials of §7.2, the tool-use set-ups (tool_wiggle,
+#                          tip_use_rig, switch_hands_rig), the shelf set-up of the surface skills (surface_rig)
+#                          and of PuttingStuffAway (putting_stuff_away_rig)
 #   domo_examples_contact  domo_contact_experiment's records and report (needs domo::sim and the examples)
 # Headers are included as "support/<name>.hpp".
 if(DOMO_BUILD_EXAMPLES)
@@ -22,9 +22,9 @@ target_include_directories(domo_examples_scenes INTERFACE ${CMAKE_CURRENT_SOURCE
 target_link_libraries(domo_examples_scenes INTERFACE domo::vision)
 
 if(TARGET domo_sim)
-  add_library(domo_examples_rigs STATIC broad_tip.cpp contact_trials.cpp grasp_setup.cpp grasp_tip_prior.cpp surface_rig.cpp
+  add_library(domo_examples_rigs STATIC broad_tip.cpp contact_trials.cpp grasp_setup.cpp surface_rig.cpp
               switch_hands_rig.cpp tip_servo_trace.cpp tip_use_rig.cpp tool_wiggle.cpp bimanual_rig.cpp container_rig.cpp
-              container_place_rig.cpp)
+              container_place_rig.cpp putting_stuff_away_rig.cpp)
   target_include_directories(domo_examples_rigs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_link_libraries(domo_examples_rigs PUBLIC domo::skills domo::sim)
   domo_target_defaults(domo_examples_rigs)

@@ -25,6 +25,7 @@ domo_add_layer(skills
     person_detector.cpp
     person_modules.cpp
     posture_move.cpp
+    putting_stuff_away.cpp
     shelf_detect.cpp
     skin_model.cpp
     surface_place.cpp
@@ -35,6 +36,7 @@ domo_add_layer(skills
     switch_hands_plan.cpp
     container_insert.cpp
     container_place.cpp
+    grasp_tip_prior.cpp
     opening_detector.cpp
     tip_estimate.cpp
     tip_pose_module.cpp

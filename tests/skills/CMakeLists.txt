@@ -65,3 +65,10 @@ if(TARGET domo_sim)
     LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
     TIMEOUT 400)
 endif()
+# PuttingStuffAway (thesis §10.4) on the simulated Domo.
+if(TARGET domo_sim)
+  domo_add_test(NAME putting_stuff_away_sim LABEL skills
+    SOURCES putting_stuff_away_sim_test.cpp
+    LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
+    TIMEOUT 400)
+endif()

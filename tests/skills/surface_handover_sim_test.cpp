@@ -13,10 +13,10 @@
 #include "domo/core/data_path.hpp"
 #include "domo/robot/robot_bridge.hpp"
 #include "domo/skills/cooperative_skills.hpp"
+#include "domo/skills/grasp_tip_prior.hpp"
 #include "domo/skills/perception_runner.hpp"
 #include "domo/skills/surface_skills.hpp"
 #include "domo/slate/process.hpp"
-#include "support/grasp_tip_prior.hpp"
 #include "surface_test_util.hpp"
 
 using namespace domo;
@@ -40,7 +40,7 @@ struct PutAwayRig {
   TaskRequest* test = nullptr;
   TaskRequest* take = nullptr;
   TaskRequest* place = nullptr;
-  examples::GraspTipPrior* tip = nullptr;
+  GraspTipPrior* tip = nullptr;
   ShelfDetector shelf_detector;
   ShelfPerceptionRunner shelf_runner;
   PersonDetector person_detector;
@@ -69,9 +69,9 @@ struct PutAwayRig {
     test = &process->add<TaskRequest>("TestRequest", arm->task, *s.surface_test);
     take = &process->add<TaskRequest>("TakeRequest", arm->task, *c.assisted_grasp);
     place = &process->add<TaskRequest>("PlaceRequest", arm->task, *s.surface_place);
-    examples::GraspTipPriorParams tp;
+    GraspTipPriorParams tp;
     tp.object_length = scenario.findObject("bottle")->length;  // the prior
-    tip = &process->add<examples::GraspTipPrior>(*arm, *s.surface_place, tp);
+    tip = &process->add<GraspTipPrior>(*arm, *s.surface_place, tp);
     process->start();
   }
 

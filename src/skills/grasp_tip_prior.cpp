@@ -1,11 +1,12 @@
-#include "support/grasp_tip_prior.hpp"
+// GraspTipPrior: grasp_tip_prior.hpp.
+#include "domo/skills/grasp_tip_prior.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
 #include "domo/skills/arm_modules.hpp"
 
-namespace domo::examples {
+namespace domo::skills {
 
 void GraspTipPriorParams::validate() const {
   if (!(object_length > 0.0) || !std::isfinite(object_length))
@@ -14,7 +15,7 @@ void GraspTipPriorParams::validate() const {
   if (period_ms <= 0) throw std::invalid_argument("GraspTipPriorParams.period_ms: must be > 0");
 }
 
-GraspTipPrior::GraspTipPrior(slate::Process& p, const skills::ArmPrimitives& arm, skills::SurfacePlace& place,
+GraspTipPrior::GraspTipPrior(slate::Process& p, const ArmPrimitives& arm, SurfacePlace& place,
                              const GraspTipPriorParams& params)
     : Module(p, (params.validate(), "GraspTipPrior")),
       params_(params),
@@ -27,22 +28,22 @@ GraspTipPrior::GraspTipPrior(slate::Process& p, const skills::ArmPrimitives& arm
 }
 
 void GraspTipPrior::update() noexcept {
-  const skills::GraspPercept& g = *grasp_;
+  const GraspPercept& g = *grasp_;
   if (!g.grasped || !(g.aperture > 0.0) || !std::isfinite(g.aperture)) {
     sign_ = 0;
-    tip_.write(skills::ObjectTip{Stamped<Vec3>{now(), Status::no_estimate, Vec3::Zero()}});
+    tip_.write(ObjectTip{Stamped<Vec3>{now(), Status::no_estimate, Vec3::Zero()}});
     return;
   }
   if (sign_ == 0) {
     // The grasp just formed: the end of the grasp axis y_H that points up now is the object's top
     // (the prior: handed over upright), from the measured joints' forward kinematics.
-    const Mat3 R_W_H = arm_.handPose(skills::measuredArm(bridge_, side_)).linear();
+    const Mat3 R_W_H = arm_.handPose(measuredArm(bridge_, side_)).linear();
     sign_ = R_W_H.col(1).z() >= 0.0 ? 1 : -1;
   }
   // The object's axis g_a/2 out of the palm centre (§7.3's aperture), its tip L/2 along the grasp axis.
   tip_H_ = params_.palm_point_H + 0.5 * g.aperture * Vec3::UnitX() +
            0.5 * params_.object_length * static_cast<double>(sign_) * Vec3::UnitY();
-  tip_.write(skills::ObjectTip{Stamped<Vec3>{now(), Status::ok, tip_H_}});
+  tip_.write(ObjectTip{Stamped<Vec3>{now(), Status::ok, tip_H_}});
 }
 
-}  // namespace domo::examples
+}  // namespace domo::skills

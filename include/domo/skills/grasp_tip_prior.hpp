@@ -9,20 +9,20 @@
 //     axis point along the grasp axis y_H, on the end that pointed up (in {W}, from the forward
 //     kinematics of the measured arm joints) when GraspDetect first signalled the grasp.
 //
-// It never looks at the simulator: the object's length is the example's prior, everything else is
-// the robot's own sensing. What it cannot know is the hand-over's orientation error (the person
+// It never looks at the simulator: the object's length is the caller's prior (PuttingStuffAway's, the
+// example's), everything else is the robot's own sensing. What it cannot know is the hand-over's orientation error (the person
 // matches the hand's orientation to about 9°, §8.3.1) and a grasp off the object's middle.
 #include "domo/core/types.hpp"
 #include "domo/skills/arm_primitives.hpp"
 #include "domo/skills/surface_place.hpp"
 #include "domo/slate/module.hpp"
 
-namespace domo::examples {
+namespace domo::skills {
 
 struct GraspTipPriorParams {
   double object_length = 0.18;  // m: the prior "a bottle of length L"
   // p_t: the palm centre in {H} (SurfacePlace's)
-  Vec3 palm_point_H = skills::SurfacePlaceParams{}.palm_point_H;
+  Vec3 palm_point_H = SurfacePlaceParams{}.palm_point_H;
   int period_ms = 10;
 
   void validate() const;
@@ -32,7 +32,7 @@ struct GraspTipPriorParams {
 /// invalid tip (Status::no_estimate) otherwise.
 class GraspTipPrior final : public slate::Module {
  public:
-  GraspTipPrior(slate::Process& p, const skills::ArmPrimitives& arm, skills::SurfacePlace& place,
+  GraspTipPrior(slate::Process& p, const ArmPrimitives& arm, SurfacePlace& place,
                 const GraspTipPriorParams& params = {});
 
   /// The last tip written with Status::ok (zero before the first grasp).
@@ -47,10 +47,10 @@ class GraspTipPrior final : public slate::Module {
   robot::RobotBridge& bridge_;
   body::Side side_;
   const body::ArmModel& arm_;
-  slate::Reader<skills::GraspPercept> grasp_;
-  slate::Writer<skills::ObjectTip> tip_;
+  slate::Reader<GraspPercept> grasp_;
+  slate::Writer<ObjectTip> tip_;
   Vec3 tip_H_ = Vec3::Zero();
   int sign_ = 0;
 };
 
-}  // namespace domo::examples
+}  // namespace domo::skills

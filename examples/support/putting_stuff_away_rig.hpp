@@ -1,0 +1,96 @@
+#pragma once
+// PuttingStuffAway (thesis §10.4) on the simulated Domo: the set-up shared by its tests and
+// domo_putting_stuff_away. The chapter 8 and the surface graphs on one process (the body modules and the
+// right arm's primitives shared), PuttingStuffAway declared on them with GraspTipPrior's length prior,
+// both perception runners (PersonDetect, ShelfDetect) on the right eye outside the tick, and a TaskRequest
+// holding the task's request ("Domo, put this on the shelf"). The simulated person answers the robot's
+// cue: when AssistedGrasp reaches toward them while they hold the object, they hold it out (hand_over).
+// The simulator's truth is read only by the scoring helpers.
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "domo/robot/robot_bridge.hpp"
+#include "domo/sim/sim_robot.hpp"
+#include "domo/skills/cooperative_skills.hpp"
+#include "domo/skills/perception_runner.hpp"
+#include "domo/skills/putting_stuff_away.hpp"
+#include "domo/skills/surface_skills.hpp"
+#include "domo/slate/process.hpp"
+
+namespace domo::examples {
+
+/// The eyes at 15 Hz (`width` × `height`); the realistic calibration error unless `perfect_calibration`.
+sim::SimParams puttingStuffAwaySimParams(int width = 160, int height = 120, bool perfect_calibration = false);
+
+class PuttingStuffAwayRig {
+ public:
+  /// `object` names the scenario's object the person holds (its length is the skill's prior); `trace`
+  /// sizes Slate's trace buffer (0: none). Throws std::invalid_argument without a shelf, a person or
+  /// the object held by them.
+  PuttingStuffAwayRig(const sim::Scenario& scenario, const sim::SimParams& sim_params,
+                      skills::PuttingStuffAwayParams params = {}, const std::string& object = "bottle",
+                      std::size_t trace = 0);
+
+  /// One 10 ms cycle: tick(), then perceive().
+  void cycle() {
+    tick();
+    perceive();
+  }
+  /// The process's cycle (the Slate tick and the simulator's step).
+  void tick() { process->runCycles(1); }
+  /// Outside the tick: the perception runners, the person's answer to a cue, then `after_cycle`.
+  void perceive();
+  template <class Done>
+  bool runUntil(Done done, double seconds) {
+    for (int i = 0; i < static_cast<int>(seconds * 100 + 0.5); ++i) {
+      cycle();
+      if (done()) return true;
+    }
+    return false;
+  }
+  void run(double seconds) {
+    runUntil([] { return false; }, seconds);
+  }
+  std::string owner(robot::Resource r) const { return bridge->ownerName(r); }
+  /// The task finished (succeeded or failed) since `successes`/`failures` were read.
+  bool finished(std::uint64_t successes = 0, std::uint64_t failures = 0) const {
+    return skill->successes() > successes || skill->failures() > failures;
+  }
+
+  /// The person takes the object out of the robot's hand (a scenario event, between cycles).
+  void takeAway();
+
+  // --- scoring (the simulator's truth) ---
+  /// The object's axis to the vertical, degrees.
+  double tiltDeg() const;
+  /// The object rests on the board where the shelf is now (its fiducials), within its depth and width.
+  bool onTheBoard() const;
+  /// The object touches the right hand.
+  bool inHand() const { return robot.objectInHand(object, body::Side::right, 1); }
+
+  sim::Scenario scenario;
+  std::string object;
+  sim::SimRobot robot;
+  kinematics::BodyKit kit;
+  SteppedClock clock;
+  std::unique_ptr<slate::Process> process;
+  std::unique_ptr<robot::RobotBridge> bridge;
+  std::unique_ptr<skills::BodyModules> body;
+  std::unique_ptr<skills::ArmPrimitives> arm;
+  skills::LatestValue<skills::PersonPercept> person_percepts;
+  skills::LatestValue<skills::ShelfPercept> shelf_percepts;
+  skills::CooperativeSkills c;
+  skills::SurfaceSkills s;
+  skills::PuttingStuffAway* skill = nullptr;
+  skills::TaskRequest* request = nullptr;
+  bool person_answers = true;  // the person holds the object out when cued (false: they do not)
+  int hand_overs = 0;          // hand_over actions the person started
+  skills::ShelfDetector shelf_detector;
+  std::unique_ptr<skills::ShelfPerceptionRunner> shelf_runner;
+  std::unique_ptr<skills::PersonDetector> person_detector;
+  std::unique_ptr<skills::PerceptionRunner> person_runner;
+  std::function<void()> after_cycle;  // called after every cycle (outside the tick)
+};
+
+}  // namespace domo::examples

@@ -117,3 +117,9 @@ if(TARGET domo_container_experiment)
     set_tests_properties(examples.container_experiment_quick PROPERTIES LABELS skills TIMEOUT 300)
   endif()
 endif()
+# PuttingStuffAway's example: the bottle the person hands over put on the shelf; exits non-zero unless it stands there.
+if(DOMO_BUILD_TESTS AND TARGET domo_putting_stuff_away)
+  add_test(NAME examples.putting_stuff_away
+    COMMAND domo_putting_stuff_away --out ${CMAKE_BINARY_DIR}/test-out/putting_stuff_away)
+  set_tests_properties(examples.putting_stuff_away PROPERTIES LABELS skills TIMEOUT 300)
+endif()

@@ -46,6 +46,7 @@ void PuttingStuffAwayParams::validate() const {
   if (!(look_time >= 0.0) || !(lost_time >= 0.0) || !std::isfinite(look_time) || !std::isfinite(lost_time))
     bad("look_time/lost_time", "must be >= 0");
   if (!(look_timeout > look_time) || !std::isfinite(look_timeout)) bad("look_timeout", "must exceed look_time");
+  if (!(recheck_time >= 0.0) || !std::isfinite(recheck_time)) bad("recheck_time", "must be >= 0");
   if (!(retract_timeout >= 0.0) || !std::isfinite(retract_timeout)) bad("retract_timeout", "must be >= 0");
   if (max_tests < 1 || max_takes < 1 || max_places < 1) bad("max_*", "must be >= 1");
 }
@@ -112,6 +113,7 @@ PuttingStuffAway::Look PuttingStuffAway::look() noexcept {
   if (seen_since_ < 0.0) seen_since_ = now();
   if (now() - seen_since_ < params_.look_time) return Look::looking;  // ShelfDetect's filter settles
   seen_edge_ = s.edge_mid.value;
+  compared_at_ = now();
   if (surface_.outcome != SurfaceOutcome::found) return Look::untested;
   // "If the shelf is moved unexpectedly, SurfaceTest will automatically retest" (§10.4).
   edge_shift_ = (seen_edge_ - surface_.edge_mid_W).norm();
@@ -168,7 +170,11 @@ StageResult PuttingStuffAway::compensatory() {
         if (surface_.outcome == SurfaceOutcome::found) return StageResult::done();  // trust the tested surface
         return fail(PuttingStuffAwayOutcome::no_shelf);
       case Look::moved:
-        ++shelf_moves_;
+        if (!retesting_) {  // counted once per new place; max_tests afresh there
+          ++shelf_moves_;
+          run_tests_ = 0;
+          retesting_ = true;
+        }
         last_retry_ = PuttingStuffAwayRetry::shelf_moved;
         break;
       case Look::untested: break;
@@ -185,6 +191,7 @@ StageResult PuttingStuffAway::compensatory() {
     const SurfaceModel& model = m_.test.model();
     if (m_.test.successes() > sub_successes_ && model.outcome == SurfaceOutcome::found && model.height.ok()) {
       surface_ = model;
+      retesting_ = false;
       return StageResult::done();
     }
     if (run_tests_ >= params_.max_tests) return fail(PuttingStuffAwayOutcome::no_surface);
@@ -198,6 +205,16 @@ StageResult PuttingStuffAway::precondition() {
   // GraspDetect." Already holding (a re-test with the item in the hand): nothing to take.
   if (!raising_) {
     if (grasp_->grasped) return StageResult::done();
+    if (now() - compared_at_ > params_.recheck_time) {
+      // The empty hand: the shelf looked at again before the hand-over, and tested again if it moved.
+      const Look l = look();
+      if (l == Look::looking) return StageResult::running();
+      if (l == Look::moved || l == Look::untested) {
+        last_retry_ = PuttingStuffAwayRetry::shelf_moved;
+        return StageResult::backTo(Stage::compensatory);
+      }
+      compared_at_ = now();  // unseen: go on with the tested surface
+    }
     if (!begin(m_.take)) return StageResult::running();
     ++takes_;
   }
@@ -224,9 +241,8 @@ StageResult PuttingStuffAway::detect() {
   }
   const Look l = look();
   if (l == Look::moved || l == Look::untested) {
-    ++shelf_moves_;
     last_retry_ = PuttingStuffAwayRetry::shelf_moved;
-    return StageResult::backTo(Stage::compensatory);
+    return StageResult::backTo(Stage::compensatory);  // its look counts the move and tests again
   }
   if (l == Look::looking) return StageResult::running();
   const bool retracted = retract_status_->phase == MotorPhase::arrived || inStage() >= params_.retract_timeout;

@@ -23,11 +23,13 @@
 //                 on the arm's task arbitrator until it finishes (found: on; otherwise again, at most
 //                 max_tests). A surface tested in an earlier run and still where it was is not re-tested
 //                 (§10.4.1: "the SurfaceTest module executed only once at the start of the experiment").
-//   Precondition  (the second Ready) AssistedGrasp raised until it succeeds with GraspDetect on (again
-//                 after a failure, at most max_takes). SwitchHands is not layered in yet: the one arm
+//   Precondition  (the second Ready) with the hand empty and the shelf last compared more than recheck_time
+//                 ago, the shelf is looked at again (moved → back to Compensatory); then AssistedGrasp
+//                 raised until it succeeds with GraspDetect on (again after a failure, at most max_takes). SwitchHands is not layered in yet: the one arm
 //                 that tested the shelf holds the item, so the shelf is within its reach.
 //   Detect        RetractArm brings the arm in while ShelfSeek looks at the shelf again: moved by more than
-//                 moved_distance → back to Compensatory (SurfaceTest again, before the placement).
+//                 moved_distance → back to Compensatory (SurfaceTest again, before the placement, with the
+//                 item in the hand: the hand lowered onto the shelf may knock it out, docs/putting-stuff-away.md).
 //   Control       SurfacePlace raised until it succeeds (upright or lying down by η, its own choice;
 //                 its Success is ContactDetect / the stall on the shelf and the release), at most
 //                 max_places attempts; the shelf still watched until SurfacePlace starts lowering.
@@ -70,6 +72,7 @@ struct PuttingStuffAwayParams {
   double look_time = 1.0;        // s the shelf must be seen before it is compared (ours: ShelfDetect's low-pass)
   double look_timeout = 6.0;     // s: Compensatory without a sighting fails; Detect goes on with the model (ours)
   double lost_time = 0.5;        // s GraspDetect off before the item counts as taken away (ours)
+  double recheck_time = 3.0;     // s: the shelf last compared longer ago is looked at before a hand-over (ours)
   double retract_timeout = 4.0;  // s Detect waits for RetractArm before the placement (ours)
   int max_tests = 2;             // SurfaceTest runs without a found surface before giving up (ours)
   int max_takes = 3;             // AssistedGrasp failures before giving up (ours)
@@ -156,7 +159,8 @@ class PuttingStuffAway final : public slate::ManualSkill {
   double edge_shift_ = 0.0;
   double seen_since_ = -1.0;
   double look_start_ = 0.0;
-  double ended_at_ = -1.0;  // when the last raised skill finished
+  double compared_at_ = -1.0e9;  // when ShelfDetect's edge was last compared with the tested one
+  double ended_at_ = -1.0;       // when the last raised skill finished
   double grasp_off_since_ = -1.0;
   std::uint64_t sub_successes_ = 0, sub_failures_ = 0;  // the raised skill's counts when it was raised
   int tests_ = 0, shelf_moves_ = 0, takes_ = 0, items_lost_ = 0, places_ = 0;
@@ -164,6 +168,7 @@ class PuttingStuffAway final : public slate::ManualSkill {
   bool testing_ = false;  // Compensatory: SurfaceTest raised (after the look)
   bool raising_ = false;  // the current stage's skill is raised (Precondition, Control)
   bool shelf_seen_ = false;
+  bool retesting_ = false;  // the shelf was seen elsewhere; not yet found there
   bool finished_ = false;
 };
 

@@ -19,6 +19,7 @@
 #include "domo/robot/kinematic_robot.hpp"
 #include "domo/robot/robot_bridge.hpp"
 #include "domo/skills/cooperative_skills.hpp"
+#include "domo/skills/putting_stuff_away.hpp"
 #include "domo/skills/surface_skills.hpp"
 #include "domo/slate/process.hpp"
 
@@ -29,8 +30,10 @@ int main(int argc, char** argv) {
   std::string format = "text";
   std::string out;
   bool wires = true;
-  app.add_option("--graph", graph, "the skill graph: chapter8 (Fig. 8-8) or surface (Fig. 7-6, 7-9)")
-      ->check(CLI::IsMember({"chapter8", "surface"}))
+  app.add_option("--graph", graph,
+                 "the skill graph: chapter8 (Fig. 8-8), surface (Fig. 7-6, 7-9) or putting_stuff_away (both, and "
+                 "Fig. 10-16)")
+      ->check(CLI::IsMember({"chapter8", "surface", "putting_stuff_away"}))
       ->capture_default_str();
   app.add_option("--format", format, "text, dot or table")
       ->check(CLI::IsMember({"text", "dot", "table"}))
@@ -57,6 +60,14 @@ int main(int argc, char** argv) {
     const skills::CooperativeSkills s = skills::CooperativeSkills::declare(process, bridge, kit, persons);
     process.add<skills::TaskRequest>("TakeRequest", *s.task, *s.assisted_grasp);
     process.add<skills::TaskRequest>("GiveRequest", *s.task, *s.assisted_give);
+  } else if (graph == "putting_stuff_away") {
+    // The chapter 8 and the surface graphs on one arm's primitives, PuttingStuffAway layered on them.
+    const skills::BodyModules body = skills::BodyModules::declare(process, bridge, kit);
+    const skills::ArmPrimitives arm = skills::ArmPrimitives::declare(process, body, body::Side::right);
+    const skills::CooperativeSkills c = skills::CooperativeSkills::declare(process, body, arm, persons);
+    const skills::SurfaceSkills s = skills::SurfaceSkills::declare(process, body, arm, shelves);
+    const skills::PuttingStuffAway& put = skills::PuttingStuffAway::declare(process, arm, c, s);
+    process.add<skills::TaskRequest>("ShelfRequest", arm.task, put);
   } else {
     const skills::SurfaceSkills s = skills::SurfaceSkills::declare(process, bridge, kit, shelves);
     process.add<skills::TaskRequest>("TestRequest", *s.task, *s.surface_test);

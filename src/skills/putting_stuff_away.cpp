@@ -62,7 +62,7 @@ PuttingStuffAway::PuttingStuffAway(slate::Process& p, const PuttingStuffAwayModu
   grasp_ = reads(m_.arm.grasp.output());
   retract_status_ = reads(m_.arm.retract.status());
   seek_raise_ = raises(m_.arm.bridge.arbitrator(robot::Resource::head), m_.seek, params_.seek_boost,
-                       "Ready, Compensatory, Detect: find and fixate the shelf");
+                       "Ready-Detect: find the shelf, compare it with the tested one");
   test_raise_ = raises(m_.arm.task, m_.test, params_.skill_boost, "Compensatory: verify the shelf surface");
   take_raise_ = raises(m_.arm.task, m_.take, params_.skill_boost, "Precondition: take an item from the person");
   place_raise_ = raises(m_.arm.task, m_.place, params_.skill_boost, "Control: deposit the item on the shelf");

@@ -28,9 +28,16 @@ const sim::Scenario& checked(const sim::Scenario& s, const std::string& object) 
 
 }  // namespace
 
+skills::SwitchHandsParams PuttingStuffAwayRig::bottleSwitchParams() {
+  skills::SwitchHandsParams p;
+  p.grip_from_tip = 0.02;
+  return p;
+}
+
 PuttingStuffAwayRig::PuttingStuffAwayRig(const sim::Scenario& sc, const sim::SimParams& sim_params,
                                          skills::PuttingStuffAwayParams params, const std::string& object_name,
-                                         std::size_t trace)
+                                         std::size_t trace, body::Side place_side,
+                                         const skills::SwitchHandsParams& switch_params)
     : scenario(checked(sc, object_name)), object(object_name), robot(scenario, sim_params), kit(robot.robotModel()) {
   clock = SteppedClock(robot.timeNs());
   clock.attach(robot);
@@ -42,36 +49,64 @@ PuttingStuffAwayRig::PuttingStuffAwayRig(const sim::Scenario& sc, const sim::Sim
   body = std::make_unique<skills::BodyModules>(skills::BodyModules::declare(*process, *bridge, kit));
   arm = std::make_unique<skills::ArmPrimitives>(skills::ArmPrimitives::declare(*process, *body, body::Side::right));
   c = skills::CooperativeSkills::declare(*process, *body, *arm, person_percepts);
-  s = skills::SurfaceSkills::declare(*process, *body, *arm, shelf_percepts);
   // The prior knowledge: "the object handed over is a bottle of length L" (no TipEstimate).
   skills::GraspTipPriorParams tip;
   tip.object_length = scenario.findObject(object)->length;
-  skill = &skills::PuttingStuffAway::declare(*process, *arm, c, s, params, tip);
-  request = &process->add<skills::TaskRequest>("ShelfRequest", arm->task, *skill);
+  if (place_side == body::Side::right) {
+    place = arm.get();
+    s = skills::SurfaceSkills::declare(*process, *body, *arm, shelf_percepts);
+    skill = &skills::PuttingStuffAway::declare(*process, *arm, c, s, params, tip);
+  } else {
+    left = std::make_unique<skills::ArmPrimitives>(skills::ArmPrimitives::declare(*process, *body, body::Side::left));
+    place = left.get();
+    s = skills::SurfaceSkills::declare(*process, *body, *left, shelf_percepts);
+    take_tip = &process->add<skills::GraspTipPrior>(*arm, nullptr, tip);  // SwitchHands' x̂_t
+    skills::PostureMoveParams hp;
+    hp.arrived_tolerance = 0.1;  // the holder's wrist sags under the object (as switch_hands_rig)
+    holder_move = &process->add<skills::PostureMove>(*body, body::Side::right, hp);
+    receiver_move = &process->add<skills::PostureMove>(*body, body::Side::left);
+    skills::TipServoParams pp = skills::palmServoParams();
+    pp.pose.controller.sigma = 0.002;
+    palm = &process->add<skills::PalmServo>(*body, body::Side::left, palm_sightings, robot.eyeIntrinsics(), pp);
+    skills::WatchHandParams wp;
+    wp.head.reference_width = robot.eyeIntrinsics().width;
+    watch = &process->add<skills::WatchHand>(*bridge, kit.arm(body::Side::left), wp);
+    lower = &process->add<skills::CompliantLowerModule>(*body, body::Side::left);
+    sw = &process->add<skills::SwitchHands>(skills::SwitchHandsModules{*arm, *left, take_tip->output(), *holder_move,
+                                                                       *receiver_move, *palm, *watch, *lower},
+                                            switch_params);
+    skill = &skills::PuttingStuffAway::declare(*process, *arm, c, *left, s, *sw, *take_tip, params, tip);
+    skills::PalmDetectorParams dp;
+    dp.side = body::Side::left;
+    palm_detector = std::make_unique<skills::PalmDetector>(robot.robotModel(), dp);
+    palm_runner = std::make_unique<skills::PalmPerceptionRunner>(robot, *palm_detector, palm_sightings);
+  }
+  request = &process->add<skills::TaskRequest>("ShelfRequest", place->task, *skill);
   shelf_runner = std::make_unique<skills::ShelfPerceptionRunner>(robot, shelf_detector, shelf_percepts);
   skills::PersonDetectorParams dp;
   dp.ses_origin_W = skills::egoSphereOrigin(robot.robotModel());
   dp.seed = scenario.seed;
   person_detector = std::make_unique<skills::PersonDetector>(dp);
   person_runner = std::make_unique<skills::PerceptionRunner>(robot, *person_detector, person_percepts);
+  presentation.timeout = 30.0;
   process->start();
 }
 
 void PuttingStuffAwayRig::perceive() {
   person_runner->poll();  // both runners read the right eye's newest frame
   shelf_runner->poll();
+  if (palm_runner) palm_runner->poll();
   // The person answers AssistedGrasp's cue (its hand offered toward them) by holding the object out.
   const slate::Stage g = c.assisted_grasp->stage();
   if (person_answers && (g == slate::Stage::precondition || g == slate::Stage::detect) && robot.person().idle()) {
     const bool right = robot.person().holding(0) == object, left = robot.person().holding(1) == object;
     if (right || left) {
-      sim::PersonAction hand_over;
+      sim::PersonAction hand_over = presentation;
       hand_over.type = sim::PersonAction::Type::hand_over;
       hand_over.object = object;
       hand_over.hand = right ? "right" : "left";
       hand_over.side = "right";
-      hand_over.timeout = 30.0;
-      robot.person().enqueue(hand_over);  // the orientation error drawn from N(0, 9°), §8.3.1
+      robot.person().enqueue(hand_over);  // the orientation error drawn from N(0, σ), §8.3.1: σ ≈ 9°
       ++hand_overs;
     }
   }

@@ -21,6 +21,7 @@ const char* toString(PuttingStuffAwayOutcome o) noexcept {
     case PuttingStuffAwayOutcome::no_shelf: return "no_shelf";
     case PuttingStuffAwayOutcome::no_surface: return "no_surface";
     case PuttingStuffAwayOutcome::not_taken: return "not_taken";
+    case PuttingStuffAwayOutcome::not_transferred: return "not_transferred";
     case PuttingStuffAwayOutcome::not_placed: return "not_placed";
   }
   return "unknown";
@@ -48,23 +49,32 @@ void PuttingStuffAwayParams::validate() const {
   if (!(look_timeout > look_time) || !std::isfinite(look_timeout)) bad("look_timeout", "must exceed look_time");
   if (!(recheck_time >= 0.0) || !std::isfinite(recheck_time)) bad("recheck_time", "must be >= 0");
   if (!(retract_timeout >= 0.0) || !std::isfinite(retract_timeout)) bad("retract_timeout", "must be >= 0");
-  if (max_tests < 1 || max_takes < 1 || max_places < 1) bad("max_*", "must be >= 1");
+  if (max_tests < 1 || max_takes < 1 || max_places < 1 || max_transfers < 1) bad("max_*", "must be >= 1");
 }
 
 PuttingStuffAway::PuttingStuffAway(slate::Process& p, const PuttingStuffAwayModules& modules,
                                    const PuttingStuffAwayParams& params)
     : ManualSkill(p, "PuttingStuffAway", params.skill), m_(modules), params_(params) {
   params_.validate();
-  // Requested on the arm's task arbitrator like the skills it layers, but it never requests the
-  // arbitrator itself: SurfaceTest, AssistedGrasp and SurfacePlace, raised above it, take it in turn.
+  const ArmPrimitives& take_arm = m_.take.modules().arm;
+  two_arms_ = take_arm.side != m_.arm.side;
+  if (two_arms_ && !m_.transfer)
+    throw std::invalid_argument("PuttingStuffAway: AssistedGrasp on the other arm needs SwitchHands to pass the item");
+  // Requested on the task arbitrator(s) like the skills it layers, but it never requests one itself:
+  // SurfaceTest, AssistedGrasp, SwitchHands and SurfacePlace, raised above it, take them in turn.
   competes(m_.arm.task, params_.task_priority);
+  if (two_arms_) competes(take_arm.task, params_.task_priority);
   shelf_ = reads(m_.shelf);
   grasp_ = reads(m_.arm.grasp.output());
+  if (two_arms_) take_grasp_ = reads(take_arm.grasp.output());
   retract_status_ = reads(m_.arm.retract.status());
   seek_raise_ = raises(m_.arm.bridge.arbitrator(robot::Resource::head), m_.seek, params_.seek_boost,
                        "Ready-Detect: find the shelf, compare it with the tested one");
   test_raise_ = raises(m_.arm.task, m_.test, params_.skill_boost, "Compensatory: verify the shelf surface");
-  take_raise_ = raises(m_.arm.task, m_.take, params_.skill_boost, "Precondition: take an item from the person");
+  take_raise_ = raises(take_arm.task, m_.take, params_.skill_boost, "Precondition: take an item from the person");
+  if (two_arms_)
+    transfer_raise_ = raises(take_arm.task, *m_.transfer, params_.skill_boost,
+                             "Precondition: pass the item to the hand nearest the shelf");
   place_raise_ = raises(m_.arm.task, m_.place, params_.skill_boost, "Control: deposit the item on the shelf");
 }
 
@@ -83,8 +93,27 @@ PuttingStuffAway& PuttingStuffAway::declare(slate::Process& p, const ArmPrimitiv
   return skill;
 }
 
+PuttingStuffAway& PuttingStuffAway::declare(slate::Process& p, const ArmPrimitives& take_arm,
+                                            const CooperativeSkills& c, const ArmPrimitives& place_arm,
+                                            const SurfaceSkills& s, SwitchHands& transfer,
+                                            const GraspTipPrior& take_tip, const PuttingStuffAwayParams& params,
+                                            const GraspTipPriorParams& tip) {
+  if (!c.assisted_grasp || !s.surface_test || !s.surface_place || !s.shelf_detect || !s.shelf_seek)
+    throw std::invalid_argument("PuttingStuffAway::declare: the chapter 8 and the surface graphs must be declared");
+  if (c.task != &take_arm.task || s.task != &place_arm.task || take_arm.side == place_arm.side ||
+      take_tip.side() != take_arm.side)
+    throw std::invalid_argument(
+        "PuttingStuffAway::declare: the chapter 8 graph and take_tip on take_arm, the surface graph on the other arm");
+  const GraspTipPrior& prior = p.add<GraspTipPrior>(place_arm, &s.surface_place->tipWire(), tip, &take_tip);
+  const PuttingStuffAwayModules m{place_arm,         s.shelf_detect->output(), *s.shelf_seek, *s.surface_test,
+                                  *c.assisted_grasp, *s.surface_place,         &transfer};
+  PuttingStuffAway& skill = p.add<PuttingStuffAway>(m, params);
+  skill.tip_prior_ = &prior;
+  return skill;
+}
+
 bool PuttingStuffAway::activated() {
-  const bool raised = m_.arm.task.wasRaised(id());
+  const bool raised = m_.arm.task.wasRaised(id()) || (two_arms_ && m_.take.modules().arm.task.wasRaised(id()));
   if (!raised) finished_ = false;
   return raised && !finished_;
 }
@@ -129,6 +158,15 @@ bool PuttingStuffAway::itemLost() noexcept {
   return now() - grasp_off_since_ >= params_.lost_time;
 }
 
+bool PuttingStuffAway::takenItemLost() noexcept {
+  if (take_grasp_->grasped) {
+    take_off_since_ = -1.0;
+    return false;
+  }
+  if (take_off_since_ < 0.0) take_off_since_ = now();
+  return now() - take_off_since_ >= params_.lost_time;
+}
+
 bool PuttingStuffAway::begin(const slate::ManualSkill& skill) noexcept {
   if (ended_at_ >= 0.0 && now() - ended_at_ < kGap) return false;
   sub_successes_ = skill.successes();
@@ -150,13 +188,14 @@ StageResult PuttingStuffAway::fail(PuttingStuffAwayOutcome o) noexcept {
 void PuttingStuffAway::onEnter(Stage s) {
   if (raising_ || testing_) end();  // a stage left while a layered skill was raised: it is withdrawn
   testing_ = false;
-  grasp_off_since_ = -1.0;
+  transferring_ = false;
+  grasp_off_since_ = take_off_since_ = -1.0;
   startLook();
   if (s == Stage::wait) shelf_seen_ = false;
   if (s == Stage::ready) {
     outcome_ = PuttingStuffAwayOutcome::none;
     last_retry_ = PuttingStuffAwayRetry::none;
-    run_tests_ = run_take_failures_ = run_place_failures_ = 0;
+    run_tests_ = run_take_failures_ = run_place_failures_ = run_transfer_failures_ = 0;
   }
 }
 
@@ -202,9 +241,17 @@ StageResult PuttingStuffAway::compensatory() {
 
 StageResult PuttingStuffAway::precondition() {
   // The second Ready of Fig. 10-16: "Activate AssistedGrasp to take an item from a person and wait for
-  // GraspDetect." Already holding (a re-test with the item in the hand): nothing to take.
+  // GraspDetect", then its Precondition: "Use SwitchHands to transfer the object to the hand nearest the
+  // shelf". Already holding in the placing hand (a re-test with the item in it): nothing to take.
+  if (transferring_) return transfer();
   if (!raising_) {
     if (grasp_->grasped) return StageResult::done();
+    if (two_arms_ && take_grasp_->grasped) {  // held by the hand that took it: pass it over
+      if (!begin(*m_.transfer)) return StageResult::running();
+      transferring_ = true;
+      ++transfers_;
+      return transfer();
+    }
     if (now() - compared_at_ > params_.recheck_time) {
       // The empty hand: the shelf looked at again before the hand-over, and tested again if it moved.
       const Look l = look();
@@ -221,13 +268,40 @@ StageResult PuttingStuffAway::precondition() {
   take_raise_.raise();
   if (m_.take.successes() > sub_successes_) {
     end();
-    if (grasp_->grasped) return StageResult::done();
+    if (two_arms_ ? take_grasp_->grasped : grasp_->grasped)
+      return two_arms_ ? StageResult::running() : StageResult::done();  // two arms: SwitchHands next
     ++run_take_failures_;  // taken, but GraspDetect no longer agrees: ask again
   } else if (m_.take.failures() > sub_failures_) {
     end();
     ++run_take_failures_;
   }
   if (run_take_failures_ >= params_.max_takes) return fail(PuttingStuffAwayOutcome::not_taken);
+  return StageResult::running();
+}
+
+StageResult PuttingStuffAway::transfer() noexcept {
+  // "If a person suddenly removes the grasped object from the Domo's hand during SwitchHands, then Domo
+  // will automatically direct its gaze back to the person and AssistedGrasp will wait to be handed another
+  // object": neither hand holds it any more (SwitchHands' own Success releases the holder's grasp).
+  const SwitchHands& sw = *m_.transfer;
+  if (sw.stage() != Stage::success && !grasp_->grasped && takenItemLost()) {
+    end();
+    transferring_ = false;
+    ++items_lost_;
+    last_retry_ = PuttingStuffAwayRetry::item_lost;
+    return StageResult::running();  // AssistedGrasp next
+  }
+  transfer_raise_.raise();
+  if (sw.successes() > sub_successes_) {
+    end();
+    transferring_ = false;
+    return grasp_->grasped ? StageResult::done() : StageResult::running();
+  }
+  if (sw.failures() > sub_failures_) {
+    end();
+    transferring_ = false;
+    if (++run_transfer_failures_ >= params_.max_transfers) return fail(PuttingStuffAwayOutcome::not_transferred);
+  }
   return StageResult::running();
 }
 

@@ -22,32 +22,29 @@ namespace {
 sim::Scenario scene() { return sim::loadScenario(dataPath("skills/scenarios/putting_stuff_away.json")); }
 
 struct Rig : examples::PuttingStuffAwayRig {
-  explicit Rig(const sim::Scenario& sc = scene())
-      : examples::PuttingStuffAwayRig(sc, examples::puttingStuffAwaySimParams()) {
+  explicit Rig(const sim::Scenario& sc = scene(), body::Side place_side = body::Side::right)
+      : examples::PuttingStuffAwayRig(sc, examples::puttingStuffAwaySimParams(), {}, "bottle", 0, place_side) {
     if (std::getenv("PUTAWAY_DEBUG")) {
       after_cycle = [this] {
         const Stage st = skill->stage(), t = s.surface_test->stage(), g = c.assisted_grasp->stage(),
-                    p = s.surface_place->stage();
-        if (st != last_[0] || t != last_[1] || g != last_[2] || p != last_[3]) {
-          std::printf("%7.2f PuttingStuffAway %-12s SurfaceTest %-12s AssistedGrasp %-12s SurfacePlace %-12s head %s\n",
-                      process->now(), std::string(slate::toString(st)).c_str(), std::string(slate::toString(t)).c_str(),
-                      std::string(slate::toString(g)).c_str(), std::string(slate::toString(p)).c_str(),
-                      owner(robot::Resource::head).c_str());
+                    p = s.surface_place->stage(), w = sw ? sw->stage() : Stage::wait;
+        if (st != last_[0] || t != last_[1] || g != last_[2] || p != last_[3] || w != last_[4]) {
+          std::printf(
+              "%7.2f PuttingStuffAway %-12s SurfaceTest %-12s AssistedGrasp %-12s SwitchHands %-12s "
+              "SurfacePlace %-12s head %s\n",
+              process->now(), std::string(slate::toString(st)).c_str(), std::string(slate::toString(t)).c_str(),
+              std::string(slate::toString(g)).c_str(), std::string(slate::toString(w)).c_str(),
+              std::string(slate::toString(p)).c_str(), owner(robot::Resource::head).c_str());
           last_[0] = st;
           last_[1] = t;
           last_[2] = g;
           last_[3] = p;
-          if (t == Stage::wait) {
-            const SurfaceModel& m = s.surface_test->model();
-            std::printf("        SurfaceTest: %s, height %.3f (ok %d), edge %.3f %.3f %.3f, premature %d, depth %.3f\n",
-                        toString(m.outcome), m.height.value, m.height.ok(), m.edge_mid_W.x(), m.edge_mid_W.y(),
-                        m.edge_mid_W.z(), m.premature_contact, m.reach_depth);
-          }
+          last_[4] = w;
         }
       };
     }
   }
-  Stage last_[4] = {Stage::failure, Stage::failure, Stage::failure, Stage::failure};
+  Stage last_[5] = {Stage::failure, Stage::failure, Stage::failure, Stage::failure, Stage::failure};
 };
 
 void expectPutAway(const Rig& rig) {
@@ -160,6 +157,51 @@ TEST(PuttingStuffAwaySim, TheShelfMovedIsTestedAgainBeforeThePlacement) {
   EXPECT_FALSE(rig.inHand());
   EXPECT_EQ(rig.robot.instabilityCount(), 0u);
   RecordProperty("bottle_tilt_deg", static_cast<int>(std::lround(rig.tiltDeg())));
+}
+
+TEST(PuttingStuffAwaySim, WithTheShelfNearTheLeftArmTheBottleIsPassedToSwitchHands) {
+  // Fig. 10-17 I-L: the shelf within the left arm's workspace, the person handing into the right hand. The
+  // left arm tests the shelf; after the hand-over PuttingStuffAway raises SwitchHands (right to left, x̂_t from
+  // the right hand's GraspTipPrior). SwitchHands plans no good hand-over of a bottle yet
+  // (docs/putting-stuff-away.md): after max_transfers failed attempts the skill gives up, the arms handed back.
+  Rig rig(sim::loadScenario(dataPath("skills/scenarios/putting_stuff_away_two_arms.json")), body::Side::left);
+  ASSERT_TRUE(rig.skill->twoArms());
+  rig.request->set(true);
+  std::string outcomes;
+  bool tip_when_started = false, right_held_when_started = false;
+  Stage last = Stage::wait;
+  std::uint64_t failures = 0;
+  const bool done = rig.runUntil(
+      [&] {
+        const Stage w = rig.sw->stage();
+        if (w == Stage::precondition && last != Stage::precondition && rig.sw->attempts() == 1) {
+          tip_when_started = rig.take_tip->output().value().tip_H.ok();
+          right_held_when_started = rig.arm->grasp.output().value().grasped && rig.inHand(body::Side::right);
+        }
+        if (rig.sw->failures() > failures) {
+          failures = rig.sw->failures();
+          outcomes += std::string(toString(rig.sw->outcome())) + " ";
+        }
+        last = w;
+        return rig.finished();
+      },
+      150.0);
+  std::printf("SwitchHands outcomes: %s; PuttingStuffAway %s at %.1f s\n", outcomes.c_str(),
+              toString(rig.skill->outcome()), rig.process->now());
+  ASSERT_TRUE(done) << "stage " << slate::toString(rig.skill->stage());
+  EXPECT_EQ(rig.s.surface_test->name(), "SurfaceTest.left");
+  EXPECT_EQ(rig.skill->surface().outcome, SurfaceOutcome::found);  // the left arm touched the shelf
+  EXPECT_GE(rig.skill->takes(), 1);
+  EXPECT_TRUE(tip_when_started);  // SwitchHands started on the right hand's grasp and its prior tip
+  EXPECT_TRUE(right_held_when_started);
+  EXPECT_EQ(rig.skill->transfers(), rig.skill->params().max_transfers);
+  EXPECT_EQ(rig.skill->outcome(), PuttingStuffAwayOutcome::not_transferred);
+  EXPECT_EQ(rig.skill->places(), 0);
+  rig.request->set(false);
+  rig.run(1.0);
+  EXPECT_EQ(rig.owner(robot::Resource::left_arm), "RetractArm.left");
+  EXPECT_EQ(rig.owner(robot::Resource::right_arm), "RetractArm.right");
+  RecordProperty("switch_hands_outcomes", outcomes);
 }
 
 TEST(PuttingStuffAwayParams, RejectBadValues) {

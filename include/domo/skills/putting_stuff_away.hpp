@@ -50,18 +50,21 @@
 #include "domo/skills/surface_place.hpp"
 #include "domo/skills/surface_skills.hpp"
 #include "domo/skills/surface_test.hpp"
+#include "domo/skills/switch_hands.hpp"
 #include "domo/slate/manual_skill.hpp"
 
 namespace domo::skills {
 
-/// The modules PuttingStuffAway layers (references: never missing), all on one arm.
+/// The modules PuttingStuffAway layers (references: never missing).
 struct PuttingStuffAwayModules {
-  ArmPrimitives arm;               // the arm that tests the shelf, takes the item and places it
+  ArmPrimitives arm;               // the arm nearest the shelf: it tests the shelf and places the item
   slate::Wire<ShelfState>& shelf;  // ShelfDetect's output
   ShelfSeek& seek;                 // on the head
   SurfaceTest& test;               // on arm
-  AssistedGrasp& take;             // on arm
+  AssistedGrasp& take;             // on the arm nearest the person (arm, or the other one)
   SurfacePlace& place;             // on arm; its tip wire written by GraspTipPrior
+  // From take's arm (the holder) to arm (the receiver); required when take is on the other arm.
+  SwitchHands* transfer = nullptr;
 };
 
 struct PuttingStuffAwayParams {
@@ -77,11 +80,20 @@ struct PuttingStuffAwayParams {
   int max_tests = 2;             // SurfaceTest runs without a found surface before giving up (ours)
   int max_takes = 3;             // AssistedGrasp failures before giving up (ours)
   int max_places = 2;            // SurfacePlace failures before giving up (ours)
+  int max_transfers = 2;         // SwitchHands failures before giving up (ours)
   slate::ManualSkillParams skill{};
   void validate() const;
 };
 
-enum class PuttingStuffAwayOutcome : std::uint8_t { none, placed, no_shelf, no_surface, not_taken, not_placed };
+enum class PuttingStuffAwayOutcome : std::uint8_t {
+  none,
+  placed,
+  no_shelf,
+  no_surface,
+  not_taken,
+  not_transferred,
+  not_placed
+};
 const char* toString(PuttingStuffAwayOutcome o) noexcept;
 
 /// Why the skill last went back to an earlier stage (none: it did not).
@@ -99,6 +111,14 @@ class PuttingStuffAway final : public slate::ManualSkill {
   static PuttingStuffAway& declare(slate::Process& p, const ArmPrimitives& arm, const CooperativeSkills& c,
                                    const SurfaceSkills& s, const PuttingStuffAwayParams& params = {},
                                    const GraspTipPriorParams& tip = {});
+  /// The two-arm composition of Fig. 10-16: the chapter 8 graph on `take_arm` (nearest the person), the
+  /// surface graph on `place_arm` (nearest the shelf) and SwitchHands from the first to the second, whose tip
+  /// wire must be `take_tip`'s output. Adds GraspTipPrior on place_arm (SurfacePlace's tip, its top end from
+  /// take_tip's when the grasp forms). Throws on graphs of the wrong arms.
+  static PuttingStuffAway& declare(slate::Process& p, const ArmPrimitives& take_arm, const CooperativeSkills& c,
+                                   const ArmPrimitives& place_arm, const SurfaceSkills& s, SwitchHands& transfer,
+                                   const GraspTipPrior& take_tip, const PuttingStuffAwayParams& params = {},
+                                   const GraspTipPriorParams& tip = {});
 
   PuttingStuffAwayOutcome outcome() const noexcept { return outcome_; }
   PuttingStuffAwayRetry lastRetry() const noexcept { return last_retry_; }
@@ -112,6 +132,9 @@ class PuttingStuffAway final : public slate::ManualSkill {
   int itemsLost() const noexcept { return items_lost_; }
   /// SurfacePlace requests, in all runs.
   int places() const noexcept { return places_; }
+  /// SwitchHands requests, in all runs (0 with one arm).
+  int transfers() const noexcept { return transfers_; }
+  bool twoArms() const noexcept { return two_arms_; }
   /// The surface this skill places on (SurfaceTest's last found model; outcome none before).
   const SurfaceModel& surface() const noexcept { return surface_; }
   /// ShelfDetect's edge at the last comparison, and its distance from the tested edge (m).
@@ -138,8 +161,11 @@ class PuttingStuffAway final : public slate::ManualSkill {
   /// Raises ShelfSeek and compares ShelfDetect's edge with the tested one once seen for look_time.
   Look look() noexcept;
   void startLook() noexcept;
-  /// The held item is lost (GraspDetect off for lost_time).
+  /// The held item is lost (GraspDetect of the placing arm off for lost_time).
   bool itemLost() noexcept;
+  /// The same for the taking arm's GraspDetect.
+  bool takenItemLost() noexcept;
+  slate::StageResult transfer() noexcept;
   /// Starts raising `skill` (its counts noted) unless one was raised less than a gap ago; false then.
   bool begin(const slate::ManualSkill& skill) noexcept;
   void end() noexcept;
@@ -148,9 +174,9 @@ class PuttingStuffAway final : public slate::ManualSkill {
   PuttingStuffAwayModules m_;
   PuttingStuffAwayParams params_;
   slate::Reader<ShelfState> shelf_;
-  slate::Reader<GraspPercept> grasp_;
+  slate::Reader<GraspPercept> grasp_, take_grasp_;
   slate::Reader<MotorStatus> retract_status_;
-  slate::Raise seek_raise_, test_raise_, take_raise_, place_raise_;
+  slate::Raise seek_raise_, test_raise_, take_raise_, place_raise_, transfer_raise_;
   SurfaceModel surface_;
   const GraspTipPrior* tip_prior_ = nullptr;
   PuttingStuffAwayOutcome outcome_ = PuttingStuffAwayOutcome::none;
@@ -161,12 +187,14 @@ class PuttingStuffAway final : public slate::ManualSkill {
   double look_start_ = 0.0;
   double compared_at_ = -1.0e9;  // when ShelfDetect's edge was last compared with the tested one
   double ended_at_ = -1.0;       // when the last raised skill finished
-  double grasp_off_since_ = -1.0;
+  double grasp_off_since_ = -1.0, take_off_since_ = -1.0;
   std::uint64_t sub_successes_ = 0, sub_failures_ = 0;  // the raised skill's counts when it was raised
-  int tests_ = 0, shelf_moves_ = 0, takes_ = 0, items_lost_ = 0, places_ = 0;
-  int run_tests_ = 0, run_take_failures_ = 0, run_place_failures_ = 0;
-  bool testing_ = false;  // Compensatory: SurfaceTest raised (after the look)
-  bool raising_ = false;  // the current stage's skill is raised (Precondition, Control)
+  int tests_ = 0, shelf_moves_ = 0, takes_ = 0, items_lost_ = 0, places_ = 0, transfers_ = 0;
+  int run_tests_ = 0, run_take_failures_ = 0, run_place_failures_ = 0, run_transfer_failures_ = 0;
+  bool two_arms_ = false;
+  bool transferring_ = false;  // Precondition: SwitchHands raised (after AssistedGrasp)
+  bool testing_ = false;       // Compensatory: SurfaceTest raised (after the look)
+  bool raising_ = false;       // the current stage's skill is raised (Precondition, Control)
   bool shelf_seen_ = false;
   bool retesting_ = false;  // the shelf was seen elsewhere; not yet found there
   bool finished_ = false;

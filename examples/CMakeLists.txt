@@ -125,4 +125,11 @@ if(DOMO_BUILD_TESTS AND TARGET domo_putting_stuff_away)
 endif()
 if(TARGET domo_putting_stuff_away_experiment)
   target_link_libraries(domo_putting_stuff_away_experiment PRIVATE nlohmann_json::nlohmann_json)
+  # Fig. 10-19's short variant: bottle C once per subject (trials, records, report).
+  if(DOMO_BUILD_TESTS)
+    add_test(NAME examples.putting_stuff_away_experiment_quick
+      COMMAND domo_putting_stuff_away_experiment --reps 1 --only C --jobs 2
+              --report ${CMAKE_BINARY_DIR}/test-out/putting_stuff_away_experiment)
+    set_tests_properties(examples.putting_stuff_away_experiment_quick PROPERTIES LABELS skills TIMEOUT 300)
+  endif()
 endif()

@@ -82,13 +82,11 @@ json runTrial(const Spec& spec) {
               {"diameter_mm", 1000 * spec.bottle->diameter},
               {"length_mm", 1000 * spec.bottle->length}};
   bool grasp_scored = false, grasp = false;
-  double handover_error = -1.0;
   r.after_cycle = [&] {
     // Grasp: when the skill leaves AssistedGrasp's stage the first time with the bottle, is it held (truth)?
     if (!grasp_scored && r.skill->stage() == slate::Stage::detect) {
       grasp_scored = true;
       grasp = r.inHand() && r.arm->grasp.output().value().grasped;
-      handover_error = r.robot.person().lastHandOverError();
     }
   };
   r.request->set(true);
@@ -105,7 +103,8 @@ json runTrial(const Spec& spec) {
   rec["places"] = r.skill->places();
   rec["items_lost"] = r.skill->itemsLost();
   rec["hand_overs"] = r.hand_overs;
-  rec["handover_error_deg"] = handover_error * 180.0 / M_PI;
+  // The orientation error the person's last hand-over drew (none without one).
+  rec["handover_error_deg"] = r.hand_overs > 0 ? r.robot.person().lastHandOverError() * 180.0 / M_PI : -1.0;
   rec["placement"] =
       r.s.surface_place->decision().ok() ? skills::toString(r.s.surface_place->decision().placement) : "none";
   rec["eta"] = r.s.surface_place->decision().stability;
@@ -169,11 +168,17 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
   }
   md << "\nOutcomes reported by the skill:";
   for (const auto& [k, n] : outcomes) md << " " << k << " " << n << ";";
-  md << "\n\n## Trials\n\n| trial | subject | bottle | hand-over error (°) | grasp | placement (η) | tilt (°) | "
-        "place | stand | skill outcome | time (s) |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "\n\n## Trials\n\nhand-overs: the person's; takes: AssistedGrasp runs (each up to three cues); lost: "
+        "the bottle lost from the hand after a take; hand-over error: the last hand-over's drawn orientation error.\n\n"
+        "| trial | subject | bottle | hand-overs | takes | lost | hand-over error (°) | grasp | placement (η) | "
+        "tilt (°) | place | stand | skill outcome | time (s) "
+        "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const json& r : recs)
     md << "| " << r.at("trial").get<int>() << " | " << r.at("subject").get<std::string>() << " | "
-       << r.at("bottle").get<std::string>() << " | " << examples::fixed(r.at("handover_error_deg").get<double>(), 1)
+       << r.at("bottle").get<std::string>() << " | " << r.at("hand_overs").get<int>() << " | "
+       << r.at("takes").get<int>() << " | " << r.at("items_lost").get<int>() << " | "
+       << (r.at("handover_error_deg").get<double>() < 0 ? std::string("—")
+                                                        : examples::fixed(r.at("handover_error_deg").get<double>(), 1))
        << " | " << (r.at("grasp").get<bool>() ? "yes" : "no") << " | " << r.at("placement").get<std::string>() << " ("
        << examples::fixed(r.at("eta").get<double>(), 2) << ") | " << examples::fixed(r.at("tilt_deg").get<double>(), 0)
        << " | " << (r.at("place").get<bool>() ? "yes" : "no") << " | " << (r.at("stand").get<bool>() ? "yes" : "no")

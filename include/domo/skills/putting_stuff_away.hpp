@@ -1,7 +1,7 @@
 #pragma once
 // PuttingStuffAway (thesis §10.4, Fig. 10-16; Appendix A 22: "Assists a person by putting items on a
-// shelf"): takes items from a person and puts them on a shelf, layering SurfaceTest, AssistedGrasp and
-// SurfacePlace (and, in the thesis, SwitchHands) into one task.
+// shelf"): takes items from a person and puts them on a shelf, layering SurfaceTest, AssistedGrasp,
+// SwitchHands and SurfacePlace into one task.
 //
 //   Ready          Wait until ShelfDetect signals the presence of a shelf.
 //   Compensatory   Using SurfaceTest, verify the location of the shelf surface.
@@ -15,7 +15,9 @@
 // object. Or if the shelf is moved unexpectedly, SurfaceTest will automatically retest the location of
 // the surface."
 //
-// Ours (docs/putting-stuff-away.md), on the template's stages:
+// Ours (docs/putting-stuff-away.md), on the template's stages. "The arm" is the arm nearest the shelf: the
+// one the surface graph (SurfaceTest, SurfacePlace) is declared on; AssistedGrasp's arm is nearest the
+// person — the same arm, or the other one, and then SwitchHands passes the item.
 //   Ready         ShelfDetect has seen the shelf since the request (or a surface is already tested);
 //                 while not, ShelfSeek (VisualSearch) is raised on the head.
 //   Compensatory  ShelfSeek fixates the shelf and ShelfDetect's edge is compared with the edge of the last
@@ -23,23 +25,26 @@
 //                 on the arm's task arbitrator until it finishes (found: on; otherwise again, at most
 //                 max_tests). A surface tested in an earlier run and still where it was is not re-tested
 //                 (§10.4.1: "the SurfaceTest module executed only once at the start of the experiment").
-//   Precondition  (the second Ready) with the hand empty and the shelf last compared more than recheck_time
-//                 ago, the shelf is looked at again (moved → back to Compensatory); then AssistedGrasp
-//                 raised until it succeeds with GraspDetect on (again after a failure, at most max_takes). SwitchHands is not layered in yet: the one arm
-//                 that tested the shelf holds the item, so the shelf is within its reach.
+//   Precondition  (the second Ready) with the hands empty and the shelf last compared more than
+//                 recheck_time ago, the shelf is looked at again (moved → back to Compensatory); then
+//                 AssistedGrasp raised until it succeeds with GraspDetect on (again after a failure, at most
+//                 max_takes); held by the other arm, SwitchHands raised until it succeeds with the arm's
+//                 GraspDetect on (at most max_transfers); both hands empty during SwitchHands (before its
+//                 own release) → AssistedGrasp again.
 //   Detect        RetractArm brings the arm in while ShelfSeek looks at the shelf again: moved by more than
 //                 moved_distance → back to Compensatory (SurfaceTest again, before the placement, with the
-//                 item in the hand: the hand lowered onto the shelf may knock it out, docs/putting-stuff-away.md).
+//                 item in the hand: the hand lowered onto the shelf may knock it out).
 //   Control       SurfacePlace raised until it succeeds (upright or lying down by η, its own choice;
 //                 its Success is ContactDetect / the stall on the shelf and the release), at most
-//                 max_places attempts; the shelf still watched until SurfacePlace starts lowering.
+//                 max_places attempts. The shelf is not watched while it runs.
 //   Success       done once SurfacePlace has relinquished the arm (RetractArm).
 // GraspDetect off for longer than lost_time from Detect until SurfacePlace lets go: the item was taken
 // away → back to Precondition (AssistedGrasp raises PersonSeek: the gaze returns to the person).
 //
-// Activation: like the other task skills, raised on the arm's task arbitrator (its fixed priority there is
-// declared but it never requests the arbitrator: the skills it raises do); VocalRequest's "shelf" binds
-// to it by name. The raise must be held for the whole task (VocalRequest's request_ms). Ticks never allocate.
+// Activation: like the other task skills, raised on a task arbitrator of its arms (its fixed priority there
+// is declared but it never requests the arbitrator: the skills it raises do); VocalRequest's "shelf" binds
+// to it by name. The raise must be held for the whole task (VocalRequest's request_ms). The layered skills'
+// finishing counts and SurfaceTest's model are read from the modules (one process). Ticks never allocate.
 #include <cstdint>
 
 #include "domo/skills/arm_primitives.hpp"

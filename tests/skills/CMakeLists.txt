@@ -67,8 +67,12 @@ if(TARGET domo_sim)
 endif()
 # PuttingStuffAway (thesis §10.4) on the simulated Domo.
 if(TARGET domo_sim)
+  if(TARGET domo_speech)  # VocalRequest's "shelf" raises it
+    set(putting_stuff_away_vocal putting_stuff_away_vocal_test.cpp)
+    set(putting_stuff_away_speech domo::speech)
+  endif()
   domo_add_test(NAME putting_stuff_away_sim LABEL skills
-    SOURCES putting_stuff_away_sim_test.cpp
-    LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
+    SOURCES putting_stuff_away_sim_test.cpp ${putting_stuff_away_vocal}
+    LIBS domo::skills domo::sim domo_examples_rigs ${putting_stuff_away_speech} ${OpenCV_LIBS}
     TIMEOUT 400)
 endif()

@@ -23,6 +23,7 @@
 #ifdef DOMO_HAVE_SPEECH
 #include "domo/skills/chores_skills.hpp"
 #endif
+#include "domo/skills/putting_stuff_away.hpp"
 #include "domo/skills/surface_skills.hpp"
 #include "domo/slate/process.hpp"
 
@@ -34,8 +35,9 @@ int main(int argc, char** argv) {
   std::string out;
   bool wires = true;
   app.add_option("--graph", graph,
-                 "the skill graph: chapter8 (Fig. 8-8), surface (Fig. 7-6, 7-9) or chores (Fig. 10-21, HelpWithChores)")
-      ->check(CLI::IsMember({"chapter8", "surface", "chores"}))
+                 "the skill graph: chapter8 (Fig. 8-8), surface (Fig. 7-6, 7-9), putting_stuff_away (both, and "
+                 "Fig. 10-16) or chores (Fig. 10-21, HelpWithChores)")
+      ->check(CLI::IsMember({"chapter8", "surface", "putting_stuff_away", "chores"}))
       ->capture_default_str();
   app.add_option("--format", format, "text, dot or table")
       ->check(CLI::IsMember({"text", "dot", "table"}))
@@ -71,6 +73,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "domo_wiring: --graph chores needs the speech layer (DOMO_WITH_SPEECH)\n");
     return 1;
 #endif
+  } else if (graph == "putting_stuff_away") {
+    // The chapter 8 and the surface graphs on one arm's primitives, PuttingStuffAway layered on them.
+    const skills::BodyModules body = skills::BodyModules::declare(process, bridge, kit);
+    const skills::ArmPrimitives arm = skills::ArmPrimitives::declare(process, body, body::Side::right);
+    const skills::CooperativeSkills c = skills::CooperativeSkills::declare(process, body, arm, persons);
+    const skills::SurfaceSkills s = skills::SurfaceSkills::declare(process, body, arm, shelves);
+    const skills::PuttingStuffAway& put = skills::PuttingStuffAway::declare(process, arm, c, s);
+    process.add<skills::TaskRequest>("ShelfRequest", arm.task, put);
   } else {
     const skills::SurfaceSkills s = skills::SurfaceSkills::declare(process, bridge, kit, shelves);
     process.add<skills::TaskRequest>("TestRequest", *s.task, *s.surface_test);

@@ -9,48 +9,63 @@
 //     axis point along the grasp axis y_H, on the end that pointed up (in {W}, from the forward
 //     kinematics of the measured arm joints) when GraspDetect first signalled the grasp.
 //
-// It never looks at the simulator: the object's length is the example's prior, everything else is
-// the robot's own sensing. What it cannot know is the hand-over's orientation error (the person
+// It never looks at the simulator: the object's length is the caller's prior (PuttingStuffAway's, the
+// example's), everything else is the robot's own sensing. What it cannot know is the hand-over's orientation error (the person
 // matches the hand's orientation to about 9°, §8.3.1) and a grasp off the object's middle.
 #include "domo/core/types.hpp"
 #include "domo/skills/arm_primitives.hpp"
 #include "domo/skills/surface_place.hpp"
 #include "domo/slate/module.hpp"
 
-namespace domo::examples {
+namespace domo::skills {
 
 struct GraspTipPriorParams {
   double object_length = 0.18;  // m: the prior "a bottle of length L"
   // p_t: the palm centre in {H} (SurfacePlace's)
-  Vec3 palm_point_H = skills::SurfacePlaceParams{}.palm_point_H;
+  Vec3 palm_point_H = SurfacePlaceParams{}.palm_point_H;
+  double forget_time = 0.5;  // s: the top end is kept through a shorter drop-out of GraspDetect (ours)
   int period_ms = 10;
 
   void validate() const;
 };
 
-/// Writes SurfacePlace's tip wire every period: the prior tip while GraspDetect signals a grasp, an
-/// invalid tip (Status::no_estimate) otherwise.
+/// "GraspTipPrior.<side>": writes a tip wire every period — the prior tip while GraspDetect signals a
+/// grasp, an invalid tip (Status::no_estimate) otherwise.
 class GraspTipPrior final : public slate::Module {
  public:
-  GraspTipPrior(slate::Process& p, const skills::ArmPrimitives& arm, skills::SurfacePlace& place,
+  /// On SurfacePlace's tip wire.
+  GraspTipPrior(slate::Process& p, const ArmPrimitives& arm, SurfacePlace& place,
                 const GraspTipPriorParams& params = {});
+  /// On `out` (nullptr: its own wire "GraspTipPrior.<side>.Tip"); with `from`, the top end taken from that
+  /// prior's tip when the grasp forms (the receiving hand of SwitchHands). Throws on bad params or a `from`
+  /// on the same arm.
+  GraspTipPrior(slate::Process& p, const ArmPrimitives& arm, slate::Wire<ObjectTip>* out,
+                const GraspTipPriorParams& params = {}, const GraspTipPrior* from = nullptr);
 
+  slate::Wire<ObjectTip>& output() noexcept { return *out_; }
+  body::Side side() const noexcept { return side_; }
   /// The last tip written with Status::ok (zero before the first grasp).
   const Vec3& tipH() const noexcept { return tip_H_; }
-  /// +1 or −1: the end of y_H taken as the top for the current grasp (0 while nothing is held).
+  /// +1 or −1: the end of y_H taken as the top for the current grasp (0 once nothing is held for forget_time).
   int axisSign() const noexcept { return sign_; }
 
  private:
   void update() noexcept;
+  /// The top end for a grasp that just formed (±1).
+  int topEnd() noexcept;
 
   GraspTipPriorParams params_;
   robot::RobotBridge& bridge_;
   body::Side side_;
   const body::ArmModel& arm_;
-  slate::Reader<skills::GraspPercept> grasp_;
-  slate::Writer<skills::ObjectTip> tip_;
+  const GraspTipPrior* from_ = nullptr;
+  slate::Wire<ObjectTip>* out_ = nullptr;
+  slate::Reader<GraspPercept> grasp_;
+  slate::Reader<ObjectTip> from_tip_;
+  slate::Writer<ObjectTip> tip_;
   Vec3 tip_H_ = Vec3::Zero();
+  double off_since_ = -1.0;
   int sign_ = 0;
 };
 
-}  // namespace domo::examples
+}  // namespace domo::skills

@@ -75,8 +75,6 @@ void ChoresRequests::update() noexcept {
 ChoresSkills ChoresSkills::declare(slate::Process& p, robot::RobotBridge& bridge, const kinematics::BodyKit& kit,
                                    robot::Robot& robot, LatestValue<PersonPercept>& persons,
                                    LatestValue<ShelfPercept>& shelves, const ChoresSkillsParams& params) {
-  if (params.putting_stuff_away)
-    throw std::invalid_argument("ChoresSkillsParams.putting_stuff_away: PuttingStuffAway is not in this library yet");
   const BodyModules body = BodyModules::declare(p, bridge, kit, params.stiffness);
   const ArmPrimitives right = ArmPrimitives::declare(p, body, body::Side::right, params.right_primitives);
   const ArmPrimitives left = ArmPrimitives::declare(p, body, body::Side::left, params.left_primitives);
@@ -88,8 +86,11 @@ ChoresSkills ChoresSkills::declare(slate::Process& p, robot::RobotBridge& bridge
   const SurfaceSkills surface = SurfaceSkills::declare(p, body, right, shelves, sp);
   const BimanualSkills bimanual =
       BimanualSkills::declare(p, body, right, left, chapter8.person_detect->output(), params.bimanual);
-  // PuttingStuffAway (§10.4) goes here, declared on `chapter8` and `surface`, before VocalRequest so that
-  // bindDefaults() binds "shelf" to it (its name is the first of speech::defaultModules(Command::shelf)).
+  // PuttingStuffAway (§10.4) on `chapter8` and `surface` (one arm: the shelf within the right arm's reach),
+  // before VocalRequest so that bindDefaults() binds "shelf" to it (the first of defaultModules(shelf)).
+  PuttingStuffAway* put = nullptr;
+  if (params.putting_stuff_away)
+    put = &PuttingStuffAway::declare(p, right, chapter8, surface, params.put_away, params.put_away_tip);
 
   auto& vocal = p.add<speech::VocalRequest>(bridge, robot, params.vocal);
   // BimanualFixture is requested on the right arm's task arbitrator and lowers the box while also raised on
@@ -105,7 +106,10 @@ ChoresSkills ChoresSkills::declare(slate::Process& p, robot::RobotBridge& bridge
   requests.watch(Command::hold, *chapter8.assisted_grasp);
   requests.watch(Command::help, *chapter8.assisted_grasp);
   requests.watch(Command::give, *chapter8.assisted_give);
-  requests.watch(Command::shelf, *surface.surface_place);
+  if (put)
+    requests.watch(Command::shelf, *put);
+  else
+    requests.watch(Command::shelf, *surface.surface_place);
   requests.watch(Command::box, fixture);
   requests.watch(Command::lower, fixture);
   slate::Wire<MotorStatus>& reach = chapter8.reach->status();
@@ -115,7 +119,7 @@ ChoresSkills ChoresSkills::declare(slate::Process& p, robot::RobotBridge& bridge
   // Not BimanualFixture's cue: after a hand-over, ContactDetect on the right arm (its tare taken with the
   // object in the hand) signals false contacts of up to a second while the cue posture moves (measured in
   // help_with_chores.json); "stop" interrupts it.
-  return ChoresSkills{body, right, left, chapter8, surface, bimanual, &vocal, &requests, bound};
+  return ChoresSkills{body, right, left, chapter8, surface, bimanual, &vocal, &requests, bound, put};
 }
 
 }  // namespace domo::skills

@@ -10,6 +10,8 @@
 //                              AssistedGrasp.right, AssistedGive.right
 //   SurfaceSkills              §7.4-7.5 on the right arm: ShelfDetect, ShelfSeek, SurfaceTest, SurfaceReach,
 //                              SurfacePlace.right
+//   PuttingStuffAway           §10.4 on those two graphs (the shelf within the right arm's reach), with
+//                              GraspTipPrior giving SurfacePlace the held item's tip
 //   BimanualSkills             §10.2: PostureMove on both arms, BimanualServo, BimanualFixture (BimanualPlace)
 //   VocalRequest               §8.1.4: the microphone (pocketsphinx) or the text channel only, bound below
 //   ChoresRequests             the root of Fig. 10-21: ends a command's request when its skill finished, or
@@ -42,6 +44,8 @@
 #include "domo/skills/bimanual_skills.hpp"
 #include "domo/skills/body_modules.hpp"
 #include "domo/skills/cooperative_skills.hpp"
+#include "domo/skills/grasp_tip_prior.hpp"
+#include "domo/skills/putting_stuff_away.hpp"
 #include "domo/skills/latest_value.hpp"
 #include "domo/skills/percepts.hpp"
 #include "domo/skills/surface_skills.hpp"
@@ -77,9 +81,11 @@ struct ChoresSkillsParams {
   control::StiffnessParams stiffness{};
   // vocal.listen: the microphone (pocketsphinx); false: the text channel only
   speech::VocalRequestParams vocal = vocalDefaults();
-  // PuttingStuffAway (§10.4) on the chapter 8 and surface graphs, bound to "shelf" by name. It is declared
-  // here once the module is in the library; until then true throws std::invalid_argument.
-  bool putting_stuff_away = false;
+  // PuttingStuffAway (§10.4) on the chapter 8 and surface graphs of the right arm (the shelf within its
+  // reach: no SwitchHands), bound to "shelf" by name; false: "shelf" raises SurfacePlace.right alone.
+  bool putting_stuff_away = true;
+  PuttingStuffAwayParams put_away{};
+  GraspTipPriorParams put_away_tip{};  // SurfacePlace's tip: the measured grasp and "a bottle of length L"
   ChoresRequestsParams requests{};
 };
 
@@ -135,7 +141,8 @@ struct ChoresSkills {
   BimanualSkills bimanual;
   speech::VocalRequest* vocal = nullptr;
   ChoresRequests* requests = nullptr;
-  std::size_t bound_by_default = 0;  // modules VocalRequest::bindDefaults() bound
+  std::size_t bound_by_default = 0;                // modules VocalRequest::bindDefaults() bound
+  PuttingStuffAway* putting_stuff_away = nullptr;  // with params.putting_stuff_away
 
   /// Declares all of it on `p` (the bridge must exist; `kit` and `robot` outlive the process) with the
   /// shipped learned models (data/learning/). `robot` is VocalRequest's microphone. Throws on bad

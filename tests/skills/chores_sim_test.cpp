@@ -299,24 +299,20 @@ TEST(ChoresSim, TheScenarioRunsThrough) {
   ChoresRig r(setup);
   debugTrace(r);
   const ChoresSkills& s = r.skills();
-  if (std::getenv("CHORES_PROBE")) {
-    auto prev = r.after_cycle;
-    r.after_cycle = [&, prev] {
-      if (prev) prev();
-      const double t = r.process->now();
-      const ContactState& c = s.right.contact.output().value();
-      const ContactState& cl = s.left.contact.output().value();
-      if (t > 26.0 && t < 31.0 && std::lround(t * 100) % 10 == 0)
-        std::printf(
-            "  %.2f R c%d src%d since %.2f exc %.3f | L c%d src%d since %.2f | box-in-R %d box %.3f %.3f %.3f move "
-            "%d\n",
-            t, c.contact, static_cast<int>(c.source), c.since, c.speed_excess, cl.contact, static_cast<int>(cl.source),
-            cl.since, r.inRobotHand("box"), r.objectW("box").x(), r.objectW("box").y(), r.objectW("box").z(),
-            static_cast<int>(s.bimanual.right_move->status().value().phase));
-    };
-  }
+  // Where BimanualPlace left the box: its pose in the cycle BimanualFixture succeeded.
+  Iso3 placed = Iso3::Identity();
+  bool was_placed = false;
+  auto trace = r.after_cycle;
+  r.after_cycle = [&, trace] {
+    if (trace) trace();
+    if (!was_placed && s.bimanual.fixture->successes() > 0) {
+      placed = r.robot.objectPose("box");
+      was_placed = true;
+    }
+  };
   ASSERT_TRUE(r.runUntil(100.0, [&] { return r.robot.person().idle(); }))
       << "the person is still at " << r.robot.person().currentAction();
+  RecordProperty("simulated_s", static_cast<int>(std::lround(r.process->now())));
   r.run(2.0);
   EXPECT_EQ(r.robot.person().failedCount(), 0);  // every wait for the robot was answered
   EXPECT_EQ(s.vocal->accepted(), 4u);            // take, give, box, lower
@@ -326,9 +322,14 @@ TEST(ChoresSim, TheScenarioRunsThrough) {
   EXPECT_EQ(s.bimanual.fixture->successes(), 1u);
   EXPECT_EQ(s.bimanual.fixture->outcome(), BimanualOutcome::placed);
   EXPECT_TRUE(r.withThePerson("bottle"));
-  // The box left on the table by the hands: resting on its bottom (centre 0.08 m above the top) or, as
-  // measured in this run, toppled onto a side (0.11 m) — docs/help-with-chores.md, "What is verified".
-  const double above = r.objectW("box").z() - r.robot.scenario().table.position.z();
+  // Placed upright on the table when the palms let go.
+  const double table_top = r.robot.scenario().table.position.z();
+  ASSERT_TRUE(was_placed);
+  EXPECT_NEAR(placed.translation().z(), table_top + 0.08, 0.01);
+  EXPECT_GT(placed.linear().col(2).z(), std::cos(10.0 * M_PI / 180.0));
+  // Then the retracting arms sweep a hand through it: measured, it is tipped onto a side (its centre
+  // 0.11 m above the top) — docs/help-with-chores.md, "What is verified". Still on the table.
+  const double above = r.objectW("box").z() - table_top;
   EXPECT_GT(above, 0.07);
   EXPECT_LT(above, 0.12);
   EXPECT_FALSE(r.inRobotHand("box", body::Side::right));

@@ -132,6 +132,9 @@ TEST(Scenario, ErrorsNameTheKeyAndTheReason) {
   expectError("{\"person\": {\"script\": [{\"action\": \"hand_over\", \"object\": \"ghost\"}]}}",
               "person.script[0].object", "no object named");
   expectError("{\"person\": {\"script\": [{\"action\": \"say\"}]}}", "person.script[0].text", "is required");
+  expectError("{\"person\": {\"script\": [{\"action\": \"wait_held\"}]}}", "person.script[0].object", "is required");
+  expectError("{\"person\": {\"script\": [{\"action\": \"wait_released\", \"object\": \"ghost\"}]}}",
+              "person.script[0].object", "no object named");
   expectError(
       "{\"objects\": [{\"name\": \"b\", \"kind\": \"bottle\"}], \"person\": {\"script\": [{\"action\": "
       "\"hand_over\", \"object\": \"b\", \"press_force\": [5, 2]}]}}",

@@ -13,7 +13,7 @@
 //   BimanualSkills             §10.2: PostureMove on both arms, BimanualServo, BimanualFixture (BimanualPlace)
 //   VocalRequest               §8.1.4: the microphone (pocketsphinx) or the text channel only, bound below
 //   ChoresRequests             the root of Fig. 10-21: ends a command's request when its skill finished, or
-//                              when the person grabs the arm before the skill waits for a contact
+//                              when the person grabs the arm during a hand-over skill's reach
 //
 // Bindings (docs/help-with-chores.md has the table): "box" raises BimanualFixture on the right arm's task
 // arbitrator (its request), "lower" on both (the request kept, and the left arm's raise asks it to lower the
@@ -53,10 +53,9 @@ namespace domo::skills {
 
 struct ChoresRequestsParams {
   int period_ms = 10;
-  bool contact_interrupts = true;  // a grab of the arm during a skill's reach ends its request
-  // s a contact must last to count as a grab (ours: a grab is held for seconds; ContactDetect's brief
-  // false contacts — measured up to 0.4 s on an arm whose tare was taken holding an object since let go —
-  // are no grab)
+  bool contact_interrupts = true;  // a grab of the arm during a hand-over skill's reach ends its request
+  // s a contact must last to count as a grab (ours: a grab is held for seconds; shorter contacts, such as
+  // ContactDetect's false ones of 0.4 s measured on an arm tared with an object since let go, do not count)
   double grab_time = 0.6;
   void validate() const;
 };

@@ -170,6 +170,38 @@ TEST(ChoresSim, HoldTheBoxThenLowerIt) {
   EXPECT_EQ(r.owner(Resource::head), "PersonSeek");
 }
 
+TEST(ChoresSim, StopWhileHoldingTheBoxLetsItGo) {
+  // "domo stop" while BimanualFixture holds the box: both arms are relinquished to RetractArm, BimanualServo
+  // stops squeezing and the box is left on the table below.
+  ChoresRig r;
+  debugTrace(r);
+  const ChoresSkills& s = r.skills();
+  const BimanualFixture& fixture = *s.bimanual.fixture;
+  r.say("domo hold the box");
+  ASSERT_TRUE(r.runUntil(30.0,
+                         [&] {
+                           return r.box_fixture.state == examples::BoxFixture::State::released &&
+                                  fixture.stage() == slate::Stage::success;
+                         }))
+      << "BimanualFixture in " << slate::toString(fixture.stage());
+  r.run(1.0);
+  ASSERT_EQ(r.owner(Resource::right_arm), "BimanualServo");
+  r.say("domo stop");
+  ASSERT_TRUE(r.runUntil(6.0, [&] { return s.vocal->last().command == Command::stop; }));
+  r.run(0.1);
+  EXPECT_EQ(fixture.stage(), slate::Stage::wait);
+  EXPECT_EQ(fixture.successes() + fixture.failures(), 0u);  // cancelled
+  expectRetracted(r);
+  r.run(3.0);
+  EXPECT_EQ(s.bimanual.servo->lastStatus().phase, BimanualPhase::idle);  // nothing squeezes it
+  // Resting upright on the table (its centre 0.08 m above the top; held it was 1.8 cm higher), though a
+  // retracted hand may still touch it.
+  EXPECT_NEAR(r.objectW("box").z() - r.robot.scenario().table.position.z(), 0.08, 0.005);
+  EXPECT_GT(r.robot.objectPose("box").linear().col(2).z(), std::cos(10.0 * M_PI / 180.0));
+  EXPECT_EQ(fixture.stage(), slate::Stage::wait);
+  expectRetracted(r);
+}
+
 TEST(ChoresSim, SpeechOutsideTheVocabularyDoesNothing) {
   // A sentence addressed to Domo but outside the vocabulary, and a command without the prefix: both are
   // rejected, nothing is repeated, no skill leaves Wait and the arms stay with RetractArm.

@@ -152,8 +152,10 @@ void writeReport(const std::vector<json>& recs, const std::string& command, doub
         "calibration error and runs its own SurfaceTest (the thesis tested the shelf once per subject). "
         "Scored from the simulator's truth: **Grasp** — the bottle in the hand and GraspDetect on when the skill "
         "leaves its hand-over stage; **Place** — at the end, on the shelf's board and out of the hand; **Stand** — "
-        "placed and upright (tilt < 20°). **Transfer** is not run: SwitchHands is not layered into "
-        "PuttingStuffAway (the bottle is placed by the hand that took it).\n\n"
+        "placed and upright (tilt < 20°). **Transfer** is not run: the trials use the one-arm setting, since in "
+        "the two-arm one SwitchHands does not pass a bottle yet (docs/putting-stuff-away.md). A tilt near 180° is "
+        "a bottle stood on its top: GraspTipPrior took the wrong end of the grasp axis as the top (it takes the "
+        "end that is higher when the grasp forms).\n\n"
      << "| | Grasp | Transfer | PlaceA | StandA | PlaceB | StandB | PlaceC | StandC |\n"
      << "|---|---|---|---|---|---|---|---|---|\n";
   for (const Subject& s : kSubjects) {

@@ -4,23 +4,23 @@
 // data/sim/scenarios/bimanual_box.json without its scripted person actions (the caller enqueues them):
 // the 0.30 × 0.22 × 0.16 m, 0.5 kg box on the table and the person 1.25 m in front. PersonDetect (on
 // the rendered right-eye frames, outside the tick) and PersonSeek come from the chapter 8 graph;
-// BimanualFixture, BimanualServo and PostureMove on each arm run on the measured joints and torques.
+// BimanualFixture, BimanualServo and PostureMove on each arm (skills::BimanualSkills) run on the measured
+// joints and torques.
 //
-// Fixture (BoxFixture), in place of the person's hand: once the skill waits for the box (Detect) the box
-// is put between the palms of the cue posture — the 0.22 m side across them, upright — pressed `press`
-// into the right palm, and held there (SimRobot::setObjectPose every cycle) until BimanualServo reports
-// holding for `release_after`; then the box is free and only the palms hold it. The simulator's truth (object and palm poses) is used by the
-// fixture to put the box there and by the callers to score; the skills never see it.
+// Fixture (BoxFixture, support/box_fixture.hpp), in place of the person's hand: the box put between the
+// palms of the cue posture and held there until BimanualServo holds it. The simulator's truth (object and
+// palm poses) is used by the fixture to put the box there and by the callers to score; the skills never see it.
 #include <functional>
 #include <memory>
 #include <string>
 
 #include "domo/robot/robot_bridge.hpp"
 #include "domo/sim/sim_robot.hpp"
-#include "domo/skills/bimanual_fixture.hpp"
+#include "domo/skills/bimanual_skills.hpp"
 #include "domo/skills/cooperative_skills.hpp"
 #include "domo/skills/perception_runner.hpp"
 #include "domo/slate/process.hpp"
+#include "support/box_fixture.hpp"
 
 namespace domo::examples {
 
@@ -39,16 +39,6 @@ struct BimanualSetup {
   // fixture (domo_bimanual_experiment). It starts on the table.
   Vec3 box_size = Vec3::Zero();
   double box_mass = 0.0;
-};
-
-/// The box fixture: between the palms of the cue posture, held there until the servo holds it.
-struct BoxFixture {
-  enum class State { waiting, holding, released };
-  State state = State::waiting;
-  bool enabled = true;  // false: the fixture does not give the box (again)
-  Iso3 pose = Iso3::Identity();
-  double held_at = -1.0;
-  double released_at = -1.0;
 };
 
 class BimanualRig {

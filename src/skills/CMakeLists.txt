@@ -14,6 +14,7 @@ domo_add_layer(skills
     bimanual_fixture.cpp
     bimanual_place.cpp
     bimanual_servo_module.cpp
+    bimanual_skills.cpp
     cooperative_skills.cpp
     detect_modules.cpp
     face_detector.cpp
@@ -25,6 +26,7 @@ domo_add_layer(skills
     person_detector.cpp
     person_modules.cpp
     posture_move.cpp
+    putting_stuff_away.cpp
     shelf_detect.cpp
     skin_model.cpp
     surface_place.cpp
@@ -35,6 +37,7 @@ domo_add_layer(skills
     switch_hands_plan.cpp
     container_insert.cpp
     container_place.cpp
+    grasp_tip_prior.cpp
     opening_detector.cpp
     tip_estimate.cpp
     tip_pose_module.cpp
@@ -48,3 +51,8 @@ domo_add_layer(skills
     wrist_wiggle.cpp
   DEPENDS domo::control domo::attention domo::learning domo::tip domo::kinematics domo::robot domo::slate domo::vision
   PRIVATE_LIBS ${OpenCV_LIBS})
+# HelpWithChores' composition (§10.5) needs VocalRequest: with the speech layer only.
+if(TARGET domo_speech)
+  target_sources(domo_skills PRIVATE chores_skills.cpp)
+  target_link_libraries(domo_skills PUBLIC domo::speech)
+endif()

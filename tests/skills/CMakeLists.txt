@@ -65,3 +65,22 @@ if(TARGET domo_sim)
     LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
     TIMEOUT 400)
 endif()
+# PuttingStuffAway (thesis §10.4) on the simulated Domo.
+if(TARGET domo_sim)
+  if(TARGET domo_speech)  # VocalRequest's "shelf" raises it
+    set(putting_stuff_away_vocal putting_stuff_away_vocal_test.cpp)
+    set(putting_stuff_away_speech domo::speech)
+  endif()
+  domo_add_test(NAME putting_stuff_away_sim LABEL skills
+    SOURCES putting_stuff_away_sim_test.cpp ${putting_stuff_away_vocal}
+    LIBS domo::skills domo::sim domo_examples_rigs ${putting_stuff_away_speech} ${OpenCV_LIBS}
+    TIMEOUT 400)
+endif()
+# HelpWithChores (thesis §10.5): every task skill on one process, requested by voice through the
+# simulated microphone.
+if(TARGET domo_sim AND TARGET domo_speech)
+  domo_add_test(NAME chores_sim LABEL skills
+    SOURCES chores_sim_test.cpp
+    LIBS domo::skills domo::sim domo_examples_rigs ${OpenCV_LIBS}
+    TIMEOUT 400)
+endif()

@@ -22,5 +22,6 @@ endif()
 find_program(DOMO_CLANGXX clang++)
 if(DOMO_CLANGXX AND NOT DOMO_FUZZ)
   add_test(NAME fuzz.loaders COMMAND ${PROJECT_SOURCE_DIR}/tools/fuzz.sh 30)
-  set_tests_properties(fuzz.loaders PROPERTIES LABELS "fuzz" TIMEOUT 1800 RUN_SERIAL FALSE)
+  # COST: scheduled first, so that its clang build and runs overlap the other tests instead of trailing them
+  set_tests_properties(fuzz.loaders PROPERTIES LABELS "fuzz" TIMEOUT 1800 COST 100000)
 endif()

@@ -202,6 +202,38 @@ TEST(ChoresSim, StopWhileHoldingTheBoxLetsItGo) {
   expectRetracted(r);
 }
 
+TEST(ChoresSim, PutThisOnTheShelfRaisesPuttingStuffAwayAndStopEndsIt) {
+  // "domo put this on the shelf" raises PuttingStuffAway on the HelpWithChores process (bound by name): it
+  // leaves Wait and looks for the shelf (ShelfSeek on the head); "domo stop" ends it and the arm and the head
+  // go back to their defaults. (The placement itself: domo_test_putting_stuff_away_sim, in its own room.)
+  ChoresRig r;
+  debugTrace(r);
+  const ChoresSkills& s = r.skills();
+  ASSERT_NE(s.putting_stuff_away, nullptr);
+  const PuttingStuffAway& put = *s.putting_stuff_away;
+  r.say("domo put this on the shelf");
+  ASSERT_TRUE(r.runUntil(8.0, [&] { return s.vocal->last().command == Command::shelf; }));
+  bool seeking = false;
+  ASSERT_TRUE(r.runUntil(5.0,
+                         [&] {
+                           seeking = seeking || r.owner(Resource::head) == "ShelfSeek";
+                           return put.stage() != slate::Stage::wait && seeking;
+                         }))
+      << "PuttingStuffAway in " << slate::toString(put.stage()) << ", head " << r.owner(Resource::head);
+  r.run(3.0);  // Domo has repeated the phrase (the microphone is muted while it speaks) and is still at it
+  EXPECT_NE(put.stage(), slate::Stage::wait);
+  EXPECT_EQ(s.chapter8.assisted_grasp->stage(), slate::Stage::wait);  // no hand-over before the shelf is known
+  r.say("domo stop");
+  ASSERT_TRUE(r.runUntil(6.0, [&] { return s.vocal->last().command == Command::stop; }));
+  r.run(0.5);
+  EXPECT_FALSE(s.vocal->requested(Command::shelf));
+  EXPECT_EQ(put.stage(), slate::Stage::wait);
+  EXPECT_EQ(s.surface.surface_test->stage(), slate::Stage::wait);
+  r.run(2.0);
+  expectRetracted(r);
+  EXPECT_EQ(r.owner(Resource::head), "PersonSeek");
+}
+
 TEST(ChoresSim, SpeechOutsideTheVocabularyDoesNothing) {
   // A sentence addressed to Domo but outside the vocabulary, and a command without the prefix: both are
   // rejected, nothing is repeated, no skill leaves Wait and the arms stay with RetractArm.
